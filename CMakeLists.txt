@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.22)
+project(tandem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TANDEM_BUILD_TESTS "Build the test suite" ON)
+option(TANDEM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(TANDEM_BUILD_SERVICE "Build the HTTP planning service" ON)
+option(TANDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(TANDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)                 # header-only: odeint
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fcl 0.7 REQUIRED)                    # links ccd, Eigen, octomap
+find_package(octomap REQUIRED)
+find_package(assimp REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---- library ---------------------------------------------------------------
+file(GLOB_RECURSE TANDEM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER TANDEM_LIB_SOURCES EXCLUDE REGEX ".*/src/cli/.*")
+add_library(tandem ${TANDEM_LIB_SOURCES})
+add_library(tandem::tandem ALIAS tandem)
+target_include_directories(tandem
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(tandem
+  PUBLIC  Eigen3::Eigen
+  PRIVATE Boost::boost yaml-cpp nlohmann_json::nlohmann_json fcl ${OCTOMAP_LIBRARIES} assimp::assimp
+          Threads::Threads)
+target_compile_options(tandem PRIVATE -Wall -Wextra -Wpedantic)
+
+# ---- command-line tool -----------------------------------------------------
+file(GLOB TANDEM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(tandem_cli ${TANDEM_CLI_SOURCES})
+set_target_properties(tandem_cli PROPERTIES OUTPUT_NAME tandem)
+target_include_directories(tandem_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tandem_cli PRIVATE tandem::tandem CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(tandem_cli PRIVATE -Wall -Wextra -Wpedantic)
+
+# ---- tests and benchmarks --------------------------------------------------
+if(TANDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TANDEM_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tools/bench)
+endif()

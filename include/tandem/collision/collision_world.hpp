@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// The boundary between the trajectory generator and the geometry: the generator hands the
+/// world-frame poses of every moving body at one instant and receives, for each checked pair
+/// that comes within the activation distance, the distance and the witness points
+/// (hpp-fcl/coal convention: `nhat_AB_W = (p_WB - p_WA) / distance`). The generator turns them
+/// into penalties with the witness-point derivative model (design.md section 6).
+///
+/// Implementations: SphereCollisionWorld (analytic, in the core, for tests and for scenes
+/// without meshes) and the FCL backend in tandem/geometry.
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tandem {
+
+struct SceneModel;
+
+/// A body of the system. Moving bodies: each robot's platform and links, the carried object.
+/// Static bodies: each obstacle of the scene (primitive or mesh) and the OctoMap(s).
+struct BodyId {
+  enum class Kind { kPlatform, kLink, kObject, kObstacle, kMap };
+  Kind kind = Kind::kObject;
+  int robot = -1;  ///< robot index for kPlatform and kLink, else -1
+  int index = -1;  ///< link index (0-based) for kLink, obstacle index for kObstacle / kMap
+
+  bool is_static() const { return kind == Kind::kObstacle || kind == Kind::kMap; }
+  bool operator==(const BodyId&) const = default;
+};
+
+/// Name of a body as scenes, reports and error messages use it:
+/// "<robot>/platform", "<robot>/link<k>" (k from 1), "object", "obstacle:<name>", "map:<name>".
+std::string body_name(const SceneModel& scene, const BodyId& body);
+
+/// The four classes the clearance report summarises.
+enum class PairClass { kRobotRobot, kRobotObject, kRobotMap, kObjectMap, kRobotSelf };
+PairClass classify_pair(const BodyId& a, const BodyId& b);
+const char* pair_class_name(PairClass c);
+
+/// World poses of all moving bodies at one instant.
+struct BodyPoses {
+  std::vector<Eigen::Isometry3d> X_WP;                ///< per robot: platform frame P
+  std::vector<std::vector<Eigen::Isometry3d>> X_WL;   ///< per robot, per link: frame L_k
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< object frame O
+
+  const Eigen::Isometry3d& pose(const BodyId& body) const;  ///< throws for static bodies
+};
+
+/// Distance of one checked pair (a, b), in the world frame W.
+struct PairDistance {
+  BodyId a;
+  BodyId b;
+  double distance_m = 0.0;          ///< >= 0; 0 means contact (no normal is defined then)
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();  ///< nearest point on a
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  ///< nearest point on b
+  Eigen::Vector3d nhat_AB_W = Eigen::Vector3d::Zero();  ///< (p_WB - p_WA)/distance_m, unit
+};
+
+struct DistanceRequest {
+  /// Pairs whose distance is at least this are not reported (and cost next to nothing).
+  double activation_distance_m = 0.15;
+  /// Report every checked pair with its exact distance, however far (clearance reports).
+  bool all_pairs = false;
+};
+
+struct DistanceResult {
+  std::vector<PairDistance> pairs;  ///< reported pairs, in checked_pairs() order
+  long narrow_phase_queries = 0;    ///< pairs that needed an exact distance
+  long culled_pairs = 0;            ///< pairs dismissed by bounding volumes
+};
+
+/// A collision world built once from a scene.
+class CollisionWorld {
+ public:
+  virtual ~CollisionWorld() = default;
+  /// The pairs this world checks (defaults of design.md section 6, edited by the scene).
+  virtual const std::vector<std::pair<BodyId, BodyId>>& checked_pairs() const = 0;
+  /// Fills `result` for the poses; may keep caches between calls (temporal coherence), hence
+  /// non-const. Not thread-safe: one world per planning thread.
+  virtual void distances(const BodyPoses& poses, const DistanceRequest& request,
+                         DistanceResult& result) = 0;
+};
+
+/// The default checked pairs of design.md section 6, then `extra_pairs` added and `skip_pairs`
+/// removed (CollisionSettings). `has_geometry(body)` tells which bodies have collision geometry.
+/// @throws Error when a pair names an unknown body.
+std::vector<std::pair<BodyId, BodyId>> default_checked_pairs(
+    const SceneModel& scene, const std::vector<BodyId>& bodies_with_geometry);
+
+}  // namespace tandem

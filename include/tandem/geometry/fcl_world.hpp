@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// The FCL 0.7 distance engine behind tandem::CollisionWorld (design.md sections 6 and 7).
+///
+/// Per checked pair (A, B), every call of distances():
+/// 1. Cull: each body's geometry is enclosed in a convex proxy (the primitive itself for
+///    spheres, capsules and boxes; an oriented bounding box for meshes and cylinders). The exact
+///    proxy-proxy distance is a lower bound of the true distance; a pair whose bound is at least
+///    the activation distance is culled (unless all_pairs).
+/// 2. Narrow phase, geometry pairs:
+///    - sphere/capsule/box pairs: closed form (exact to ~1e-12 m; FCL's GJK is not used, it is
+///      off by up to centimetres for face-parallel boxes and capsule-box pairs);
+///    - pairs with a mesh or a cylinder: FCL, seeded with `min_distance = activation distance`
+///      (unbounded for all_pairs), nearest points assigned through result.o1/o2; pairs without a
+///      mesh take the smaller answer of the libccd and the independent GJK solvers.
+/// 3. Narrow phase, map pairs (MapQuery::kConvexProxy, the default): the body's proxy against
+///    the occupied voxels (cubes) near it, in closed form, with a local voxel cache per pair
+///    that is refilled only when the body leaves it. Accuracy: exact for sphere/capsule/box
+///    bodies (FCL too treats occupied leaves as cubes); for mesh and cylinder bodies the answer
+///    is the distance of the bounding box, hence never larger than the true distance
+///    (conservative), and smaller by at most the gap between the box and the mesh in the
+///    direction of the nearest voxel (for a box-like chassis near a floor: ~0; for a round
+///    cylinder whose nearest voxel is diagonal: up to (sqrt 2 - 1) r). MapQuery::kExactOctree
+///    runs FCL's octree traversal on the true geometry instead (seeded; 10-100x slower on meshes).
+///    all_pairs for a map pair searches within growing radii (all_pairs_map_seeds_m); if no
+///    voxel lies within the largest, the pair is reported with distance = that radius (a lower
+///    bound), p_WA = p_WB = a point of body A and nhat_AB_W = 0.
+///
+/// Contact (distance <= 0) is reported as distance 0 with a zero normal (design.md section 6).
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include <tandem/collision/collision_world.hpp>
+
+namespace tandem {
+
+struct FclWorldOptions {
+  enum class MapQuery { kConvexProxy, kExactOctree };
+  MapQuery map_query = MapQuery::kConvexProxy;
+  /// Search radii, m, for map pairs in all_pairs mode (increasing).
+  std::vector<double> all_pairs_map_seeds_m = {0.25, 1.0, 4.0};
+};
+
+/// Builds the world: one FCL geometry per body that appears in `checked_pairs` (meshes and
+/// OctoMaps loaded once per process and shared), static obstacles and maps placed once.
+/// `checked_pairs` is taken as given (the core computes it).
+/// @throws Error when a pair names a body that does not exist or has no geometry, when a pair
+///         joins two maps, or when a mesh or map file cannot be used (the message names it).
+std::unique_ptr<CollisionWorld> make_fcl_world(
+    const SceneModel& scene, const std::vector<std::pair<BodyId, BodyId>>& checked_pairs,
+    const FclWorldOptions& options = {});
+
+}  // namespace tandem

@@ -1,0 +1,181 @@
+#pragma once
+/// @file
+/// The constant description of a cooperative system (Pajak 2018, Sec. 2 and 7.1): mobile
+/// manipulators made of a (2,0) differential-drive platform and a planar revolute arm, holding
+/// one rigid object through virtual sticks. Workspaces are sized from it; it never changes
+/// during a plan.
+///
+/// Coordinates of robot i (n_i = 5 + K_i): q_i = (x, y, theta, phi1, phi2, q_1 .. q_K), SI units,
+/// radians. Frames: W world (z up); P_i platform (origin at the midpoint of the wheel axle, on
+/// the ground, x forward); L_ik link k (origin at joint k on the arm plane, x along the link);
+/// G_i gripper (end of the last link); O object (end of the virtual stick, on the object plane).
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <tandem/model/geometry_spec.hpp>
+
+namespace tandem {
+
+/// Number of platform coordinates (x, y, theta, phi1, phi2) of a (2,0) platform.
+inline constexpr int kPlatformCoordinates = 5;
+/// Number of Pfaffian constraints h_i of a (2,0) platform.
+inline constexpr int kPlatformConstraints = 3;
+/// Dimension m of the object pose (x, y, phi) in the plane.
+inline constexpr int kTaskDimension = 3;
+
+struct PlatformModel {
+  double wheel_radius_m = 0.08;          ///< r
+  double half_axle_m = 0.2;              ///< a, half the distance between the wheels
+  double mass_kg = 20.0;                 ///< body without the two driving wheels
+  double com_x_m = 0.0;                  ///< centre of mass along P's x axis
+  double inertia_zz_kgm2 = 0.0;          ///< about the vertical axis through the centre of mass
+  double wheel_mass_kg = 0.2;            ///< each driving wheel
+  double wheel_spin_inertia_kgm2 = 0.0;  ///< each wheel, about its axle
+  double wheel_yaw_inertia_kgm2 = 0.0;   ///< each wheel, about the vertical through its centre
+  double wheel_viscous_friction_Nms = 0.0;  ///< torque = -c * phidot at each wheel
+  GeometrySpec geometry;                 ///< in frame P
+};
+
+struct LinkModel {
+  double length_m = 0.5;
+  double mass_kg = 1.0;
+  double com_m = 0.25;                   ///< centre of mass along the link x axis from its joint
+  double inertia_zz_kgm2 = 0.0;          ///< about the vertical through the centre of mass
+  double lower_limit_rad = -3.14159;
+  double upper_limit_rad = 3.14159;
+  double viscous_friction_Nms = 0.0;     ///< joint torque = -c * qdot
+  GeometrySpec geometry;                 ///< in frame L_k
+};
+
+struct ArmModel {
+  double base_offset_m = 0.3;            ///< l_0: joint 1 at (l_0, 0) in P
+  double plane_height_m = 0.5;           ///< height of the arm plane above the ground (geometry only)
+  std::vector<LinkModel> links;
+};
+
+/// Pose of the object frame O in the gripper frame G (the virtual stick, Fig. 1).
+struct GraspModel {
+  double x_m = 0.845;
+  double y_m = 0.0;
+  double phi_rad = 0.0;
+};
+
+struct RobotModel {
+  std::string name;
+  PlatformModel platform;
+  ArmModel arm;
+  GraspModel grasp;
+  Eigen::VectorXd initial_q;             ///< n_i start coordinates
+  Eigen::VectorXd torque_limits;         ///< n_i - h_i limits |u| <= u_max, wheels first; empty: none
+
+  int joint_count() const { return static_cast<int>(arm.links.size()); }
+  int coordinate_count() const { return kPlatformCoordinates + joint_count(); }
+  int control_count() const { return 2 + joint_count(); }
+};
+
+/// The carried rigid object. Its mass and inertia are shared equally by the robots that hold it,
+/// each share attached at the object frame O (a documented modelling choice; the paper only says
+/// that M_i and F_i contain the object's properties).
+struct ObjectModel {
+  std::string name = "object";
+  double mass_kg = 2.0;
+  double inertia_zz_kgm2 = 0.0;          ///< about the vertical through O
+  double plane_height_m = 0.5;           ///< height of O above the ground (geometry only)
+  GeometrySpec geometry;                 ///< in frame O
+};
+
+/// A pair of bodies named as in BodyId::name() ("leader/platform", "leader/link2", "object",
+/// "obstacle:shelf", "map"), or a robot name / "robots" / "obstacles" as wildcards.
+struct BodyPairSpec {
+  std::string a;
+  std::string b;
+};
+
+struct CollisionSettings {
+  bool enabled = true;
+  double delta_m = 0.05;                 ///< safety margin delta
+  double epsilon_m = 0.10;               ///< activation threshold epsilon on psi = d - delta
+  double rho_c = 100.0;                  ///< penalty strength rho_c
+  enum class Shape { kQuadratic, kCubic };
+  Shape shape = Shape::kQuadratic;       ///< paper's rho_c (psi-eps)^2 (C1) or rho_c (eps-psi)^3/eps (C2)
+  std::vector<BodyPairSpec> extra_pairs; ///< checked in addition to the defaults
+  std::vector<BodyPairSpec> skip_pairs;  ///< removed from the checked set
+};
+
+struct TaskModel {
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();   ///< p_f = (x, y, phi)
+  std::optional<Eigen::Vector3d> expected_start;    ///< p_0 as stated by the user, checked
+  double expected_start_tolerance_m = 0.01;
+};
+
+enum class Method { kLeaderFollower, kCentralized };
+
+/// How the scaled gains are read (design.md section 5).
+enum class GainReading {
+  kLiteral,      ///< Lambda_L = lambda I, Lambda_V = ratio * Lambda_L (the paper as printed)
+  kTimeScaling,  ///< Lambda_L = alpha^2 I, Lambda_V = ratio * alpha I with alpha^2 = lambda
+};
+
+enum class GainMode {
+  kConstant,     ///< use lambda_L as given
+  kAutoScale,    ///< search the largest lambda_L (in the chosen reading) that keeps |u| <= u_max
+};
+
+enum class ManipulabilityMeasure {
+  kFull,     ///< eq. (22)/(55) with the full m x n_i Jacobian, as printed
+  kArmOnly,  ///< the same with the m x K arm Jacobian only
+};
+
+struct GeneratorSettings {
+  Method method = Method::kLeaderFollower;
+  double lambda_L = 1.0;                 ///< Lambda_L^I = lambda_L * I (before the reading)
+  double lambda_V_ratio = 2.1;           ///< Lambda_V^I = ratio * (Lambda_L or alpha)
+  double lambda_II = 1.0;                ///< Lambda_L^II = lambda_II * I
+  double follower_lambda_L = 1.0;        ///< followers' Lambda_L^I (literal reading; not scaled)
+  GainReading reading = GainReading::kLiteral;
+  GainMode gain_mode = GainMode::kConstant;
+  double sigma = 0.01;                   ///< I~ = 1/(sigma + w)
+  double rho_m = 0.01;                   ///< joint-limit penalty rho_m / psi
+  ManipulabilityMeasure manipulability = ManipulabilityMeasure::kFull;
+  /// Free columns F of the Jacobian split (eq. 27, 60), per robot, as arm joint indices
+  /// (0-based). Default: the last two joints. R holds all other coordinates.
+  std::vector<int> free_joints = {1, 2};
+  bool project_follower_start = true;    ///< project robots 2.. onto the closed chain at t = 0
+  double e_p = 0.01;                     ///< stop: ||f_1 - p_f|| < e_p  (eq. 78)
+  double e_v = 0.01;                     ///< stop: ||qdot_i|| < e_v for every robot
+  double time_limit_s = 120.0;           ///< motion time after which the plan is "not converged"
+  double wall_time_limit_s = 60.0;       ///< compute time limit
+  double rel_tol = 1e-8;                 ///< integrator relative tolerance
+  double abs_tol = 1e-10;                ///< integrator absolute tolerance
+  double max_step_s = 0.05;              ///< largest integrator step
+  double singular_condition = 1e12;      ///< cond(E) above which E counts as singular
+};
+
+struct OutputSettings {
+  double rate_hz = 100.0;
+};
+
+/// A whole scene: what `tandem plan SCENE` reads.
+struct SceneModel {
+  std::string name;
+  std::string source_file;               ///< the YAML file it came from ("" if built in code)
+  std::vector<RobotModel> robots;        ///< robot 0 is the leader in leader-follower mode
+  ObjectModel object;
+  std::vector<ObstacleSpec> obstacles;
+  CollisionSettings collision;
+  TaskModel task;
+  GeneratorSettings generator;
+  OutputSettings output;
+
+  int robot_count() const { return static_cast<int>(robots.size()); }
+  int coordinate_count() const {
+    int n = 0;
+    for (const auto& r : robots) n += r.coordinate_count();
+    return n;
+  }
+};
+
+}  // namespace tandem

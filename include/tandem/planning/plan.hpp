@@ -1,0 +1,86 @@
+#pragma once
+/// @file
+/// Planning: integrate a generator from the scene's start until the stop criterion (eq. 78),
+/// sample the trajectory at a fixed rate, and measure every constraint along it.
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <tandem/collision/collision_world.hpp>
+#include <tandem/model/system_model.hpp>
+
+namespace tandem {
+
+enum class PlanStatus {
+  kConverged,        ///< stop criterion met (eq. 78)
+  kSingular,         ///< EE numerically singular at some time
+  kJointLimitReached,
+  kContact,          ///< a checked pair touched
+  kNotConverged,     ///< motion time limit reached before the stop criterion
+  kComputeTimeLimit, ///< wall-clock limit reached
+  kIntegratorFailure ///< step size collapsed or the state became non-finite
+};
+const char* status_name(PlanStatus s);
+
+/// One output sample (stacked over robots: q = [q_1; q_2; ...], u = [u_1; u_2; ...]).
+struct TrajectorySample {
+  double t = 0.0;
+  Eigen::VectorXd q, qd, qdd;
+  Eigen::VectorXd u;                  ///< wheels first, then joints, per robot (eq. 14)
+  Eigen::VectorXd w;                  ///< manipulability w_i per robot (eq. 22)
+  double w_total = 0.0;               ///< cooperative manipulability (eq. 55)
+  Eigen::Vector3d object_pose = Eigen::Vector3d::Zero();  ///< f_1(q_1)
+};
+
+/// Constraint measures over the samples.
+struct PlanMetrics {
+  std::vector<Eigen::VectorXd> max_abs_torque;  ///< per robot, per actuator, N m
+  std::vector<Eigen::VectorXd> torque_ratio;    ///< per robot, per actuator: max |u| / u_max (NaN: no limit)
+  double max_torque_ratio = 0.0;                ///< over all limited actuators (0 if none)
+  double closed_chain_residual_max_m = 0.0;     ///< max ||p_1 - p_i|| (position)
+  double closed_chain_orientation_residual_max_rad = 0.0;
+  double initial_closed_chain_residual_m = 0.0; ///< before the projection of the followers
+  double nonholonomic_residual_max = 0.0;       ///< max |A_i qd_i|
+  double joint_limit_use_max = 0.0;             ///< max |q| / q_max over the joints (signed limits)
+  double cond_E_max = 0.0;
+  double cond_JR_max = 0.0;
+  double min_distance_m = std::numeric_limits<double>::infinity();  ///< over pairs the generator saw
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kIntegratorFailure;
+  std::string message;                 ///< human explanation of the status
+  bool converged = false;
+  double final_time_s = 0.0;
+  double lambda_L = 0.0;               ///< the leader's / system's lambda_L actually used
+  std::vector<TrajectorySample> samples;
+  PlanMetrics metrics;
+  long steps = 0;
+  long rhs_evaluations = 0;
+  double compute_time_s = 0.0;
+  std::vector<std::pair<double, double>> gain_search;  ///< (lambda_L, max torque ratio) per trial run
+  bool limits_satisfied = false;       ///< every torque within its limit (true when none given)
+};
+
+struct PlanOptions {
+  CollisionWorld* world = nullptr;     ///< collision penalties; null: none
+  /// Called now and then with (motion time t, ||f_1 - p_f||); return false to cancel.
+  std::function<bool(double, double)> progress;
+  bool sample_output = true;           ///< false: no samples (benchmarks of the bare integration)
+};
+
+/// Runs one plan with the scene's gains as given.
+/// @throws Error for invalid input (start outside limits, inconsistent start, singular start).
+PlanResult plan_once(const SceneModel& scene, const PlanOptions& options = {});
+
+/// Runs the plan the scene asks for: constant gains, or (GainMode::kAutoScale) the largest
+/// lambda_L <= the scene's for which every torque stays within its limit (search over full runs).
+PlanResult plan(const SceneModel& scene, const PlanOptions& options = {});
+
+/// The scene's start configuration (stacked), with robots 2.. projected onto the closed chain
+/// when the scene asks for it; `residual_before` receives the initial ||p_1 - p_i|| max.
+Eigen::VectorXd consistent_start(const SceneModel& scene, double* residual_before = nullptr);
+
+}  // namespace tandem

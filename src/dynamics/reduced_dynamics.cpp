@@ -1,0 +1,89 @@
+#include "dynamics/reduced_dynamics.hpp"
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+#include "dynamics/robot_dynamics.hpp"
+#include "kinematics/planar_kinematics.hpp"
+
+namespace tandem::dyn {
+namespace {
+
+Eigen::MatrixXd end_effector_jacobian(const RobotModel& robot, const double* q) {
+  std::array<std::array<double, 3>, kin::kMaxCoordinates> J;
+  kin::end_effector_jacobian(robot, q, J);
+  Eigen::MatrixXd out(3, robot.coordinate_count());
+  for (int c = 0; c < robot.coordinate_count(); ++c) out.col(c) << J[c][0], J[c][1], J[c][2];
+  return out;
+}
+
+Eigen::MatrixXd pfaffian_matrix(const RobotModel& robot, const double* q) {
+  std::array<std::array<double, kin::kMaxCoordinates>, 3> A;
+  kin::pfaffian(robot, q, A);
+  Eigen::MatrixXd out(3, robot.coordinate_count());
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < robot.coordinate_count(); ++c) out(r, c) = A[r][c];
+  return out;
+}
+
+/// Orthonormal basis of null(X); the identity when X has no rows.
+Eigen::MatrixXd null_space(const Eigen::MatrixXd& X) {
+  if (X.rows() == 0) return Eigen::MatrixXd::Identity(X.cols(), X.cols());
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeFullV);
+  svd.setThreshold(1e-10);
+  const int rank = static_cast<int>(svd.rank());
+  return svd.matrixV().rightCols(X.cols() - rank);
+}
+
+}  // namespace
+
+void reduced_dynamics(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                      ReducedDynamics& out) {
+  const int robots = scene.robot_count();
+  int n = 0, nu = 0, np = 0;
+  for (const auto& r : scene.robots) {
+    n += r.coordinate_count();
+    nu += r.control_count();
+    np += r.coordinate_count() - kPlatformConstraints;
+  }
+  out.M.setZero(n, n);
+  out.F.setZero(n);
+  out.B.setZero(n, nu);
+  Eigen::MatrixXd Np = Eigen::MatrixXd::Zero(n, np);
+  Eigen::MatrixXd Jcc = Eigen::MatrixXd::Zero(kTaskDimension * (robots - 1), n);
+  out.constraints.setZero(kPlatformConstraints * robots + Jcc.rows(), n);
+  Eigen::MatrixXd J0;
+  int offset = 0, offset_u = 0, offset_p = 0;
+  RobotDynamics rd;
+  for (int i = 0; i < robots; ++i) {
+    const RobotModel& robot = scene.robots[i];
+    const int ni = robot.coordinate_count();
+    robot_dynamics(robot, scene.object, 1.0 / robots, q.data() + offset, qdot.data() + offset, rd);
+    out.M.block(offset, offset, ni, ni) = rd.M;
+    out.F.segment(offset, ni) = rd.F;
+    out.B.block(offset, offset_u, ni, robot.control_count()) = actuation_matrix(robot);
+    Np.block(offset, offset_p, ni, ni - kPlatformConstraints) = platform_null_space(robot, q.data() + offset);
+    out.constraints.block(kPlatformConstraints * i, offset, kPlatformConstraints, ni) =
+        pfaffian_matrix(robot, q.data() + offset);
+    const Eigen::MatrixXd Ji = end_effector_jacobian(robot, q.data() + offset);
+    if (i == 0) {
+      J0 = Ji;
+    } else {
+      Jcc.block(kTaskDimension * (i - 1), 0, kTaskDimension, J0.cols()) = J0;
+      Jcc.block(kTaskDimension * (i - 1), offset, kTaskDimension, ni) = -Ji;
+    }
+    offset += ni;
+    offset_u += robot.control_count();
+    offset_p += ni - kPlatformConstraints;
+  }
+  out.constraints.bottomRows(Jcc.rows()) = Jcc;
+
+  const Eigen::MatrixXd Nc = null_space(Jcc * Np);
+  const Eigen::MatrixXd projector = Nc.transpose() * Np.transpose();  // N_c^T N_p^T
+  const Eigen::MatrixXd BB = projector * out.B;
+  const Eigen::MatrixXd BB_pinv = BB.completeOrthogonalDecomposition().pseudoInverse();
+  out.MM = BB_pinv * projector * out.M;
+  out.FF = BB_pinv * projector * out.F;
+}
+
+}  // namespace tandem::dyn

@@ -1,0 +1,136 @@
+#include "generator/collision_penalty.hpp"
+
+#include <cmath>
+
+#include "kinematics/planar_kinematics.hpp"
+
+namespace tandem::gen {
+namespace {
+
+Eigen::Isometry3d planar_pose(double x, double y, double heading, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() << x, y, z;
+  return X;
+}
+
+/// The planar frame of a moving body as a function of the coordinates (any scalar type).
+template <class S>
+kin::Frame2<S> body_frame(const SceneModel& scene, const BodyId& body, const kin::ChainFrames<S>& f) {
+  switch (body.kind) {
+    case BodyId::Kind::kPlatform: return f.platform;
+    case BodyId::Kind::kLink: return f.link[body.index];
+    default: return f.object;
+  }
+  (void)scene;
+}
+
+double body_height(const SceneModel& scene, const BodyId& body) {
+  switch (body.kind) {
+    case BodyId::Kind::kPlatform: return 0.0;
+    case BodyId::Kind::kLink: return scene.robots[body.robot].arm.plane_height_m;
+    default: return scene.object.plane_height_m;
+  }
+}
+
+/// Penalty kappa(psi) on any scalar type (zero above epsilon).
+template <class S>
+S penalty(const CollisionSettings& c, const S& psi) {
+  if (value_of(psi) > c.epsilon_m) return S(0.0);
+  const S gap = psi - c.epsilon_m;
+  if (c.shape == CollisionSettings::Shape::kQuadratic) return c.rho_c * gap * gap;
+  return (-c.rho_c / c.epsilon_m) * gap * gap * gap;
+}
+
+}  // namespace
+
+BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot) {
+  BodyPoses poses;
+  int offset = 0;
+  for (int i = 0; i < scene.robot_count(); ++i) {
+    const RobotModel& robot = scene.robots[i];
+    const auto f = kin::chain_frames(robot, q_all.data() + offset);
+    poses.X_WP.push_back(planar_pose(f.platform.origin.x, f.platform.origin.y, f.platform.heading, 0.0));
+    poses.X_WL.emplace_back();
+    for (int k = 0; k < robot.joint_count(); ++k)
+      poses.X_WL.back().push_back(
+          planar_pose(f.link[k].origin.x, f.link[k].origin.y, f.link[k].heading, robot.arm.plane_height_m));
+    if (i == object_robot)
+      poses.X_WO = planar_pose(f.object.origin.x, f.object.origin.y, f.object.heading, scene.object.plane_height_m);
+    offset += robot.coordinate_count();
+  }
+  return poses;
+}
+
+CollisionPenalty::CollisionPenalty(const SceneModel& scene, CollisionWorld* world)
+    : scene_(scene), settings_(scene.collision), world_(world) {
+  int offset = 0;
+  for (const auto& r : scene.robots) {
+    global_offset_.push_back(offset);
+    offset += r.coordinate_count();
+  }
+}
+
+void CollisionPenalty::update(const Eigen::VectorXd& q_all) {
+  DistanceRequest request;
+  request.activation_distance_m = settings_.delta_m + settings_.epsilon_m;
+  world_->distances(compute_body_poses(scene_, q_all, 0), request, result_);
+  for (const auto& p : result_.pairs)
+    if (!(p.distance_m > 0.0)) throw ContactReached(p);
+}
+
+void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
+                                    const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all,
+                                    IndexJet& out) const {
+  const BodyPoses poses = compute_body_poses(scene_, q_all, object_robot);
+  auto owner = [&](const BodyId& b) {
+    if (b.is_static()) return -1;
+    return b.kind == BodyId::Kind::kObject ? object_robot : b.robot;
+  };
+  auto moves = [&](const BodyId& b) {  // a platform or link of a robot in the block
+    return !b.is_static() && b.kind != BodyId::Kind::kObject && layout[b.robot] >= 0;
+  };
+  for (const PairDistance& pair : result_.pairs) {
+    if (!moves(pair.a) && !moves(pair.b)) continue;
+    if (pair.distance_m - settings_.delta_m > settings_.epsilon_m) continue;
+    // Witness points in their body frames (fixed during this evaluation).
+    const BodyId bodies[2] = {pair.a, pair.b};
+    const Eigen::Vector3d points_W[2] = {pair.p_WA, pair.p_WB};
+    Eigen::Vector3d local[2];
+    for (int s = 0; s < 2; ++s)
+      local[s] = bodies[s].is_static() ? points_W[s] : Eigen::Vector3d(poses.pose(bodies[s]).inverse() * points_W[s]);
+    std::vector<int> vars;
+    for (int s = 0; s < 2; ++s) {
+      const int r = owner(bodies[s]);
+      if (r < 0 || layout[r] < 0) continue;
+      const int n_moving = bodies[s].kind == BodyId::Kind::kPlatform ? 3 : 3 + scene_.robots[r].joint_count();
+      for (int c = 0; c < n_moving; ++c) {
+        const int v = layout[r] + (c < 3 ? c : kin::kFirstJoint + c - 3);
+        if (std::find(vars.begin(), vars.end(), v) == vars.end()) vars.push_back(v);
+      }
+    }
+    const Eigen::Vector3d nhat = pair.nhat_AB_W;
+    auto term = [&](const auto* x) {
+      using S = std::remove_cv_t<std::remove_reference_t<decltype(x[0])>>;
+      S d(0.0);
+      for (int s = 0; s < 2; ++s) {
+        const double sign = s == 0 ? -1.0 : 1.0;  // d = nhat . (p_B - p_A)
+        const int r = owner(bodies[s]);
+        if (r < 0) {
+          d += sign * nhat.dot(local[s]);
+          continue;
+        }
+        std::array<S, kin::kMaxCoordinates> qr;
+        const int nr = scene_.robots[r].coordinate_count();
+        for (int c = 0; c < nr; ++c) qr[c] = layout[r] >= 0 ? x[layout[r] + c] : S(q_all[global_offset_[r] + c]);
+        const auto frames = kin::chain_frames(scene_.robots[r], qr.data());
+        const auto p = body_frame(scene_, bodies[s], frames).transform(local[s].x(), local[s].y());
+        d += sign * (nhat.x() * p.x + nhat.y() * p.y + nhat.z() * (body_height(scene_, bodies[s]) + local[s].z()));
+      }
+      return penalty(settings_, d - settings_.delta_m);
+    };
+    accumulate_jet(vars, q_block, qd_block, term, out);
+  }
+}
+
+}  // namespace tandem::gen

@@ -1,0 +1,50 @@
+#pragma once
+// Collision penalties (design.md section 6): for each checked pair within the activation distance,
+// psi = d - delta and kappa(psi) = rho_c (psi - eps)^2 (paper) or rho_c (eps - psi)^3 / eps (C2)
+// for psi <= eps. Derivatives by the witness-point model: the witness points are fixed in their
+// bodies at the query, and d(q) ~ nhat . (p_B(q) - p_A(q)) (surface curvature neglected).
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <vector>
+
+#include "generator/index_terms.hpp"
+#include <tandem/collision/collision_world.hpp>
+#include <tandem/model/system_model.hpp>
+
+namespace tandem::gen {
+
+/// Thrown inside a right-hand side when a checked pair touches (distance 0).
+struct ContactReached : std::runtime_error {
+  explicit ContactReached(PairDistance pair) : std::runtime_error("contact"), pair(std::move(pair)) {}
+  PairDistance pair;
+};
+
+/// World poses of all moving bodies; the object is placed by robot `object_robot`'s kinematics.
+BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot = 0);
+
+class CollisionPenalty {
+ public:
+  CollisionPenalty(const SceneModel& scene, CollisionWorld* world);
+  bool enabled() const { return world_ != nullptr && settings_.enabled; }
+
+  /// Queries the world at the stacked configuration (once per right-hand side).
+  /// @throws ContactReached when a pair is in contact.
+  void update(const Eigen::VectorXd& q_all);
+  const std::vector<PairDistance>& active_pairs() const { return result_.pairs; }
+
+  /// Adds the penalties of the pairs that involve a body of a robot in the block.
+  /// `layout[i]`: offset of robot i's coordinates in the block, or -1 when robot i is frozen
+  /// (then taken from q_all). The object moves with robot `object_robot`.
+  void add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
+                    const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all, IndexJet& out) const;
+
+ private:
+  const SceneModel& scene_;
+  CollisionSettings settings_;
+  CollisionWorld* world_;
+  std::vector<int> global_offset_;
+  DistanceResult result_;
+};
+
+}  // namespace tandem::gen

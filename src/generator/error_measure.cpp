@@ -1,0 +1,34 @@
+#include "generator/error_measure.hpp"
+
+namespace tandem::gen {
+
+void BlockSolver::factorize(const ErrorMeasure& e, double singular_condition) {
+  const int n1 = static_cast<int>(e.E1_q.rows()), n2 = static_cast<int>(e.A.rows());
+  Eigen::MatrixXd EE(n1 + n2, e.E1_q.cols());
+  EE << e.E1_q, e.A;
+  lu_.compute(EE);
+  const double rcond = lu_.rcond();
+  condition_ = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
+  if (!(condition_ < singular_condition)) throw SingularSystem(condition_);
+}
+
+Eigen::VectorXd BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g) const {
+  Eigen::VectorXd rhs(e.E1.size() + e.E2.size());
+  rhs << e.E1_bias + g.V.cwiseProduct(e.E1_dot) + g.L.cwiseProduct(e.E1),
+      e.E2_bias + g.II.cwiseProduct(e.E2);
+  return -lu_.solve(rhs);
+}
+
+void BlockSolver::linear_form(const ErrorMeasure& e, const Gains& g, Eigen::MatrixXd& Acal,
+                              Eigen::VectorXd& b) const {
+  const int n1 = static_cast<int>(e.E1.size()), n = n1 + static_cast<int>(e.E2.size());
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 2 * n1);
+  rhs.topLeftCorner(n1, n1) = e.E1_dot.asDiagonal();
+  rhs.topRightCorner(n1, n1) = e.E1.asDiagonal();
+  Acal = -lu_.solve(rhs);
+  Eigen::VectorXd r(n);
+  r << e.E1_bias, e.E2_bias + g.II.cwiseProduct(e.E2);
+  b = -lu_.solve(r);
+}
+
+}  // namespace tandem::gen

@@ -1,0 +1,55 @@
+#pragma once
+// One block's error measure E = [E^I; E^II] (eq. 31, 40, 64) with the derivatives the
+// acceleration-level generator needs, and the solve of eq. (35), (42), (66):
+//   qdd = -EE^-1 [ D^2 E^I[qd,qd] + Lambda_V Edot^I + Lambda_L E^I ;  Adot qd + Lambda_II E^II ]
+// together with its gain-linear form qdd = Acal Lambda + b (eq. 43, 67).
+
+#include <Eigen/Dense>
+#include <stdexcept>
+
+namespace tandem::gen {
+
+struct ErrorMeasure {
+  Eigen::VectorXd E1;        // E^I
+  Eigen::MatrixXd E1_q;      // dE^I/dq
+  Eigen::VectorXd E1_dot;    // dE^I/dt
+  Eigen::VectorXd E1_bias;   // d^2E^I/dt^2 - E1_q qdd: D^2 E^I[qd,qd] (- dd for a follower)
+  Eigen::VectorXd E2;        // E^II = A qd
+  Eigen::MatrixXd A;         // dE^II/dqd
+  Eigen::VectorXd E2_bias;   // Adot qd
+};
+
+/// Diagonal gains of one block: Lambda_V^I, Lambda_L^I (size of E^I), Lambda_L^II (size of E^II).
+struct Gains {
+  Eigen::VectorXd V, L, II;
+  /// Lambda = [diag(Lambda_V); diag(Lambda_L)] (eq. 43).
+  Eigen::VectorXd stacked() const {
+    Eigen::VectorXd out(V.size() + L.size());
+    out << V, L;
+    return out;
+  }
+};
+
+/// Thrown when EE is numerically singular; the integrator reports the time and configuration.
+struct SingularSystem : std::runtime_error {
+  explicit SingularSystem(double condition) : std::runtime_error("singular EE"), condition(condition) {}
+  double condition;
+};
+
+class BlockSolver {
+ public:
+  /// Factorises EE = [E1_q; A]; throws SingularSystem above `singular_condition`.
+  void factorize(const ErrorMeasure& e, double singular_condition);
+  double condition() const { return condition_; }
+  /// qdd = -EE^-1 [E1_bias + V*E1_dot + L*E1; E2_bias + II*E2].
+  Eigen::VectorXd acceleration(const ErrorMeasure& e, const Gains& g) const;
+  /// Acal = -EE^-1 [[diag(E1_dot), diag(E1)]; 0], b = -EE^-1 [E1_bias; E2_bias + II*E2].
+  void linear_form(const ErrorMeasure& e, const Gains& g, Eigen::MatrixXd& Acal, Eigen::VectorXd& b) const;
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const { return lu_.solve(rhs); }
+
+ private:
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  double condition_ = 0.0;
+};
+
+}  // namespace tandem::gen

@@ -1,0 +1,61 @@
+#pragma once
+// Derivatives of a performance index I(q) over the coordinates of one generator block (one robot
+// in leader-follower mode, all robots in centralized mode): value, gradient I_q, Hessian I_qq and
+// the directional third derivative D^3 I[qdot, qdot, .] that (d/dt E_q) qdot needs.
+//
+// Terms depend on few coordinates each; accumulate_jet evaluates a term on Jet3<N> numbers over
+// just those and scatters the result, so the cost follows the term, not the block.
+
+#include <Eigen/Core>
+#include <utility>
+#include <vector>
+
+#include "autodiff/dual.hpp"
+
+namespace tandem::gen {
+
+struct IndexJet {
+  double value = 0.0;
+  Eigen::VectorXd grad;   // I_q
+  Eigen::MatrixXd hess;   // I_qq
+  Eigen::VectorXd third;  // D^3 I[qdot, qdot, .]
+
+  void reset(int n) {
+    value = 0.0;
+    grad.setZero(n);
+    hess.setZero(n, n);
+    third.setZero(n);
+  }
+};
+
+inline constexpr int kMaxBlockCoordinates = 64;
+
+/// Adds h(q) to `out`, where h depends only on the coordinates `vars` (indices into q). `h` is a
+/// generic callable receiving a pointer to all block coordinates as Jet3<N> numbers (the
+/// coordinates not in `vars` are constants) and returning the term as a Jet3<N>.
+template <int N, class Term>
+void accumulate_jet_fixed(const std::vector<int>& vars, const Eigen::VectorXd& q,
+                          const Eigen::VectorXd& qdot, Term&& h, IndexJet& out) {
+  using J = ad::Jet3<N>;
+  std::array<J, kMaxBlockCoordinates> x;
+  for (int i = 0; i < q.size(); ++i) x[i] = J(q[i]);
+  for (int a = 0; a < static_cast<int>(vars.size()); ++a)
+    x[vars[a]] = ad::jet3_variable<N>(q[vars[a]], qdot[vars[a]], a);
+  const J r = h(x.data());
+  out.value += r.v.v;
+  for (int a = 0; a < static_cast<int>(vars.size()); ++a) {
+    const int ia = vars[a];
+    out.grad[ia] += r.d[a].v;
+    out.third[ia] += 2.0 * r.d[a].s2;
+    for (int b = 0; b < static_cast<int>(vars.size()); ++b) out.hess(ia, vars[b]) += r.d[a].e[b];
+  }
+}
+
+/// Runtime dispatch of accumulate_jet_fixed on the smallest supported N >= vars.size().
+template <class Term>
+void accumulate_jet(const std::vector<int>& vars, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                    Term&& h, IndexJet& out);
+
+}  // namespace tandem::gen
+
+#include "generator/index_jet_dispatch.hpp"

@@ -1,0 +1,42 @@
+#include "generator/robot_taylor.hpp"
+
+#include "autodiff/taylor2.hpp"
+#include "kinematics/planar_kinematics.hpp"
+
+namespace tandem::gen {
+namespace {
+
+using T = ad::Taylor2<kin::kMaxCoordinates>;
+
+void store(const T& x, int row, int col, TaylorMatrix& m) {
+  m.v(row, col) = x.v;
+  m.s1(row, col) = x.s1;
+  m.s2(row, col) = x.s2;
+  for (int j = 0; j < m.coordinates(); ++j) m.e[j](row, col) = x.e[j];
+}
+
+}  // namespace
+
+void evaluate_robot_taylor(const RobotModel& robot, const double* q, const double* qdot, RobotTaylor& out) {
+  const int n = robot.coordinate_count();
+  std::array<T, kin::kMaxCoordinates> x;
+  for (int j = 0; j < n; ++j) x[j] = T::variable(q[j], qdot[j], j);
+
+  out.f.resize(3, 1, n);
+  const auto f = kin::virtual_end_effector(robot, x.data());
+  for (int r = 0; r < 3; ++r) store(f[r], r, 0, out.f);
+
+  out.J.resize(3, n, n);
+  std::array<std::array<T, 3>, kin::kMaxCoordinates> J;
+  kin::end_effector_jacobian(robot, x.data(), J);
+  for (int c = 0; c < n; ++c)
+    for (int r = 0; r < 3; ++r) store(J[c][r], r, c, out.J);
+
+  out.A.resize(3, n, n);
+  std::array<std::array<T, kin::kMaxCoordinates>, 3> A;
+  kin::pfaffian(robot, x.data(), A);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < n; ++c) store(A[r][c], r, c, out.A);
+}
+
+}  // namespace tandem::gen

@@ -1,0 +1,32 @@
+#pragma once
+// The transversality condition T(q) = I_F - (JJ_R^-1 JJ_F)^T I_R (eq. 30, 39, 63) with its
+// Jacobian T_q and its second directional derivative D^2 T[qdot, qdot], from the Taylor
+// expansions of the constraint matrix JJ = [J; A] and of the index gradient.
+
+#include <vector>
+
+#include "generator/index_jet.hpp"
+#include "generator/taylor_matrix.hpp"
+
+namespace tandem::gen {
+
+/// The split of the block coordinates into related (R) and free (F) columns (eq. 27, 60).
+struct ColumnSplit {
+  std::vector<int> related;
+  std::vector<int> free;
+};
+
+struct Transversality {
+  Eigen::VectorXd T;         // T(q), n - r
+  Eigen::MatrixXd T_q;       // dT/dq, (n - r) x n
+  Eigen::VectorXd T_dot;     // DT[qdot] = T_q qdot
+  Eigen::VectorXd T_ddot;    // D^2 T[qdot, qdot] = (d/dt T_q) qdot
+  double condition_JR = 0.0; // estimate of cond(JJ_R)
+};
+
+/// `JJ` (r x n Taylor matrix over the n block coordinates), `index` the index derivatives over the
+/// same coordinates, `qdot` the block velocity.
+void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, const Eigen::VectorXd& qdot,
+                             const ColumnSplit& split, Transversality& out);
+
+}  // namespace tandem::gen

@@ -1,0 +1,254 @@
+// The FCL distance engine (see the file comment of tandem/geometry/fcl_world.hpp).
+
+#include <tandem/geometry/fcl_world.hpp>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include <tandem/core/error.hpp>
+#include <tandem/model/system_model.hpp>
+
+#include "geometry/body_geometry.hpp"
+#include "geometry/fcl_distance.hpp"
+#include "geometry/voxel_map.hpp"
+
+namespace tandem {
+namespace {
+
+using geometry_detail::BodyGeometry;
+using geometry_detail::SweptPrimitive;
+using geometry_detail::VoxelMap;
+using geometry_detail::VoxelQueryCache;
+using geometry_detail::Witness;
+
+// Body names as body_name() gives them, but safe for the unknown bodies error messages name.
+std::string describe(const SceneModel& scene, const BodyId& b) {
+  const auto robot = [&] {
+    return b.robot >= 0 && b.robot < scene.robot_count() ? scene.robots[b.robot].name
+                                                          : "robot" + std::to_string(b.robot);
+  };
+  const auto obstacle = [&] {
+    return b.index >= 0 && b.index < static_cast<int>(scene.obstacles.size())
+               ? scene.obstacles[b.index].name
+               : std::to_string(b.index);
+  };
+  switch (b.kind) {
+    case BodyId::Kind::kPlatform: return robot() + "/platform";
+    case BodyId::Kind::kLink: return robot() + "/link" + std::to_string(b.index + 1);
+    case BodyId::Kind::kObject: return "object";
+    case BodyId::Kind::kObstacle: return "obstacle:" + obstacle();
+    case BodyId::Kind::kMap: return "map:" + obstacle();
+  }
+  return "?";
+}
+
+// The geometry spec of a non-map body, or throws.
+const GeometrySpec& spec_of(const SceneModel& scene, const BodyId& b) {
+  const std::string name = describe(scene, b);
+  const bool robot_ok = b.robot >= 0 && b.robot < scene.robot_count();
+  const bool obstacle_ok = b.index >= 0 && b.index < static_cast<int>(scene.obstacles.size());
+  switch (b.kind) {
+    case BodyId::Kind::kPlatform:
+      throw_unless(robot_ok, "checked pair: unknown body " + name);
+      return scene.robots[b.robot].platform.geometry;
+    case BodyId::Kind::kLink:
+      throw_unless(robot_ok && b.index >= 0 && b.index < scene.robots[b.robot].joint_count(),
+                   "checked pair: unknown body " + name);
+      return scene.robots[b.robot].arm.links[b.index].geometry;
+    case BodyId::Kind::kObject: return scene.object.geometry;
+    case BodyId::Kind::kObstacle:
+      throw_unless(obstacle_ok &&
+                       scene.obstacles[b.index].type == ObstacleSpec::Type::kGeometry,
+                   "checked pair: unknown obstacle body " + name);
+      return scene.obstacles[b.index].geometry;
+    case BodyId::Kind::kMap: break;
+  }
+  throw Error("checked pair: " + name + " is not a geometry body");
+}
+
+struct Body {
+  BodyId id;
+  BodyGeometry geometry;                // for non-map bodies
+  std::shared_ptr<const VoxelMap> map;  // for maps
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  // current pose of the geometry
+  SweptPrimitive proxy_W;               // current proxy in W
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  // of the bounding sphere
+  double bounding_radius = 0.0;         // of the proxy about centre_W
+};
+
+struct PairState {
+  int a = -1, b = -1;  // indices into bodies_; for map pairs b is the map (flipped: A was the map)
+  bool map_pair = false;
+  bool flipped = false;
+  VoxelQueryCache cache;
+};
+
+class FclWorld final : public CollisionWorld {
+ public:
+  FclWorld(const SceneModel& scene, std::vector<std::pair<BodyId, BodyId>> checked_pairs,
+           FclWorldOptions options);
+  const std::vector<std::pair<BodyId, BodyId>>& checked_pairs() const override { return pairs_; }
+  void distances(const BodyPoses& poses, const DistanceRequest& request,
+                 DistanceResult& result) override;
+
+ private:
+  int add_body(const SceneModel& scene, const BodyId& id);
+  void place(Body& body, const Eigen::Isometry3d& X_WB);
+  std::optional<Witness> geometry_pair(const Body& a, const Body& b, double seed, bool all_pairs,
+                                       DistanceResult& result);
+  std::optional<Witness> map_pair(const Body& a, const Body& map, PairState& pair, double seed,
+                                  bool all_pairs, DistanceResult& result);
+  std::optional<Witness> map_query(const Body& a, const Body& map, PairState& pair,
+                                   double seed) const;
+
+  std::vector<std::pair<BodyId, BodyId>> pairs_;
+  FclWorldOptions options_;
+  std::vector<Body> bodies_;
+  std::vector<PairState> states_;
+};
+
+FclWorld::FclWorld(const SceneModel& scene, std::vector<std::pair<BodyId, BodyId>> checked_pairs,
+                   FclWorldOptions options)
+    : pairs_(std::move(checked_pairs)), options_(std::move(options)) {
+  throw_unless(!options_.all_pairs_map_seeds_m.empty(),
+               "FclWorldOptions.all_pairs_map_seeds_m: expected at least one radius, got none");
+  for (const auto& [a, b] : pairs_) {
+    PairState state;
+    state.a = add_body(scene, a);
+    state.b = add_body(scene, b);
+    const bool a_map = a.kind == BodyId::Kind::kMap, b_map = b.kind == BodyId::Kind::kMap;
+    throw_unless(!(a_map && b_map), "checked pair (" + describe(scene, a) + ", " +
+                                        describe(scene, b) + "): two maps cannot be checked");
+    state.map_pair = a_map || b_map;
+    state.flipped = a_map;
+    if (a_map) std::swap(state.a, state.b);
+    states_.push_back(std::move(state));
+  }
+}
+
+int FclWorld::add_body(const SceneModel& scene, const BodyId& id) {
+  for (int i = 0; i < static_cast<int>(bodies_.size()); ++i)
+    if (bodies_[i].id == id) return i;
+  Body body;
+  body.id = id;
+  if (id.kind == BodyId::Kind::kMap) {
+    throw_unless(id.index >= 0 && id.index < static_cast<int>(scene.obstacles.size()) &&
+                     scene.obstacles[id.index].type == ObstacleSpec::Type::kOctomap,
+                 "checked pair: unknown map body " + describe(scene, id));
+    body.map = geometry_detail::load_voxel_map(scene.obstacles[id.index]);
+    body.X_WG = scene.obstacles[id.index].X_WM;
+  } else {
+    const GeometrySpec& spec = spec_of(scene, id);
+    throw_unless(spec.type != GeometrySpec::Type::kNone,
+                 "checked pair: " + describe(scene, id) + " has no collision geometry");
+    body.geometry = geometry_detail::make_body_geometry(spec, describe(scene, id));
+    if (id.is_static()) place(body, Eigen::Isometry3d::Identity());  // X_BG is X_WG
+  }
+  bodies_.push_back(std::move(body));
+  return static_cast<int>(bodies_.size()) - 1;
+}
+
+void FclWorld::place(Body& body, const Eigen::Isometry3d& X_WB) {
+  body.X_WG = X_WB * body.geometry.spec.X_BG;
+  body.proxy_W = geometry_detail::transformed(body.geometry.proxy_G, body.X_WG);
+  const SweptPrimitive& p = body.proxy_W;
+  if (p.core == SweptPrimitive::Core::kBox) {
+    body.centre_W = p.box.X_FB.translation();
+    body.bounding_radius = p.box.half.norm() + p.radius;
+  } else {
+    body.centre_W = 0.5 * (p.p0_F + p.p1_F);
+    body.bounding_radius = 0.5 * (p.p1_F - p.p0_F).norm() + p.radius;
+  }
+}
+
+void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
+                         DistanceResult& result) {
+  result.pairs.clear();
+  result.narrow_phase_queries = 0;
+  result.culled_pairs = 0;
+  for (Body& body : bodies_)
+    if (!body.id.is_static()) place(body, poses.pose(body.id));
+  const double seed = request.activation_distance_m;
+  for (std::size_t k = 0; k < states_.size(); ++k) {
+    PairState& pair = states_[k];
+    const Body& a = bodies_[pair.a];
+    const Body& b = bodies_[pair.b];
+    std::optional<Witness> w = pair.map_pair
+                                   ? map_pair(a, b, pair, seed, request.all_pairs, result)
+                                   : geometry_pair(a, b, seed, request.all_pairs, result);
+    if (!w) continue;
+    if (pair.flipped) std::swap(w->p_FA, w->p_FB);
+    PairDistance out;
+    out.a = pairs_[k].first;
+    out.b = pairs_[k].second;
+    out.distance_m = w->distance;
+    out.p_WA = w->p_FA;
+    out.p_WB = w->p_FB;
+    const double gap = (out.p_WB - out.p_WA).norm();
+    if (out.distance_m > 0.0 && gap > 1e-12) out.nhat_AB_W = (out.p_WB - out.p_WA) / gap;
+    result.pairs.push_back(out);
+  }
+}
+
+std::optional<Witness> FclWorld::geometry_pair(const Body& a, const Body& b, double seed,
+                                               bool all_pairs, DistanceResult& result) {
+  if (!all_pairs && (a.centre_W - b.centre_W).norm() - a.bounding_radius - b.bounding_radius >= seed) {
+    ++result.culled_pairs;
+    return std::nullopt;
+  }
+  // The proxies contain the geometries: their distance is a lower bound (exact for primitives).
+  const Witness bound = geometry_detail::swept_distance(a.proxy_W, b.proxy_W);
+  if (!all_pairs && bound.distance >= seed) {
+    ++result.culled_pairs;
+    return std::nullopt;
+  }
+  ++result.narrow_phase_queries;
+  if (a.geometry.proxy_is_exact && b.geometry.proxy_is_exact) return bound;
+  const bool any_mesh = a.geometry.mesh != nullptr || b.geometry.mesh != nullptr;
+  return geometry_detail::fcl_distance(*a.geometry.fcl_geometry, a.X_WG, *b.geometry.fcl_geometry,
+                                       b.X_WG, all_pairs ? std::numeric_limits<double>::infinity() : seed,
+                                       !any_mesh);
+}
+
+std::optional<Witness> FclWorld::map_pair(const Body& a, const Body& map, PairState& pair,
+                                          double seed, bool all_pairs, DistanceResult& result) {
+  if (!all_pairs) {
+    std::optional<Witness> w = map_query(a, map, pair, seed);
+    ++(w ? result.narrow_phase_queries : result.culled_pairs);
+    return w;
+  }
+  ++result.narrow_phase_queries;
+  for (double radius : options_.all_pairs_map_seeds_m)
+    if (std::optional<Witness> w = map_query(a, map, pair, radius)) return w;
+  // Nothing within the largest radius: report that radius as a lower bound, without a normal.
+  const Eigen::Vector3d p = a.X_WG.translation();
+  return Witness{options_.all_pairs_map_seeds_m.back(), p, p};
+}
+
+std::optional<Witness> FclWorld::map_query(const Body& a, const Body& map, PairState& pair,
+                                           double seed) const {
+  if (options_.map_query == FclWorldOptions::MapQuery::kExactOctree) {
+    return geometry_detail::fcl_distance(*a.geometry.fcl_geometry, a.X_WG, *map.map->fcl_octree(),
+                                         map.X_WG, seed, false);
+  }
+  const Eigen::Isometry3d X_MW = map.X_WG.inverse();
+  const SweptPrimitive proxy_M = geometry_detail::transformed(a.proxy_W, X_MW);
+  std::optional<Witness> w = map.map->nearest(proxy_M, seed, pair.cache);
+  if (w) {
+    w->p_FA = map.X_WG * w->p_FA;
+    w->p_FB = map.X_WG * w->p_FB;
+  }
+  return w;
+}
+
+}  // namespace
+
+std::unique_ptr<CollisionWorld> make_fcl_world(
+    const SceneModel& scene, const std::vector<std::pair<BodyId, BodyId>>& checked_pairs,
+    const FclWorldOptions& options) {
+  return std::make_unique<FclWorld>(scene, checked_pairs, options);
+}
+
+}  // namespace tandem

@@ -1,0 +1,179 @@
+// OctoMap loading and the voxel bucket grid.
+
+#include "geometry/voxel_map.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include <tandem/core/error.hpp>
+
+namespace tandem {
+namespace {
+
+std::shared_ptr<octomap::OcTree> read_octree(const std::string& file) {
+  std::error_code ec;
+  throw_unless(std::filesystem::is_regular_file(file, ec), file + ": octomap file not found");
+  throw_unless(std::filesystem::file_size(file, ec) > 0 && !ec, file + ": octomap file is empty");
+  const std::string ext = std::filesystem::path(file).extension().string();
+  if (ext == ".bt") {
+    auto tree = std::make_shared<octomap::OcTree>(0.1);
+    throw_unless(tree->readBinary(file) && tree->getResolution() > 0.0,
+                 file + ": cannot read the binary OctoMap (.bt)");
+    return tree;
+  }
+  throw_unless(ext == ".ot", file + ": octomap file: expected extension .bt or .ot, got '" +
+                                 ext + "'");
+  std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(file));
+  throw_unless(any != nullptr, file + ": cannot read the OctoMap (.ot)");
+  auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
+  throw_unless(tree != nullptr, file + ": expected an occupancy OcTree, got '" +
+                                    any->getTreeType() + "'");
+  any.release();
+  return std::shared_ptr<octomap::OcTree>(tree);
+}
+
+std::shared_ptr<octomap::OcTree> read_thresholded(const ObstacleSpec& map) {
+  throw_unless(map.occupancy_threshold > 0.0 && map.occupancy_threshold < 1.0,
+               map.octomap_file + ": occupancy_threshold: expected a number in (0, 1), got " +
+                   std::to_string(map.occupancy_threshold));
+  auto tree = read_octree(map.octomap_file);
+  tree->setOccupancyThres(map.occupancy_threshold);
+  return tree;
+}
+
+OccupiedVoxels occupied_leaves(const octomap::OcTree& tree, const ObstacleSpec& map) {
+  OccupiedVoxels v;
+  v.resolution_m = tree.getResolution();
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    v.centres_M.emplace_back(c.x(), c.y(), c.z());
+    v.sizes_m.push_back(it.getSize());
+  }
+  throw_unless(!v.centres_M.empty(),
+               map.octomap_file + ": the map has no voxel with occupancy >= " +
+                   std::to_string(map.occupancy_threshold) + " (an empty map is not an obstacle)");
+  return v;
+}
+
+}  // namespace
+
+OccupiedVoxels load_occupied_voxels(const ObstacleSpec& map) {
+  OccupiedVoxels v = occupied_leaves(*read_thresholded(map), map);
+  v.X_WM = map.X_WM;
+  return v;
+}
+
+namespace geometry_detail {
+
+Eigen::AlignedBox3d bounds(const SweptPrimitive& s) {
+  Eigen::AlignedBox3d b;
+  if (s.core == SweptPrimitive::Core::kBox) {
+    const Eigen::Vector3d e = s.box.X_FB.linear().cwiseAbs() * s.box.half;
+    b.extend(s.box.X_FB.translation() - e);
+    b.extend(s.box.X_FB.translation() + e);
+  } else {
+    b.extend(s.p0_F);
+    b.extend(s.p1_F);
+  }
+  return {b.min().array() - s.radius, b.max().array() + s.radius};
+}
+
+VoxelMap::VoxelMap(const ObstacleSpec& map) {
+  const std::shared_ptr<octomap::OcTree> tree = read_thresholded(map);
+  voxels_ = occupied_leaves(*tree, map);
+  // fcl::OcTree reads the occupancy threshold from the octomap tree when it is built.
+  fcl_octree_ = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+  fcl_octree_->computeLocalAABB();
+  cell_size_m_ = std::max(0.25, 4.0 * voxels_.resolution_m);
+  for (int i = 0; i < static_cast<int>(voxels_.centres_M.size()); ++i) {
+    const double h = 0.5 * voxels_.sizes_m[i];
+    const Eigen::Vector3i lo = ((voxels_.centres_M[i].array() - h) / cell_size_m_).floor().cast<int>();
+    const Eigen::Vector3i hi = ((voxels_.centres_M[i].array() + h) / cell_size_m_).floor().cast<int>();
+    for (int x = lo.x(); x <= hi.x(); ++x)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int z = lo.z(); z <= hi.z(); ++z) cells_[cell_key({x, y, z})].push_back(i);
+  }
+}
+
+std::uint64_t VoxelMap::cell_key(const Eigen::Vector3i& cell) const {
+  constexpr std::int64_t kOffset = 1 << 20;  // cells of >= 0.25 m: +-262 km
+  const auto u = [](int c) { return static_cast<std::uint64_t>(c + kOffset) & 0x1FFFFF; };
+  return (u(cell.x()) << 42) | (u(cell.y()) << 21) | u(cell.z());
+}
+
+void VoxelMap::fill_candidates(const Eigen::AlignedBox3d& region_M, std::vector<int>& out) const {
+  out.clear();
+  const Eigen::Vector3i lo = (region_M.min().array() / cell_size_m_).floor().cast<int>();
+  const Eigen::Vector3i hi = (region_M.max().array() / cell_size_m_).floor().cast<int>();
+  for (int x = lo.x(); x <= hi.x(); ++x)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int z = lo.z(); z <= hi.z(); ++z) {
+        const auto it = cells_.find(cell_key({x, y, z}));
+        if (it == cells_.end()) continue;
+        for (int i : it->second) {
+          const double h = 0.5 * voxels_.sizes_m[i];
+          const Eigen::AlignedBox3d cube(voxels_.centres_M[i].array() - h,
+                                         voxels_.centres_M[i].array() + h);
+          if (cube.intersects(region_M)) out.push_back(i);
+        }
+      }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+std::optional<Witness> VoxelMap::nearest(const SweptPrimitive& proxy_M, double seed_m,
+                                         VoxelQueryCache& cache) const {
+  constexpr double kCacheMargin = 0.25;  // m of slack around the query box
+  Eigen::AlignedBox3d query = bounds(proxy_M);
+  query = Eigen::AlignedBox3d(query.min().array() - seed_m, query.max().array() + seed_m);
+  if (cache.region_M.isEmpty() || !cache.region_M.contains(query)) {
+    cache.region_M = Eigen::AlignedBox3d(query.min().array() - kCacheMargin,
+                                         query.max().array() + kCacheMargin);
+    fill_candidates(cache.region_M, cache.candidates);
+    ++cache.refills;
+  }
+  // Cheap lower bound per cube: distance from its centre to the proxy minus its half diagonal.
+  const bool box_core = proxy_M.core == SweptPrimitive::Core::kBox;
+  double best = seed_m;
+  std::optional<Witness> found;
+  SweptPrimitive cube;
+  cube.core = SweptPrimitive::Core::kBox;
+  for (int i : cache.candidates) {
+    const Eigen::Vector3d& c = voxels_.centres_M[i];
+    const double h = 0.5 * voxels_.sizes_m[i];
+    const double centre_distance =
+        box_core ? point_box_distance(c, proxy_M.box).distance
+                 : segment_segment_distance(proxy_M.p0_F, proxy_M.p1_F, c, c).distance;
+    if (centre_distance - proxy_M.radius - std::sqrt(3.0) * h >= best) continue;
+    cube.box.X_FB.translation() = c;
+    cube.box.half.setConstant(h);
+    const Witness w = swept_distance(proxy_M, cube);
+    if (w.distance < best) {
+      best = w.distance;
+      found = w;
+      if (best <= 0.0) break;
+    }
+  }
+  return found;
+}
+
+std::shared_ptr<const VoxelMap> load_voxel_map(const ObstacleSpec& map) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, double>, std::weak_ptr<const VoxelMap>> cache;
+  const auto key = std::make_pair(std::filesystem::absolute(map.octomap_file).lexically_normal().string(),
+                                  map.occupancy_threshold);
+  std::lock_guard lock(mutex);
+  if (auto hit = cache[key].lock()) return hit;
+  auto loaded = std::make_shared<const VoxelMap>(map);
+  cache[key] = loaded;
+  return loaded;
+}
+
+}  // namespace geometry_detail
+}  // namespace tandem

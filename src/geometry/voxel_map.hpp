@@ -1,0 +1,61 @@
+#pragma once
+// One OctoMap as used by the distance engine: the FCL octree (exact, slow against meshes) and
+// the occupied leaves in a bucket grid (fast closed-form queries against convex proxies).
+
+#include <Eigen/Geometry>
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/narrowphase/collision_object.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include <tandem/geometry/octomap.hpp>
+
+#include "geometry/convex_distance.hpp"
+
+namespace tandem::geometry_detail {
+
+/// Candidate voxels around one query body, reused while the body stays inside `region_M`
+/// (temporal coherence between right-hand-side evaluations).
+struct VoxelQueryCache {
+  Eigen::AlignedBox3d region_M;  ///< empty until the first query
+  std::vector<int> candidates;   ///< indices of the voxels whose cube meets region_M
+  long refills = 0;
+};
+
+class VoxelMap {
+ public:
+  /// @throws Error as load_occupied_voxels.
+  explicit VoxelMap(const ObstacleSpec& map);
+
+  const OccupiedVoxels& voxels() const { return voxels_; }
+  /// The whole octree as FCL geometry in the map frame (built once; place it at X_WM).
+  const std::shared_ptr<fcl::OcTreed>& fcl_octree() const { return fcl_octree_; }
+
+  /// Exact distance between `proxy_M` (given in the map frame M) and the nearest occupied cube,
+  /// if it is below `seed_m`; nullopt when every cube is at least `seed_m` away. p_FA is on the
+  /// proxy, p_FB on the cube, both in M.
+  std::optional<Witness> nearest(const SweptPrimitive& proxy_M, double seed_m,
+                                 VoxelQueryCache& cache) const;
+
+ private:
+  void fill_candidates(const Eigen::AlignedBox3d& region_M, std::vector<int>& out) const;
+  std::uint64_t cell_key(const Eigen::Vector3i& cell) const;
+
+  OccupiedVoxels voxels_;
+  std::shared_ptr<fcl::OcTreed> fcl_octree_;
+  double cell_size_m_ = 0.25;
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+};
+
+/// Shared, loaded once per (file, threshold) and process; voxels() holds X_WM = identity (the
+/// pose is the world's business).
+std::shared_ptr<const VoxelMap> load_voxel_map(const ObstacleSpec& map);
+
+/// Axis-aligned bounds of a swept primitive in its frame.
+Eigen::AlignedBox3d bounds(const SweptPrimitive& s);
+
+}  // namespace tandem::geometry_detail

@@ -1,0 +1,142 @@
+// Scene loader, part 2: collision geometry of bodies, and the static obstacles.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <set>
+
+#include "io/scene_parts.hpp"
+
+namespace tandem::io_detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr NumberRule kProbability{0.0, false, "a probability strictly between 0 and 1"};
+constexpr std::array<const char*, 5> kShapeKinds = {"box", "cylinder", "capsule", "sphere", "mesh"};
+
+std::string join(const std::vector<std::string>& words, const std::string& separator) {
+  std::string text;
+  for (const std::string& w : words) text += (text.empty() ? "" : separator) + w;
+  return text;
+}
+
+/// The one key of `kinds` present in `map`; fails when there are none or several.
+std::string pick_kind(YamlReader& map, const std::vector<std::string>& kinds) {
+  std::vector<std::string> present;
+  for (const std::string& kind : kinds)
+    if (map.has(kind)) present.push_back(kind);
+  if (present.size() != 1) {
+    map.fail("exactly one of the keys " + join(kinds, ", "),
+             present.empty() ? "none of them" : join(present, " and "));
+  }
+  return present.front();
+}
+
+Eigen::Vector3d to_vector3(const std::vector<double>& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+Eigen::Vector3d read_mesh_scale(const YamlReader& scale) {
+  if (scale.node().IsScalar()) {
+    return Eigen::Vector3d::Constant(scale.as_number(kPositive));
+  }
+  if (!scale.node().IsSequence()) scale.fail("a positive number or a list of 3 positive numbers");
+  return to_vector3(scale.as_numbers(3, kPositive));
+}
+
+GeometrySpec read_shape(YamlReader& shape, const std::string& kind, const fs::path& base_dir) {
+  GeometrySpec g;
+  if (kind == "box") {
+    g.type = GeometrySpec::Type::kBox;
+    g.size_m = to_vector3(shape.required("size_m", "a list of 3 positive numbers").as_numbers(3, kPositive));
+  } else if (kind == "cylinder" || kind == "capsule") {
+    g.type = kind == "cylinder" ? GeometrySpec::Type::kCylinder : GeometrySpec::Type::kCapsule;
+    g.radius_m = shape.number("radius_m", kPositive);
+    // A capsule of zero cylindrical length is a sphere; a cylinder needs a length.
+    g.length_m = shape.number("length_m", kind == "cylinder" ? kPositive : kNonNegative);
+  } else if (kind == "sphere") {
+    g.type = GeometrySpec::Type::kSphere;
+    g.radius_m = shape.number("radius_m", kPositive);
+  } else {
+    g.type = GeometrySpec::Type::kMesh;
+    g.mesh_file = resolve_existing_file(shape.required("file", "a file path"), base_dir);
+    if (std::optional<YamlReader> scale = shape.optional("scale")) g.mesh_scale = read_mesh_scale(*scale);
+  }
+  shape.finish();
+  return g;
+}
+
+}  // namespace
+
+std::string resolve_existing_file(const YamlReader& value, const fs::path& base_dir) {
+  const std::string text = value.as_string();
+  if (text.empty()) value.fail("a file path");
+  const fs::path written(text);
+  const fs::path resolved = (written.is_absolute() ? written : base_dir / written).lexically_normal();
+  std::error_code error;
+  if (!fs::is_regular_file(resolved, error)) {
+    value.fail("an existing file", "'" + text + "' (resolved to '" + resolved.string() + "', " +
+                                       (fs::exists(resolved, error) ? "not a regular file)" : "which does not exist)"));
+  }
+  return resolved.string();
+}
+
+Eigen::Isometry3d read_origin(YamlReader& origin) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (std::optional<YamlReader> xyz = origin.optional("xyz_m")) X.translation() = to_vector3(xyz->as_numbers(3));
+  if (std::optional<YamlReader> rpy = origin.optional("rpy_rad")) {
+    const std::vector<double> a = rpy->as_numbers(3);
+    X.linear() = (Eigen::AngleAxisd(a[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(a[1], Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(a[0], Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+  }
+  origin.finish();
+  return X;
+}
+
+GeometrySpec read_geometry(YamlReader& geometry, const fs::path& base_dir) {
+  const std::string kind = pick_kind(geometry, {kShapeKinds.begin(), kShapeKinds.end()});
+  YamlReader shape = geometry.map(kind);
+  GeometrySpec g = read_shape(shape, kind, base_dir);
+  if (std::optional<YamlReader> origin = geometry.optional_map("origin")) g.X_BG = read_origin(*origin);
+  geometry.finish();
+  return g;
+}
+
+std::vector<ObstacleSpec> read_obstacles(YamlReader& root, const fs::path& base_dir) {
+  std::vector<ObstacleSpec> obstacles;
+  const std::optional<YamlReader> list = root.optional("obstacles");
+  if (!list) return obstacles;
+  std::set<std::string> names;
+  std::vector<std::string> kinds(kShapeKinds.begin(), kShapeKinds.end());
+  kinds.push_back("octomap");
+  for (YamlReader entry : list->as_list()) {
+    ObstacleSpec o;
+    o.name = read_name(entry, "name");
+    if (!names.insert(o.name).second) entry.required("name", "").fail("a name not used by another obstacle");
+    const std::string kind = pick_kind(entry, kinds);
+    YamlReader shape = entry.map(kind);
+    Eigen::Isometry3d X_W = Eigen::Isometry3d::Identity();
+    if (std::optional<YamlReader> origin = entry.optional_map("origin")) X_W = read_origin(*origin);
+    if (kind == "octomap") {
+      o.type = ObstacleSpec::Type::kOctomap;
+      YamlReader file = shape.required("file", "a file path (.bt or .ot)");
+      const std::string extension = fs::path(file.as_string()).extension().string();
+      if (extension != ".bt" && extension != ".ot") file.fail("an OctoMap file ending in .bt or .ot");
+      o.octomap_file = resolve_existing_file(file, base_dir);
+      if (std::optional<YamlReader> threshold = shape.optional("occupancy_threshold")) {
+        o.occupancy_threshold = threshold->as_number(kProbability);
+        if (o.occupancy_threshold >= 1.0) threshold->fail(kProbability.description);
+      }
+      shape.finish();
+      o.X_WM = X_W;
+    } else {
+      o.type = ObstacleSpec::Type::kGeometry;
+      o.geometry = read_shape(shape, kind, base_dir);
+      o.geometry.X_BG = X_W;
+    }
+    entry.finish();
+    obstacles.push_back(std::move(o));
+  }
+  return obstacles;
+}
+
+}  // namespace tandem::io_detail

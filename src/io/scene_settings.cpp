@@ -1,0 +1,164 @@
+// Scene loader, part 3: collision, generator and output settings.
+
+#include <algorithm>
+#include <set>
+
+#include "io/scene_parts.hpp"
+
+namespace tandem::io_detail {
+namespace {
+
+/// Every name a collision pair may use (collision_world.hpp: body_name and the wildcards).
+std::set<std::string> body_pair_names(const SceneModel& scene) {
+  std::set<std::string> names = {"object", "robots", "obstacles"};
+  for (const RobotModel& robot : scene.robots) {
+    names.insert(robot.name);
+    names.insert(robot.name + "/platform");
+    for (int k = 1; k <= robot.joint_count(); ++k) names.insert(robot.name + "/link" + std::to_string(k));
+  }
+  for (const ObstacleSpec& o : scene.obstacles)
+    names.insert((o.type == ObstacleSpec::Type::kOctomap ? "map:" : "obstacle:") + o.name);
+  return names;
+}
+
+std::vector<BodyPairSpec> read_pairs(YamlReader& collision, const std::string& key, const std::set<std::string>& names) {
+  std::vector<BodyPairSpec> pairs;
+  const std::optional<YamlReader> list = collision.optional(key);
+  if (!list) return pairs;
+  for (const YamlReader& pair : list->as_list()) {
+    std::vector<std::string> ends;
+    for (const YamlReader& end : pair.as_list(2, 2)) {
+      const std::string name = end.as_string();
+      if (names.count(name) == 0) {
+        end.fail("a body name ('<robot>/platform', '<robot>/link<k>' with k from 1, 'object', 'obstacle:<name>', "
+                 "'map:<name>') or a group ('<robot>', 'robots', 'obstacles') of this scene");
+      }
+      ends.push_back(name);
+    }
+    pairs.push_back({ends[0], ends[1]});
+  }
+  return pairs;
+}
+
+void read_gains(YamlReader& generator, GeneratorSettings& s) {
+  std::optional<YamlReader> gains = generator.optional_map("gains");
+  if (!gains) return;
+  if (std::optional<YamlReader> mode = gains->optional("mode")) {
+    s.gain_mode = mode->as_choice<GainMode>({{"constant", GainMode::kConstant}, {"auto", GainMode::kAutoScale}});
+  }
+  s.lambda_L = gains->number_or("lambda_L", s.lambda_L, kPositive);
+  s.lambda_V_ratio = gains->number_or("lambda_V_ratio", s.lambda_V_ratio, kPositive);
+  s.lambda_II = gains->number_or("lambda_II", s.lambda_II, kPositive);
+  if (std::optional<YamlReader> reading = gains->optional("reading")) {
+    s.reading = reading->as_choice<GainReading>(
+        {{"literal", GainReading::kLiteral}, {"time-scaling", GainReading::kTimeScaling}});
+  }
+  s.follower_lambda_L = gains->number_or("follower_lambda_L", s.follower_lambda_L, kPositive);
+  gains->finish();
+}
+
+void read_stop_and_integrator(YamlReader& generator, GeneratorSettings& s) {
+  if (std::optional<YamlReader> stop = generator.optional_map("stop")) {
+    s.e_p = stop->number_or("e_p", s.e_p, kPositive);
+    s.e_v = stop->number_or("e_v", s.e_v, kPositive);
+    s.time_limit_s = stop->number_or("time_limit_s", s.time_limit_s, kPositive);
+    s.wall_time_limit_s = stop->number_or("wall_time_limit_s", s.wall_time_limit_s, kPositive);
+    stop->finish();
+  }
+  if (std::optional<YamlReader> integrator = generator.optional_map("integrator")) {
+    s.rel_tol = integrator->number_or("rel_tol", s.rel_tol, kPositive);
+    s.abs_tol = integrator->number_or("abs_tol", s.abs_tol, kPositive);
+    s.max_step_s = integrator->number_or("max_step_s", s.max_step_s, kPositive);
+    constexpr NumberRule kAboveOne{1.0, false, "a number greater than 1"};
+    s.singular_condition = integrator->number_or("singular_condition", s.singular_condition, kAboveOne);
+    integrator->finish();
+  }
+}
+
+/// free_joints: K - 1 distinct arm joint indices in 0..K-1 for every robot (K links). Absent:
+/// the struct default when it fits (K = 3), else the last K - 1 joints.
+void read_free_joints(YamlReader& generator, const SceneModel& scene, GeneratorSettings& s) {
+  const int links = scene.robots.front().joint_count();  // equal for all robots (checked earlier)
+  const std::string expected = "exactly " + std::to_string(links - 1) +
+                               " distinct arm joint indices (0-based), one fewer than the " + std::to_string(links) +
+                               " links of each robot";
+  const std::optional<YamlReader> list = generator.optional("free_joints");
+  if (!list) {
+    if (static_cast<int>(s.free_joints.size()) != links - 1) {
+      s.free_joints.clear();
+      for (int k = 1; k < links; ++k) s.free_joints.push_back(k);
+    }
+    return;
+  }
+  if (!list->node().IsSequence() || static_cast<int>(list->node().size()) != links - 1) {
+    list->fail(expected, describe(list->node()) +
+                             (list->node().IsSequence() ? " (" + std::to_string(list->node().size()) + " entries)" : ""));
+  }
+  s.free_joints.clear();
+  for (const YamlReader& entry : list->as_list()) {
+    const long long k = entry.as_integer();
+    if (k < 0 || k >= links) entry.fail("an arm joint index from 0 to " + std::to_string(links - 1));
+    if (std::find(s.free_joints.begin(), s.free_joints.end(), k) != s.free_joints.end()) {
+      entry.fail("an index not listed before in free_joints");
+    }
+    s.free_joints.push_back(static_cast<int>(k));
+  }
+}
+
+}  // namespace
+
+CollisionSettings read_collision(YamlReader& root, const SceneModel& scene) {
+  CollisionSettings c;
+  std::optional<YamlReader> collision = root.optional_map("collision");
+  if (!collision) return c;
+  c.enabled = collision->bool_or("enabled", c.enabled);
+  c.delta_m = collision->number_or("delta_m", c.delta_m, kNonNegative);
+  c.epsilon_m = collision->number_or("epsilon_m", c.epsilon_m, kPositive);
+  c.rho_c = collision->number_or("rho_c", c.rho_c, kNonNegative);
+  if (std::optional<YamlReader> penalty = collision->optional("penalty")) {
+    c.shape = penalty->as_choice<CollisionSettings::Shape>(
+        {{"quadratic", CollisionSettings::Shape::kQuadratic}, {"cubic", CollisionSettings::Shape::kCubic}});
+  }
+  const std::set<std::string> names = body_pair_names(scene);
+  c.extra_pairs = read_pairs(*collision, "extra_pairs", names);
+  c.skip_pairs = read_pairs(*collision, "skip_pairs", names);
+  collision->finish();
+  return c;
+}
+
+GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
+  GeneratorSettings s;
+  std::optional<YamlReader> generator = root.optional_map("generator");
+  if (!generator) {
+    YamlReader empty(YAML::Node(YAML::NodeType::Map), root.source());
+    read_free_joints(empty, scene, s);
+    return s;
+  }
+  if (std::optional<YamlReader> method = generator->optional("method")) {
+    s.method = method->as_choice<Method>(
+        {{"leader-follower", Method::kLeaderFollower}, {"centralized", Method::kCentralized}});
+  }
+  read_gains(*generator, s);
+  s.sigma = generator->number_or("sigma", s.sigma, kPositive);
+  s.rho_m = generator->number_or("rho_m", s.rho_m, kNonNegative);
+  if (std::optional<YamlReader> measure = generator->optional("manipulability")) {
+    s.manipulability = measure->as_choice<ManipulabilityMeasure>(
+        {{"full", ManipulabilityMeasure::kFull}, {"arm", ManipulabilityMeasure::kArmOnly}});
+  }
+  read_free_joints(*generator, scene, s);
+  s.project_follower_start = generator->bool_or("project_follower_start", s.project_follower_start);
+  read_stop_and_integrator(*generator, s);
+  generator->finish();
+  return s;
+}
+
+OutputSettings read_output(YamlReader& root) {
+  OutputSettings o;
+  std::optional<YamlReader> output = root.optional_map("output");
+  if (!output) return o;
+  o.rate_hz = output->number_or("rate_hz", o.rate_hz, kPositive);
+  output->finish();
+  return o;
+}
+
+}  // namespace tandem::io_detail

@@ -1,0 +1,203 @@
+// Strict YAML reading with key paths (see yaml_reader.hpp).
+
+#include "io/yaml_reader.hpp"
+
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include <tandem/core/error.hpp>
+
+#include "io/number_expression.hpp"
+
+namespace tandem::io_detail {
+namespace {
+
+constexpr size_t kMaxDescribedLength = 80;
+
+std::string quoted(const std::string& text) { return "'" + text + "'"; }
+
+bool is_yaml_non_finite(const std::string& text) {
+  static const std::set<std::string> spellings = {".nan", ".NaN", ".NAN", ".inf",  ".Inf",  ".INF",
+                                                  "-.inf", "-.Inf", "-.INF", "+.inf", "+.Inf", "+.INF"};
+  return spellings.count(text) > 0;
+}
+
+std::string entries(size_t n) { return std::to_string(n) + (n == 1 ? " entry" : " entries"); }
+
+std::string list_expectation(size_t min_size, size_t max_size) {
+  if (min_size == max_size) return "a list of " + entries(min_size);
+  if (max_size == YamlReader::kUnbounded) {
+    return min_size == 0 ? std::string("a list") : "a list of at least " + entries(min_size);
+  }
+  return "a list of " + std::to_string(min_size) + " to " + entries(max_size);
+}
+
+}  // namespace
+
+std::string describe(const YAML::Node& node) {
+  if (!node.IsDefined()) return "nothing (the key is missing)";
+  if (node.IsNull()) return "an empty value";
+  std::string text;
+  if (node.IsScalar()) {
+    text = node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar();
+  } else {
+    YAML::Emitter out;
+    out << YAML::Flow << node;
+    text = out.c_str();
+  }
+  if (text.size() > kMaxDescribedLength) text = text.substr(0, kMaxDescribedLength - 3) + "...";
+  return text;
+}
+
+YamlReader::YamlReader(YAML::Node node, std::string source)
+    : YamlReader(std::move(node), "", std::make_shared<const std::string>(std::move(source))) {}
+
+YamlReader::YamlReader(YAML::Node node, std::string path, std::shared_ptr<const std::string> source)
+    : node_(std::move(node)), path_(std::move(path)), source_(std::move(source)) {}
+
+void YamlReader::fail(const std::string& expected, const std::string& got) const {
+  throw Error(*source_ + ": " + (path_.empty() ? std::string("(top level)") : path_) + ": expected " + expected +
+              ", got " + got);
+}
+
+void YamlReader::fail(const std::string& expected) const { fail(expected, describe(node_)); }
+
+void YamlReader::fail_at(const std::string& subpath, const std::string& expected, const std::string& got) const {
+  child(YAML::Node(YAML::NodeType::Undefined), subpath).fail(expected, got);
+}
+
+YamlReader YamlReader::child(const YAML::Node& node, const std::string& key) const {
+  return YamlReader(node, path_.empty() ? key : path_ + "." + key, source_);
+}
+
+std::string YamlReader::plain_scalar(const std::string& expected) const {
+  // A quoted scalar ("0.5") is a string, never a number or a boolean.
+  if (!node_.IsScalar() || node_.Tag() == "!") fail(expected);
+  return node_.Scalar();
+}
+
+double YamlReader::as_number(const NumberRule& rule) const {
+  const std::string text = plain_scalar(rule.description);
+  if (is_yaml_non_finite(text)) fail(rule.description, text + " (not a finite number)");
+  const std::optional<double> value = parse_number_expression(text);
+  if (!value) {
+    fail(std::string(rule.description) + " (a decimal number or pi, optionally joined by * and /, as in -2*pi/5)");
+  }
+  if (!std::isfinite(*value)) fail(rule.description, text + " (not a finite number)");
+  if (!rule.accepts(*value)) fail(rule.description);
+  return *value;
+}
+
+long long YamlReader::as_integer() const {
+  const std::optional<long long> value = parse_integer(plain_scalar("an integer"));
+  if (!value) fail("an integer");
+  return *value;
+}
+
+std::string YamlReader::as_string() const {
+  if (!node_.IsScalar()) fail("a string");
+  return node_.Scalar();
+}
+
+bool YamlReader::as_bool() const {
+  const std::string text = plain_scalar("true or false");
+  if (text == "true") return true;
+  if (text == "false") return false;
+  fail("true or false");
+}
+
+std::vector<YamlReader> YamlReader::as_list(size_t min_size, size_t max_size) const {
+  const std::string expected = list_expectation(min_size, max_size);
+  if (!node_.IsSequence()) fail(expected);
+  if (node_.size() < min_size || node_.size() > max_size) {
+    fail(expected, describe(node_) + " (" + entries(node_.size()) + ")");
+  }
+  std::vector<YamlReader> elements;
+  elements.reserve(node_.size());
+  for (size_t i = 0; i < node_.size(); ++i) {
+    elements.push_back(YamlReader(node_[i], path_ + "[" + std::to_string(i) + "]", source_));
+  }
+  return elements;
+}
+
+std::vector<double> YamlReader::as_numbers(size_t size, const NumberRule& rule) const {
+  return as_numbers(size, size, rule);
+}
+
+std::vector<double> YamlReader::as_numbers(size_t min_size, size_t max_size, const NumberRule& rule) const {
+  std::vector<double> values;
+  for (const YamlReader& element : as_list(min_size, max_size)) values.push_back(element.as_number(rule));
+  return values;
+}
+
+void YamlReader::expect_mapping() const {
+  if (mapping_checked_) return;
+  if (!node_.IsMap()) fail("a mapping (key: value pairs)");
+  std::map<std::string, int> seen;
+  for (const auto& entry : node_) {
+    if (!entry.first.IsScalar()) fail("string keys", describe(entry.first));
+    const std::string& key = entry.first.Scalar();
+    if (++seen[key] == 2) child(entry.second, key).fail("each key at most once", "a repeated key " + quoted(key));
+  }
+  mapping_checked_ = true;
+}
+
+bool YamlReader::has(const std::string& key) {
+  expect_mapping();
+  if (asked_.insert(key).second) asked_in_order_.push_back(key);
+  return std::as_const(node_)[key].IsDefined();
+}
+
+YamlReader YamlReader::required(const std::string& key, const std::string& expected_if_missing) {
+  if (!has(key)) child(YAML::Node(YAML::NodeType::Undefined), key).fail(expected_if_missing);
+  return child(std::as_const(node_)[key], key);
+}
+
+std::optional<YamlReader> YamlReader::optional(const std::string& key) {
+  if (!has(key)) return std::nullopt;
+  return child(std::as_const(node_)[key], key);
+}
+
+YamlReader YamlReader::map(const std::string& key) {
+  YamlReader value = required(key, "a mapping (key: value pairs)");
+  value.expect_mapping();
+  return value;
+}
+
+std::optional<YamlReader> YamlReader::optional_map(const std::string& key) {
+  std::optional<YamlReader> value = optional(key);
+  if (value) value->expect_mapping();
+  return value;
+}
+
+double YamlReader::number(const std::string& key, const NumberRule& rule) {
+  return required(key, rule.description).as_number(rule);
+}
+
+double YamlReader::number_or(const std::string& key, double fallback, const NumberRule& rule) {
+  const std::optional<YamlReader> value = optional(key);
+  return value ? value->as_number(rule) : fallback;
+}
+
+std::string YamlReader::string(const std::string& key) { return required(key, "a string").as_string(); }
+
+bool YamlReader::bool_or(const std::string& key, bool fallback) {
+  const std::optional<YamlReader> value = optional(key);
+  return value ? value->as_bool() : fallback;
+}
+
+void YamlReader::finish() const {
+  expect_mapping();
+  std::string allowed;
+  for (const std::string& key : asked_in_order_) allowed += (allowed.empty() ? "" : ", ") + key;
+  for (const auto& entry : node_) {
+    const std::string& key = entry.first.Scalar();
+    if (asked_.count(key) == 0) {
+      child(entry.second, key).fail(allowed.empty() ? "no keys here" : "one of the keys " + allowed,
+                                    "an unknown key " + quoted(key));
+    }
+  }
+}
+
+}  // namespace tandem::io_detail

@@ -1,0 +1,165 @@
+#pragma once
+// Kinematics of one mobile manipulator (Sec. 7.1), templated on the scalar type so that the
+// same code runs on double, Taylor2 and Jet3 numbers and its derivatives are exact.
+//
+// q = (x, y, theta, phi1, phi2, q_1 .. q_K). All joints are revolute about the vertical, so
+// every chain point moves in the plane; heights enter only the geometry.
+
+#include <array>
+#include <cmath>
+
+#include <tandem/model/system_model.hpp>
+
+namespace tandem::kin {
+
+inline constexpr int kMaxJoints = 8;
+inline constexpr int kMaxCoordinates = kPlatformCoordinates + kMaxJoints;
+
+enum Coordinate { kX = 0, kY = 1, kTheta = 2, kPhi1 = 3, kPhi2 = 4, kFirstJoint = 5 };
+
+template <class S>
+struct Point2 {
+  S x{}, y{};
+};
+
+/// A planar frame: origin and heading in the world.
+template <class S>
+struct Frame2 {
+  Point2<S> origin;
+  S heading{};
+
+  /// The point with coordinates (px, py) in this frame, in the world.
+  template <class P>
+  Point2<S> transform(const P& px, const P& py) const {
+    using std::cos;
+    using std::sin;
+    const S c = cos(heading), s = sin(heading);
+    return {origin.x + c * px - s * py, origin.y + s * px + c * py};
+  }
+};
+
+/// Every frame of the chain: platform P, links L_1..L_K (at their joints), gripper G, object O.
+template <class S>
+struct ChainFrames {
+  int joints = 0;
+  Frame2<S> platform;
+  std::array<Frame2<S>, kMaxJoints> link;
+  Frame2<S> gripper;
+  Frame2<S> object;
+};
+
+template <class S>
+ChainFrames<S> chain_frames(const RobotModel& robot, const S* q) {
+  using std::cos;
+  using std::sin;
+  ChainFrames<S> f;
+  f.joints = robot.joint_count();
+  f.platform.origin = {q[kX], q[kY]};
+  f.platform.heading = q[kTheta];
+  Point2<S> joint = f.platform.transform(robot.arm.base_offset_m, 0.0);
+  S heading = q[kTheta];
+  for (int k = 0; k < f.joints; ++k) {
+    heading = heading + q[kFirstJoint + k];
+    f.link[k].origin = joint;
+    f.link[k].heading = heading;
+    const double l = robot.arm.links[k].length_m;
+    joint = {joint.x + l * cos(heading), joint.y + l * sin(heading)};
+  }
+  f.gripper.origin = joint;
+  f.gripper.heading = heading;
+  f.object.origin = f.gripper.transform(robot.grasp.x_m, robot.grasp.y_m);
+  f.object.heading = heading + robot.grasp.phi_rad;
+  return f;
+}
+
+/// f_i(q_i): pose (x, y, phi) of the virtual end-effector (eq. 3).
+template <class S>
+std::array<S, 3> virtual_end_effector(const RobotModel& robot, const S* q) {
+  const ChainFrames<S> f = chain_frames(robot, q);
+  return {f.object.origin.x, f.object.origin.y, f.object.heading};
+}
+
+/// Column of J for a revolute axis (vertical) through `pivot`: d(p_O, phi)/d(angle).
+template <class S>
+std::array<S, 3> revolute_column(const Point2<S>& object, const Point2<S>& pivot) {
+  return {-(object.y - pivot.y), object.x - pivot.x, S(1.0)};
+}
+
+/// J_i = df_i/dq_i (3 x n_i), column-major: J[c][row]. Closed form: x, y translate; theta and
+/// every joint rotate about a vertical axis; the wheel angles do not move the chain.
+template <class S>
+void end_effector_jacobian(const RobotModel& robot, const S* q,
+                           std::array<std::array<S, 3>, kMaxCoordinates>& J) {
+  const ChainFrames<S> f = chain_frames(robot, q);
+  J[kX] = {S(1.0), S(0.0), S(0.0)};
+  J[kY] = {S(0.0), S(1.0), S(0.0)};
+  J[kTheta] = revolute_column(f.object.origin, f.platform.origin);
+  J[kPhi1] = {S(0.0), S(0.0), S(0.0)};
+  J[kPhi2] = {S(0.0), S(0.0), S(0.0)};
+  for (int k = 0; k < f.joints; ++k) J[kFirstJoint + k] = revolute_column(f.object.origin, f.link[k].origin);
+}
+
+/// A_i(q_i) (3 x n_i): Pfaffian matrix of the (2,0) platform, derived from the velocity map
+/// thetadot = r/(2a) (phi2dot - phi1dot) (design.md section 5: the paper's printed third row
+/// has the opposite sign). Row-major: A[row][c]; arm columns are zero.
+template <class S>
+void pfaffian(const RobotModel& robot, const S* q, std::array<std::array<S, kMaxCoordinates>, 3>& A) {
+  using std::cos;
+  using std::sin;
+  const double r = robot.platform.wheel_radius_m, a = robot.platform.half_axle_m;
+  const int n = robot.coordinate_count();
+  for (auto& row : A)
+    for (int c = 0; c < n; ++c) row[c] = S(0.0);
+  const S c = cos(q[kTheta]), s = sin(q[kTheta]);
+  A[0][kX] = S(1.0);
+  A[0][kPhi1] = -0.5 * r * c;
+  A[0][kPhi2] = -0.5 * r * c;
+  A[1][kY] = S(1.0);
+  A[1][kPhi1] = -0.5 * r * s;
+  A[1][kPhi2] = -0.5 * r * s;
+  A[2][kTheta] = S(1.0);
+  A[2][kPhi1] = S(r / (2.0 * a));
+  A[2][kPhi2] = S(-r / (2.0 * a));
+}
+
+/// Symmetric 3x3 matrix P = J J^T of the manipulability ellipsoid (eq. 21): the full Jacobian
+/// (x, y, theta and joint columns) or the arm columns only.
+template <class S>
+std::array<S, 6> manipulability_matrix(const RobotModel& robot, const S* q, ManipulabilityMeasure measure) {
+  const ChainFrames<S> f = chain_frames(robot, q);
+  std::array<S, 6> P{};  // xx, xy, xt, yy, yt, tt
+  for (auto& p : P) p = S(0.0);
+  auto add_column = [&P](const std::array<S, 3>& c) {
+    P[0] += c[0] * c[0]; P[1] += c[0] * c[1]; P[2] += c[0] * c[2];
+    P[3] += c[1] * c[1]; P[4] += c[1] * c[2]; P[5] += c[2] * c[2];
+  };
+  if (measure == ManipulabilityMeasure::kFull) {
+    P[0] += S(1.0);
+    P[3] += S(1.0);
+    add_column(revolute_column(f.object.origin, f.platform.origin));
+  }
+  for (int k = 0; k < f.joints; ++k) add_column(revolute_column(f.object.origin, f.link[k].origin));
+  return P;
+}
+
+template <class S>
+S determinant3(const std::array<S, 6>& P) {
+  return P[0] * (P[3] * P[5] - P[4] * P[4]) - P[1] * (P[1] * P[5] - P[4] * P[2]) +
+         P[2] * (P[1] * P[4] - P[3] * P[2]);
+}
+
+/// Adjugate of a symmetric 3x3 matrix (P^-1 = adj(P) / det(P)).
+template <class S>
+std::array<S, 6> adjugate3(const std::array<S, 6>& P) {
+  return {P[3] * P[5] - P[4] * P[4], P[2] * P[4] - P[1] * P[5], P[1] * P[4] - P[2] * P[3],
+          P[0] * P[5] - P[2] * P[2], P[1] * P[2] - P[0] * P[4], P[0] * P[3] - P[1] * P[1]};
+}
+
+/// w(q_i) = sqrt(det(J_i J_i^T)), eq. (22).
+template <class S>
+S manipulability(const RobotModel& robot, const S* q, ManipulabilityMeasure measure) {
+  using std::sqrt;
+  return sqrt(determinant3(manipulability_matrix(robot, q, measure)));
+}
+
+}  // namespace tandem::kin

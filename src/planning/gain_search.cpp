@@ -1,0 +1,70 @@
+// Automatic selection of the largest constant gain (Sec. 4.4, 5.3): u is linear in Lambda at
+// every state, but the state itself depends on Lambda, so the constant lambda_L that keeps every
+// torque within its limit over the whole run is found over full runs: a bracket from the
+// first run's peak ratio, then bisection in log(lambda).
+
+#include <cmath>
+
+#include <tandem/planning/plan.hpp>
+
+namespace tandem {
+namespace {
+
+bool has_torque_limits(const SceneModel& scene) {
+  for (const auto& r : scene.robots)
+    if (r.torque_limits.size()) return true;
+  return false;
+}
+
+/// Peak torque ratio of a run; a run that did not converge counts as infeasible.
+double score(const PlanResult& r) { return r.converged ? r.metrics.max_torque_ratio : INFINITY; }
+
+}  // namespace
+
+PlanResult plan(const SceneModel& scene, const PlanOptions& options) {
+  if (scene.generator.gain_mode != GainMode::kAutoScale || !has_torque_limits(scene)) return plan_once(scene, options);
+  constexpr double kMargin = 0.995;  // aim just inside the limits
+  constexpr double kRelativeTolerance = 0.005;
+  SceneModel trial = scene;
+  std::vector<std::pair<double, double>> history;
+  auto run = [&](double lambda) {
+    trial.generator.lambda_L = lambda;
+    PlanResult r = plan_once(trial, options);
+    history.emplace_back(lambda, score(r));
+    return r;
+  };
+  double hi = scene.generator.lambda_L;
+  PlanResult best = run(hi);
+  if (score(best) <= 1.0) {
+    best.gain_search = history;
+    return best;
+  }
+  // Torques scale roughly with lambda_L (time scaling): start the bracket there.
+  double lo = std::isfinite(score(best)) ? hi * kMargin / score(best) : hi / 4.0;
+  PlanResult lo_result = run(lo);
+  for (int i = 0; i < 12 && score(lo_result) > 1.0; ++i) {
+    hi = lo;
+    lo /= 2.0;
+    lo_result = run(lo);
+  }
+  if (score(lo_result) > 1.0) {
+    lo_result.gain_search = history;
+    lo_result.message += "; no feasible gain found";
+    return lo_result;
+  }
+  best = lo_result;
+  while (hi / lo > 1.0 + kRelativeTolerance) {
+    const double mid = std::sqrt(lo * hi);
+    PlanResult r = run(mid);
+    if (score(r) <= 1.0) {
+      lo = mid;
+      best = std::move(r);
+    } else {
+      hi = mid;
+    }
+  }
+  best.gain_search = history;
+  return best;
+}
+
+}  // namespace tandem

@@ -1,0 +1,38 @@
+#pragma once
+// Adaptive integration of qdd = g(q, qd) with error control (Dormand-Prince 5(4) with dense
+// output, Boost.Odeint). Knows nothing of robots: it steps a second-order system, hands every
+// accepted step to the caller and lets it read the state anywhere inside that step.
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+
+namespace tandem::planning {
+
+struct IntegratorSettings {
+  double rel_tol = 1e-8;
+  double abs_tol = 1e-10;
+  double max_step = 0.05;
+  double initial_step = 1e-4;
+};
+
+class Integrator {
+ public:
+  using Acceleration = std::function<void(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd)>;
+
+  Integrator(int n, Acceleration acceleration, const IntegratorSettings& settings);
+  ~Integrator();
+  void initialize(double t0, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0);
+  /// One accepted step; returns (t_begin, t_end).
+  std::pair<double, double> step();
+  /// State at t inside the last step (dense output).
+  void state_at(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd) const;
+  long rhs_evaluations() const { return rhs_evaluations_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  long rhs_evaluations_ = 0;
+};
+
+}  // namespace tandem::planning

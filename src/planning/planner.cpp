@@ -1,0 +1,188 @@
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "generator/collision_penalty.hpp"
+#include "generator/error_measure.hpp"
+#include "generator/index_terms.hpp"
+#include "planning/integrator.hpp"
+#include "planning/sampling.hpp"
+#include <tandem/core/error.hpp>
+#include <tandem/planning/plan.hpp>
+
+namespace tandem {
+
+const char* status_name(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kConverged: return "converged";
+    case PlanStatus::kSingular: return "singular";
+    case PlanStatus::kJointLimitReached: return "joint_limit_reached";
+    case PlanStatus::kContact: return "contact";
+    case PlanStatus::kNotConverged: return "not_converged";
+    case PlanStatus::kComputeTimeLimit: return "compute_time_limit";
+    case PlanStatus::kIntegratorFailure: return "integrator_failure";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Checks the start: a singular EE or a contact at t = 0 is invalid input.
+void check_start(const SceneModel& scene, gen::Generator& generator, const Eigen::VectorXd& q0) {
+  Eigen::VectorXd qdd;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q0.size());
+  try {
+    generator.acceleration(q0, zero, qdd);
+  } catch (const gen::SingularSystem& e) {
+    std::ostringstream s;
+    s << scene.source_file << ": singular start: cond(EE) = " << e.condition << " at q = [" << q0.transpose()
+      << "] (a singular arm posture or a poor generator.free_joints split)";
+    throw Error(s.str());
+  } catch (const gen::ContactReached& e) {
+    throw Error(scene.source_file + ": start in collision: " + body_name(scene, e.pair.a) + " touches " +
+                body_name(scene, e.pair.b));
+  }
+  throw_unless(qdd.allFinite(), scene.source_file + ": the generator gives non-finite accelerations at the start");
+}
+
+/// Describes an expected outcome raised inside the right-hand side.
+PlanStatus classify_failure(const SceneModel& scene, std::exception_ptr error, double t, std::string& message) {
+  std::ostringstream s;
+  try {
+    std::rethrow_exception(error);
+  } catch (const gen::SingularSystem& e) {
+    s << "singular EE (cond " << e.condition << ") near t = " << t << " s";
+    message = s.str();
+    return PlanStatus::kSingular;
+  } catch (const gen::JointLimitReached& e) {
+    s << "joint " << e.joint + 1 << " of robot '" << scene.robots[e.robot].name << "' reached its limit ("
+      << e.value << " rad) near t = " << t << " s";
+    message = s.str();
+    return PlanStatus::kJointLimitReached;
+  } catch (const gen::ContactReached& e) {
+    s << body_name(scene, e.pair.a) << " touched " << body_name(scene, e.pair.b) << " near t = " << t << " s";
+    message = s.str();
+    return PlanStatus::kContact;
+  } catch (const std::exception& e) {
+    s << "integration failed near t = " << t << " s: " << e.what();
+    message = s.str();
+    return PlanStatus::kIntegratorFailure;
+  }
+}
+
+struct Run {
+  const SceneModel& scene;
+  const PlanOptions& options;
+  gen::Generator& generator;
+  planning::Integrator integrator;
+  PlanResult result;
+  double next_sample = 0.0;
+  double dt_sample;
+  Eigen::VectorXd q, qd;
+
+  Run(const SceneModel& s, const PlanOptions& o, gen::Generator& g)
+      : scene(s), options(o), generator(g),
+        integrator(g.coordinate_count(),
+                   [&g](const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd) { g.acceleration(q, qd, qdd); },
+                   planning::IntegratorSettings{s.generator.rel_tol, s.generator.abs_tol, s.generator.max_step_s, 1e-4}),
+        dt_sample(1.0 / s.output.rate_hz) {}
+
+  void sample(double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds) {
+    gen::GeneratorDiagnostics diag;
+    TrajectorySample s = planning::make_sample(scene, generator, t, qs, qds, diag);
+    planning::accumulate_metrics(scene, s, diag, result.metrics);
+    if (options.sample_output) result.samples.push_back(std::move(s));
+  }
+
+  /// Samples the fixed-rate instants in (t0, t1].
+  void sample_step(double t1) {
+    while (next_sample <= t1 + 1e-12) {
+      integrator.state_at(next_sample, q, qd);
+      sample(next_sample, q, qd);
+      next_sample = dt_sample * std::round(next_sample / dt_sample + 1.0);
+    }
+  }
+
+  /// First instant in [t0, t1] where the stop criterion holds (bisection on the dense output).
+  double stop_time(double t0, double t1) {
+    for (int i = 0; i < 60 && t1 - t0 > 1e-9; ++i) {
+      const double tm = 0.5 * (t0 + t1);
+      integrator.state_at(tm, q, qd);
+      (planning::stop_criterion_met(scene, q, qd) ? t1 : t0) = tm;
+    }
+    return t1;
+  }
+
+  void execute(const Eigen::VectorXd& q0) {
+    const auto start = Clock::now();
+    const Eigen::VectorXd qd0 = Eigen::VectorXd::Zero(q0.size());
+    integrator.initialize(0.0, q0, qd0);
+    double t_last = 0.0;
+    try {
+      sample(0.0, q0, qd0);
+      next_sample = dt_sample;
+      for (;;) {
+        const auto [t0, t1] = integrator.step();
+        ++result.steps;
+        t_last = t1;
+        integrator.state_at(t1, q, qd);
+        if (!q.allFinite() || !qd.allFinite()) throw std::runtime_error("non-finite state");
+        if (planning::stop_criterion_met(scene, q, qd)) {
+          const double T = stop_time(t0, t1);
+          sample_step(T - 1e-12);
+          integrator.state_at(T, q, qd);
+          if (result.samples.empty() || result.samples.back().t < T - 1e-9 || !options.sample_output) sample(T, q, qd);
+          finish(PlanStatus::kConverged, T, "stop criterion (eq. 78) met");
+          break;
+        }
+        sample_step(t1);
+        if (t1 >= scene.generator.time_limit_s) {
+          finish(PlanStatus::kNotConverged, t1, "no convergence within the motion time limit of " +
+                                                    std::to_string(scene.generator.time_limit_s) + " s");
+          break;
+        }
+        const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+        if (wall > scene.generator.wall_time_limit_s) {
+          finish(PlanStatus::kComputeTimeLimit, t1, "compute time limit reached");
+          break;
+        }
+        if (options.progress && !options.progress(t1, planning::goal_distance(scene, q))) {
+          finish(PlanStatus::kComputeTimeLimit, t1, "cancelled");
+          break;
+        }
+      }
+    } catch (...) {
+      std::string message;
+      const PlanStatus status = classify_failure(scene, std::current_exception(), t_last, message);
+      finish(status, t_last, message);
+    }
+    result.rhs_evaluations = integrator.rhs_evaluations();
+    result.compute_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  }
+
+  void finish(PlanStatus status, double t, const std::string& message) {
+    result.status = status;
+    result.converged = status == PlanStatus::kConverged;
+    result.final_time_s = t;
+    result.message = message;
+    result.limits_satisfied = result.metrics.max_torque_ratio <= 1.0 + 1e-9;
+  }
+};
+
+}  // namespace
+
+PlanResult plan_once(const SceneModel& scene, const PlanOptions& options) {
+  double residual = 0.0;
+  const Eigen::VectorXd q0 = consistent_start(scene, &residual);
+  auto generator = gen::make_generator(scene, options.world);
+  check_start(scene, *generator, q0);
+  Run run(scene, options, *generator);
+  run.execute(q0);
+  run.result.metrics.initial_closed_chain_residual_m = residual;
+  run.result.lambda_L = scene.generator.lambda_L;
+  return run.result;
+}
+
+}  // namespace tandem

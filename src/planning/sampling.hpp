@@ -1,0 +1,24 @@
+#pragma once
+// Output samples and the constraint measures taken over them.
+
+#include "dynamics/reduced_dynamics.hpp"
+#include "generator/generator.hpp"
+#include <tandem/planning/plan.hpp>
+
+namespace tandem::planning {
+
+/// Evaluates the generator, the dynamics and the manipulability at one state.
+TrajectorySample make_sample(const SceneModel& scene, gen::Generator& generator, double t, const Eigen::VectorXd& q,
+                             const Eigen::VectorXd& qd, gen::GeneratorDiagnostics& diag);
+
+/// Adds one sample's measures to `metrics` (maxima over samples).
+void accumulate_metrics(const SceneModel& scene, const TrajectorySample& s, const gen::GeneratorDiagnostics& diag,
+                        PlanMetrics& metrics);
+
+/// The stop criterion of eq. (78).
+bool stop_criterion_met(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+
+/// ||f_1(q_1) - p_f||.
+double goal_distance(const SceneModel& scene, const Eigen::VectorXd& q);
+
+}  // namespace tandem::planning

@@ -1,0 +1,93 @@
+// The start configuration: validated against the joint limits and the task, with the followers
+// projected onto the closed chain (design.md section 5: the paper's own start is 2.9 mm apart).
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <sstream>
+
+#include "kinematics/planar_kinematics.hpp"
+#include <tandem/core/error.hpp>
+#include <tandem/planning/plan.hpp>
+
+namespace tandem {
+namespace {
+
+Eigen::Vector3d pose_of(const RobotModel& robot, const double* q) {
+  const auto f = kin::virtual_end_effector(robot, q);
+  return {f[0], f[1], f[2]};
+}
+
+void check_joint_limits(const SceneModel& scene) {
+  for (const RobotModel& robot : scene.robots)
+    for (int k = 0; k < robot.joint_count(); ++k) {
+      const double q = robot.initial_q[kin::kFirstJoint + k];
+      const LinkModel& l = robot.arm.links[k];
+      if (!(q > l.lower_limit_rad && q < l.upper_limit_rad)) {
+        std::ostringstream s;
+        s << scene.source_file << ": robots[" << robot.name << "].initial.q[" << k << "]: start " << q
+          << " rad is not strictly inside the joint limits [" << l.lower_limit_rad << ", " << l.upper_limit_rad << "]";
+        throw Error(s.str());
+      }
+    }
+}
+
+/// Moves robot i's joints (Newton, square arm Jacobian) until f_i = target.
+void project_onto(const RobotModel& robot, const Eigen::Vector3d& target, double* q, const std::string& where) {
+  const int K = robot.joint_count();
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    const Eigen::Vector3d r = target - pose_of(robot, q);
+    if (r.norm() < 1e-14) return;
+    std::array<std::array<double, 3>, kin::kMaxCoordinates> J;
+    kin::end_effector_jacobian(robot, q, J);
+    Eigen::MatrixXd Ja(3, K);
+    for (int k = 0; k < K; ++k) Ja.col(k) << J[kin::kFirstJoint + k][0], J[kin::kFirstJoint + k][1], J[kin::kFirstJoint + k][2];
+    const Eigen::VectorXd dq = Ja.completeOrthogonalDecomposition().solve(r);
+    for (int k = 0; k < K; ++k) q[kin::kFirstJoint + k] += dq[k];
+  }
+  const Eigen::Vector3d r = target - pose_of(robot, q);
+  throw_unless(r.norm() < 1e-9, where + ": the start grasps disagree and robot '" + robot.name +
+                                    "' cannot be projected onto the closed chain (residual " +
+                                    std::to_string(r.norm()) + ")");
+}
+
+}  // namespace
+
+Eigen::VectorXd consistent_start(const SceneModel& scene, double* residual_before) {
+  check_joint_limits(scene);
+  Eigen::VectorXd q(scene.coordinate_count());
+  int offset = 0;
+  for (const RobotModel& robot : scene.robots) {
+    q.segment(offset, robot.coordinate_count()) = robot.initial_q;
+    offset += robot.coordinate_count();
+  }
+  const Eigen::Vector3d p0 = pose_of(scene.robots[0], q.data());
+  if (scene.task.expected_start) {
+    const double gap = (p0.head<2>() - scene.task.expected_start->head<2>()).norm();
+    std::ostringstream s;
+    s << scene.source_file << ": task.start: the leader's start puts the object at (" << p0.transpose()
+      << "), " << gap << " m from the stated start (tolerance " << scene.task.expected_start_tolerance_m << " m)";
+    throw_unless(gap <= scene.task.expected_start_tolerance_m, s.str());
+  }
+  double worst = 0.0;
+  offset = scene.robots[0].coordinate_count();
+  for (int i = 1; i < scene.robot_count(); ++i) {
+    const RobotModel& robot = scene.robots[i];
+    const Eigen::Vector3d pi = pose_of(robot, q.data() + offset);
+    worst = std::max(worst, (pi.head<2>() - p0.head<2>()).norm());
+    const double orientation_gap = std::remainder(pi[2] - p0[2], 2 * M_PI);
+    std::ostringstream s;
+    s << scene.source_file << ": robots[" << robot.name << "]: the start grasps disagree: robot '" << robot.name
+      << "' holds the object at (" << pi.transpose() << "), the leader at (" << p0.transpose() << ")";
+    throw_unless((pi.head<2>() - p0.head<2>()).norm() < 0.05 && std::abs(orientation_gap) < 0.05, s.str());
+    if (scene.generator.project_follower_start) {
+      Eigen::Vector3d target = p0;
+      target[2] = pi[2] - orientation_gap;  // keep the follower's branch of the angle
+      project_onto(robot, target, q.data() + offset, scene.source_file);
+    }
+    offset += robot.coordinate_count();
+  }
+  if (residual_before) *residual_before = worst;
+  return q;
+}
+
+}  // namespace tandem

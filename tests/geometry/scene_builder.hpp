@@ -1,0 +1,93 @@
+#pragma once
+// Small scenes for the distance-engine tests: two robots without arms (their platforms carry
+// the geometries under test), an optional object, obstacles and maps.
+
+#include <Eigen/Geometry>
+#include <random>
+#include <string>
+
+#include <tandem/collision/collision_world.hpp>
+#include <tandem/model/system_model.hpp>
+
+namespace tandem::testing {
+
+inline std::string repo_file(const std::string& relative) {
+  return std::string(TANDEM_SOURCE_DIR) + "/" + relative;
+}
+
+inline GeometrySpec box(double x, double y, double z) {
+  GeometrySpec g;
+  g.type = GeometrySpec::Type::kBox;
+  g.size_m = Eigen::Vector3d(x, y, z);
+  return g;
+}
+inline GeometrySpec sphere(double r) {
+  GeometrySpec g;
+  g.type = GeometrySpec::Type::kSphere;
+  g.radius_m = r;
+  return g;
+}
+inline GeometrySpec capsule(double r, double length) {
+  GeometrySpec g;
+  g.type = GeometrySpec::Type::kCapsule;
+  g.radius_m = r;
+  g.length_m = length;
+  return g;
+}
+inline GeometrySpec cylinder(double r, double length) {
+  GeometrySpec g = capsule(r, length);
+  g.type = GeometrySpec::Type::kCylinder;
+  return g;
+}
+inline GeometrySpec mesh(const std::string& relative, double scale = 1.0) {
+  GeometrySpec g;
+  g.type = GeometrySpec::Type::kMesh;
+  g.mesh_file = repo_file(relative);
+  g.mesh_scale.setConstant(scale);
+  return g;
+}
+inline ObstacleSpec octomap(const std::string& relative, const std::string& name = "map") {
+  ObstacleSpec o;
+  o.type = ObstacleSpec::Type::kOctomap;
+  o.name = name;
+  o.octomap_file = repo_file(relative);
+  return o;
+}
+
+inline SceneModel two_platforms(const GeometrySpec& first, const GeometrySpec& second) {
+  SceneModel scene;
+  scene.name = "geometry-test";
+  scene.robots.resize(2);
+  scene.robots[0].name = "leader";
+  scene.robots[1].name = "follower";
+  scene.robots[0].platform.geometry = first;
+  scene.robots[1].platform.geometry = second;
+  return scene;
+}
+
+inline BodyId platform(int robot) { return {BodyId::Kind::kPlatform, robot, -1}; }
+inline BodyId map_body(int obstacle) { return {BodyId::Kind::kMap, -1, obstacle}; }
+inline BodyId obstacle_body(int obstacle) { return {BodyId::Kind::kObstacle, -1, obstacle}; }
+
+inline BodyPoses two_poses(const Eigen::Isometry3d& X_WP0, const Eigen::Isometry3d& X_WP1) {
+  BodyPoses poses;
+  poses.X_WP = {X_WP0, X_WP1};
+  poses.X_WL = {{}, {}};
+  return poses;
+}
+
+// Uniform random rotation from `rng` (Eigen's UnitRandom uses std::rand, not our seed).
+inline Eigen::Matrix3d random_rotation(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+}
+
+inline Eigen::Isometry3d random_pose(std::mt19937& rng, const Eigen::Vector3d& centre, double spread) {
+  std::uniform_real_distribution<double> u(-spread, spread);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = random_rotation(rng);
+  X.translation() = centre + Eigen::Vector3d(u(rng), u(rng), u(rng));
+  return X;
+}
+
+}  // namespace tandem::testing
