@@ -1,1 +1,35 @@
-int main() { return 0; }
+// tandem: command-line front end. Only this file (and the service) catch tandem::Error.
+//
+// Exit codes: 0 plan converged and within every limit; 1 plan ran but did not converge or broke a
+// limit; 2 invalid input (scene, files, options); 3 internal error.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+
+#include "cli/commands.hpp"
+#include <tandem/core/error.hpp>
+
+int main(int argc, char** argv) {
+  CLI::App app{"tandem: trajectories for cooperating mobile manipulators carrying one object (Pajak 2018)"};
+  app.require_subcommand(1);
+  tandem::cli::PlanCommand plan;
+  tandem::cli::add_plan_command(app, plan);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : tandem::cli::kExitInvalidInput;
+  }
+  try {
+    if (app.got_subcommand("plan")) return tandem::cli::run_plan(plan);
+  } catch (const tandem::Error& e) {
+    std::cerr << "tandem: error: " << e.what() << "\n";
+    return tandem::cli::kExitInvalidInput;
+  } catch (const std::exception& e) {
+    std::cerr << "tandem: internal error: " << e.what() << "\n";
+    return tandem::cli::kExitInternal;
+  }
+  return tandem::cli::kExitInternal;
+}

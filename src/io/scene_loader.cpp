@@ -24,9 +24,7 @@ constexpr size_t kMaxLinks = 8;
 /// A list of exactly `size` numbers, with `what` saying what they are in the message.
 std::vector<double> numbers_of_size(const YamlReader& list, size_t size, const NumberRule& rule, const std::string& what) {
   if (!list.node().IsSequence() || list.node().size() != size) {
-    list.fail("a list of " + std::to_string(size) + " " + what,
-              describe(list.node()) +
-                  (list.node().IsSequence() ? " (" + std::to_string(list.node().size()) + " entries)" : ""));
+    list.fail("a list of " + std::to_string(size) + " " + what, describe_with_size(list.node()));
   }
   return list.as_numbers(size, rule);
 }

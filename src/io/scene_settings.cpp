@@ -91,8 +91,7 @@ void read_free_joints(YamlReader& generator, const SceneModel& scene, GeneratorS
     return;
   }
   if (!list->node().IsSequence() || static_cast<int>(list->node().size()) != links - 1) {
-    list->fail(expected, describe(list->node()) +
-                             (list->node().IsSequence() ? " (" + std::to_string(list->node().size()) + " entries)" : ""));
+    list->fail(expected, describe_with_size(list->node()));
   }
   s.free_joints.clear();
   for (const YamlReader& entry : list->as_list()) {

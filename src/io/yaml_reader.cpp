@@ -2,6 +2,7 @@
 
 #include "io/yaml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -33,6 +34,22 @@ std::string list_expectation(size_t min_size, size_t max_size) {
   return "a list of " + std::to_string(min_size) + " to " + entries(max_size);
 }
 
+/// Levenshtein distance of two short keys.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
 }  // namespace
 
 std::string describe(const YAML::Node& node) {
@@ -48,6 +65,10 @@ std::string describe(const YAML::Node& node) {
   }
   if (text.size() > kMaxDescribedLength) text = text.substr(0, kMaxDescribedLength - 3) + "...";
   return text;
+}
+
+std::string describe_with_size(const YAML::Node& node) {
+  return node.IsSequence() ? describe(node) + " (" + entries(node.size()) + ")" : describe(node);
 }
 
 YamlReader::YamlReader(YAML::Node node, std::string source)
@@ -111,7 +132,7 @@ std::vector<YamlReader> YamlReader::as_list(size_t min_size, size_t max_size) co
   const std::string expected = list_expectation(min_size, max_size);
   if (!node_.IsSequence()) fail(expected);
   if (node_.size() < min_size || node_.size() > max_size) {
-    fail(expected, describe(node_) + " (" + entries(node_.size()) + ")");
+    fail(expected, describe_with_size(node_));
   }
   std::vector<YamlReader> elements;
   elements.reserve(node_.size());
@@ -150,7 +171,19 @@ bool YamlReader::has(const std::string& key) {
 }
 
 YamlReader YamlReader::required(const std::string& key, const std::string& expected_if_missing) {
-  if (!has(key)) child(YAML::Node(YAML::NodeType::Undefined), key).fail(expected_if_missing);
+  if (!has(key)) {
+    // A missing key is often a misspelt one: point at a present key that is close to it.
+    std::string got = describe(YAML::Node(YAML::NodeType::Undefined));
+    for (const auto& entry : node_) {
+      const std::string& present = entry.first.Scalar();
+      if (asked_.count(present) == 0 && edit_distance(present, key) <= std::max<size_t>(2, key.size() / 4)) {
+        got.back() = ';';
+        got += " is the key " + quoted(present) + " a misspelling?)";
+        break;
+      }
+    }
+    fail_at(key, expected_if_missing, got);
+  }
   return child(std::as_const(node_)[key], key);
 }
 

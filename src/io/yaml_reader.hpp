@@ -96,6 +96,8 @@ class YamlReader {
 
 /// The node as written, shortened for messages: `-0.5`, `"abc"`, `[1, 2]`, `{a: 1}`.
 std::string describe(const YAML::Node& node);
+/// describe(node), and for a sequence its size: `[0] (1 entry)`.
+std::string describe_with_size(const YAML::Node& node);
 
 template <typename Enum>
 Enum YamlReader::as_choice(std::initializer_list<std::pair<const char*, Enum>> choices) const {

@@ -3,6 +3,7 @@
 // torque within its limit over the whole run is found over full runs: a bracket from the
 // first run's peak ratio, then bisection in log(lambda).
 
+#include <algorithm>
 #include <cmath>
 
 #include <tandem/planning/plan.hpp>
@@ -33,26 +34,37 @@ PlanResult plan(const SceneModel& scene, const PlanOptions& options) {
     history.emplace_back(lambda, score(r));
     return r;
   };
-  double hi = scene.generator.lambda_L;
-  PlanResult best = run(hi);
-  if (score(best) <= 1.0) {
-    best.gain_search = history;
-    return best;
+  // Bracket [lo (feasible), hi (infeasible)] around the scene's lambda_L. Torques scale
+  // roughly with lambda_L (time scaling), which gives the first guess on either side.
+  double lo = 0.0, hi = 0.0;
+  PlanResult first = run(scene.generator.lambda_L);
+  PlanResult best = first;
+  if (score(first) <= 1.0) {
+    lo = scene.generator.lambda_L;
+    hi = lo * std::clamp(kMargin / std::max(score(first), 1e-3), 1.05, 4.0);
+    for (int i = 0; i < 12; ++i) {
+      PlanResult r = run(hi);
+      if (score(r) > 1.0) break;
+      lo = hi;
+      best = std::move(r);
+      hi *= 2.0;
+    }
+  } else {
+    hi = scene.generator.lambda_L;
+    lo = std::isfinite(score(first)) ? hi * kMargin / score(first) : hi / 4.0;
+    PlanResult lo_result = run(lo);
+    for (int i = 0; i < 12 && score(lo_result) > 1.0; ++i) {
+      hi = lo;
+      lo /= 2.0;
+      lo_result = run(lo);
+    }
+    if (score(lo_result) > 1.0) {
+      lo_result.gain_search = history;
+      lo_result.message += "; no gain keeps every torque within its limit";
+      return lo_result;
+    }
+    best = std::move(lo_result);
   }
-  // Torques scale roughly with lambda_L (time scaling): start the bracket there.
-  double lo = std::isfinite(score(best)) ? hi * kMargin / score(best) : hi / 4.0;
-  PlanResult lo_result = run(lo);
-  for (int i = 0; i < 12 && score(lo_result) > 1.0; ++i) {
-    hi = lo;
-    lo /= 2.0;
-    lo_result = run(lo);
-  }
-  if (score(lo_result) > 1.0) {
-    lo_result.gain_search = history;
-    lo_result.message += "; no feasible gain found";
-    return lo_result;
-  }
-  best = lo_result;
   while (hi / lo > 1.0 + kRelativeTolerance) {
     const double mid = std::sqrt(lo * hi);
     PlanResult r = run(mid);

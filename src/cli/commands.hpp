@@ -1,0 +1,27 @@
+#pragma once
+// The subcommands of the tandem CLI.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace tandem::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitPlanFailed = 1;
+inline constexpr int kExitInvalidInput = 2;
+inline constexpr int kExitInternal = 3;
+
+struct PlanCommand {
+  std::string scene;
+  std::string method;    // "" = as in the scene
+  std::string reading;   // "" = as in the scene
+  std::string gains;     // "" | constant | auto
+  std::string out;
+  bool quiet = false;
+  bool json = false;
+};
+
+void add_plan_command(CLI::App& app, PlanCommand& cmd);
+int run_plan(const PlanCommand& cmd);
+
+}  // namespace tandem::cli

@@ -1,0 +1,91 @@
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+
+#include "cli/commands.hpp"
+#include <tandem/core/error.hpp>
+#include <tandem/io/outputs.hpp>
+#include <tandem/io/scene.hpp>
+#include <tandem/planning/plan.hpp>
+
+namespace tandem::cli {
+namespace {
+
+void apply_overrides(const PlanCommand& cmd, SceneModel& scene) {
+  if (cmd.method == "leader-follower") scene.generator.method = Method::kLeaderFollower;
+  if (cmd.method == "centralized") scene.generator.method = Method::kCentralized;
+  if (cmd.reading == "literal") scene.generator.reading = GainReading::kLiteral;
+  if (cmd.reading == "time-scaling") scene.generator.reading = GainReading::kTimeScaling;
+  if (cmd.gains == "constant") scene.generator.gain_mode = GainMode::kConstant;
+  if (cmd.gains == "auto") scene.generator.gain_mode = GainMode::kAutoScale;
+}
+
+/// Progress on stderr: a bar redrawn in place on a terminal, plain lines otherwise.
+std::function<bool(double, double)> progress_printer(const SceneModel& scene, bool quiet) {
+  if (quiet) return {};
+  const bool tty = isatty(fileno(stderr));
+  auto last = std::make_shared<double>(-1.0);
+  return [tty, last, limit = scene.generator.time_limit_s](double t, double distance) {
+    if (t - *last < (tty ? 0.1 : 1.0)) return true;
+    *last = t;
+    if (tty) {
+      const int width = 30, filled = static_cast<int>(width * std::min(1.0, t / limit));
+      std::fprintf(stderr, "\r[%.*s%*s] t = %6.2f s  |f1 - pf| = %.4f", filled, "##############################",
+                   width - filled, "", t, distance);
+    } else {
+      std::fprintf(stderr, "t = %.2f s, |f1 - pf| = %.4f\n", t, distance);
+    }
+    return true;
+  };
+}
+
+void print_summary(const SceneModel& scene, const PlanResult& r, const std::string& out) {
+  std::fprintf(stderr, "%s%s: %s, %s after %.3f s of motion (%ld steps, %ld evaluations, %.3f s compute)\n",
+               isatty(fileno(stderr)) ? "\r\n" : "", scene.name.c_str(), scene.generator.method == Method::kLeaderFollower ? "leader-follower" : "centralized",
+               status_name(r.status), r.final_time_s, r.steps, r.rhs_evaluations, r.compute_time_s);
+  std::fprintf(stderr, "  %s\n", r.message.c_str());
+  std::fprintf(stderr, "  closed-chain residual %.2e m, nonholonomic residual %.2e, joint-limit use %.3f, cond(EE) max %.3g\n",
+               r.metrics.closed_chain_residual_max_m, r.metrics.nonholonomic_residual_max,
+               r.metrics.joint_limit_use_max, r.metrics.cond_E_max);
+  if (r.metrics.max_torque_ratio > 0)
+    std::fprintf(stderr, "  lambda_L %.5g, peak |u|/u_max %.4f (%s)\n", r.lambda_L, r.metrics.max_torque_ratio,
+                 r.limits_satisfied ? "within limits" : "LIMIT EXCEEDED");
+  std::fprintf(stderr, "  wrote %s/trajectory.csv and %s/summary.json\n", out.c_str(), out.c_str());
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app, PlanCommand& cmd) {
+  CLI::App* sub = app.add_subcommand("plan", "Plan the scene's task and write trajectory.csv and summary.json");
+  sub->add_option("scene", cmd.scene, "Scene file (YAML)")->required();
+  sub->add_option("--method", cmd.method, "Override the scene's generator")
+      ->check(CLI::IsMember({"leader-follower", "centralized"}));
+  sub->add_option("--reading", cmd.reading, "Override how scaled gains are read (design.md section 5)")
+      ->check(CLI::IsMember({"literal", "time-scaling"}));
+  sub->add_option("--gains", cmd.gains, "constant: the scene's lambda_L; auto: the largest that keeps |u| <= u_max")
+      ->check(CLI::IsMember({"constant", "auto"}));
+  sub->add_option("--out", cmd.out, "Output folder (default: out/<scene name>)");
+  sub->add_flag("--quiet,-q", cmd.quiet, "No progress or summary on stderr");
+  sub->add_flag("--json", cmd.json, "Print summary.json to stdout");
+}
+
+int run_plan(const PlanCommand& cmd) {
+  SceneModel scene = load_scene(cmd.scene);
+  apply_overrides(cmd, scene);
+  const std::string out = cmd.out.empty() ? "out/" + scene.name : cmd.out;
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  throw_unless(!ec, out + ": cannot create the output folder: " + ec.message());
+  PlanOptions options;
+  options.progress = progress_printer(scene, cmd.quiet);
+  const PlanResult result = plan(scene, options);
+  write_trajectory_csv(scene, result, out + "/trajectory.csv");
+  write_summary_json(scene, result, out + "/summary.json");
+  if (!cmd.quiet) print_summary(scene, result, out);
+  if (cmd.json) std::cout << summary_json(scene, result);
+  return result.converged && result.limits_satisfied ? kExitOk : kExitPlanFailed;
+}
+
+}  // namespace tandem::cli

@@ -1,0 +1,229 @@
+// Finite-difference checks of every derivative the generators use (design.md section 3).
+// Central differences with step h have truncation error O(h^2 f''') and round-off O(e/h) (first
+// differences) or O(e/h^2) (second differences), e the absolute round-off of the differenced
+// quantity. Kinematic quantities have e ~ 1e-15; the index gradient, computed through a 3x3
+// determinant whose entries reach 15 m^2 (cancellation ~ 400x), has e ~ 1e-11. Steps and
+// tolerances are chosen per quantity so that both error terms stay 10x below the tolerance.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/fixtures.hpp"
+#include "dynamics/robot_dynamics.hpp"
+#include "generator/index_terms.hpp"
+#include "generator/robot_taylor.hpp"
+#include "generator/transversality.hpp"
+#include "generator/generator.hpp"
+#include "kinematics/planar_kinematics.hpp"
+
+namespace tandem {
+namespace {
+
+constexpr double kStep1 = 1e-6;   // kinematics: error ~ 1e-12 h-term + 1e-9 round-off
+constexpr double kStep2 = 1e-4;   // kinematic second differences: ~1e-8 + 1e-7
+constexpr double kTol1 = 1e-6;
+constexpr double kTol2 = 2e-4;
+constexpr double kIndexStep0 = 1e-5;  // index gradient from value differences: 1e-8 + 1e-7
+constexpr double kIndexStep1 = 1e-4;  // index Hessian from gradient differences: 1e-8 + 1e-7
+constexpr double kIndexTol1 = 1e-5;
+constexpr double kIndexStep2 = 1e-3;  // index third derivative, second differences: 1e-5 + 1e-5
+constexpr double kIndexTol2 = 2e-4;
+
+struct State {
+  Eigen::VectorXd q, qd;
+};
+State random_state_unchecked(const RobotModel& robot, std::mt19937& rng);
+
+/// Seeded random states near the paper's start: joints within 70% of their limits and arm-only
+/// manipulability above 0.1 (near an arm singularity 1/(sigma + w) and its derivatives grow
+/// without bound and a fixed difference step says nothing).
+State random_state(const RobotModel& robot, std::mt19937& rng) {
+  for (;;) {
+    State s = random_state_unchecked(robot, rng);
+    if (gen::single_manipulability(robot, s.q.data(), ManipulabilityMeasure::kArmOnly) > 0.1) return s;
+  }
+}
+
+State random_state_unchecked(const RobotModel& robot, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  State s{robot.initial_q, Eigen::VectorXd(robot.coordinate_count())};
+  for (int i = 0; i < s.q.size(); ++i) {
+    s.q[i] += 0.3 * u(rng);
+    s.qd[i] = u(rng);
+  }
+  for (int k = 0; k < robot.joint_count(); ++k) s.q[5 + k] = 0.7 * robot.arm.links[k].upper_limit_rad * u(rng);
+  return s;
+}
+
+gen::IndexJet single_index(const SceneModel& scene, int robot, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  gen::IndexJet jet;
+  jet.reset(static_cast<int>(q.size()));
+  gen::add_single_manipulability(scene.robots[robot], 0, q, qd, scene.generator, jet);
+  gen::add_joint_limit_penalties(scene.robots[robot], robot, 0, q, qd, scene.generator.rho_m, jet);
+  return jet;
+}
+
+Eigen::VectorXd stacked(const SceneModel& s) {
+  Eigen::VectorXd q(16);
+  q << s.robots[0].initial_q, s.robots[1].initial_q;
+  return q;
+}
+
+gen::IndexJet cooperative_index(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  gen::IndexJet jet;
+  jet.reset(static_cast<int>(q.size()));
+  gen::add_cooperative_manipulability(scene, {0, 8}, q, qd, jet);
+  for (int i = 0; i < 2; ++i) gen::add_joint_limit_penalties(scene.robots[i], i, 8 * i, q, qd, scene.generator.rho_m, jet);
+  return jet;
+}
+
+/// Checks grad, Hessian and D^3[qd,qd,.] of an index against differences of the jet itself.
+template <class IndexAt>
+void check_index_jet(IndexAt index_at, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  const gen::IndexJet jet = index_at(q, qd);
+  const int n = static_cast<int>(q.size());
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd dq = Eigen::VectorXd::Zero(n);
+    dq[j] = kIndexStep0;
+    const gen::IndexJet p1 = index_at(q + dq, qd), m1 = index_at(q - dq, qd);
+    EXPECT_NEAR(jet.grad[j], (p1.value - m1.value) / (2 * kIndexStep0), kIndexTol1 * (1 + std::abs(jet.grad[j])))
+        << "grad " << j;
+    dq[j] = kIndexStep1;
+    const gen::IndexJet p = index_at(q + dq, qd), m = index_at(q - dq, qd);
+    const Eigen::VectorXd hess_fd = (p.grad - m.grad) / (2 * kIndexStep1);
+    for (int i = 0; i < n; ++i)
+      EXPECT_NEAR(jet.hess(i, j), hess_fd[i], kIndexTol1 * (1 + std::abs(hess_fd[i]))) << "hess " << i << "," << j;
+  }
+  const gen::IndexJet p = index_at(q + kIndexStep2 * qd, qd), m = index_at(q - kIndexStep2 * qd, qd);
+  const Eigen::VectorXd third_fd = (p.grad - 2 * jet.grad + m.grad) / (kIndexStep2 * kIndexStep2);
+  for (int i = 0; i < n; ++i)
+    EXPECT_NEAR(jet.third[i], third_fd[i], kIndexTol2 * (1 + std::abs(third_fd[i]))) << "third " << i;
+}
+
+TEST(Derivatives, SingleRobotIndexGradientHessianThird) {
+  for (auto measure : {ManipulabilityMeasure::kFull, ManipulabilityMeasure::kArmOnly}) {
+    SceneModel scene = test::paper_scene();
+    scene.generator.manipulability = measure;
+    std::mt19937 rng(7);
+    for (int trial = 0; trial < 5; ++trial)
+      for (int r = 0; r < 2; ++r) {
+        const State s = random_state(scene.robots[r], rng);
+        check_index_jet([&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) { return single_index(scene, r, q, qd); },
+                        s.q, s.qd);
+      }
+  }
+}
+
+TEST(Derivatives, CooperativeIndexGradientHessianThird) {
+  for (auto measure : {ManipulabilityMeasure::kFull, ManipulabilityMeasure::kArmOnly}) {
+    SceneModel scene = test::paper_scene(Method::kCentralized);
+    scene.generator.manipulability = measure;
+    std::mt19937 rng(11);
+    for (int trial = 0; trial < 3; ++trial) {
+      const State a = random_state(scene.robots[0], rng), b = random_state(scene.robots[1], rng);
+      Eigen::VectorXd q(16), qd(16);
+      q << a.q, b.q;
+      qd << a.qd, b.qd;
+      check_index_jet([&](const Eigen::VectorXd& x, const Eigen::VectorXd& xd) { return cooperative_index(scene, x, xd); },
+                      q, qd);
+    }
+  }
+}
+
+TEST(Derivatives, KinematicTaylorMatchesDifferences) {
+  const SceneModel scene = test::paper_scene();
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 10; ++trial) {
+    const RobotModel& robot = scene.robots[trial % 2];
+    const State s = random_state(robot, rng);
+    gen::RobotTaylor t, p, m;
+    gen::evaluate_robot_taylor(robot, s.q.data(), s.qd.data(), t);
+    for (int j = 0; j < 8; ++j) {
+      Eigen::VectorXd dq = Eigen::VectorXd::Zero(8);
+      dq[j] = kStep1;
+      const Eigen::VectorXd qp = s.q + dq, qm = s.q - dq;
+      gen::evaluate_robot_taylor(robot, qp.data(), s.qd.data(), p);
+      gen::evaluate_robot_taylor(robot, qm.data(), s.qd.data(), m);
+      const Eigen::Vector3d J_fd = (p.pose() - m.pose()) / (2 * kStep1);
+      EXPECT_LT((t.J.v.col(j) - J_fd).norm(), kTol1) << "J column " << j;     // closed form vs f
+      EXPECT_LT((t.f.e[j] - t.J.v.col(j)).norm(), 1e-12) << "AD vs closed form " << j;
+      EXPECT_LT((t.A.e[j] - (p.A.v - m.A.v) / (2 * kStep1)).norm(), kTol1) << "dA/dq " << j;
+    }
+    const Eigen::VectorXd qp = s.q + kStep2 * s.qd, qm = s.q - kStep2 * s.qd;
+    gen::evaluate_robot_taylor(robot, qp.data(), s.qd.data(), p);
+    gen::evaluate_robot_taylor(robot, qm.data(), s.qd.data(), m);
+    const Eigen::Vector3d d2f = (p.pose() - 2 * t.pose() + m.pose()) / (kStep2 * kStep2);
+    EXPECT_LT((t.second_directional() - d2f).norm(), kTol2);
+    const Eigen::Vector3d adot_qd = (p.A.v - m.A.v) / (2 * kStep2) * s.qd;
+    EXPECT_LT((t.A.s1 * s.qd - adot_qd).norm(), kTol2);
+  }
+}
+
+/// T(q) of the leader's block with its derivatives.
+gen::Transversality leader_transversality(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  gen::RobotTaylor rt;
+  gen::evaluate_robot_taylor(scene.robots[0], q.data(), qd.data(), rt);
+  gen::TaylorMatrix JJ;
+  JJ.resize(6, 8, 8);
+  JJ.set_block(0, 0, rt.J, 0);
+  JJ.set_block(3, 0, rt.A, 0);
+  gen::ColumnSplit split;
+  gen::append_split(scene.robots[0], scene.generator, 0, split.related, split.free);
+  gen::Transversality tr;
+  gen::evaluate_transversality(JJ, single_index(scene, 0, q, qd), qd, split, tr);
+  return tr;
+}
+
+TEST(Derivatives, TransversalityJacobianAndDirectionalTerm) {
+  const SceneModel scene = test::paper_scene();
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 5; ++trial) {
+    const State s = random_state(scene.robots[0], rng);
+    const gen::Transversality t = leader_transversality(scene, s.q, s.qd);
+    ASSERT_EQ(t.T.size(), 2);
+    for (int j = 0; j < 8; ++j) {
+      Eigen::VectorXd dq = Eigen::VectorXd::Zero(8);
+      dq[j] = kStep1;
+      const Eigen::VectorXd fd =
+          (leader_transversality(scene, s.q + dq, s.qd).T - leader_transversality(scene, s.q - dq, s.qd).T) / (2 * kStep1);
+      EXPECT_LT((t.T_q.col(j) - fd).norm(), kTol1 * (1 + fd.norm())) << "T_q column " << j;
+    }
+    EXPECT_LT((t.T_dot - t.T_q * s.qd).norm(), 1e-10 * (1 + t.T_dot.norm()));
+    const Eigen::VectorXd d2 = (leader_transversality(scene, s.q + kStep2 * s.qd, s.qd).T - 2 * t.T +
+                                leader_transversality(scene, s.q - kStep2 * s.qd, s.qd).T) /
+                               (kStep2 * kStep2);
+    EXPECT_LT((t.T_ddot - d2).norm(), kTol2 * (1 + d2.norm()));
+  }
+}
+
+TEST(Derivatives, CoriolisTermsMatchChristoffelSymbolsOfM) {
+  // F_i = sum_jk (dM_ij/dq_k - 1/2 dM_jk/dq_i) qd_j qd_k for a frictionless robot.
+  const SceneModel scene = test::paper_scene();
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 5; ++trial) {
+    const RobotModel& robot = scene.robots[trial % 2];
+    const State s = random_state(robot, rng);
+    dyn::RobotDynamics d, p, m;
+    dyn::robot_dynamics(robot, scene.object, 0.5, s.q.data(), s.qd.data(), d);
+    EXPECT_LT((d.M - d.M.transpose()).norm(), 1e-12);
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(d.M).eigenvalues().minCoeff(), 0.0);
+    std::vector<Eigen::MatrixXd> dM(8);
+    for (int k = 0; k < 8; ++k) {
+      Eigen::VectorXd dq = Eigen::VectorXd::Zero(8);
+      dq[k] = kStep1;
+      const Eigen::VectorXd qp = s.q + dq, qm = s.q - dq;
+      dyn::robot_dynamics(robot, scene.object, 0.5, qp.data(), s.qd.data(), p);
+      dyn::robot_dynamics(robot, scene.object, 0.5, qm.data(), s.qd.data(), m);
+      dM[k] = (p.M - m.M) / (2 * kStep1);
+    }
+    Eigen::VectorXd F = Eigen::VectorXd::Zero(8);
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 8; ++j)
+        for (int k = 0; k < 8; ++k) F[i] += (dM[k](i, j) - 0.5 * dM[i](j, k)) * s.qd[j] * s.qd[k];
+    EXPECT_LT((d.F - F).norm(), 1e-6 * (1 + F.norm()));
+  }
+}
+
+}  // namespace
+}  // namespace tandem

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs what tandem needs to build, test and plot on Debian 12 (run as root). Idempotent:
+# apt-get skips packages that are already installed.
+set -euo pipefail
+packages=(
+  cmake g++ make
+  libeigen3-dev libboost-dev libfcl-dev libccd-dev liboctomap-dev libassimp-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcpp-httplib-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-matplotlib
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
