@@ -1,0 +1,128 @@
+// The tandem CLI end to end: the output contract, exit codes and bad input (the message names
+// the file, the key path and the value; no partial outputs are left behind).
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include <tandem/io/outputs.hpp>
+#include <tandem/io/scene.hpp>
+
+namespace tandem {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code;
+  std::string err;
+};
+
+CliRun run_cli(const std::string& args) {
+  const fs::path err = fs::temp_directory_path() / ("tandem_cli_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(TANDEM_CLI_PATH) + " " + args + " 2>" + err.string() + " >/dev/null";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream s;
+  s << in.rdbuf();
+  return {WEXITSTATUS(status), s.str()};
+}
+
+std::string scene_path(const char* name) { return std::string(TANDEM_SOURCE_DIR) + "/scenes/" + name; }
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tandem_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+/// A copy of paper-case1.yaml with `from` replaced by `to` (first occurrence).
+fs::path edited_scene(const std::string& name, const std::string& from, const std::string& to) {
+  std::ifstream in(scene_path("paper-case1.yaml"));
+  std::stringstream s;
+  s << in.rdbuf();
+  std::string text = s.str();
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  const fs::path file = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(file) << text;
+  return file;
+}
+
+TEST(Cli, PlanWritesTheOutputContract) {
+  const fs::path out = fresh_dir("plan");
+  const CliRun r = run_cli("plan " + scene_path("paper-case1.yaml") + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const SceneModel scene = load_scene(scene_path("paper-case1.yaml"));
+  std::ifstream csv(out / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  std::string expected;
+  for (const auto& c : trajectory_columns(scene)) expected += (expected.empty() ? "" : ",") + c;
+  EXPECT_EQ(header, expected);
+  const auto samples = read_trajectory_csv(scene, (out / "trajectory.csv").string());
+  std::ifstream js(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  for (const char* key : {"method", "status", "converged", "final_time_s", "max_abs_torque", "max_torque_ratio",
+                          "closed_chain_residual_max_m", "nonholonomic_residual_max", "joint_limit_use_max",
+                          "cond_E_max", "steps", "rhs_evaluations", "compute_time_s", "parameters"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["status"], "converged");
+  // 100 Hz samples from t = 0 plus the final instant.
+  const double T = j["final_time_s"];
+  EXPECT_EQ(samples.size(), static_cast<size_t>(std::floor(T * 100.0 + 1e-9)) + 2);
+  EXPECT_NEAR(samples.back().t, T, 1e-9);
+  EXPECT_NEAR(samples[1].t - samples[0].t, 0.01, 1e-12);
+  EXPECT_EQ(j["max_abs_torque"]["leader"].size(), 5u);
+}
+
+TEST(Cli, MalformedSceneIsAnInputErrorNamingFileKeyAndValue) {
+  const fs::path scene = edited_scene("negative_link", "length_m: 0.5", "length_m: -0.5");
+  const fs::path out = fresh_dir("bad");
+  const CliRun r = run_cli("plan " + scene.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(scene.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("length_m"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("-0.5"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "trajectory.csv"));
+}
+
+TEST(Cli, StartOutsideJointLimitsIsAnInputError) {
+  const fs::path scene = edited_scene("outside", "joints_rad: [0, pi/4, pi/4]", "joints_rad: [0, 1.2, pi/4]");
+  const CliRun r = run_cli("plan " + scene.string() + " --out " + fresh_dir("outside").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not strictly inside the joint limits"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1.2"), std::string::npos) << r.err;
+}
+
+TEST(Cli, SingularStartIsAnInputError) {
+  // cond(EE) at the paper's start is a few hundred; a threshold of 10 declares it singular.
+  const fs::path scene = edited_scene("singular", "singular_condition: 1e12", "singular_condition: 10");
+  const CliRun r = run_cli("plan " + scene.string() + " --out " + fresh_dir("singular").string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("singular start"), std::string::npos) << r.err;
+}
+
+TEST(Cli, NoConvergenceWithinTheTimeLimitExitsWithOne) {
+  const fs::path scene = edited_scene("short", "time_limit_s: 120", "time_limit_s: 2");
+  const fs::path out = fresh_dir("short");
+  const CliRun r = run_cli("plan " + scene.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  std::ifstream js(out / "summary.json");
+  EXPECT_EQ(nlohmann::json::parse(js)["status"], "not_converged");
+}
+
+TEST(Cli, HelpAndUnknownOptions) {
+  EXPECT_EQ(run_cli("plan --help").exit_code, 0);
+  EXPECT_EQ(run_cli("plan " + scene_path("paper-case1.yaml") + " --method sideways").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace tandem
