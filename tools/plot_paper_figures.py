@@ -229,7 +229,7 @@ def fig_motion(traj, summary, params, path):
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal")
     ax.grid(True, lw=0.3)
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
@@ -256,7 +256,7 @@ def fig_joints(traj, summary, params, path):
                 ax.axhline(v, color="k", lw=0.8, ls="--" if j == 0 else ":")
         ax.set_ylabel("%s: q [rad]" % geo["name"])
         ax.grid(True, lw=0.3)
-        ax.legend(fontsize=7, loc="upper right", ncol=3)
+        ax.legend(fontsize=7, loc="center right", ncol=3)
     axes[-1, 0].set_xlabel("t [s]")
     axes[0, 0].set_title("Arm joints (limits: -- joint 1, : joints 2, 3)\n%s"
                          % title_of(summary, params), fontsize=9)
@@ -303,17 +303,21 @@ def fig_torques(traj, summary, params, path):
 
 def fig_manip(traj, summary, params, path):
     t = traj["t"]
-    fig, ax = plt.subplots(figsize=(7.0, 3.2))
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(7.0, 4.6), sharex=True,
+                                  gridspec_kw={"height_ratios": [3, 2]})
     ax.plot(t, traj["w_total"], color="k", lw=1.5, label="$w$ total (eq. 55)")
+    ax.set_ylabel("total manipulability")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7, loc="best")
     for i in range(n_robots(traj)):
         key = "r%d.w" % (i + 1)
         if key in traj:
-            ax.plot(t, traj[key], lw=0.8, ls="--", label="$w_%d$ (%s)"
-                    % (i + 1, robot_geometry(params, i)["name"]))
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("manipulability")
-    ax.grid(True, lw=0.3)
-    ax.legend(fontsize=7, loc="best")
+            ax2.plot(t, traj[key], lw=1.0, ls="-" if i == 0 else "--", label="$w_%d$ (%s, eq. 22)"
+                     % (i + 1, robot_geometry(params, i)["name"]))
+    ax2.set_xlabel("t [s]")
+    ax2.set_ylabel("per robot")
+    ax2.grid(True, lw=0.3)
+    ax2.legend(fontsize=7, loc="best")
     ax.set_title("Manipulability (%s measure)\n%s"
                  % (params.get("generator", {}).get("manipulability", "?"),
                     title_of(summary, params)), fontsize=9)
@@ -333,8 +337,8 @@ def print_stats(traj, summary, params):
         umin = [traj["r%d.u%d" % (i + 1, j + 1)].min() for j in range(nu)]
         umax = [traj["r%d.u%d" % (i + 1, j + 1)].max() for j in range(nu)]
         print("  u%d (%s)  min = -[%s]  max = [%s]" % (
-            i + 1, geo["name"], ", ".join("%.1f" % -v for v in umin),
-            ", ".join("%.1f" % v for v in umax)))
+            i + 1, geo["name"], ", ".join("%.1f" % (-v + 0.0) for v in umin),
+            ", ".join("%.1f" % (v + 0.0) for v in umax)))
         nq = n_joints(traj, i)
         qmin = [traj["r%d.q%d" % (i + 1, j + 1)].min() for j in range(nq)]
         qmax = [traj["r%d.q%d" % (i + 1, j + 1)].max() for j in range(nq)]
