@@ -24,4 +24,12 @@ struct PlanCommand {
 void add_plan_command(CLI::App& app, PlanCommand& cmd);
 int run_plan(const PlanCommand& cmd);
 
+struct ClearanceCommand {
+  std::string scene, trajectory, out;
+  bool quiet = false;
+};
+
+void add_clearance_command(CLI::App& app, ClearanceCommand& cmd);
+int run_clearance(const ClearanceCommand& cmd);
+
 }  // namespace tandem::cli

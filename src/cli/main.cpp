@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   tandem::cli::PlanCommand plan;
   tandem::cli::add_plan_command(app, plan);
+  tandem::cli::ClearanceCommand clearance;
+  tandem::cli::add_clearance_command(app, clearance);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -24,6 +26,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("plan")) return tandem::cli::run_plan(plan);
+    if (app.got_subcommand("clearance")) return tandem::cli::run_clearance(clearance);
   } catch (const tandem::Error& e) {
     std::cerr << "tandem: error: " << e.what() << "\n";
     return tandem::cli::kExitInvalidInput;

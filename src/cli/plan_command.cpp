@@ -8,6 +8,7 @@
 #include <tandem/core/error.hpp>
 #include <tandem/io/outputs.hpp>
 #include <tandem/io/scene.hpp>
+#include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
 
 namespace tandem::cli {
@@ -55,6 +56,17 @@ void print_summary(const SceneModel& scene, const PlanResult& r, const std::stri
   std::fprintf(stderr, "  wrote %s/trajectory.csv and %s/summary.json\n", out.c_str(), out.c_str());
 }
 
+void print_clearance(const SceneModel& scene, const ClearanceReport& r, const std::string& out) {
+  const PairClearance* worst = nullptr;
+  for (const auto& p : r.pairs)
+    if (!worst || p.min_distance_m < worst->min_distance_m) worst = &p;
+  if (worst)
+    std::fprintf(stderr, "  clearance: min %.4f m (%s - %s at t = %.2f s), delta %.3f m, %ld samples below delta\n",
+                 worst->min_distance_m, body_name(scene, worst->a).c_str(), body_name(scene, worst->b).c_str(),
+                 worst->t_min_s, r.delta_m, r.violations());
+  std::fprintf(stderr, "  wrote %s/clearance.json and %s/clearance.csv\n", out.c_str(), out.c_str());
+}
+
 }  // namespace
 
 void add_plan_command(CLI::App& app, PlanCommand& cmd) {
@@ -78,14 +90,46 @@ int run_plan(const PlanCommand& cmd) {
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   throw_unless(!ec, out + ": cannot create the output folder: " + ec.message());
+  const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
   PlanOptions options;
   options.progress = progress_printer(scene, cmd.quiet);
+  if (scene.collision.enabled) options.world = world.get();
   const PlanResult result = plan(scene, options);
   write_trajectory_csv(scene, result, out + "/trajectory.csv");
   write_summary_json(scene, result, out + "/summary.json");
+  long violations = 0;
   if (!cmd.quiet) print_summary(scene, result, out);
+  if (world) {
+    const ClearanceReport report = compute_clearance(scene, *world, result.samples);
+    write_clearance(scene, report, out);
+    violations = report.violations();
+    if (!cmd.quiet) print_clearance(scene, report, out);
+  }
   if (cmd.json) std::cout << summary_json(scene, result);
-  return result.converged && result.limits_satisfied ? kExitOk : kExitPlanFailed;
+  const bool clear = !scene.collision.enabled || violations == 0;
+  return result.converged && result.limits_satisfied && clear ? kExitOk : kExitPlanFailed;
+}
+
+void add_clearance_command(CLI::App& app, ClearanceCommand& cmd) {
+  CLI::App* sub = app.add_subcommand("clearance", "Collision-clearance report of any trajectory in the trajectory.csv format");
+  sub->add_option("scene", cmd.scene, "Scene file (YAML) whose robots, object and obstacles the trajectory moves")->required();
+  sub->add_option("trajectory", cmd.trajectory, "trajectory.csv (tandem's or another planner's)")->required();
+  sub->add_option("--out", cmd.out, "Output folder for clearance.json and clearance.csv")->required();
+  sub->add_flag("--quiet,-q", cmd.quiet, "No summary on stderr");
+}
+
+int run_clearance(const ClearanceCommand& cmd) {
+  const SceneModel scene = load_scene(cmd.scene);
+  const std::vector<TrajectorySample> samples = read_trajectory_csv(scene, cmd.trajectory);
+  const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
+  throw_unless(world != nullptr, cmd.scene + ": no body has collision geometry: nothing to report");
+  std::error_code ec;
+  std::filesystem::create_directories(cmd.out, ec);
+  throw_unless(!ec, cmd.out + ": cannot create the output folder: " + ec.message());
+  const ClearanceReport report = compute_clearance(scene, *world, samples);
+  write_clearance(scene, report, cmd.out);
+  if (!cmd.quiet) print_clearance(scene, report, cmd.out);
+  return report.violations() == 0 ? kExitOk : kExitPlanFailed;
 }
 
 }  // namespace tandem::cli

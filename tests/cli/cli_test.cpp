@@ -126,3 +126,43 @@ TEST(Cli, HelpAndUnknownOptions) {
 
 }  // namespace
 }  // namespace tandem
+
+namespace tandem {
+namespace {
+
+TEST(Cli, ClearanceReportForAPlanAndForAnyTrajectoryFile) {
+  const fs::path out = fresh_dir("clearance_plan");
+  ASSERT_EQ(run_cli("plan " + scene_path("paper-case1.yaml") + " --out " + out.string()).exit_code, 0);
+  std::ifstream js(out / "clearance.json");
+  const nlohmann::json plan_report = nlohmann::json::parse(js);
+  for (const char* key : {"delta_m", "epsilon_m", "min_clearance_m", "pairs"}) EXPECT_TRUE(plan_report.contains(key)) << key;
+  ASSERT_FALSE(plan_report["pairs"].empty());
+  for (const auto& p : plan_report["pairs"])
+    for (const char* key : {"a", "b", "min_distance_m", "t_min_s", "witness_a", "witness_b", "time_below_activation_s",
+                            "violations"})
+      EXPECT_TRUE(p.contains(key)) << key;
+  // The same report from the trajectory file alone.
+  const fs::path again = fresh_dir("clearance_file");
+  const CliRun r = run_cli("clearance " + scene_path("paper-case1.yaml") + " " + (out / "trajectory.csv").string() +
+                           " --out " + again.string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream js2(again / "clearance.json");
+  const nlohmann::json file_report = nlohmann::json::parse(js2);
+  EXPECT_NEAR(file_report["min_clearance_m"].get<double>(), plan_report["min_clearance_m"].get<double>(), 1e-9);
+  std::ifstream csv(again / "clearance.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t,robot-robot,robot-object,robot-map,object-map,robot-self");
+}
+
+TEST(Cli, ClearanceRejectsAMalformedTrajectory) {
+  const fs::path bad = fs::temp_directory_path() / ("bad_traj_" + std::to_string(::getpid()) + ".csv");
+  std::ofstream(bad) << "t,r1.x\n0,1\n";
+  const CliRun r = run_cli("clearance " + scene_path("paper-case1.yaml") + " " + bad.string() + " --out " +
+                           fresh_dir("clearance_bad").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("missing required column"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace tandem

@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// Collision-clearance reports for any trajectory in the trajectory.csv format, and the collision
+/// world a scene asks for.
+///
+/// `clearance.json`: `delta_m`, `epsilon_m`, `min_clearance_m` (over all pairs and samples), and
+/// `pairs`: one entry per checked pair with `a`, `b`, `class`, `min_distance_m`, `t_min_s`,
+/// `witness_a` and `witness_b` (world frame, m, at the minimum), `time_below_activation_s`
+/// (time with d < delta + epsilon) and `violations` (samples with d < delta).
+/// `clearance.csv`: `t`, then the minimum distance per pair class (`robot-robot`, `robot-object`,
+/// `robot-map`, `object-map`, `robot-self`) at each sample; empty where a class has no pair.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <tandem/collision/collision_world.hpp>
+#include <tandem/planning/plan.hpp>
+
+namespace tandem {
+
+/// Every body of the scene that has collision geometry (moving bodies, obstacles, maps).
+std::vector<BodyId> bodies_with_geometry(const SceneModel& scene);
+
+/// The FCL world of the scene's geometry with its default checked pairs (edited by the scene);
+/// null when no pair can be checked.
+/// @throws Error for unusable mesh or map files and unknown pair names.
+std::unique_ptr<CollisionWorld> make_scene_world(const SceneModel& scene);
+
+struct PairClearance {
+  BodyId a, b;
+  double min_distance_m = std::numeric_limits<double>::infinity();
+  double t_min_s = 0.0;
+  Eigen::Vector3d witness_a = Eigen::Vector3d::Zero(), witness_b = Eigen::Vector3d::Zero();
+  double time_below_activation_s = 0.0;
+  long violations = 0;
+};
+
+struct ClearanceReport {
+  double delta_m = 0.0, epsilon_m = 0.0;
+  double min_clearance_m = std::numeric_limits<double>::infinity();
+  std::vector<PairClearance> pairs;
+  std::vector<double> t;                      ///< sample times
+  std::vector<std::array<double, 5>> class_min;  ///< per sample, per PairClass (inf: no pair)
+  long violations() const;
+};
+
+/// Distances of every checked pair at every sample (the object placed by robot 1).
+ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world,
+                                  const std::vector<TrajectorySample>& samples);
+
+std::string clearance_json(const SceneModel& scene, const ClearanceReport& report);
+std::string clearance_csv(const ClearanceReport& report);
+/// Writes DIR/clearance.json and DIR/clearance.csv (each whole or not at all).
+void write_clearance(const SceneModel& scene, const ClearanceReport& report, const std::string& dir);
+
+}  // namespace tandem

@@ -1,0 +1,137 @@
+#include <tandem/planning/clearance.hpp>
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "generator/collision_penalty.hpp"
+#include <tandem/geometry/fcl_world.hpp>
+#include <tandem/io/outputs.hpp>
+
+namespace tandem {
+namespace {
+
+bool has(const GeometrySpec& g) { return g.type != GeometrySpec::Type::kNone; }
+
+double sample_interval(const std::vector<TrajectorySample>& samples, size_t k) {
+  if (samples.size() < 2) return 0.0;
+  if (k + 1 < samples.size()) return samples[k + 1].t - samples[k].t;
+  return 0.0;
+}
+
+nlohmann::json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+std::vector<BodyId> bodies_with_geometry(const SceneModel& scene) {
+  std::vector<BodyId> bodies;
+  for (int i = 0; i < scene.robot_count(); ++i) {
+    const RobotModel& r = scene.robots[i];
+    if (has(r.platform.geometry)) bodies.push_back({BodyId::Kind::kPlatform, i, -1});
+    for (int k = 0; k < r.joint_count(); ++k)
+      if (has(r.arm.links[k].geometry)) bodies.push_back({BodyId::Kind::kLink, i, k});
+  }
+  if (has(scene.object.geometry)) bodies.push_back({BodyId::Kind::kObject, -1, -1});
+  for (int o = 0; o < static_cast<int>(scene.obstacles.size()); ++o)
+    bodies.push_back({scene.obstacles[o].type == ObstacleSpec::Type::kOctomap ? BodyId::Kind::kMap
+                                                                            : BodyId::Kind::kObstacle,
+                      -1, o});
+  return bodies;
+}
+
+std::unique_ptr<CollisionWorld> make_scene_world(const SceneModel& scene) {
+  const auto pairs = default_checked_pairs(scene, bodies_with_geometry(scene));
+  if (pairs.empty()) return nullptr;
+  return make_fcl_world(scene, pairs);
+}
+
+long ClearanceReport::violations() const {
+  long v = 0;
+  for (const auto& p : pairs) v += p.violations;
+  return v;
+}
+
+ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world,
+                                  const std::vector<TrajectorySample>& samples) {
+  ClearanceReport report;
+  report.delta_m = scene.collision.delta_m;
+  report.epsilon_m = scene.collision.epsilon_m;
+  for (const auto& [a, b] : world.checked_pairs()) report.pairs.push_back({a, b});
+  DistanceRequest request;
+  request.all_pairs = true;
+  DistanceResult result;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const TrajectorySample& s = samples[k];
+    world.distances(gen::compute_body_poses(scene, s.q, 0), request, result);
+    std::array<double, 5> class_min;
+    class_min.fill(std::numeric_limits<double>::infinity());
+    for (const PairDistance& d : result.pairs) {
+      for (PairClearance& p : report.pairs) {
+        if (!(p.a == d.a && p.b == d.b)) continue;
+        if (d.distance_m < p.min_distance_m) {
+          p.min_distance_m = d.distance_m;
+          p.t_min_s = s.t;
+          p.witness_a = d.p_WA;
+          p.witness_b = d.p_WB;
+        }
+        if (d.distance_m < report.delta_m + report.epsilon_m) p.time_below_activation_s += sample_interval(samples, k);
+        if (d.distance_m < report.delta_m) ++p.violations;
+        break;
+      }
+      double& m = class_min[static_cast<int>(classify_pair(d.a, d.b))];
+      m = std::min(m, d.distance_m);
+      report.min_clearance_m = std::min(report.min_clearance_m, d.distance_m);
+    }
+    report.t.push_back(s.t);
+    report.class_min.push_back(class_min);
+  }
+  return report;
+}
+
+std::string clearance_json(const SceneModel& scene, const ClearanceReport& r) {
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const PairClearance& p : r.pairs)
+    pairs.push_back({{"a", body_name(scene, p.a)},
+                     {"b", body_name(scene, p.b)},
+                     {"class", pair_class_name(classify_pair(p.a, p.b))},
+                     {"min_distance_m", finite_or_null(p.min_distance_m)},
+                     {"t_min_s", p.t_min_s},
+                     {"witness_a", point(p.witness_a)},
+                     {"witness_b", point(p.witness_b)},
+                     {"time_below_activation_s", p.time_below_activation_s},
+                     {"violations", p.violations}});
+  const nlohmann::json j = {{"delta_m", r.delta_m},
+                            {"epsilon_m", r.epsilon_m},
+                            {"min_clearance_m", finite_or_null(r.min_clearance_m)},
+                            {"violations", r.violations()},
+                            {"samples", r.t.size()},
+                            {"pairs", pairs}};
+  return j.dump(2) + "\n";
+}
+
+std::string clearance_csv(const ClearanceReport& r) {
+  std::ostringstream out;
+  out << std::setprecision(10) << "t";
+  for (int c = 0; c < 5; ++c) out << ',' << pair_class_name(static_cast<PairClass>(c));
+  out << '\n';
+  for (size_t k = 0; k < r.t.size(); ++k) {
+    out << r.t[k];
+    for (double v : r.class_min[k]) {
+      out << ',';
+      if (std::isfinite(v)) out << v;
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+void write_clearance(const SceneModel& scene, const ClearanceReport& report, const std::string& dir) {
+  write_file_atomically(dir + "/clearance.json", clearance_json(scene, report));
+  write_file_atomically(dir + "/clearance.csv", clearance_csv(report));
+}
+
+}  // namespace tandem
