@@ -49,11 +49,11 @@ class Centralized final : public Generator {
     if (penalty_.enabled()) penalty_.update(q);
     const int R = scene_.robot_count(), m = kTaskDimension;
     const int chain_rows = m * R;  // f_1 - p_f and f_1 - f_i
-    TaylorMatrix JJ;
+    TaylorMatrix& JJ = JJ_;
     JJ.resize(chain_rows + kPlatformConstraints * R, n_, n_);
     for (int i = 0; i < R; ++i) {
       const RobotModel& robot = scene_.robots[i];
-      const int off = layout_[i], ni = robot.coordinate_count();
+      const int off = layout_[i];
       evaluate_robot_taylor(robot, q.data() + off, qd.data() + off, robot_taylor_[i]);
       JJ.set_block(chain_rows + kPlatformConstraints * i, off, robot_taylor_[i].A, off);
     }
@@ -102,6 +102,7 @@ class Centralized final : public Generator {
   ColumnSplit split_;
   Gains gains_;
   std::vector<RobotTaylor> robot_taylor_;
+  TaylorMatrix JJ_;
   IndexJet index_;
   Transversality tr_;
   ErrorMeasure e_;

@@ -92,6 +92,7 @@ class LeaderFollower final : public Generator {
     ColumnSplit split;
     Gains gains;
     RobotTaylor rt;
+    TaylorMatrix JJ;
     IndexJet index;
     Transversality tr;
     ErrorMeasure e;
@@ -119,7 +120,7 @@ class LeaderFollower final : public Generator {
     const Eigen::VectorXd qi = q.segment(b.offset, b.n), qdi = qd.segment(b.offset, b.n);
     evaluate_robot_taylor(robot, qi.data(), qdi.data(), b.rt);
 
-    TaylorMatrix JJ;
+    TaylorMatrix& JJ = b.JJ;
     JJ.resize(kTaskDimension + kPlatformConstraints, b.n, b.n);
     JJ.set_block(0, 0, b.rt.J, 0);
     JJ.set_block(kTaskDimension, 0, b.rt.A, 0);

@@ -11,30 +11,31 @@ namespace tandem::gen {
 
 struct TaylorMatrix {
   Eigen::MatrixXd v, s1, s2;
-  std::vector<Eigen::MatrixXd> e;  // e[j] = dM/dq_j
+  Eigen::MatrixXd E;  // rows x (cols * coordinates): column block j is dM/dq_j
+  int n = 0;          // coordinates
 
   void resize(int rows, int cols, int coordinates) {
     v.setZero(rows, cols);
     s1.setZero(rows, cols);
     s2.setZero(rows, cols);
-    e.resize(coordinates);
-    for (auto& m : e) m.setZero(rows, cols);
+    E.setZero(rows, cols * coordinates);
+    n = coordinates;
   }
   int rows() const { return static_cast<int>(v.rows()); }
   int cols() const { return static_cast<int>(v.cols()); }
-  int coordinates() const { return static_cast<int>(e.size()); }
+  int coordinates() const { return n; }
+  auto e(int j) { return E.middleCols(j * cols(), cols()); }
+  auto e(int j) const { return E.middleCols(j * cols(), cols()); }
 
-  /// Columns `indices` of this matrix, every coefficient.
-  TaylorMatrix columns(const std::vector<int>& indices) const {
-    TaylorMatrix out;
+  /// Columns `indices` of this matrix, every coefficient, into `out` (reusing its storage).
+  void columns(const std::vector<int>& indices, TaylorMatrix& out) const {
     out.resize(rows(), static_cast<int>(indices.size()), coordinates());
     for (int c = 0; c < static_cast<int>(indices.size()); ++c) {
       out.v.col(c) = v.col(indices[c]);
       out.s1.col(c) = s1.col(indices[c]);
       out.s2.col(c) = s2.col(indices[c]);
-      for (int j = 0; j < coordinates(); ++j) out.e[j].col(c) = e[j].col(indices[c]);
+      for (int j = 0; j < coordinates(); ++j) out.e(j).col(c) = e(j).col(indices[c]);
     }
-    return out;
   }
 
   /// Writes `block` at (row, col), shifting its coordinate directions by `coordinate_offset`.
@@ -43,20 +44,22 @@ struct TaylorMatrix {
     s1.block(row, col, block.rows(), block.cols()) = sign * block.s1;
     s2.block(row, col, block.rows(), block.cols()) = sign * block.s2;
     for (int j = 0; j < block.coordinates(); ++j)
-      e[coordinate_offset + j].block(row, col, block.rows(), block.cols()) = sign * block.e[j];
+      e(coordinate_offset + j).block(row, col, block.rows(), block.cols()) = sign * block.e(j);
   }
 };
 
 /// X = R^-1 F for Taylor matrices, with `lu` the factorisation of R.v:
 ///   X.v = R^-1 F.v, X.s1 = R^-1 (F.s1 - R.s1 X.v), X.s2 = R^-1 (F.s2 - R.s1 X.s1 - R.s2 X.v),
-///   X.e[j] = R^-1 (F.e[j] - R.e[j] X.v).
+///   X.e[j] = R^-1 (F.e[j] - R.e[j] X.v)  (all j in one solve with a wide right-hand side).
 inline void taylor_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const TaylorMatrix& R,
                          const TaylorMatrix& F, TaylorMatrix& X) {
   X.resize(F.rows(), F.cols(), F.coordinates());
-  X.v = lu.solve(F.v);
+  X.v = lu.solve(F.v);  // resize keeps the storage when the sizes do not change
   X.s1 = lu.solve(F.s1 - R.s1 * X.v);
   X.s2 = lu.solve(F.s2 - R.s1 * X.s1 - R.s2 * X.v);
-  for (int j = 0; j < F.coordinates(); ++j) X.e[j] = lu.solve(F.e[j] - R.e[j] * X.v);
+  X.E = F.E;
+  for (int j = 0; j < F.coordinates(); ++j) X.e(j).noalias() -= R.e(j) * X.v;
+  X.E = lu.solve(X.E);
 }
 
 }  // namespace tandem::gen

@@ -22,6 +22,10 @@ struct Transversality {
   Eigen::VectorXd T_dot;     // DT[qdot] = T_q qdot
   Eigen::VectorXd T_ddot;    // D^2 T[qdot, qdot] = (d/dt T_q) qdot
   double condition_JR = 0.0; // estimate of cond(JJ_R)
+
+  // Workspace, kept between evaluations so that a right-hand side reuses its storage.
+  TaylorMatrix JR, JF, X, gR, gF;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
 };
 
 /// `JJ` (r x n Taylor matrix over the n block coordinates), `index` the index derivatives over the
