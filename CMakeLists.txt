@@ -27,6 +27,9 @@ find_package(fcl 0.7 REQUIRED)                    # links ccd, Eigen, octomap
 find_package(octomap REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
+# cpp-httplib (Debian's libcpp-httplib-dev) ships a compiled library and no CMake config.
+find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
+find_library(HTTPLIB_LIBRARY NAMES cpp-httplib REQUIRED)
 
 # ---- library ---------------------------------------------------------------
 file(GLOB_RECURSE TANDEM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -39,7 +42,7 @@ target_include_directories(tandem
 target_link_libraries(tandem
   PUBLIC  Eigen3::Eigen
   PRIVATE Boost::boost yaml-cpp nlohmann_json::nlohmann_json fcl ${OCTOMAP_LIBRARIES} assimp::assimp
-          Threads::Threads)
+          ${HTTPLIB_LIBRARY} Threads::Threads)
 target_compile_options(tandem PRIVATE -Wall -Wextra -Wpedantic)
 
 # ---- command-line tool -----------------------------------------------------

@@ -19,6 +19,7 @@ struct PlanCommand {
   std::string out;
   bool quiet = false;
   bool json = false;
+  bool report = false;  // also write report.html (tandem report)
 };
 
 void add_plan_command(CLI::App& app, PlanCommand& cmd);

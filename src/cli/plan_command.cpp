@@ -10,6 +10,7 @@
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
+#include <tandem/report/report.hpp>
 
 namespace tandem::cli {
 namespace {
@@ -81,6 +82,7 @@ void add_plan_command(CLI::App& app, PlanCommand& cmd) {
   sub->add_option("--out", cmd.out, "Output folder (default: out/<scene name>)");
   sub->add_flag("--quiet,-q", cmd.quiet, "No progress or summary on stderr");
   sub->add_flag("--json", cmd.json, "Print summary.json to stdout");
+  sub->add_flag("--report", cmd.report, "Also write report.html, the plan's figures (as tandem report)");
 }
 
 int run_plan(const PlanCommand& cmd) {
@@ -104,6 +106,10 @@ int run_plan(const PlanCommand& cmd) {
     write_clearance(scene, report, out);
     violations = report.violations();
     if (!cmd.quiet) print_clearance(scene, report, out);
+  }
+  if (cmd.report) {
+    write_report(out);
+    if (!cmd.quiet) std::fprintf(stderr, "  wrote %s/report.html\n", out.c_str());
   }
   if (cmd.json) std::cout << summary_json(scene, result);
   const bool clear = !scene.collision.enabled || violations == 0;

@@ -12,7 +12,7 @@ void store(const T& x, int row, int col, TaylorMatrix& m) {
   m.v(row, col) = x.v;
   m.s1(row, col) = x.s1;
   m.s2(row, col) = x.s2;
-  for (int j = 0; j < m.coordinates(); ++j) m.e[j](row, col) = x.e[j];
+  for (int j = 0; j < m.coordinates(); ++j) m.e(j)(row, col) = x.e[j];
 }
 
 }  // namespace

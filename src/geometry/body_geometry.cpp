@@ -27,6 +27,29 @@ struct CachedMesh {
   Obb obb_G;
 };
 
+std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_of(const TriangleMesh& mesh) {
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  bvh->beginModel(static_cast<int>(mesh.triangles.size()), static_cast<int>(mesh.vertices.size()));
+  for (const auto& t : mesh.triangles)
+    bvh->addTriangle(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  return bvh;
+}
+
+// The surface of a box centred on its origin as 12 triangles.
+TriangleMesh box_mesh(const Eigen::Vector3d& size) {
+  TriangleMesh m;
+  for (int k = 0; k < 8; ++k)
+    m.vertices.emplace_back(0.5 * Eigen::Vector3d((k & 1) ? size.x() : -size.x(),
+                                                  (k & 2) ? size.y() : -size.y(),
+                                                  (k & 4) ? size.z() : -size.z()));
+  // Two triangles per face, counter-clockwise seen from outside.
+  m.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                 {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  return m;
+}
+
 std::shared_ptr<const CachedMesh> load_cached_mesh(const std::string& file,
                                                    const Eigen::Vector3d& scale) {
   static std::mutex mutex;
@@ -38,13 +61,7 @@ std::shared_ptr<const CachedMesh> load_cached_mesh(const std::string& file,
   if (auto hit = cache[key].lock()) return hit;
   auto entry = std::make_shared<CachedMesh>();
   auto mesh = std::make_shared<TriangleMesh>(load_mesh(file, scale));
-  entry->bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  entry->bvh->beginModel(static_cast<int>(mesh->triangles.size()),
-                         static_cast<int>(mesh->vertices.size()));
-  for (const auto& t : mesh->triangles)
-    entry->bvh->addTriangle(mesh->vertices[t[0]], mesh->vertices[t[1]], mesh->vertices[t[2]]);
-  entry->bvh->endModel();
-  entry->bvh->computeLocalAABB();
+  entry->bvh = bvh_of(*mesh);
   entry->obb_G = bounding_obb(*mesh);
   entry->mesh = std::move(mesh);
   cache[key] = entry;
@@ -94,6 +111,7 @@ BodyGeometry make_body_geometry(const GeometrySpec& spec, const std::string& own
     case Type::kBox:
       for (int i = 0; i < 3; ++i) require_positive(spec.size_m[i], owner, "size_m");
       g.fcl_geometry = std::make_shared<fcl::Boxd>(spec.size_m);
+      g.fcl_as_mesh = bvh_of(box_mesh(spec.size_m));
       p.core = Core::kBox;
       p.box.half = 0.5 * spec.size_m;
       g.proxy_is_exact = true;

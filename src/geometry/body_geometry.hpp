@@ -18,6 +18,10 @@ struct BodyGeometry {
   GeometrySpec spec;  ///< as given; spec.X_BG places it in the body (or world) frame
   std::shared_ptr<fcl::CollisionGeometryd> fcl_geometry;  ///< in frame G; shared between worlds
   std::shared_ptr<const TriangleMesh> mesh;               ///< for meshes, else null
+  /// For boxes: the box as a 12-triangle BVH, used against meshes. FCL's mesh-mesh traversal
+  /// prunes with the seed and uses exact triangle distances; its mesh-vs-shape traversal ran
+  /// GJK on every triangle (0.45 ms for 576 triangles, whatever the seed).
+  std::shared_ptr<fcl::CollisionGeometryd> fcl_as_mesh;
   SweptPrimitive proxy_G;   ///< convex set containing the geometry, in frame G
   bool proxy_is_exact = false;  ///< proxy_G is the geometry itself (sphere, capsule, box)
 };

@@ -146,6 +146,32 @@ Witness box_box_distance(const Obb& a, const Obb& b) {
   return {best.distance, a.X_FB * best.p_FA, a.X_FB * best.p_FB};
 }
 
+double box_box_separation(const Obb& a, const Obb& b) {
+  const Eigen::Isometry3d X_AB = a.X_FB.inverse() * b.X_FB;
+  const Eigen::Matrix3d& R = X_AB.linear();
+  const Eigen::Matrix3d absR = R.cwiseAbs();
+  const Vector3d& t = X_AB.translation();
+  const Vector3d& ha = a.half;
+  const Vector3d& hb = b.half;
+  double gap = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) gap = std::max(gap, std::abs(t[i]) - ha[i] - hb.dot(absR.row(i)));
+  for (int j = 0; j < 3; ++j)
+    gap = std::max(gap, std::abs(t.dot(R.col(j))) - ha.dot(absR.col(j)) - hb[j]);
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      // Axis e_i x (R e_j) in A's frame; its length is sin of the angle between the edges.
+      const double length = std::sqrt(R(i1, j) * R(i1, j) + R(i2, j) * R(i2, j));
+      if (length < 1e-9) continue;  // parallel edges: covered by the face axes
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = ha[i1] * absR(i2, j) + ha[i2] * absR(i1, j);
+      const double rb = hb[j1] * absR(i, j2) + hb[j2] * absR(i, j1);
+      gap = std::max(gap, (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) - ra - rb) / length);
+    }
+  }
+  return gap;
+}
+
 Witness swept_distance(const SweptPrimitive& a, const SweptPrimitive& b) {
   using Core = SweptPrimitive::Core;
   if (a.core == Core::kBox && b.core != Core::kBox) return swapped(swept_distance(b, a));

@@ -41,6 +41,9 @@ Witness segment_segment_distance(const Eigen::Vector3d& a0, const Eigen::Vector3
                                  const Eigen::Vector3d& b0, const Eigen::Vector3d& b1);
 Witness segment_box_distance(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, const Obb& box);
 Witness box_box_distance(const Obb& a, const Obb& b);
+/// A lower bound of the distance of two boxes: the largest gap along the 15 separating axes
+/// (exact when the closest features are a face and anything, or two edges); <= 0 on overlap.
+double box_box_separation(const Obb& a, const Obb& b);
 
 /// Exact distance between two swept primitives (core distance minus both radii, witness points
 /// moved onto the inflated surfaces). Contact (distance <= 0) gives distance 0.

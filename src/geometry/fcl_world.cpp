@@ -83,6 +83,11 @@ struct PairState {
   bool map_pair = false;
   bool flipped = false;
   VoxelQueryCache cache;
+  // Temporal coherence for FCL pairs: the last witness points, fixed in the geometry frames.
+  // At new poses their distance bounds the true distance from above and seeds FCL tighter.
+  bool has_witness = false;
+  Eigen::Vector3d p_GA = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_GB = Eigen::Vector3d::Zero();
 };
 
 class FclWorld final : public CollisionWorld {
@@ -96,8 +101,10 @@ class FclWorld final : public CollisionWorld {
  private:
   int add_body(const SceneModel& scene, const BodyId& id);
   void place(Body& body, const Eigen::Isometry3d& X_WB);
-  std::optional<Witness> geometry_pair(const Body& a, const Body& b, double seed, bool all_pairs,
-                                       DistanceResult& result);
+  std::optional<Witness> geometry_pair(const Body& a, const Body& b, PairState& pair, double seed,
+                                       bool all_pairs, DistanceResult& result);
+  static std::optional<Witness> coherent_fcl_distance(const Body& a, const Body& b,
+                                                      PairState& pair, double seed);
   std::optional<Witness> map_pair(const Body& a, const Body& map, PairState& pair, double seed,
                                   bool all_pairs, DistanceResult& result);
   std::optional<Witness> map_query(const Body& a, const Body& map, PairState& pair,
@@ -165,6 +172,9 @@ void FclWorld::place(Body& body, const Eigen::Isometry3d& X_WB) {
 
 void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
                          DistanceResult& result) {
+  throw_unless(std::isfinite(request.activation_distance_m) && request.activation_distance_m >= 0.0,
+               "DistanceRequest.activation_distance_m: expected a finite number >= 0, got " +
+                   std::to_string(request.activation_distance_m));
   result.pairs.clear();
   result.narrow_phase_queries = 0;
   result.culled_pairs = 0;
@@ -177,7 +187,7 @@ void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
     const Body& b = bodies_[pair.b];
     std::optional<Witness> w = pair.map_pair
                                    ? map_pair(a, b, pair, seed, request.all_pairs, result)
-                                   : geometry_pair(a, b, seed, request.all_pairs, result);
+                                   : geometry_pair(a, b, pair, seed, request.all_pairs, result);
     if (!w) continue;
     if (pair.flipped) std::swap(w->p_FA, w->p_FB);
     PairDistance out;
@@ -192,8 +202,9 @@ void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
   }
 }
 
-std::optional<Witness> FclWorld::geometry_pair(const Body& a, const Body& b, double seed,
-                                               bool all_pairs, DistanceResult& result) {
+std::optional<Witness> FclWorld::geometry_pair(const Body& a, const Body& b, PairState& pair,
+                                               double seed, bool all_pairs,
+                                               DistanceResult& result) {
   if (!all_pairs && (a.centre_W - b.centre_W).norm() - a.bounding_radius - b.bounding_radius >= seed) {
     ++result.culled_pairs;
     return std::nullopt;
@@ -206,10 +217,33 @@ std::optional<Witness> FclWorld::geometry_pair(const Body& a, const Body& b, dou
   }
   ++result.narrow_phase_queries;
   if (a.geometry.proxy_is_exact && b.geometry.proxy_is_exact) return bound;
-  const bool any_mesh = a.geometry.mesh != nullptr || b.geometry.mesh != nullptr;
-  return geometry_detail::fcl_distance(*a.geometry.fcl_geometry, a.X_WG, *b.geometry.fcl_geometry,
-                                       b.X_WG, all_pairs ? std::numeric_limits<double>::infinity() : seed,
-                                       !any_mesh);
+  return coherent_fcl_distance(a, b, pair, all_pairs ? std::numeric_limits<double>::infinity() : seed);
+}
+
+std::optional<Witness> FclWorld::coherent_fcl_distance(const Body& a, const Body& b,
+                                                       PairState& pair, double seed) {
+  std::optional<Witness> previous;
+  if (pair.has_witness) {
+    const Eigen::Vector3d p_WA = a.X_WG * pair.p_GA, p_WB = b.X_WG * pair.p_GB;
+    const double upper = (p_WB - p_WA).norm();
+    if (upper < seed) {
+      previous = Witness{upper, p_WA, p_WB};
+      seed = upper * (1.0 + 1e-12) + 1e-12;  // FCL then finds the true distance <= upper
+    }
+  }
+  const bool a_mesh = a.geometry.mesh != nullptr, b_mesh = b.geometry.mesh != nullptr;
+  // A box against a mesh goes as a 12-triangle mesh (see BodyGeometry::fcl_as_mesh).
+  const auto& ga = b_mesh && a.geometry.fcl_as_mesh ? a.geometry.fcl_as_mesh : a.geometry.fcl_geometry;
+  const auto& gb = a_mesh && b.geometry.fcl_as_mesh ? b.geometry.fcl_as_mesh : b.geometry.fcl_geometry;
+  std::optional<Witness> w =
+      geometry_detail::fcl_distance(*ga, a.X_WG, *gb, b.X_WG, seed, !a_mesh && !b_mesh);
+  if (!w) w = previous;  // rounding at the seed: the previous pair is (within 1e-12) the answer
+  pair.has_witness = w && w->distance > 0.0;
+  if (pair.has_witness) {
+    pair.p_GA = a.X_WG.inverse() * w->p_FA;
+    pair.p_GB = b.X_WG.inverse() * w->p_FB;
+  }
+  return w;
 }
 
 std::optional<Witness> FclWorld::map_pair(const Body& a, const Body& map, PairState& pair,

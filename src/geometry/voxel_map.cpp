@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <mutex>
 
@@ -132,34 +133,62 @@ std::optional<Witness> VoxelMap::nearest(const SweptPrimitive& proxy_M, double s
   constexpr double kCacheMargin = 0.25;  // m of slack around the query box
   Eigen::AlignedBox3d query = bounds(proxy_M);
   query = Eigen::AlignedBox3d(query.min().array() - seed_m, query.max().array() + seed_m);
-  if (cache.region_M.isEmpty() || !cache.region_M.contains(query)) {
+  // Refill when the body left the cached region, or when the region is far larger than needed
+  // (after an all_pairs search with a large radius).
+  const bool oversized = !cache.region_M.isEmpty() &&
+                         (cache.region_M.sizes() - query.sizes()).maxCoeff() > 4.0 * kCacheMargin;
+  if (cache.region_M.isEmpty() || !cache.region_M.contains(query) || oversized) {
     cache.region_M = Eigen::AlignedBox3d(query.min().array() - kCacheMargin,
                                          query.max().array() + kCacheMargin);
     fill_candidates(cache.region_M, cache.candidates);
     ++cache.refills;
   }
-  // Cheap lower bound per cube: distance from its centre to the proxy minus its half diagonal.
+  // Pass 1: a cheap lower bound per cube, the larger of (distance from the cube centre to the
+  // proxy core minus both radii) and (the gap between the proxy's and the cube's bounding boxes).
+  const Eigen::AlignedBox3d proxy_box = bounds(proxy_M);
   const bool box_core = proxy_M.core == SweptPrimitive::Core::kBox;
+  const std::size_t n = cache.candidates.size();
+  cache.lower_bounds.resize(n);
+  std::size_t first = n;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int i = cache.candidates[k];
+    const Eigen::Vector3d& c = voxels_.centres_M[i];
+    const double h = 0.5 * voxels_.sizes_m[i];
+    const Eigen::Array3d gap =
+        ((proxy_box.min().array() - c.array() - h).max(c.array() - h - proxy_box.max().array()))
+            .max(0.0);
+    double& bound = cache.lower_bounds[k];
+    const double gap_squared = gap.matrix().squaredNorm();
+    if (gap_squared >= seed_m * seed_m) {  // most of the cached region: outside the query box
+      bound = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    const double centre_distance =
+        box_core ? point_box_distance(c, proxy_M.box).distance
+                 : segment_segment_distance(proxy_M.p0_F, proxy_M.p1_F, c, c).distance;
+    bound = std::max(centre_distance - proxy_M.radius - std::sqrt(3.0) * h, std::sqrt(gap_squared));
+    if (first == n || cache.lower_bounds[k] < cache.lower_bounds[first]) first = k;
+  }
+  // Pass 2: exact distances, the most promising cube first so that the rest prune well.
   double best = seed_m;
   std::optional<Witness> found;
   SweptPrimitive cube;
   cube.core = SweptPrimitive::Core::kBox;
-  for (int i : cache.candidates) {
-    const Eigen::Vector3d& c = voxels_.centres_M[i];
-    const double h = 0.5 * voxels_.sizes_m[i];
-    const double centre_distance =
-        box_core ? point_box_distance(c, proxy_M.box).distance
-                 : segment_segment_distance(proxy_M.p0_F, proxy_M.p1_F, c, c).distance;
-    if (centre_distance - proxy_M.radius - std::sqrt(3.0) * h >= best) continue;
-    cube.box.X_FB.translation() = c;
-    cube.box.half.setConstant(h);
+  const auto try_cube = [&](std::size_t k) {
+    if (cache.lower_bounds[k] >= best) return;
+    const int i = cache.candidates[k];
+    cube.box.X_FB.translation() = voxels_.centres_M[i];
+    cube.box.half.setConstant(0.5 * voxels_.sizes_m[i]);
+    if (box_core && box_box_separation(proxy_M.box, cube.box) >= best) return;
     const Witness w = swept_distance(proxy_M, cube);
     if (w.distance < best) {
       best = w.distance;
       found = w;
-      if (best <= 0.0) break;
     }
-  }
+  };
+  if (first < n) try_cube(first);
+  for (std::size_t k = 0; k < n && best > 0.0; ++k)
+    if (k != first) try_cube(k);
   return found;
 }
 

@@ -23,6 +23,7 @@ namespace tandem::geometry_detail {
 struct VoxelQueryCache {
   Eigen::AlignedBox3d region_M;  ///< empty until the first query
   std::vector<int> candidates;   ///< indices of the voxels whose cube meets region_M
+  std::vector<double> lower_bounds;  ///< scratch: per candidate, a lower bound of its distance
   long refills = 0;
 };
 

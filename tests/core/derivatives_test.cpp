@@ -147,8 +147,8 @@ TEST(Derivatives, KinematicTaylorMatchesDifferences) {
       gen::evaluate_robot_taylor(robot, qm.data(), s.qd.data(), m);
       const Eigen::Vector3d J_fd = (p.pose() - m.pose()) / (2 * kStep1);
       EXPECT_LT((t.J.v.col(j) - J_fd).norm(), kTol1) << "J column " << j;     // closed form vs f
-      EXPECT_LT((t.f.e[j] - t.J.v.col(j)).norm(), 1e-12) << "AD vs closed form " << j;
-      EXPECT_LT((t.A.e[j] - (p.A.v - m.A.v) / (2 * kStep1)).norm(), kTol1) << "dA/dq " << j;
+      EXPECT_LT((t.f.e(j) - t.J.v.col(j)).norm(), 1e-12) << "AD vs closed form " << j;
+      EXPECT_LT((t.A.e(j) - (p.A.v - m.A.v) / (2 * kStep1)).norm(), kTol1) << "dA/dq " << j;
     }
     const Eigen::VectorXd qp = s.q + kStep2 * s.qd, qm = s.q - kStep2 * s.qd;
     gen::evaluate_robot_taylor(robot, qp.data(), s.qd.data(), p);

@@ -115,6 +115,10 @@ void expect_overlap(const SweptPrimitive& a, const SweptPrimitive& b) {
   EXPECT_LT(dresult.min_distance, 1e-6) << "closed form says overlap, FCL says apart";
 }
 
+const char* core_name(Core c) {
+  return c == Core::kPoint ? "point" : c == Core::kSegment ? "segment" : "box";
+}
+
 class SweptPairs : public ::testing::TestWithParam<std::pair<Core, Core>> {};
 
 TEST_P(SweptPairs, ExactByCertificateAndOrderIndependent) {
@@ -149,7 +153,10 @@ INSTANTIATE_TEST_SUITE_P(
     AllCores, SweptPairs,
     ::testing::Values(std::pair{Core::kPoint, Core::kPoint}, std::pair{Core::kPoint, Core::kSegment},
                       std::pair{Core::kSegment, Core::kSegment}, std::pair{Core::kPoint, Core::kBox},
-                      std::pair{Core::kSegment, Core::kBox}, std::pair{Core::kBox, Core::kBox}));
+                      std::pair{Core::kSegment, Core::kBox}, std::pair{Core::kBox, Core::kBox}),
+    [](const auto& info) {
+      return std::string(core_name(info.param.first)) + "_" + core_name(info.param.second);
+    });
 
 TEST(BoxBox, FaceParallelBoxesOverFloor) {
   // A platform-like box 2 cm above a floor slab, both axis-aligned and offset: the fcl#508 case

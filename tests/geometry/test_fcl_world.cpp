@@ -6,6 +6,7 @@
 #include <tandem/geometry/fcl_world.hpp>
 
 #include <cstdio>
+#include <ostream>
 
 #include "geometry/scene_builder.hpp"
 
@@ -46,6 +47,9 @@ std::vector<PairCase> cases() {
       {"capsule-mesh", capsule(0.05, 0.4), husky, 0.8, 5e-5, 1e-2},
   };
 }
+
+// gtest prints parameters in test names and failures: the case name, not its bytes.
+void PrintTo(const PairCase& c, std::ostream* os) { *os << c.name; }
 
 const PairDistance* find_pair(const DistanceResult& r, const BodyId& a, const BodyId& b) {
   for (const auto& p : r.pairs)

@@ -9,6 +9,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <cstdio>
+#include <ostream>
 #include <limits>
 #include <memory>
 #include <tuple>
@@ -205,6 +206,8 @@ struct MapWitnessCase {
   double tolerance;  // m; see the test comment
   double lift = 0.0;  // > 0: ground-robot poses above the map (pose_above_map), else free poses
 };
+
+void PrintTo(const MapWitnessCase& c, std::ostream* os) { *os << c.name; }
 
 class MapWitness : public ::testing::TestWithParam<MapWitnessCase> {};
 

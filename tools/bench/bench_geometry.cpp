@@ -89,10 +89,21 @@ void run_pairs(benchmark::State& state, CollisionWorld& world, const std::vector
   state.counters["culled"] = static_cast<double>(culled) / static_cast<double>(pairs);
 }
 
+// B gliding past A at 0.05 m, 0.5 mm per call (an integrator's step): temporal coherence.
+std::vector<BodyPoses> gliding_poses(double half_extent_sum) {
+  std::vector<BodyPoses> out;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Isometry3d b = Eigen::Translation3d(half_extent_sum + 0.05, -0.1 + 0.0005 * i, 0.0) *
+                                Eigen::AngleAxisd(0.001 * i, Eigen::Vector3d::UnitZ());
+    out.push_back(poses(Eigen::Isometry3d::Identity(), b));
+  }
+  return out;
+}
+
 void geometry_pair(benchmark::State& state, const GeometrySpec& a, const GeometrySpec& b,
-                   double half_extent_sum) {
+                   double half_extent_sum, bool gliding = false) {
   auto world = make_fcl_world(two_platforms(a, b), {{platform(0), platform(1)}});
-  run_pairs(state, *world, near_poses(half_extent_sum));
+  run_pairs(state, *world, gliding ? gliding_poses(half_extent_sum) : near_poses(half_extent_sum));
 }
 
 void BM_Culled(benchmark::State& state) {
@@ -112,11 +123,18 @@ void BM_NearMeshBox(benchmark::State& s) {
 void BM_NearMeshMesh(benchmark::State& s) {
   geometry_pair(s, mesh("meshes/husky/base_link.stl"), mesh("meshes/pmb2/base_collision.stl"), 0.67);
 }
+void BM_GlidingMeshBox(benchmark::State& s) {
+  geometry_pair(s, mesh("meshes/pmb2/base_collision.stl"), kBox, 0.55, true);
+}
+void BM_GlidingMeshMesh(benchmark::State& s) {
+  geometry_pair(s, mesh("meshes/husky/base_link.stl"), mesh("meshes/pmb2/base_collision.stl"), 0.67,
+                true);
+}
 
 // A platform gliding over the corridor floor of geb079 (1 mm per call: the local voxel cache is
 // reused), or jumping to random floor spots (cache refilled every call).
 void map_pair(benchmark::State& state, const GeometrySpec& body, FclWorldOptions::MapQuery query,
-              bool jumping) {
+              bool jumping, double lift) {
   const SceneModel scene = two_platforms(body, body);
   auto world = make_fcl_world(scene, {{platform(0), map_body()}}, {query});
   const OccupiedVoxels v = load_occupied_voxels(scene.obstacles[0]);
@@ -125,10 +143,14 @@ void map_pair(benchmark::State& state, const GeometrySpec& body, FclWorldOptions
   std::uniform_int_distribution<std::size_t> pick(0, v.centres_M.size() - 1);
   DistanceRequest request;
   DistanceResult result;
-  while (all.size() < 64) {
+  for (int attempt = 0; all.size() < 64; ++attempt) {
+    if (attempt > 100000) {
+      state.SkipWithError("no pose within the activation distance");
+      return;
+    }
     // Find spots where the body is within the activation distance but not in contact.
     const Eigen::Vector3d c = v.centres_M[pick(rng)];
-    Eigen::Isometry3d X(Eigen::Translation3d(c + Eigen::Vector3d(0, 0, 0.17)));
+    Eigen::Isometry3d X(Eigen::Translation3d(c + Eigen::Vector3d(0, 0, lift)));
     const BodyPoses p = poses(X, X);
     world->distances(p, request, result);
     if (result.pairs.empty() || result.pairs[0].distance_m <= 0.0) continue;
@@ -144,19 +166,19 @@ void map_pair(benchmark::State& state, const GeometrySpec& body, FclWorldOptions
   run_pairs(state, *world, all);
 }
 void BM_MapProxyMeshGliding(benchmark::State& s) {
-  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions::MapQuery::kConvexProxy, false);
+  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions::MapQuery::kConvexProxy, false, 0.17);
 }
 void BM_MapProxyMeshJumping(benchmark::State& s) {
-  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions::MapQuery::kConvexProxy, true);
+  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions::MapQuery::kConvexProxy, true, 0.17);
 }
 void BM_MapProxyCapsuleJumping(benchmark::State& s) {
-  map_pair(s, kCapsule, FclWorldOptions::MapQuery::kConvexProxy, true);
+  map_pair(s, kCapsule, FclWorldOptions::MapQuery::kConvexProxy, true, 0.35);
 }
 void BM_MapExactMeshJumping(benchmark::State& s) {
-  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions::MapQuery::kExactOctree, true);
+  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions::MapQuery::kExactOctree, true, 0.17);
 }
 void BM_MapExactCapsuleJumping(benchmark::State& s) {
-  map_pair(s, kCapsule, FclWorldOptions::MapQuery::kExactOctree, true);
+  map_pair(s, kCapsule, FclWorldOptions::MapQuery::kExactOctree, true, 0.35);
 }
 
 BENCHMARK(BM_Culled);
@@ -165,6 +187,8 @@ BENCHMARK(BM_NearCapsuleBox);
 BENCHMARK(BM_NearCylinderBox);
 BENCHMARK(BM_NearMeshBox);
 BENCHMARK(BM_NearMeshMesh);
+BENCHMARK(BM_GlidingMeshBox);
+BENCHMARK(BM_GlidingMeshMesh);
 BENCHMARK(BM_MapProxyMeshGliding);
 BENCHMARK(BM_MapProxyMeshJumping);
 BENCHMARK(BM_MapProxyCapsuleJumping);

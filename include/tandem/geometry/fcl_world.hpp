@@ -6,22 +6,32 @@
 /// 1. Cull: each body's geometry is enclosed in a convex proxy (the primitive itself for
 ///    spheres, capsules and boxes; an oriented bounding box for meshes and cylinders). The exact
 ///    proxy-proxy distance is a lower bound of the true distance; a pair whose bound is at least
-///    the activation distance is culled (unless all_pairs).
+///    the activation distance is culled (unless all_pairs). A map pair counts as culled when no
+///    voxel comes within the activation distance (the voxels' bounds dismissed them all).
 /// 2. Narrow phase, geometry pairs:
 ///    - sphere/capsule/box pairs: closed form (exact to ~1e-12 m; FCL's GJK is not used, it is
 ///      off by up to centimetres for face-parallel boxes and capsule-box pairs);
 ///    - pairs with a mesh or a cylinder: FCL, seeded with `min_distance = activation distance`
-///      (unbounded for all_pairs), nearest points assigned through result.o1/o2; pairs without a
-///      mesh take the smaller answer of the libccd and the independent GJK solvers.
+///      (unbounded for all_pairs), nearest points assigned through result.o1/o2. A box against
+///      a mesh goes as a 12-triangle mesh (FCL's exact, pruned triangle-triangle path); pairs
+///      without a mesh take the smaller answer of the libccd and the independent GJK solvers.
+///      Temporal coherence: the last witness points of the pair, kept in the geometry frames,
+///      bound the new distance from above and tighten the seed (the answer is unchanged).
+///    Accuracy (tests/geometry/test_fcl_world.cpp): closed forms, mesh-mesh and mesh-box within
+///    1e-9 m; GJK pairs (cylinders, sphere/capsule against meshes) within 5e-5 m.
 /// 3. Narrow phase, map pairs (MapQuery::kConvexProxy, the default): the body's proxy against
 ///    the occupied voxels (cubes) near it, in closed form, with a local voxel cache per pair
 ///    that is refilled only when the body leaves it. Accuracy: exact for sphere/capsule/box
 ///    bodies (FCL too treats occupied leaves as cubes); for mesh and cylinder bodies the answer
 ///    is the distance of the bounding box, hence never larger than the true distance
 ///    (conservative), and smaller by at most the gap between the box and the mesh in the
-///    direction of the nearest voxel (for a box-like chassis near a floor: ~0; for a round
-///    cylinder whose nearest voxel is diagonal: up to (sqrt 2 - 1) r). MapQuery::kExactOctree
-///    runs FCL's octree traversal on the true geometry instead (seeded; 10-100x slower on meshes).
+///    direction of the nearest voxel (measured on geb079: <= 1 mm for the 2x4 beam, <= 5 cm for
+///    the Husky chassis; for a round base whose nearest voxel is diagonal up to (sqrt 2 - 1) r).
+///    p_WA then lies on the box, not on the mesh: still a point fixed in the body, as the
+///    witness-point derivative model needs, and consistent with the reported distance.
+///    Cost: ~12 us per body-map pair when the body moves a little per call, ~30 us when it jumps.
+///    MapQuery::kExactOctree runs FCL's octree traversal on the true geometry instead (seeded at
+///    the activation distance; 3.6 ms per mesh-map pair, 300x slower).
 ///    all_pairs for a map pair searches within growing radii (all_pairs_map_seeds_m); if no
 ///    voxel lies within the largest, the pair is reported with distance = that radius (a lower
 ///    bound), p_WA = p_WB = a point of body A and nhat_AB_W = 0.

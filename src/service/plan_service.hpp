@@ -1,0 +1,102 @@
+#pragma once
+// The plan service without HTTP: a table of jobs, a bounded queue, a pool of worker threads that
+// run tandem::plan(), and the finished results, of which the most recently used are kept.
+// Thread-safe; every public function may be called from any thread.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/plan.hpp>
+
+#include "service/plan_request.hpp"
+
+namespace tandem::service {
+
+enum class JobState { kQueued, kRunning, kDone, kFailed, kCancelled };
+const char* state_name(JobState state);
+
+/// What a finished plan leaves behind (immutable once published).
+struct JobOutcome {
+  std::shared_ptr<const SceneModel> scene;
+  PlanResult result;
+  std::optional<ClearanceReport> clearance;  ///< when the scene has a collision world
+};
+
+/// A consistent copy of one job's state, taken under the lock.
+struct JobSnapshot {
+  std::string id;
+  JobState state = JobState::kQueued;
+  std::shared_ptr<const SceneModel> scene;
+  double progress_t_s = 0.0;              ///< motion time reached so far
+  double goal_distance_m = 0.0;           ///< ||f_1 - p_f|| at progress_t_s (NaN before the first step)
+  bool cancel_requested = false;
+  double queued_s = 0.0, running_s = 0.0; ///< wall-clock time spent waiting, running
+  std::string error_code, error_message;  ///< for kFailed
+  std::shared_ptr<const JobOutcome> outcome;  ///< for kDone
+};
+
+struct PlanServiceLimits {
+  int workers = 2;
+  int max_queue = 32;
+  int max_results = 64;
+  double max_plan_time_s = 60.0;
+};
+
+class PlanService {
+ public:
+  explicit PlanService(const PlanServiceLimits& limits);
+  ~PlanService();
+  PlanService(const PlanService&) = delete;
+  PlanService& operator=(const PlanService&) = delete;
+
+  /// Queues a plan; returns its id. @throws RequestError 429 when the queue is full, 503 when stopping.
+  std::string submit(PlanRequest request);
+  /// The job `id` (and marks its result as recently used); nullopt when unknown or dropped.
+  std::optional<JobSnapshot> find(const std::string& id);
+  /// Cancels a queued job at once, or asks a running one to stop (it ends as kCancelled).
+  /// @throws RequestError 404 for an unknown id, 409 for a finished job.
+  JobSnapshot cancel(const std::string& id);
+
+  struct Counts {
+    int queued = 0, running = 0, finished = 0;
+  };
+  Counts counts() const;
+  /// Cancels everything and joins the workers. Idempotent.
+  void stop();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  struct Job;
+
+  void worker_loop();
+  void run(Job& job);
+  void finish_locked(const std::shared_ptr<Job>& job, JobState state);
+  void touch_locked(Job& job);
+  JobSnapshot snapshot_locked(const Job& job) const;
+  std::string new_id_locked();
+
+  const PlanServiceLimits limits_;
+  mutable std::mutex mutex_;
+  std::condition_variable work_available_;
+  std::unordered_map<std::string, std::shared_ptr<Job>> jobs_;
+  std::deque<std::shared_ptr<Job>> queue_;
+  std::list<std::string> finished_;  ///< most recently used first
+  int running_ = 0;
+  bool stopping_ = false;
+  std::mt19937_64 id_generator_;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace tandem::service

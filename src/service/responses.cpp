@@ -1,0 +1,111 @@
+#include "service/responses.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include <tandem/io/outputs.hpp>
+
+namespace tandem::service {
+namespace {
+
+using nlohmann::json;
+
+json number_or_null(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+
+json plan_json(const JobOutcome& outcome) {
+  const PlanResult& r = outcome.result;
+  json plan = {{"status", status_name(r.status)},
+               {"message", r.message},
+               {"converged", r.converged},
+               {"limits_satisfied", r.limits_satisfied},
+               {"final_time_s", r.final_time_s},
+               {"samples", r.samples.size()},
+               {"compute_time_s", r.compute_time_s}};
+  if (outcome.clearance) {
+    plan["min_clearance_m"] = number_or_null(outcome.clearance->min_clearance_m);
+    plan["clearance_violations"] = outcome.clearance->violations();
+  }
+  return plan;
+}
+
+json links_json(const JobSnapshot& job) {
+  const std::string self = "/v1/plans/" + job.id;
+  json links = {{"self", self}};
+  if (job.state != JobState::kDone) return links;
+  links["trajectory"] = self + "/trajectory";
+  links["summary"] = self + "/summary";
+  if (job.outcome->clearance) links["clearance"] = self + "/clearance";
+  return links;
+}
+
+}  // namespace
+
+std::string error_body(const std::string& code, const std::string& message) {
+  return json{{"error", {{"code", code}, {"message", message}}}}.dump() + "\n";
+}
+
+std::string status_json(const JobSnapshot& job) {
+  const SceneModel& scene = *job.scene;
+  json j = {{"id", job.id},
+            {"state", state_name(job.state)},
+            {"scene", scene.name},
+            {"method", scene.generator.method == Method::kLeaderFollower ? "leader-follower" : "centralized"},
+            {"cancel_requested", job.cancel_requested},
+            {"queued_s", job.queued_s},
+            {"running_s", job.running_s},
+            {"progress", {{"t_s", job.progress_t_s},
+                          {"time_limit_s", scene.generator.time_limit_s},
+                          {"goal_distance_m", number_or_null(job.goal_distance_m)}}}};
+  if (job.state == JobState::kDone) j["plan"] = plan_json(*job.outcome);
+  if (job.state == JobState::kFailed) j["error"] = {{"code", job.error_code}, {"message", job.error_message}};
+  j["links"] = links_json(job);
+  return j.dump(2) + "\n";
+}
+
+std::vector<double> trajectory_row(const SceneModel& scene, const TrajectorySample& s) {
+  std::vector<double> row = {s.t};
+  int offset = 0, offset_u = 0;
+  for (int i = 0; i < scene.robot_count(); ++i) {
+    const RobotModel& robot = scene.robots[i];
+    const int n = robot.coordinate_count(), nu = robot.control_count();
+    for (const Eigen::VectorXd* v : {&s.q, &s.qd, &s.qdd})
+      for (int k = 0; k < n; ++k) row.push_back((*v)[offset + k]);
+    for (int k = 0; k < nu; ++k) row.push_back(s.u[offset_u + k]);
+    row.push_back(s.w[i]);
+    offset += n;
+    offset_u += nu;
+  }
+  for (double v : {s.w_total, s.object_pose[0], s.object_pose[1], s.object_pose[2]}) row.push_back(v);
+  return row;
+}
+
+std::string trajectory_csv(const SceneModel& scene, const PlanResult& result) {
+  std::ostringstream out;
+  out << std::setprecision(12);  // as write_trajectory_csv
+  const std::vector<std::string> columns = trajectory_columns(scene);
+  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c];
+  out << '\n';
+  for (const TrajectorySample& s : result.samples) {
+    const std::vector<double> row = trajectory_row(scene, s);
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) out << ',';
+      out << row[c];
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string trajectory_json(const SceneModel& scene, const PlanResult& result) {
+  json rows = json::array();
+  for (const TrajectorySample& s : result.samples) {
+    json row = json::array();
+    for (double v : trajectory_row(scene, s)) row.push_back(number_or_null(v));
+    rows.push_back(std::move(row));
+  }
+  return json{{"columns", trajectory_columns(scene)}, {"rows", std::move(rows)}}.dump() + "\n";
+}
+
+}  // namespace tandem::service

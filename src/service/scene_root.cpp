@@ -1,0 +1,140 @@
+#include "service/scene_root.hpp"
+
+#include <algorithm>
+#include <yaml-cpp/yaml.h>
+
+#include "service/request_error.hpp"
+#include <tandem/core/error.hpp>
+
+namespace tandem::service {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::size_t kMaxNameLength = 200;
+constexpr std::size_t kMaxListedScenes = 1000;
+constexpr long kMaxYamlNodes = 100000;  // counting alias expansions: no "billion laughs"
+
+bool has_dot_dot(const fs::path& p) {
+  return std::any_of(p.begin(), p.end(), [](const fs::path& part) { return part == ".."; });
+}
+
+bool is_name_character(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '/';
+}
+
+RequestError outside_root(const std::string& what, const std::string& why) {
+  return RequestError(403, "path_outside_scene_root", what + ": " + why + " (files are read only under the scene root)");
+}
+
+/// Rejects an absolute or `..` path written in a scene (`where` names the key path).
+void check_written_path(const std::string& where, const std::string& text) {
+  const fs::path written(text);
+  if (written.is_absolute()) throw outside_root(where, "'" + text + "' is an absolute path");
+  if (has_dot_dot(written)) throw outside_root(where, "'" + text + "' contains '..'");
+}
+
+void check_file_keys_in(const YAML::Node& node, const std::string& path, long& budget) {
+  if (--budget < 0)
+    throw RequestError(400, "invalid_scene", "more than " + std::to_string(kMaxYamlNodes) + " YAML nodes (aliases counted as expanded)");
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) check_file_keys_in(node[i], path + "[" + std::to_string(i) + "]", budget);
+  } else if (node.IsMap()) {
+    for (const auto& entry : node) {
+      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "?";
+      const std::string child = path.empty() ? key : path + "." + key;
+      if (key == "file" && entry.second.IsScalar()) check_written_path(child, entry.second.Scalar());
+      check_file_keys_in(entry.second, child, budget);
+    }
+  }
+}
+
+}  // namespace
+
+SceneRoot::SceneRoot(const std::string& dir) {
+  std::error_code ec;
+  throw_unless(fs::is_directory(dir, ec), "--scene-root: expected an existing folder, got '" + dir + "'");
+  root_ = fs::canonical(dir, ec);
+  throw_unless(!ec, "--scene-root: cannot resolve '" + dir + "': " + ec.message());
+}
+
+bool SceneRoot::contains(const fs::path& file) const {
+  std::error_code ec;
+  const fs::path resolved = fs::weakly_canonical(root_ / file, ec);  // absolute `file` replaces root_
+  if (ec) return false;
+  const auto [root_end, ignored] = std::mismatch(root_.begin(), root_.end(), resolved.begin(), resolved.end());
+  return root_end == root_.end();
+}
+
+fs::path SceneRoot::scene_file(const std::string& name) const {
+  const std::string where = "scene '" + name + "'";
+  if (name.empty()) throw RequestError(400, "invalid_scene_name", "scene: expected a scene name, got an empty string");
+  check_written_path(where, name);
+  if (name.size() > kMaxNameLength || !std::all_of(name.begin(), name.end(), is_name_character)) {
+    throw RequestError(400, "invalid_scene_name",
+                       where + ": expected at most 200 letters, digits, '_', '-', '.' and '/'");
+  }
+  fs::path file(name);
+  if (file.extension() != ".yaml" && file.extension() != ".yml") file += ".yaml";
+  if (!contains(file)) throw outside_root(where, "resolves to a file outside the scene root");
+  std::error_code ec;
+  if (!fs::is_regular_file(root_ / file, ec)) {
+    throw RequestError(404, "scene_not_found", where + ": no such scene under the scene root (see GET /v1/scenes)");
+  }
+  return fs::weakly_canonical(root_ / file);
+}
+
+void SceneRoot::check_file_keys(const std::string& yaml_text, const std::string& source_name) const {
+  YAML::Node document;
+  try {
+    document = YAML::Load(yaml_text);
+  } catch (const YAML::Exception&) {
+    return;  // the scene parser reports malformed YAML with its position
+  }
+  try {
+    long budget = kMaxYamlNodes;
+    check_file_keys_in(document, "", budget);
+  } catch (const RequestError& e) {
+    throw RequestError(e.status(), e.code(), source_name + ": " + e.what());
+  }
+}
+
+void SceneRoot::check_scene_files(const SceneModel& scene) const {
+  const auto check = [&](const std::string& where, const std::string& file) {
+    if (!file.empty() && !contains(file))
+      throw outside_root(scene.source_file + ": " + where, "'" + file + "' resolves outside the scene root");
+  };
+  for (std::size_t i = 0; i < scene.robots.size(); ++i) {
+    const RobotModel& robot = scene.robots[i];
+    const std::string r = "robots[" + std::to_string(i) + "]";
+    check(r + ".platform.geometry.mesh.file", robot.platform.geometry.mesh_file);
+    for (std::size_t k = 0; k < robot.arm.links.size(); ++k)
+      check(r + ".arm.links[" + std::to_string(k) + "].geometry.mesh.file", robot.arm.links[k].geometry.mesh_file);
+  }
+  check("object.geometry.mesh.file", scene.object.geometry.mesh_file);
+  for (std::size_t j = 0; j < scene.obstacles.size(); ++j) {
+    const ObstacleSpec& o = scene.obstacles[j];
+    const std::string where = "obstacles[" + std::to_string(j) + "] (" + o.name + ")";
+    check(where + ".mesh.file", o.geometry.mesh_file);
+    check(where + ".octomap.file", o.octomap_file);
+  }
+}
+
+std::vector<std::string> SceneRoot::scene_names() const {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(root_, fs::directory_options::skip_permission_denied, ec), end;
+       !ec && it != end && names.size() < kMaxListedScenes; it.increment(ec)) {
+    const fs::path& file = it->path();
+    if (file.extension() != ".yaml" && file.extension() != ".yml") continue;
+    std::error_code type_error;
+    if (!fs::is_regular_file(file, type_error) || !contains(file)) continue;
+    fs::path name = file.lexically_relative(root_);
+    if (name.extension() == ".yaml") name.replace_extension();
+    names.push_back(name.generic_string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace tandem::service
