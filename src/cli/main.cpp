@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "cli/commands.hpp"
+#include "cli/serve_command.hpp"
 #include "cli/report_command.hpp"
 #include <tandem/core/error.hpp>
 
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
   tandem::cli::add_plan_command(app, plan);
   tandem::cli::ClearanceCommand clearance;
   tandem::cli::add_clearance_command(app, clearance);
+  tandem::cli::ServeOptions serve;
+  tandem::cli::add_serve_command(app, serve);
   tandem::cli::ReportCommand report;
   tandem::cli::add_report_command(app, report);
   try {
@@ -30,6 +33,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("plan")) return tandem::cli::run_plan(plan);
     if (app.got_subcommand("clearance")) return tandem::cli::run_clearance(clearance);
+    if (app.got_subcommand("serve")) return tandem::cli::run_serve(serve);
     if (app.got_subcommand("report")) return tandem::cli::run_report(report);
   } catch (const tandem::Error& e) {
     std::cerr << "tandem: error: " << e.what() << "\n";
