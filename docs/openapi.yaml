@@ -132,9 +132,15 @@ paths:
     parameters:
       - {$ref: "#/components/parameters/PlanId"}
     get:
-      summary: HTML report (not available yet)
+      summary: HTML report of a finished plan (the page `tandem report` writes)
       responses:
-        "501": {$ref: "#/components/responses/Error"}
+        "200":
+          description: report.html, self-contained
+          content:
+            text/html:
+              schema: {type: string}
+        "404": {$ref: "#/components/responses/Error"}
+        "409": {$ref: "#/components/responses/Error"}
 components:
   parameters:
     PlanId:
@@ -168,7 +174,7 @@ components:
               enum: [invalid_json, invalid_request, invalid_scene_name, invalid_scene, invalid_override,
                      invalid_format, path_outside_scene_root, scene_not_found, plan_not_found, no_clearance,
                      not_found, plan_not_done, plan_finished, payload_too_large, unsupported_media_type,
-                     queue_full, not_implemented, shutting_down, internal_error]
+                     queue_full, shutting_down, internal_error]
             message:
               type: string
               example: "scene_yaml: generator.gains.lambda_L: expected a positive number, got -1.0"

@@ -18,7 +18,7 @@ foreach(dir ${TANDEM_TEST_DIRS})
         TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         TANDEM_CLI_PATH="$<TARGET_FILE:tandem_cli>")
       add_dependencies(test_${module} tandem_cli)
-      gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      gtest_discover_tests(test_${module} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
     endif()
   endif()
 endforeach()

@@ -56,7 +56,13 @@ void check_good_plan(httplib::Client& c, const std::string& body, const Expected
   const Reply trajectory = get(c, "/v1/plans/" + id + "/trajectory");
   ASSERT_EQ(trajectory.status, 200);
   EXPECT_EQ(trajectory.parsed()["rows"].get<std::vector<std::vector<double>>>(), expected.rows);
-  if (also_csv) EXPECT_EQ(get(c, "/v1/plans/" + id + "/trajectory?format=csv").body, expected.csv);
+  if (also_csv) {
+    EXPECT_EQ(get(c, "/v1/plans/" + id + "/trajectory?format=csv").body, expected.csv);
+    const Reply report = get(c, "/v1/plans/" + id + "/report");  // the same page as `tandem report`
+    ASSERT_EQ(report.status, 200) << report.body.substr(0, 300);
+    for (const char* figure : {"fig-motion", "fig-joints", "fig-torques", "fig-manipulability", "fig-clearance", "fig-playback"})
+      EXPECT_NE(report.body.find(std::string("id=\"") + figure + "\""), std::string::npos) << figure;
+  }
   const Reply clearance = get(c, "/v1/plans/" + id + "/clearance");
   if (expected.min_clearance_m) {
     ASSERT_EQ(clearance.status, 200) << clearance.body;
@@ -120,8 +126,8 @@ void check_cheap(httplib::Client& c, int kind) {
     EXPECT_EQ(get(c, "/healthz").status, 200);
   } else {
     const Reply r = get(c, "/v1/plans/0123456789abcdef/report");
-    EXPECT_EQ(r.status, 501);
-    EXPECT_EQ(error_code(r), "not_implemented");
+    EXPECT_EQ(r.status, 404);
+    EXPECT_EQ(error_code(r), "plan_not_found");
   }
 }
 
