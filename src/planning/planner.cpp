@@ -47,6 +47,30 @@ void check_start(const SceneModel& scene, gen::Generator& generator, const Eigen
   throw_unless(qdd.allFinite(), scene.source_file + ": the generator gives non-finite accelerations at the start");
 }
 
+/// The object must fit at the goal: with the robots still at their start, the object placed at
+/// p_f must keep delta from every static obstacle (its path there is the straight line of the
+/// task rows, so nothing else can bring it elsewhere).
+void check_goal(const SceneModel& scene, CollisionWorld* world, const Eigen::VectorXd& q0) {
+  if (!world) return;
+  BodyPoses poses = gen::compute_body_poses(scene, q0, 0);
+  poses.X_WO.linear() = Eigen::AngleAxisd(scene.task.goal[2], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  poses.X_WO.translation() << scene.task.goal[0], scene.task.goal[1], scene.object.plane_height_m;
+  DistanceRequest request;
+  request.activation_distance_m = scene.collision.delta_m;
+  DistanceResult result;
+  world->distances(poses, request, result);
+  for (const PairDistance& p : result.pairs) {
+    const bool object_static = (p.a.kind == BodyId::Kind::kObject && p.b.is_static()) ||
+                               (p.b.kind == BodyId::Kind::kObject && p.a.is_static());
+    if (!object_static || p.distance_m >= scene.collision.delta_m) continue;
+    std::ostringstream s;
+    s << scene.source_file << ": task.goal: the object at the goal (" << scene.task.goal.transpose() << ") is "
+      << p.distance_m << " m from " << body_name(scene, p.a.is_static() ? p.a : p.b) << ", closer than delta = "
+      << scene.collision.delta_m << " m: the goal cannot be reached";
+    throw Error(s.str());
+  }
+}
+
 /// Describes an expected outcome raised inside the right-hand side.
 PlanStatus classify_failure(const SceneModel& scene, std::exception_ptr error, double t, std::string& message) {
   std::ostringstream s;
@@ -178,6 +202,7 @@ PlanResult plan_once(const SceneModel& scene, const PlanOptions& options) {
   const Eigen::VectorXd q0 = consistent_start(scene, &residual);
   auto generator = gen::make_generator(scene, options.world);
   check_start(scene, *generator, q0);
+  check_goal(scene, options.world, q0);
   Run run(scene, options, *generator);
   run.execute(q0);
   run.result.metrics.initial_closed_chain_residual_m = residual;

@@ -118,3 +118,28 @@ TEST(CollisionPenalty, PenaltiesKeepTheArmAwayFromAnObstacle) {
 
 }  // namespace
 }  // namespace tandem
+
+namespace tandem {
+namespace {
+
+TEST(CollisionPenalty, GoalInsideAnObstacleIsAnInputError) {
+  SceneModel s = scene_with_pillar();
+  s.source_file = "scenes/pillar.yaml";
+  const BodyId object{BodyId::Kind::kObject, -1, -1};
+  // The pillar stands on the goal p_f = (4, 2): the object cannot end there.
+  SphereCollisionWorld world({{object, {{0, 0, 0}}, {0.1}}, {kPillar, {{4.0, 2.0, 0.5}}, {0.2}}}, {{object, kPillar}});
+  PlanOptions o;
+  o.world = &world;
+  try {
+    plan_once(s, o);
+    FAIL() << "no error for a goal inside an obstacle";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("scenes/pillar.yaml: task.goal"), std::string::npos) << m;
+    EXPECT_NE(m.find("obstacle:pillar"), std::string::npos) << m;
+    EXPECT_NE(m.find("cannot be reached"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace tandem

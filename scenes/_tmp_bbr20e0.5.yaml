@@ -1,0 +1,93 @@
+# The paper's task (Pajak 2018, Sec. 7.2, case 1: same robots, start, goal and gains as
+# scenes/paper-case1.yaml) with meshed bodies and a parked Husky beside the leader's route.
+#
+# What it shows: the leader's platform passes the parked robot at about 2 cm without penalties
+# (below delta); with the cubic penalty the leader's two free arm joints bend so that its platform
+# keeps more than delta. See docs/scenes.md for the measured numbers.
+# Dynamics are exactly those of paper-case1 (the meshes are geometry only).
+format: tandem-scene/1
+name: paper-meshes
+
+robots:
+  - name: leader
+    platform:
+      wheel_radius_m: 0.08
+      half_axle_m: 0.2
+      mass_kg: 20
+      com_x_m: 0
+      inertia_zz_kgm2: 20*0.5/12
+      wheel: {mass_kg: 0.2, spin_inertia_kgm2: 0.2*0.08*0.08/2, yaw_inertia_kgm2: 0.2*0.08*0.08/4, viscous_friction_Nms: 0}
+      geometry:                               # PAL PMB2 collision hull (0.50 m round, z[-0.0735, 0.2015] in the file), lifted onto the ground
+        box: {size_m: [0.5, 0.5, 0.275]}
+        origin: {xyz_m: [0, 0, 0.1375]}
+    arm:
+      base_offset_m: 0.3
+      plane_height_m: 0.5
+      links:                                  # capsules of radius 3 cm along each link (FCL capsule axis = z, turned onto x)
+        - {length_m: 0.5, mass_kg: 2.5, com_m: 0.25, inertia_zz_kgm2: 2.5*0.5*0.5/12, limits_rad: [-2*pi/5, 2*pi/5],
+           geometry: {capsule: {radius_m: 0.03, length_m: 0.44}, origin: {xyz_m: [0.25, 0, 0], rpy_rad: [0, pi/2, 0]}}}
+        - {length_m: 0.5, mass_kg: 2, com_m: 0.25, inertia_zz_kgm2: 2*0.5*0.5/12, limits_rad: [-pi/3, pi/3],
+           geometry: {capsule: {radius_m: 0.03, length_m: 0.44}, origin: {xyz_m: [0.25, 0, 0], rpy_rad: [0, pi/2, 0]}}}
+        - {length_m: 0.3, mass_kg: 1, com_m: 0.15, inertia_zz_kgm2: 1*0.3*0.3/12, limits_rad: [-pi/3, pi/3],
+           geometry: {capsule: {radius_m: 0.03, length_m: 0.24}, origin: {xyz_m: [0.15, 0, 0], rpy_rad: [0, pi/2, 0]}}}
+    grasp: {x_m: 1.69/2, y_m: 0, phi_rad: 0}
+    initial: {x_m: 0, y_m: -1, theta_rad: 0, wheels_rad: [0, 0], joints_rad: [0, pi/4, pi/4]}
+
+  - name: follower
+    platform:
+      wheel_radius_m: 0.08
+      half_axle_m: 0.2
+      mass_kg: 20
+      com_x_m: 0
+      inertia_zz_kgm2: 20*0.5/12
+      wheel: {mass_kg: 0.2, spin_inertia_kgm2: 0.2*0.08*0.08/2, yaw_inertia_kgm2: 0.2*0.08*0.08/4, viscous_friction_Nms: 0}
+      geometry:
+        box: {size_m: [0.5, 0.5, 0.275]}
+        origin: {xyz_m: [0, 0, 0.1375]}
+    arm:
+      base_offset_m: 0.3
+      plane_height_m: 0.5
+      links:
+        - {length_m: 0.5, mass_kg: 2.5, com_m: 0.25, inertia_zz_kgm2: 2.5*0.5*0.5/12, limits_rad: [-2*pi/5, 2*pi/5],
+           geometry: {capsule: {radius_m: 0.03, length_m: 0.44}, origin: {xyz_m: [0.25, 0, 0], rpy_rad: [0, pi/2, 0]}}}
+        - {length_m: 0.5, mass_kg: 2, com_m: 0.25, inertia_zz_kgm2: 2*0.5*0.5/12, limits_rad: [-pi/3, pi/3],
+           geometry: {capsule: {radius_m: 0.03, length_m: 0.44}, origin: {xyz_m: [0.25, 0, 0], rpy_rad: [0, pi/2, 0]}}}
+        - {length_m: 0.3, mass_kg: 1, com_m: 0.15, inertia_zz_kgm2: 1*0.3*0.3/12, limits_rad: [-pi/3, pi/3],
+           geometry: {capsule: {radius_m: 0.03, length_m: 0.24}, origin: {xyz_m: [0.15, 0, 0], rpy_rad: [0, pi/2, 0]}}}
+    grasp: {x_m: 1.69/2, y_m: 0, phi_rad: pi}
+    initial: {x_m: 0, y_m: 2, theta_rad: 0, wheels_rad: [0, 0], joints_rad: [0, -pi/4, -pi/4]}
+
+object:
+  name: beam
+  mass_kg: 2
+  inertia_zz_kgm2: 2*1.69*1.69/12
+  plane_height_m: 0.5
+  geometry:                                   # the Gazebo 2x4x48 (1.219 m, inches via <unit>) stretched to 1.69 m along x
+    mesh: {file: ../meshes/objects/2x4x48.dae, scale: [1.69/1.2192, 1, 1]}
+
+obstacles:
+  - name: husky                               # a parked Clearpath Husky chassis (0.81 x 0.57 x 0.22 m), long axis along y
+    box: {size_m: [0.81, 0.57, 0.224]}
+    origin: {xyz_m: [-0.09, 0.3, 0.112], rpy_rad: [0, 0, pi/2]}
+
+collision:
+  enabled: true
+  delta_m: 0.04
+  epsilon_m: 0.5
+  rho_c: 20
+  penalty: cubic
+
+task:
+  start: [1.15, 0.5, pi/2]
+  start_tolerance_m: 0.01
+  goal: [4.0, 2.0, -pi/2]
+
+generator:
+  method: leader-follower
+  gains: {mode: constant, lambda_L: 1.0, lambda_V_ratio: 2.1, lambda_II: 1.0, reading: literal, follower_lambda_L: 1.0}
+  sigma: 0.01
+  rho_m: 0.01
+  manipulability: full
+  free_joints: [1, 2]
+  project_follower_start: true
+  stop: {e_p: 0.01, e_v: 0.01, time_limit_s: 120, wall_time_limit_s: 60}
