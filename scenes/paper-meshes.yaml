@@ -1,10 +1,11 @@
-# The paper's task (Pajak 2018, Sec. 7.2, case 1: same robots, start, goal and gains as
-# scenes/paper-case1.yaml) with meshed bodies and a parked Husky beside the leader's route.
+# The paper's task (Pajak 2018, Sec. 7.2, case 1: same robots, start, goal, gains and dynamics as
+# scenes/paper-case1.yaml) with meshed bodies and a column standing where the beam is delivered.
 #
-# What it shows: the leader's platform passes the parked robot at about 2 cm without penalties
-# (below delta); with the cubic penalty the leader's two free arm joints bend so that its platform
-# keeps more than delta. See docs/scenes.md for the measured numbers.
-# Dynamics are exactly those of paper-case1 (the meshes are geometry only).
+# What it shows: without penalties the leader ends its motion with its second link 3 mm from the
+# column (below delta = 0.04 m for the last ~5.7 s); with the cubic penalty the leader's two free
+# arm joints (q2, q3) settle into another posture that keeps 0.067 m. The beam's own path is the
+# same straight line in (x, y, phi) either way. Measured numbers and commands: docs/scenes.md.
+# The meshes and the column are geometry only; every dynamic value is that of paper-case1.
 format: tandem-scene/1
 name: paper-meshes
 
@@ -18,8 +19,8 @@ robots:
       inertia_zz_kgm2: 20*0.5/12
       wheel: {mass_kg: 0.2, spin_inertia_kgm2: 0.2*0.08*0.08/2, yaw_inertia_kgm2: 0.2*0.08*0.08/4, viscous_friction_Nms: 0}
       geometry:                               # PAL PMB2 collision hull (0.50 m round, z[-0.0735, 0.2015] in the file), lifted onto the ground
-        box: {size_m: [0.5, 0.5, 0.275]}
-        origin: {xyz_m: [0, 0, 0.1375]}
+        mesh: {file: ../meshes/pmb2/base_collision.stl}
+        origin: {xyz_m: [0, 0, 0.0735]}
     arm:
       base_offset_m: 0.3
       plane_height_m: 0.5
@@ -42,8 +43,8 @@ robots:
       inertia_zz_kgm2: 20*0.5/12
       wheel: {mass_kg: 0.2, spin_inertia_kgm2: 0.2*0.08*0.08/2, yaw_inertia_kgm2: 0.2*0.08*0.08/4, viscous_friction_Nms: 0}
       geometry:
-        box: {size_m: [0.5, 0.5, 0.275]}
-        origin: {xyz_m: [0, 0, 0.1375]}
+        mesh: {file: ../meshes/pmb2/base_collision.stl}
+        origin: {xyz_m: [0, 0, 0.0735]}
     arm:
       base_offset_m: 0.3
       plane_height_m: 0.5
@@ -66,14 +67,14 @@ object:
     mesh: {file: ../meshes/objects/2x4x48.dae, scale: [1.69/1.2192, 1, 1]}
 
 obstacles:
-  - name: husky                               # a parked Clearpath Husky chassis (0.81 x 0.57 x 0.22 m), long axis along y
-    box: {size_m: [0.81, 0.57, 0.224]}
-    origin: {xyz_m: [-0.09, 0.3, 0.112], rpy_rad: [0, 0, pi/2]}
+  - name: column                              # a round column, 0.3 m across and 1.2 m tall, standing on the floor
+    cylinder: {radius_m: 0.15, length_m: 1.2}   # (chosen: 3 mm from the leader's second link at the end of the penalty-free plan)
+    origin: {xyz_m: [3.96, 3.46, 0.6]}
 
 collision:
   enabled: true
-  delta_m: 0.04
-  epsilon_m: 0.3
+  delta_m: 0.04                               # the margin the penalties keep (they are soft: checked in clearance.json)
+  epsilon_m: 0.5                              # wide activation band, weak C2 penalty: rho_c 60 (quadratic) or 40 (cubic) at epsilon 0.3 diverge (docs/design.md)
   rho_c: 20
   penalty: cubic
 

@@ -1,0 +1,80 @@
+// The bundled scenes of the geometry issue (docs/scenes.md): for each, the plan with collision
+// penalties converges, stays within the torque limits and keeps every checked pair at least delta
+// apart; the same plan without penalties (options.world = nullptr, clearance still measured with
+// the scene's world) has some pair closer than delta. That contrast is what shows that the
+// penalties, not the placement of the obstacles, keep the clearance.
+//
+// Tolerances: none beyond the acceptance conditions themselves. The penalties are soft, so the
+// check is the measured minimum over all pairs and all output samples (100 Hz) against delta;
+// measured margins (docs/scenes.md) are 2.7 cm above delta with penalties and 3.7 cm below it
+// without, far larger than the distance engine's error (closed forms ~1e-12 m, GJK pairs with
+// the cylinder <= 5e-5 m, mesh-capsule pairs <= 5e-5 m; include/tandem/geometry/fcl_world.hpp)
+// and than the run-to-run change of an adaptive integration (identical on one machine).
+// Cost: paper-meshes ~9 s with penalties (mesh pairs in every right-hand side) + ~9 s for the
+// clearance of the penalty-free plan, on one core.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include <tandem/io/scene.hpp>
+#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/plan.hpp>
+
+namespace tandem {
+namespace {
+
+struct Outcome {
+  bool converged = false, limits = false;
+  double min_clearance_m = 0.0;
+  long violations = 0;
+  std::string closest;
+};
+
+Outcome run(const SceneModel& scene, bool penalties) {
+  std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
+  EXPECT_TRUE(world) << "the scene has no checkable pair";
+  PlanOptions options;
+  options.world = penalties ? world.get() : nullptr;
+  const PlanResult r = plan(scene, options);
+  Outcome o;
+  o.converged = r.converged;
+  o.limits = r.limits_satisfied;
+  const ClearanceReport c = compute_clearance(scene, *world, r.samples);
+  o.min_clearance_m = c.min_clearance_m;
+  o.violations = c.violations();
+  EXPECT_TRUE(r.converged) << (penalties ? "with" : "without") << " penalties: " << r.message;
+  return o;
+}
+
+class BundledScene : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BundledScene, PenaltiesKeepTheClearanceThatIsLostWithoutThem) {
+  const SceneModel scene = load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/" + GetParam() + ".yaml");
+  ASSERT_TRUE(scene.collision.enabled) << "a bundled scene plans with its penalties on";
+  const double delta = scene.collision.delta_m;
+
+  const Outcome with = run(scene, true);
+  EXPECT_TRUE(with.converged);
+  EXPECT_TRUE(with.limits);
+  EXPECT_GE(with.min_clearance_m, delta);
+  EXPECT_EQ(with.violations, 0);
+
+  const Outcome without = run(scene, false);
+  EXPECT_LT(without.min_clearance_m, delta);
+  EXPECT_GT(without.violations, 0);
+
+  std::printf("%s: min clearance %.4f m with penalties, %.4f m without (delta %.3f m, %ld samples below delta)\n",
+              GetParam(), with.min_clearance_m, without.min_clearance_m, delta, without.violations);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene, ::testing::Values("paper-meshes"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& ch : n) if (ch == '-') ch = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace tandem
