@@ -51,7 +51,10 @@ Outcome run(const SceneModel& scene, bool penalties) {
 class BundledScene : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(BundledScene, PenaltiesKeepTheClearanceThatIsLostWithoutThem) {
-  const SceneModel scene = load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/" + GetParam() + ".yaml");
+  SceneModel scene = load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/" + GetParam() + ".yaml");
+  // The scene's compute-time limit (60 s) is a guard for users; sanitizer builds run about 10x
+  // slower than the 8 s a release build needs here, so the test lifts it.
+  scene.generator.wall_time_limit_s = 900.0;
   ASSERT_TRUE(scene.collision.enabled) << "a bundled scene plans with its penalties on";
   const double delta = scene.collision.delta_m;
 

@@ -134,7 +134,8 @@ inline Reply post_json(httplib::Client& c, const std::string& body) {
 inline Reply get(httplib::Client& c, const std::string& path) { return as_reply(c.Get(path.c_str())); }
 
 /// Polls GET /v1/plans/{id} until the state is final (at most `timeout_s`).
-inline json wait_until_finished(httplib::Client& c, const std::string& id, double timeout_s = 30.0) {
+// A deadline, not a timing check: generous so that sanitizer builds (about 10x slower) pass too.
+inline json wait_until_finished(httplib::Client& c, const std::string& id, double timeout_s = 300.0) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   json status;
   while (std::chrono::steady_clock::now() < deadline) {

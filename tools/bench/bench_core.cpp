@@ -6,6 +6,7 @@
 
 #include "generator/generator.hpp"
 #include <tandem/io/scene.hpp>
+#include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
 
 namespace {
@@ -29,6 +30,31 @@ void BM_RightHandSide(benchmark::State& state) {
   state.SetLabel(method == tandem::Method::kLeaderFollower ? "leader-follower" : "centralized");
 }
 BENCHMARK(BM_RightHandSide)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+/// One right-hand side of the meshed paper scene (scenes/paper-meshes.yaml: mesh platforms and
+/// beam, capsule links, a column) with its collision penalties, at the start (no pair active)
+/// and 1 s before the end (the link-column pair active), beside the analytic case-1 one above.
+void BM_RightHandSideMeshes(benchmark::State& state) {
+  const tandem::SceneModel scene =
+      tandem::load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/paper-meshes.yaml");
+  auto world = tandem::make_scene_world(scene);
+  auto generator = tandem::gen::make_generator(scene, world.get());
+  Eigen::VectorXd q = tandem::consistent_start(scene), qd = Eigen::VectorXd::Zero(q.size()), qdd;
+  if (state.range(0) == 1) {
+    tandem::PlanOptions options;
+    options.world = world.get();
+    const tandem::PlanResult r = tandem::plan(scene, options);
+    const auto& s = r.samples[r.samples.size() - 101];
+    q = s.q;
+    qd = s.qd;
+  }
+  for (auto _ : state) {
+    generator->acceleration(q, qd, qdd);
+    benchmark::DoNotOptimize(qdd.data());
+  }
+  state.SetLabel(state.range(0) == 0 ? "meshes, at the start" : "meshes, 1 s before the end (penalty active)");
+}
+BENCHMARK(BM_RightHandSideMeshes)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_WholePlanCase1(benchmark::State& state) {
   const auto method = static_cast<tandem::Method>(state.range(0));
