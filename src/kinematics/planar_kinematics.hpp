@@ -79,6 +79,12 @@ std::array<S, 3> virtual_end_effector(const RobotModel& robot, const S* q) {
   return {f.object.origin.x, f.object.origin.y, f.object.heading};
 }
 
+/// f_i(q_i) in double, as an Eigen vector.
+inline Eigen::Vector3d object_pose(const RobotModel& robot, const double* q) {
+  const auto f = virtual_end_effector(robot, q);
+  return {f[0], f[1], f[2]};
+}
+
 /// Column of J for a revolute axis (vertical) through `pivot`: d(p_O, phi)/d(angle).
 template <class S>
 std::array<S, 3> revolute_column(const Point2<S>& object, const Point2<S>& pivot) {

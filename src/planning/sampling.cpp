@@ -6,15 +6,6 @@
 #include "kinematics/planar_kinematics.hpp"
 
 namespace tandem::planning {
-namespace {
-
-Eigen::Vector3d pose_of(const RobotModel& robot, const double* q) {
-  const auto f = kin::virtual_end_effector(robot, q);
-  return {f[0], f[1], f[2]};
-}
-
-}  // namespace
-
 TrajectorySample make_sample(const SceneModel& scene, gen::Generator& generator, double t, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& qd, gen::GeneratorDiagnostics& diag) {
   TrajectorySample s;
@@ -32,7 +23,7 @@ TrajectorySample make_sample(const SceneModel& scene, gen::Generator& generator,
     offset += scene.robots[i].coordinate_count();
   }
   s.w_total = gen::cooperative_manipulability(scene, q);
-  s.object_pose = pose_of(scene.robots[0], q.data());
+  s.object_pose = kin::object_pose(scene.robots[0], q.data());
   return s;
 }
 
@@ -58,7 +49,7 @@ void accumulate_metrics(const SceneModel& scene, const TrajectorySample& s, cons
     }
     const double* qi = s.q.data() + offset;
     if (i > 0) {
-      const Eigen::Vector3d pi = pose_of(robot, qi);
+      const Eigen::Vector3d pi = kin::object_pose(robot, qi);
       m.closed_chain_residual_max_m = std::max(m.closed_chain_residual_max_m, (pi.head<2>() - p0.head<2>()).norm());
       m.closed_chain_orientation_residual_max_rad =
           std::max(m.closed_chain_orientation_residual_max_rad, std::abs(std::remainder(pi[2] - p0[2], 2 * M_PI)));
@@ -85,7 +76,7 @@ void accumulate_metrics(const SceneModel& scene, const TrajectorySample& s, cons
 }
 
 double goal_distance(const SceneModel& scene, const Eigen::VectorXd& q) {
-  return (pose_of(scene.robots[0], q.data()) - scene.task.goal).norm();
+  return (kin::object_pose(scene.robots[0], q.data()) - scene.task.goal).norm();
 }
 
 bool stop_criterion_met(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {

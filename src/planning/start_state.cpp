@@ -12,11 +12,6 @@
 namespace tandem {
 namespace {
 
-Eigen::Vector3d pose_of(const RobotModel& robot, const double* q) {
-  const auto f = kin::virtual_end_effector(robot, q);
-  return {f[0], f[1], f[2]};
-}
-
 void check_joint_limits(const SceneModel& scene) {
   for (const RobotModel& robot : scene.robots)
     for (int k = 0; k < robot.joint_count(); ++k) {
@@ -35,7 +30,7 @@ void check_joint_limits(const SceneModel& scene) {
 void project_onto(const RobotModel& robot, const Eigen::Vector3d& target, double* q, const std::string& where) {
   const int K = robot.joint_count();
   for (int iteration = 0; iteration < 50; ++iteration) {
-    const Eigen::Vector3d r = target - pose_of(robot, q);
+    const Eigen::Vector3d r = target - kin::object_pose(robot, q);
     if (r.norm() < 1e-14) return;
     std::array<std::array<double, 3>, kin::kMaxCoordinates> J;
     kin::end_effector_jacobian(robot, q, J);
@@ -44,7 +39,7 @@ void project_onto(const RobotModel& robot, const Eigen::Vector3d& target, double
     const Eigen::VectorXd dq = Ja.completeOrthogonalDecomposition().solve(r);
     for (int k = 0; k < K; ++k) q[kin::kFirstJoint + k] += dq[k];
   }
-  const Eigen::Vector3d r = target - pose_of(robot, q);
+  const Eigen::Vector3d r = target - kin::object_pose(robot, q);
   throw_unless(r.norm() < 1e-9, where + ": the start grasps disagree and robot '" + robot.name +
                                     "' cannot be projected onto the closed chain (residual " +
                                     std::to_string(r.norm()) + ")");
@@ -60,7 +55,7 @@ Eigen::VectorXd consistent_start(const SceneModel& scene, double* residual_befor
     q.segment(offset, robot.coordinate_count()) = robot.initial_q;
     offset += robot.coordinate_count();
   }
-  const Eigen::Vector3d p0 = pose_of(scene.robots[0], q.data());
+  const Eigen::Vector3d p0 = kin::object_pose(scene.robots[0], q.data());
   if (scene.task.expected_start) {
     const double gap = (p0.head<2>() - scene.task.expected_start->head<2>()).norm();
     std::ostringstream s;
@@ -72,7 +67,7 @@ Eigen::VectorXd consistent_start(const SceneModel& scene, double* residual_befor
   offset = scene.robots[0].coordinate_count();
   for (int i = 1; i < scene.robot_count(); ++i) {
     const RobotModel& robot = scene.robots[i];
-    const Eigen::Vector3d pi = pose_of(robot, q.data() + offset);
+    const Eigen::Vector3d pi = kin::object_pose(robot, q.data() + offset);
     worst = std::max(worst, (pi.head<2>() - p0.head<2>()).norm());
     const double orientation_gap = std::remainder(pi[2] - p0[2], 2 * M_PI);
     std::ostringstream s;
