@@ -2,7 +2,7 @@
 // (never crash, hang, leak or hit undefined behaviour). Built by tools/fuzz/CMakeLists.txt with
 // clang, -fsanitize=fuzzer,address,undefined.
 //
-// Short run (as in CI):  build-fuzz/scene_fuzzer -max_total_time=60 tools/fuzz/corpus
+// Short run:              build-fuzz/scene_fuzzer -max_total_time=60 tools/fuzz/corpus
 // Longer run:            build-fuzz/scene_fuzzer -max_total_time=3600 -jobs=2 tools/fuzz/corpus
 
 #include <cstddef>
