@@ -10,6 +10,7 @@
 #include <fcl/math/bv/OBBRSS.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -84,6 +85,23 @@ void require_positive(double value, const std::string& owner, const std::string&
                    std::to_string(value));
 }
 
+SweptPrimitive sphere_around(const Eigen::Vector3d& centre, double radius) {
+  SweptPrimitive s;
+  s.core = SweptPrimitive::Core::kPoint;
+  s.p0_F = s.p1_F = centre;
+  s.radius = radius * (1.0 + 1e-12) + 1e-9;  // rounding: keep every point inside
+  return s;
+}
+
+// A sphere about the centre of the bounding box that holds every vertex (at most sqrt(3) times
+// the smallest enclosing sphere; for the round, symmetric bases it is meant for, close to it).
+SweptPrimitive bounding_sphere(const TriangleMesh& mesh, const Obb& obb) {
+  const Eigen::Vector3d centre = obb.X_FB.translation();
+  double radius = 0.0;
+  for (const auto& v : mesh.vertices) radius = std::max(radius, (v - centre).norm());
+  return sphere_around(centre, radius);
+}
+
 }  // namespace
 
 Obb bounding_obb(const TriangleMesh& mesh) {
@@ -139,6 +157,7 @@ BodyGeometry make_body_geometry(const GeometrySpec& spec, const std::string& own
       g.fcl_geometry = std::make_shared<fcl::Cylinderd>(spec.radius_m, spec.length_m);
       p.core = Core::kBox;
       p.box.half = Eigen::Vector3d(spec.radius_m, spec.radius_m, 0.5 * spec.length_m);
+      if (spec.proxy == GeometrySpec::Proxy::kSphere) p = sphere_around(Eigen::Vector3d::Zero(), p.box.half.norm());
       break;
     case Type::kMesh: {
       const auto cached = load_cached_mesh(spec.mesh_file, spec.mesh_scale);
@@ -147,6 +166,7 @@ BodyGeometry make_body_geometry(const GeometrySpec& spec, const std::string& own
       g.mesh = std::shared_ptr<const TriangleMesh>(cached, cached->mesh.get());
       p.core = Core::kBox;
       p.box = cached->obb_G;
+      if (spec.proxy == GeometrySpec::Proxy::kSphere) p = bounding_sphere(*cached->mesh, cached->obb_G);
       break;
     }
     case Type::kNone:

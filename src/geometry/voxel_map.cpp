@@ -10,6 +10,10 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <tandem/core/error.hpp>
 
@@ -38,13 +42,52 @@ std::shared_ptr<octomap::OcTree> read_octree(const std::string& file) {
   return std::shared_ptr<octomap::OcTree>(tree);
 }
 
+// A copy of `tree` without the occupied leaves whose centre lies outside [min_z, max_z] (map
+// frame), so that the FCL octree and the voxel grid both see the cropped map. (OcTree::deleteNode
+// trips an assertion of OctoMap 1.9 on pruned trees, so the kept leaves are copied instead; a
+// pruned leaf is copied as its finest voxels and the copy pruned again.)
+std::shared_ptr<octomap::OcTree> cropped_to_height_band(const octomap::OcTree& tree, double min_z,
+                                                        double max_z) {
+  auto kept = std::make_shared<octomap::OcTree>(tree.getResolution());
+  kept->setOccupancyThres(tree.getOccupancyThres());
+  kept->setClampingThresMin(tree.getClampingThresMin());
+  kept->setClampingThresMax(tree.getClampingThresMax());
+  const unsigned max_depth = tree.getTreeDepth();
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    const double z = it.getZ();
+    if (!tree.isNodeOccupied(*it) || z < min_z || z > max_z) continue;
+    const int span = 1 << (max_depth - it.getDepth());  // finest voxels per edge
+    const octomap::OcTreeKey base = tree.coordToKey(it.getX() - 0.5 * it.getSize() + 0.5 * tree.getResolution(),
+                                                    it.getY() - 0.5 * it.getSize() + 0.5 * tree.getResolution(),
+                                                    z - 0.5 * it.getSize() + 0.5 * tree.getResolution());
+    for (int i = 0; i < span; ++i)
+      for (int j = 0; j < span; ++j)
+        for (int k = 0; k < span; ++k)
+          kept->setNodeValue(octomap::OcTreeKey(base[0] + i, base[1] + j, base[2] + k), it->getLogOdds(), true);
+  }
+  kept->updateInnerOccupancy();
+  kept->prune();
+  return kept;
+}
+
 std::shared_ptr<octomap::OcTree> read_thresholded(const ObstacleSpec& map) {
   throw_unless(map.occupancy_threshold > 0.0 && map.occupancy_threshold < 1.0,
                map.octomap_file + ": occupancy_threshold: expected a number in (0, 1), got " +
                    std::to_string(map.occupancy_threshold));
+  throw_unless(!(map.occupancy_min_z_m > map.occupancy_max_z_m) && !std::isnan(map.occupancy_min_z_m) &&
+                   !std::isnan(map.occupancy_max_z_m),
+               map.octomap_file + ": occupancy z range: expected lo <= hi, got [" +
+                   std::to_string(map.occupancy_min_z_m) + ", " + std::to_string(map.occupancy_max_z_m) + "]");
   auto tree = read_octree(map.octomap_file);
   tree->setOccupancyThres(map.occupancy_threshold);
-  return tree;
+  if (!std::isfinite(map.occupancy_min_z_m) && !std::isfinite(map.occupancy_max_z_m)) return tree;
+  return cropped_to_height_band(*tree, map.occupancy_min_z_m, map.occupancy_max_z_m);
+}
+
+std::string height_band_text(const ObstacleSpec& map) {
+  if (!std::isfinite(map.occupancy_min_z_m) && !std::isfinite(map.occupancy_max_z_m)) return "";
+  return " with its centre at z in [" + std::to_string(map.occupancy_min_z_m) + ", " +
+         std::to_string(map.occupancy_max_z_m) + "] m";
 }
 
 OccupiedVoxels occupied_leaves(const octomap::OcTree& tree, const ObstacleSpec& map) {
@@ -58,7 +101,8 @@ OccupiedVoxels occupied_leaves(const octomap::OcTree& tree, const ObstacleSpec& 
   }
   throw_unless(!v.centres_M.empty(),
                map.octomap_file + ": the map has no voxel with occupancy >= " +
-                   std::to_string(map.occupancy_threshold) + " (an empty map is not an obstacle)");
+                   std::to_string(map.occupancy_threshold) + height_band_text(map) +
+                   " (an empty map is not an obstacle)");
   return v;
 }
 
@@ -194,9 +238,9 @@ std::optional<Witness> VoxelMap::nearest(const SweptPrimitive& proxy_M, double s
 
 std::shared_ptr<const VoxelMap> load_voxel_map(const ObstacleSpec& map) {
   static std::mutex mutex;
-  static std::map<std::pair<std::string, double>, std::weak_ptr<const VoxelMap>> cache;
-  const auto key = std::make_pair(std::filesystem::absolute(map.octomap_file).lexically_normal().string(),
-                                  map.occupancy_threshold);
+  static std::map<std::tuple<std::string, double, double, double>, std::weak_ptr<const VoxelMap>> cache;
+  const auto key = std::make_tuple(std::filesystem::absolute(map.octomap_file).lexically_normal().string(),
+                                   map.occupancy_threshold, map.occupancy_min_z_m, map.occupancy_max_z_m);
   std::lock_guard lock(mutex);
   if (auto hit = cache[key].lock()) return hit;
   auto loaded = std::make_shared<const VoxelMap>(map);

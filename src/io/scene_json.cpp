@@ -1,5 +1,7 @@
 #include "io/scene_json.hpp"
 
+#include <cmath>
+
 namespace tandem::io {
 namespace {
 
@@ -19,6 +21,8 @@ json geometry(const GeometrySpec& g) {
     j["scale"] = vec(g.mesh_scale);
   }
   j["origin_xyz_m"] = vec(g.X_BG.translation());
+  if (g.type == GeometrySpec::Type::kMesh || g.type == GeometrySpec::Type::kCylinder)
+    j["proxy"] = g.proxy == GeometrySpec::Proxy::kSphere ? "sphere" : "box";
   return j;
 }
 
@@ -73,6 +77,8 @@ nlohmann::json scene_to_json(const SceneModel& s) {
     json j = {{"name", o.name}};
     if (o.type == ObstacleSpec::Type::kOctomap) {
       j["octomap"] = {{"file", o.octomap_file}, {"occupancy_threshold", o.occupancy_threshold}};
+      if (std::isfinite(o.occupancy_min_z_m) || std::isfinite(o.occupancy_max_z_m))
+        j["octomap"]["z_range_m"] = {o.occupancy_min_z_m, o.occupancy_max_z_m};
       j["origin_xyz_m"] = vec(o.X_WM.translation());
     } else {
       j["geometry"] = geometry(o.geometry);

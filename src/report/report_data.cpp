@@ -386,6 +386,11 @@ ReportData load_report_data(const std::string& dir) {
         spec.name = name;
         spec.octomap_file = m.at("file", "the map file").string();
         if (m.has("occupancy_threshold")) spec.occupancy_threshold = m.at("occupancy_threshold").number();
+        if (m.has("z_range_m")) {  // the height band kept (scene_to_json writes it when set)
+          const JsonAt band_m = m.at("z_range_m");
+          spec.occupancy_min_z_m = band_m.at(0).number();
+          spec.occupancy_max_z_m = band_m.at(1).number();
+        }
         spec.X_WM.translation() = origin_of(entry);
         spec.X_WM.linear() = Eigen::AngleAxisd(yaw_of(entry), Eigen::Vector3d::UnitZ()).toRotationMatrix();
         data.maps.push_back(map_slice(name, spec, band, crop, data.notes));

@@ -21,10 +21,11 @@ struct OccupiedVoxels {
 };
 
 /// Reads `map.octomap_file` and keeps the leaves whose occupancy probability is at least
-/// `map.occupancy_threshold`.
+/// `map.occupancy_threshold` and whose centre lies in [occupancy_min_z_m, occupancy_max_z_m]
+/// (map frame).
 /// @throws Error naming the file when it is missing or unreadable, not an occupancy OcTree,
 ///         when the threshold is not in (0, 1), or when no voxel is occupied (FCL crashes on
-///         empty octrees, design.md section 7).
+///         empty octrees, design.md section 7), or when the z range is inverted.
 OccupiedVoxels load_occupied_voxels(const ObstacleSpec& map);
 
 }  // namespace tandem

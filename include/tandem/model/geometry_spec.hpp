@@ -4,6 +4,7 @@
 /// frame. The geometry backend (tandem/geometry) turns these into FCL objects.
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <string>
 
 namespace tandem {
@@ -21,6 +22,13 @@ struct GeometrySpec {
   std::string mesh_file;  ///< mesh path, already resolved against the scene file's folder
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< per-axis scale applied to the mesh
   Eigen::Isometry3d X_BG = Eigen::Isometry3d::Identity();  ///< pose of the geometry in body frame B
+  /// The convex shape that stands in for a mesh or a cylinder against OctoMaps (and bounds it
+  /// for culling): its oriented bounding box, or its bounding sphere. A sphere has a unique
+  /// nearest point, so a round body (a round base) facing a flat wall of voxels keeps a smooth
+  /// distance; a box facing it face to face does not. Spheres, capsules and boxes are their own
+  /// proxy.
+  enum class Proxy { kBox, kSphere };
+  Proxy proxy = Proxy::kBox;
 };
 
 /// A static obstacle in the world frame W.
@@ -32,6 +40,11 @@ struct ObstacleSpec {
   std::string octomap_file;               ///< for kOctomap (.bt or .ot), resolved path
   Eigen::Isometry3d X_WM = Eigen::Isometry3d::Identity();  ///< pose of the map frame in W
   double occupancy_threshold = 0.5;       ///< a voxel is an obstacle when its probability >= this
+  /// Height band kept, in the map frame M (m): an occupied voxel counts only when the z of its
+  /// centre lies in [lo, hi]. Removes the floor (and the ceiling) a sensor mapped, as
+  /// octomap_server's occupancy_min_z / occupancy_max_z do. Default: everything.
+  double occupancy_min_z_m = -std::numeric_limits<double>::infinity();
+  double occupancy_max_z_m = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace tandem
