@@ -12,6 +12,10 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr NumberRule kProbability{0.0, false, "a probability strictly between 0 and 1"};
+/// Obstacles in one scene: each is an FCL object checked against every moving body (up to
+/// 16 robots x 9 bodies + the object = 145) in every evaluation of the generator, so 1000 make
+/// up to 145000 pairs; surroundings denser than that belong in an OctoMap, which is one obstacle.
+constexpr size_t kMaxObstacles = 1000;
 constexpr std::array<const char*, 5> kShapeKinds = {"box", "cylinder", "capsule", "sphere", "mesh"};
 
 std::string join(const std::vector<std::string>& words, const std::string& separator) {
@@ -97,6 +101,11 @@ GeometrySpec read_geometry(YamlReader& geometry, const fs::path& base_dir) {
   YamlReader shape = geometry.map(kind);
   GeometrySpec g = read_shape(shape, kind, base_dir);
   if (std::optional<YamlReader> origin = geometry.optional_map("origin")) g.X_BG = read_origin(*origin);
+  if (std::optional<YamlReader> proxy = geometry.optional("proxy")) {
+    if (g.type != GeometrySpec::Type::kMesh && g.type != GeometrySpec::Type::kCylinder)
+      proxy->fail("no proxy: only a mesh or a cylinder takes one (a " + kind + " is its own proxy)");
+    g.proxy = proxy->as_choice<GeometrySpec::Proxy>({{"box", GeometrySpec::Proxy::kBox}, {"sphere", GeometrySpec::Proxy::kSphere}});
+  }
   geometry.finish();
   return g;
 }
@@ -108,7 +117,7 @@ std::vector<ObstacleSpec> read_obstacles(YamlReader& root, const fs::path& base_
   std::set<std::string> names;
   std::vector<std::string> kinds(kShapeKinds.begin(), kShapeKinds.end());
   kinds.push_back("octomap");
-  for (YamlReader entry : list->as_list()) {
+  for (YamlReader entry : list->as_list(0, kMaxObstacles)) {
     ObstacleSpec o;
     o.name = read_name(entry, "name");
     if (!names.insert(o.name).second) entry.required("name", "").fail("a name not used by another obstacle");
@@ -125,6 +134,12 @@ std::vector<ObstacleSpec> read_obstacles(YamlReader& root, const fs::path& base_
       if (std::optional<YamlReader> threshold = shape.optional("occupancy_threshold")) {
         o.occupancy_threshold = threshold->as_number(kProbability);
         if (o.occupancy_threshold >= 1.0) threshold->fail(kProbability.description);
+      }
+      if (std::optional<YamlReader> band = shape.optional("z_range_m")) {
+        const std::vector<double> z = band->as_numbers(2);
+        if (!(z[0] <= z[1])) band->fail("[lo, hi] with lo <= hi (the heights kept, map frame)");
+        o.occupancy_min_z_m = z[0];
+        o.occupancy_max_z_m = z[1];
       }
       shape.finish();
       o.X_WM = X_W;

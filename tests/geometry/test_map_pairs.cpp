@@ -8,12 +8,14 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 #include <limits>
 #include <memory>
 #include <tuple>
 
+#include <tandem/core/error.hpp>
 #include <tandem/geometry/fcl_world.hpp>
 #include <tandem/geometry/octomap.hpp>
 
@@ -301,6 +303,134 @@ TEST(MapPairs, AllPairsAndContact) {
     EXPECT_EQ(r.pairs[0].distance_m, 0.0);
     EXPECT_EQ(r.pairs[0].nhat_AB_W.norm(), 0.0);
   }
+}
+
+// The height band (ObstacleSpec::occupancy_{min,max}_z_m, scene key octomap.z_range_m) keeps
+// exactly the occupied volume whose voxel centres lie in the band: pruned leaves are copied as
+// their finest voxels and re-pruned, so the leaves may differ but the volume may not (compared
+// in units of the finest voxel, exact in double). Nothing outside the band survives.
+TEST(MapPairs, HeightBandKeepsExactlyTheVoxelsInTheBand) {
+  ObstacleSpec map = octomap("meshes/maps/geb079.bt");
+  const OccupiedVoxels all = load_occupied_voxels(map);
+  map.occupancy_min_z_m = 0.0;
+  map.occupancy_max_z_m = 1.0;
+  const OccupiedVoxels kept = load_occupied_voxels(map);
+  const double unit = std::pow(all.resolution_m, 3);
+  double volume_in_band = 0.0, volume_kept = 0.0;
+  for (std::size_t i = 0; i < all.centres_M.size(); ++i) {
+    const double z = all.centres_M[i].z();
+    if (z >= 0.0 && z <= 1.0) volume_in_band += std::round(std::pow(all.sizes_m[i], 3) / unit);
+  }
+  for (std::size_t i = 0; i < kept.centres_M.size(); ++i) {
+    // A re-pruned leaf can be centred off the band's edge only if all its children were inside.
+    EXPECT_GE(kept.centres_M[i].z() + 0.5 * kept.sizes_m[i], 0.0);
+    EXPECT_LE(kept.centres_M[i].z() - 0.5 * kept.sizes_m[i], 1.0);
+    volume_kept += std::round(std::pow(kept.sizes_m[i], 3) / unit);
+  }
+  EXPECT_EQ(volume_kept, volume_in_band);
+  EXPECT_LT(kept.centres_M.size(), all.centres_M.size() / 2);  // the floor and ceiling were most
+  std::printf("geb079: %zu occupied leaves, %zu with centres in z [0, 1] m\n", all.centres_M.size(),
+              kept.centres_M.size());
+}
+
+// Both map queries see the cropped map: at poses just above the corridor floor, the exact FCL
+// octree query and the proxy query equal brute force over the kept voxels (tolerances as in
+// OctreeAndProxyMatchBruteForce), and none of them reports the dropped floor.
+TEST(MapPairs, HeightBandAppliesToBothQueries) {
+  ObstacleSpec map = octomap("meshes/maps/geb079.bt");
+  map.occupancy_min_z_m = 0.0;
+  map.occupancy_max_z_m = 3.0;
+  const OccupiedVoxels kept = load_occupied_voxels(map);
+  const SceneModel scene = scene_with_map(sphere(0.12), map);
+  auto exact = make_fcl_world(scene, kBothOrders, {MapQuery::kExactOctree});
+  auto proxy = make_fcl_world(scene, kBothOrders, {MapQuery::kConvexProxy});
+  DistanceRequest request;
+  request.activation_distance_m = 0.5;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> x(-5.0, 26.0), y(-0.9, 0.7);
+  int compared = 0, floor_gone = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Eigen::Isometry3d X_WG(Eigen::Translation3d(x(rng), y(rng), 0.13));  // 1 cm above z = 0
+    const double truth = brute_force_closed_form(sphere(0.12), X_WG, kept, 0.5);
+    DistanceResult re, rp;
+    exact->distances(two_poses(X_WG, X_WG), request, re);
+    proxy->distances(two_poses(X_WG, X_WG), request, rp);
+    if (std::isinf(truth)) {
+      EXPECT_TRUE(rp.pairs.empty()) << trial;
+      EXPECT_TRUE(re.pairs.empty()) << trial;
+      continue;
+    }
+    ++compared;
+    if (truth > 0.011) ++floor_gone;  // the floor was 0.01 m below the sphere
+    EXPECT_NEAR(reported(rp, platform(0)), truth, 1e-9) << trial;
+    EXPECT_NEAR(reported(re, platform(0)), truth, 1e-6) << trial;
+  }
+  EXPECT_GE(compared, 5);
+  EXPECT_GE(floor_gone, compared / 2);  // the others touch walls or furniture
+  ObstacleSpec inverted = octomap("meshes/maps/geb079.bt");
+  inverted.occupancy_min_z_m = 1.0;
+  inverted.occupancy_max_z_m = 0.0;
+  EXPECT_THROW(load_occupied_voxels(inverted), Error);
+  ObstacleSpec above = octomap("meshes/maps/geb079.bt");
+  above.occupancy_min_z_m = 50.0;  // nothing left: an error, not an empty (crashing) octree
+  EXPECT_THROW(load_occupied_voxels(above), Error);
+}
+
+// The sphere proxy of a mesh holds every vertex (so its map distance is a lower bound of the
+// exact one, within FCL's GJK tolerance of 1e-5 m for triangle-box distances), and it is what
+// makes a round base facing a flat wall well posed: turning the base by +-1e-4 rad about its
+// axis moves its witness point by less than 1 mm (the sphere's nearest point depends on the
+// wall only), while the box proxy's witness jumps between two corners of the face that is
+// parallel to the wall (the reason for the option; docs/scenes.md, geb079-corridor).
+TEST(MapPairs, SphereProxyIsConservativeAndSmoothFacingAWall) {
+  ObstacleSpec map = octomap("meshes/maps/geb079.bt");
+  map.occupancy_min_z_m = 0.0;
+  map.occupancy_max_z_m = 3.0;
+  GeometrySpec round_base = mesh("meshes/pmb2/base_collision.stl");
+  round_base.X_BG = Eigen::Translation3d(0, 0, 0.0735);
+  GeometrySpec as_sphere = round_base;
+  as_sphere.proxy = GeometrySpec::Proxy::kSphere;
+  auto sphere_world = make_fcl_world(scene_with_map(as_sphere, map), kBothOrders, {MapQuery::kConvexProxy});
+  auto box_world = make_fcl_world(scene_with_map(round_base, map), kBothOrders, {MapQuery::kConvexProxy});
+  auto exact_world = make_fcl_world(scene_with_map(round_base, map), kBothOrders, {MapQuery::kExactOctree});
+  DistanceRequest request;
+  request.activation_distance_m = 0.5;
+  // The geb079 corridor's east end wall stands at x = 27.84 m; the base faces it (heading pi).
+  const auto base_at = [](double heading) {
+    return Eigen::Isometry3d(Eigen::Translation3d(27.3, 0.0, 0.0) *
+                             Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()));
+  };
+  const auto witness = [&](CollisionWorld& world, double heading) {
+    const Eigen::Isometry3d X_WB = base_at(heading);
+    DistanceResult r;
+    world.distances(two_poses(X_WB * round_base.X_BG, X_WB * round_base.X_BG), request, r);
+    EXPECT_FALSE(r.pairs.empty());
+    return r.pairs.empty() ? PairDistance{} : r.pairs[0];
+  };
+  const PairDistance s0 = witness(*sphere_world, M_PI - 1e-4), s1 = witness(*sphere_world, M_PI + 1e-4);
+  const PairDistance b0 = witness(*box_world, M_PI - 1e-4), b1 = witness(*box_world, M_PI + 1e-4);
+  const PairDistance e = witness(*exact_world, M_PI);
+  EXPECT_LT((s0.p_WA - s1.p_WA).norm(), 1e-3);
+  EXPECT_GT((b0.p_WA - b1.p_WA).norm(), 0.1);
+  EXPECT_LE(s0.distance_m, e.distance_m + 1e-5);
+  EXPECT_LE(b0.distance_m, e.distance_m + 1e-5);
+  std::printf("base facing the wall: exact %.4f m, sphere proxy %.4f m, box proxy %.4f m\n",
+              e.distance_m, s0.distance_m, b0.distance_m);
+
+  // Conservative over random poses above the corridor floor.
+  const OccupiedVoxels v = load_occupied_voxels(map);
+  std::mt19937 rng(23);
+  int compared = 0;
+  for (int trial = 0; trial < 300 && compared < 20; ++trial) {
+    const Eigen::Isometry3d X_WG = pose_above_map(rng, v, 0.08) * round_base.X_BG;
+    DistanceResult rs, rx;
+    sphere_world->distances(two_poses(X_WG, X_WG), request, rs);
+    if (rs.pairs.empty() || rs.pairs[0].distance_m <= 0.0) continue;
+    exact_world->distances(two_poses(X_WG, X_WG), request, rx);
+    ++compared;
+    EXPECT_LE(reported(rs, platform(0)), reported(rx, platform(0)) + 1e-5) << trial;
+  }
+  EXPECT_GE(compared, 20);
 }
 
 }  // namespace
