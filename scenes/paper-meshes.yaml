@@ -90,5 +90,10 @@ generator:
   rho_m: 0.01
   manipulability: full
   free_joints: [1, 2]
+  # Error control looser than the default (1e-8 / 1e-10): the capsule-mesh and link-cylinder
+  # distances come from GJK, accurate to ~5e-5 m, and the default tolerances chase that noise
+  # (45 700 right-hand sides, 8.6 s). Here: 5 500, 1.3 s; clearance 0.066649 m against
+  # 0.066663 m, T 13.5614 s against 13.5617 s (docs/scenes.md).
+  integrator: {rel_tol: 1e-6, abs_tol: 1e-8}
   project_follower_start: true
   stop: {e_p: 0.01, e_v: 0.01, time_limit_s: 120, wall_time_limit_s: 60}

@@ -4,6 +4,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "generator/generator.hpp"
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/clearance.hpp>
@@ -31,12 +33,12 @@ void BM_RightHandSide(benchmark::State& state) {
 }
 BENCHMARK(BM_RightHandSide)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-/// One right-hand side of the meshed paper scene (scenes/paper-meshes.yaml: mesh platforms and
-/// beam, capsule links, a column) with its collision penalties, at the start (no pair active)
-/// and 1 s before the end (the link-column pair active), beside the analytic case-1 one above.
-void BM_RightHandSideMeshes(benchmark::State& state) {
-  const tandem::SceneModel scene =
-      tandem::load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/paper-meshes.yaml");
+/// One right-hand side of a scene with collision penalties, at the start and 1 s before the end
+/// (where the bundled scenes have their closest pair inside the activation band), beside the
+/// analytic case-1 one above (BM_RightHandSide/0: no geometry at all).
+void right_hand_side_with_geometry(benchmark::State& state, const std::string& scene_file,
+                                   const std::string& what) {
+  const tandem::SceneModel scene = tandem::load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/" + scene_file);
   auto world = tandem::make_scene_world(scene);
   auto generator = tandem::gen::make_generator(scene, world.get());
   Eigen::VectorXd q = tandem::consistent_start(scene), qd = Eigen::VectorXd::Zero(q.size()), qdd;
@@ -52,9 +54,38 @@ void BM_RightHandSideMeshes(benchmark::State& state) {
     generator->acceleration(q, qd, qdd);
     benchmark::DoNotOptimize(qdd.data());
   }
-  state.SetLabel(state.range(0) == 0 ? "meshes, at the start" : "meshes, 1 s before the end (penalty active)");
+  state.SetLabel(what + (state.range(0) == 0 ? ", at the start" : ", 1 s before the end (penalty active)"));
+}
+
+/// scenes/paper-meshes.yaml: mesh platforms and beam, capsule links, a column (link-column active).
+void BM_RightHandSideMeshes(benchmark::State& state) {
+  right_hand_side_with_geometry(state, "paper-meshes.yaml", "meshes");
 }
 BENCHMARK(BM_RightHandSideMeshes)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+/// scenes/geb079-corridor.yaml: the same bodies and the real OctoMap geb079 (platform-map active).
+void BM_RightHandSideMeshesMap(benchmark::State& state) {
+  right_hand_side_with_geometry(state, "geb079-corridor.yaml", "meshes + OctoMap geb079");
+}
+BENCHMARK(BM_RightHandSideMeshesMap)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+/// Whole plans of the bundled scenes with obstacles (100 Hz output; clearance not included).
+void BM_WholePlanScene(benchmark::State& state, const std::string& scene_file) {
+  const tandem::SceneModel scene = tandem::load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/" + scene_file);
+  auto world = tandem::make_scene_world(scene);
+  tandem::PlanOptions options;
+  options.world = world.get();
+  double motion = 0.0;
+  for (auto _ : state) {
+    const tandem::PlanResult r = tandem::plan(scene, options);
+    motion = r.final_time_s;
+    benchmark::DoNotOptimize(r.steps);
+  }
+  state.counters["motion_s"] = motion;
+  state.counters["realtime_factor"] = benchmark::Counter(motion * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_WholePlanScene, geb079_corridor, std::string("geb079-corridor.yaml"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_WholePlanScene, paper_meshes, std::string("paper-meshes.yaml"))->Unit(benchmark::kMillisecond);
 
 void BM_WholePlanCase1(benchmark::State& state) {
   const auto method = static_cast<tandem::Method>(state.range(0));
