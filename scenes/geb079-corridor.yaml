@@ -15,7 +15,7 @@
 # the floor's voxels end at z = 0, where the robots stand). The platforms use the bounding
 # sphere of the round PMB2 hull as their map proxy (`proxy: sphere`): a box proxy faces the flat
 # end wall face to face, its nearest point jumps between the corners as the heading wavers, and
-# the generator diverges as soon as the penalty acts (measured: "non-finite state" at t = 3.5 s).
+# the penalty fails (measured without the two proxy lines: the leader touches the wall at 6.27 s).
 # Platform starts: the beam's end (23.5 -+ 0.845, 0.65) minus the arm at joints (0, -+pi/4, +-pi/4),
 # which reaches 0.3 + 0.5 + 0.5 cos(pi/4) + 0.3 = 1.4536 m along the heading and 0.3536 m aside.
 format: tandem-scene/1
