@@ -3,14 +3,15 @@
 
 #include <tandem/io/scene.hpp>
 
+#include <algorithm>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include <tandem/core/error.hpp>
 
 #include "io/scene_parts.hpp"
+#include "io/yaml_document.hpp"
 
 namespace tandem {
 namespace io_detail {
@@ -20,6 +21,10 @@ namespace fs = std::filesystem;
 
 constexpr const char* kFormat = "tandem-scene/1";
 constexpr size_t kMaxLinks = 8;
+/// Robots in one scene. The centralized generator works with dense matrices over all
+/// coordinates, (5 + K) a robot: 16 robots of 8 links are 208 coordinates; the collision pairs
+/// grow with the square of the bodies (9 a robot). The paper has 2.
+constexpr size_t kMaxRobots = 16;
 
 /// A list of exactly `size` numbers, with `what` saying what they are in the message.
 std::vector<double> numbers_of_size(const YamlReader& list, size_t size, const NumberRule& rule, const std::string& what) {
@@ -130,7 +135,8 @@ RobotModel read_robot(YamlReader& entry, const fs::path& base_dir) {
 std::vector<RobotModel> read_robots(YamlReader& root, const fs::path& base_dir) {
   std::vector<RobotModel> robots;
   std::set<std::string> names;
-  const std::vector<YamlReader> entries = root.required("robots", "a list of at least 1 robot").as_list(1);
+  const std::vector<YamlReader> entries =
+      root.required("robots", "a list of 1 to " + std::to_string(kMaxRobots) + " robots").as_list(1, kMaxRobots);
   for (size_t i = 0; i < entries.size(); ++i) {
     YamlReader entry = entries[i];
     RobotModel robot = read_robot(entry, base_dir);
@@ -182,32 +188,20 @@ SceneModel read_scene(YamlReader& root, const fs::path& base_dir) {
   scene.collision = read_collision(root, scene);
   scene.task = read_task(root);
   scene.generator = read_generator(root, scene);
-  scene.output = read_output(root);
+  scene.output = read_output(root, scene.generator);
   root.finish();
   return scene;
-}
-
-/// The single YAML document of `text`; malformed YAML is reported with yaml-cpp's position.
-YAML::Node parse_document(const std::string& text, const std::string& source_name) {
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(source_name + ": line " + std::to_string(e.mark.line + 1) + ", column " +
-                std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
-  }
-  if (documents.size() != 1) {
-    throw Error(source_name + ": (top level): expected exactly one YAML document, got " +
-                std::to_string(documents.size()));
-  }
-  return documents.front();
 }
 
 }  // namespace
 
 bool is_valid_name(const std::string& name) {
-  static const std::regex pattern("[A-Za-z0-9_-]+");
-  return std::regex_match(name, pattern);
+  // No std::regex: libstdc++ matches it recursively, one stack frame a character, so a long name
+  // overflowed the stack.
+  const auto allowed = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  };
+  return !name.empty() && std::all_of(name.begin(), name.end(), allowed);
 }
 
 std::string read_name(YamlReader& map, const std::string& key) {
@@ -219,7 +213,7 @@ std::string read_name(YamlReader& map, const std::string& key) {
 }  // namespace io_detail
 
 SceneModel parse_scene(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir) {
-  io_detail::YamlReader root(io_detail::parse_document(yaml_text, source_name), source_name);
+  io_detail::YamlReader root(io_detail::load_yaml_document(yaml_text, source_name), source_name);
   SceneModel scene = io_detail::read_scene(root, std::filesystem::path(base_dir));
   scene.source_file = source_name;
   return scene;
@@ -231,6 +225,8 @@ SceneModel load_scene(const std::string& file) {
     throw Error(file + ": cannot read the scene file: " +
                 (std::filesystem::exists(file, error) ? "not a regular file" : "no such file"));
   }
+  const std::uintmax_t bytes = std::filesystem::file_size(file, error);
+  if (!error) io_detail::check_scene_size(bytes, file);  // before reading it all
   std::ifstream in(file, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();

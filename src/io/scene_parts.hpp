@@ -42,7 +42,8 @@ CollisionSettings read_collision(YamlReader& root, const SceneModel& scene);
 /// The optional `generator` section; free_joints are checked against the robots of `scene`.
 GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene);
 
-/// The optional `output` section.
-OutputSettings read_output(YamlReader& root);
+/// The optional `output` section; the sample count rate_hz x (time_limit_s + max_step_s) of
+/// `generator` is bounded.
+OutputSettings read_output(YamlReader& root, const GeneratorSettings& generator);
 
 }  // namespace tandem::io_detail

@@ -1,12 +1,44 @@
 // Scene loader, part 3: collision, generator and output settings.
 
 #include <algorithm>
+#include <cstdio>
 #include <set>
 
 #include "io/scene_parts.hpp"
 
 namespace tandem::io_detail {
 namespace {
+
+/// Entries of collision.extra_pairs and of collision.skip_pairs: each listed pair is matched
+/// against every candidate body pair when the checked set is built (collision_world.cpp), a cost
+/// of bodies x obstacles x listed pairs. 256 is more than one pair per body of 16 robots (145
+/// bodies), and the groups (`<robot>`, `robots`, `obstacles`) name many bodies in one pair.
+constexpr size_t kMaxListedPairs = 256;
+
+/// Samples of one plan's trajectory: the planner keeps every sample in memory until it is
+/// written, about 0.7 kB a sample for two 3-link robots and 6.5 kB for 16 robots of 8 links, so
+/// this bounds it to about 1.3 GB at worst. The paper scenes take about 12000 (120 s at 100 Hz).
+constexpr double kMaxTrajectorySamples = 200000;
+
+std::string format_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
+/// The planner samples at rate_hz up to the step that passes time_limit_s, which ends at most
+/// max_step_s later: at most rate_hz (time_limit_s + max_step_s) + 2 samples.
+void check_sample_count(const YamlReader& root, const std::optional<YamlReader>& rate, double rate_hz,
+                        const GeneratorSettings& g) {
+  const double horizon_s = g.time_limit_s + g.max_step_s;
+  if (rate_hz * horizon_s <= kMaxTrajectorySamples) return;
+  const std::string expected = "at most " + format_number(kMaxTrajectorySamples / horizon_s) + " Hz (" +
+                               format_number(kMaxTrajectorySamples) +
+                               " samples over generator.stop.time_limit_s + generator.integrator.max_step_s = " +
+                               format_number(horizon_s) + " s)";
+  if (rate) rate->fail(expected);
+  root.fail_at("output.rate_hz", expected, format_number(rate_hz) + " (the default)");
+}
 
 /// Every name a collision pair may use (collision_world.hpp: body_name and the wildcards).
 std::set<std::string> body_pair_names(const SceneModel& scene) {
@@ -25,7 +57,7 @@ std::vector<BodyPairSpec> read_pairs(YamlReader& collision, const std::string& k
   std::vector<BodyPairSpec> pairs;
   const std::optional<YamlReader> list = collision.optional(key);
   if (!list) return pairs;
-  for (const YamlReader& pair : list->as_list()) {
+  for (const YamlReader& pair : list->as_list(0, kMaxListedPairs)) {
     std::vector<std::string> ends;
     for (const YamlReader& end : pair.as_list(2, 2)) {
       const std::string name = end.as_string();
@@ -151,12 +183,13 @@ GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
   return s;
 }
 
-OutputSettings read_output(YamlReader& root) {
+OutputSettings read_output(YamlReader& root, const GeneratorSettings& generator) {
   OutputSettings o;
   std::optional<YamlReader> output = root.optional_map("output");
-  if (!output) return o;
-  o.rate_hz = output->number_or("rate_hz", o.rate_hz, kPositive);
-  output->finish();
+  std::optional<YamlReader> rate = output ? output->optional("rate_hz") : std::nullopt;
+  if (rate) o.rate_hz = rate->as_number(kPositive);
+  if (output) output->finish();
+  check_sample_count(root, rate, o.rate_hz, generator);
   return o;
 }
 

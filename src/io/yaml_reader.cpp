@@ -50,19 +50,45 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+std::string scalar_as_written(const YAML::Node& node) {
+  return node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar();  // "!": it was quoted
+}
+
+/// Appends `node` in flow style (`[1, {a: 2}]`, whatever style it was written in) until `text`
+/// is longer than `limit`: a message shows the start of a large node without writing it all.
+void append_flow(const YAML::Node& node, std::string& text, size_t limit) {
+  if (node.IsScalar()) {
+    text += scalar_as_written(node);
+    return;
+  }
+  if (!node.IsSequence() && !node.IsMap()) {
+    text += "~";
+    return;
+  }
+  text += node.IsMap() ? "{" : "[";
+  bool first = true;
+  for (const auto& entry : node) {
+    if (text.size() > limit) return;
+    text += first ? "" : ", ";
+    first = false;
+    if (node.IsMap()) {
+      append_flow(entry.first, text, limit);
+      text += ": ";
+      append_flow(entry.second, text, limit);
+    } else {
+      append_flow(entry, text, limit);
+    }
+  }
+  text += node.IsMap() ? "}" : "]";
+}
+
 }  // namespace
 
 std::string describe(const YAML::Node& node) {
   if (!node.IsDefined()) return "nothing (the key is missing)";
   if (node.IsNull()) return "an empty value";
   std::string text;
-  if (node.IsScalar()) {
-    text = node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar();
-  } else {
-    YAML::Emitter out;
-    out << YAML::Flow << node;
-    text = out.c_str();
-  }
+  append_flow(node, text, kMaxDescribedLength);
   if (text.size() > kMaxDescribedLength) text = text.substr(0, kMaxDescribedLength - 3) + "...";
   return text;
 }

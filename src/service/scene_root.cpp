@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <yaml-cpp/yaml.h>
 
+#include "io/yaml_document.hpp"
 #include "service/request_error.hpp"
 #include <tandem/core/error.hpp>
 
@@ -13,7 +14,6 @@ namespace fs = std::filesystem;
 
 constexpr std::size_t kMaxNameLength = 200;
 constexpr std::size_t kMaxListedScenes = 1000;
-constexpr long kMaxYamlNodes = 100000;  // counting alias expansions: no "billion laughs"
 
 bool has_dot_dot(const fs::path& p) {
   return std::any_of(p.begin(), p.end(), [](const fs::path& part) { return part == ".."; });
@@ -34,17 +34,17 @@ void check_written_path(const std::string& where, const std::string& text) {
   if (has_dot_dot(written)) throw outside_root(where, "'" + text + "' contains '..'");
 }
 
-void check_file_keys_in(const YAML::Node& node, const std::string& path, long& budget) {
-  if (--budget < 0)
-    throw RequestError(400, "invalid_scene", "more than " + std::to_string(kMaxYamlNodes) + " YAML nodes (aliases counted as expanded)");
+/// Walks the whole document, aliases expanded: load_yaml_document has bounded its node count
+/// and depth, with aliases counted as expanded.
+void check_file_keys_in(const YAML::Node& node, const std::string& path) {
   if (node.IsSequence()) {
-    for (std::size_t i = 0; i < node.size(); ++i) check_file_keys_in(node[i], path + "[" + std::to_string(i) + "]", budget);
+    for (std::size_t i = 0; i < node.size(); ++i) check_file_keys_in(node[i], path + "[" + std::to_string(i) + "]");
   } else if (node.IsMap()) {
     for (const auto& entry : node) {
       const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "?";
       const std::string child = path.empty() ? key : path + "." + key;
       if (key == "file" && entry.second.IsScalar()) check_written_path(child, entry.second.Scalar());
-      check_file_keys_in(entry.second, child, budget);
+      check_file_keys_in(entry.second, child);
     }
   }
 }
@@ -85,15 +85,11 @@ fs::path SceneRoot::scene_file(const std::string& name) const {
 }
 
 void SceneRoot::check_file_keys(const std::string& yaml_text, const std::string& source_name) const {
-  YAML::Node document;
+  // The scene parser's own reading: malformed YAML and documents past its size limits are
+  // tandem::Errors here already, as they would be from parse_scene.
+  const YAML::Node document = io_detail::load_yaml_document(yaml_text, source_name);
   try {
-    document = YAML::Load(yaml_text);
-  } catch (const YAML::Exception&) {
-    return;  // the scene parser reports malformed YAML with its position
-  }
-  try {
-    long budget = kMaxYamlNodes;
-    check_file_keys_in(document, "", budget);
+    check_file_keys_in(document, "");
   } catch (const RequestError& e) {
     throw RequestError(e.status(), e.code(), source_name + ": " + e.what());
   }

@@ -24,7 +24,9 @@ class SceneRoot {
   std::filesystem::path scene_file(const std::string& name) const;
 
   /// Rejects (403) any `file:` value in the YAML text that is absolute or contains `..`, before
-  /// the scene parser looks at the file system. Malformed YAML is left to the scene parser.
+  /// the scene parser looks at the file system. The text is read as the scene parser reads it
+  /// (io_detail::load_yaml_document): malformed YAML, or a document past the parser's size limits
+  /// (docs/scene-format.md, "Limits"), throws the parser's tandem::Error.
   void check_file_keys(const std::string& yaml_text, const std::string& source_name) const;
 
   /// Rejects (403) a parsed scene whose mesh or OctoMap files resolve outside the root

@@ -258,7 +258,7 @@ TEST(SceneValidation, ListLengths) {
   expect_message(error_of(s), "robots[1].torque_limits_Nm[3]", "a positive number", "got 0");
   s = valid_scene();
   s["robots"] = plain("[]");
-  expect_message(error_of(s), "robots", "a list of at least 1 entry", "[] (0 entries)");
+  expect_message(error_of(s), "robots", "a list of 1 to 16 entries", "[] (0 entries)");
   s = valid_scene();
   s["robots"][0]["arm"]["links"] = plain("[]");
   expect_message(error_of(s), "robots[0].arm.links", "a list of 1 to 8 entries", "(0 entries)");

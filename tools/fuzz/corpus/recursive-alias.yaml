@@ -1,0 +1,3 @@
+format: tandem-scene/1
+name: loop
+robots: &r [{name: a, platform: *r}]

@@ -1,0 +1,3 @@
+,ormat: tandem-scene/1
+name: x
+-obots: []
