@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it: the release build and its tests, the same tests under
-# AddressSanitizer + UndefinedBehaviorSanitizer, and (TANDEM_FUZZ_SECONDS > 0) a libFuzzer run of
-# the scene parser.
+# AddressSanitizer + UndefinedBehaviorSanitizer, and a libFuzzer run of the scene parser
+# (TANDEM_FUZZ_SECONDS, default 60; 0 skips it).
 # Idempotent: build folders are reused.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,15 +18,21 @@ cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
 
-# The scene-parser fuzzer is off by default: a 60 s run found an input that grows the parser's
-# memory past 4 GB (not yet reproduced or fixed). Run it with TANDEM_FUZZ_SECONDS=60.
-if [ "${TANDEM_FUZZ_SECONDS:-0}" != "0" ]; then
-  echo "== scene-parser fuzzer (${TANDEM_FUZZ_SECONDS} s)"
+# The scene-parser fuzzer, in one process. Its seeds are tools/fuzz/corpus (among them the
+# inputs of the bugs it found) and the bundled scenes; a crash, a leak or an input that takes it
+# past 4 GB fails the stage, and libFuzzer writes that input to build-fuzz/ (crash-*, leak-*,
+# oom-*). The parser's size limits (docs/scene-format.md, "Limits") keep a run near 0.5 GB. The
+# timeout ends a run wedged in libFuzzer's out-of-memory report (its heap profile of a multi-GB
+# heap took more than 10 minutes here) instead of CI's time.
+fuzz_seconds=${TANDEM_FUZZ_SECONDS:-60}
+if [ "$fuzz_seconds" != "0" ]; then
+  echo "== scene-parser fuzzer (${fuzz_seconds} s)"
   CXX=clang++ cmake -S tools/fuzz -B build-fuzz
   cmake --build build-fuzz -j"$jobs"
   corpus=$(mktemp -d)
+  trap 'rm -rf "$corpus"' EXIT
   cp tools/fuzz/corpus/* scenes/*.yaml "$corpus"/
-  build-fuzz/scene_fuzzer -max_total_time="${TANDEM_FUZZ_SECONDS}" -rss_limit_mb=4096 "$corpus"
-  rm -rf "$corpus"
+  timeout -k 10 $((fuzz_seconds + 300)) \
+    build-fuzz/scene_fuzzer -max_total_time="$fuzz_seconds" -rss_limit_mb=4096 -artifact_prefix=build-fuzz/ "$corpus"
 fi
 echo "== all test stages passed"

@@ -2,8 +2,12 @@
 // (never crash, hang, leak or hit undefined behaviour). Built by tools/fuzz/CMakeLists.txt with
 // clang, -fsanitize=fuzzer,address,undefined.
 //
-// Short run:              build-fuzz/scene_fuzzer -max_total_time=60 tools/fuzz/corpus
-// Longer run:            build-fuzz/scene_fuzzer -max_total_time=3600 -jobs=2 tools/fuzz/corpus
+// libFuzzer adds the inputs it finds to the corpus folder, so run it on a scratch copy of the
+// seeds (tools/fuzz/corpus: regression inputs of the bugs it found; and the bundled scenes), as
+// tools/test-all.sh does:
+//   corpus=$(mktemp -d) && cp tools/fuzz/corpus/* scenes/*.yaml "$corpus"/
+//   Short run:   build-fuzz/scene_fuzzer -max_total_time=60 -rss_limit_mb=4096 "$corpus"
+//   Longer run:  build-fuzz/scene_fuzzer -max_total_time=3600 -rss_limit_mb=4096 -jobs=2 "$corpus"
 
 #include <cstddef>
 #include <cstdint>
