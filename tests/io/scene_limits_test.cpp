@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
-#include <memory>
 #include <thread>
 
 #include <tandem/core/error.hpp>
@@ -33,23 +32,24 @@ constexpr auto kDeadline = 10s;
 /// A parse still running after kDeadline is the bug under test, and it may be taking memory
 /// fast: the test program is ended at once instead of waiting for it.
 std::string outcome_within_deadline(const std::string& text) {
-  auto outcome = std::make_shared<std::promise<std::string>>();
-  std::future<std::string> message = outcome->get_future();
-  std::thread([text, outcome] {
+  std::promise<std::string> outcome;
+  std::future<std::string> message = outcome.get_future();
+  std::thread parser([&text, &outcome] {
     try {
       parse_scene(text, "x.yaml", "");
-      outcome->set_value("(accepted)");
+      outcome.set_value("(accepted)");
     } catch (const Error& e) {
-      outcome->set_value(e.what());
+      outcome.set_value(e.what());
     } catch (...) {
-      outcome->set_exception(std::current_exception());
+      outcome.set_exception(std::current_exception());
     }
-  }).detach();
+  });
   if (message.wait_for(kDeadline) != std::future_status::ready) {
     std::fprintf(stderr, "parse_scene still running after %lld s: ending the test program\n",
                  static_cast<long long>(kDeadline.count()));
-    std::_Exit(EXIT_FAILURE);
+    std::_Exit(EXIT_FAILURE);  // the thread cannot be stopped, and joining it would wait for ever
   }
+  parser.join();
   return message.get();
 }
 
