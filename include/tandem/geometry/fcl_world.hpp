@@ -4,7 +4,8 @@
 ///
 /// Per checked pair (A, B), every call of distances():
 /// 1. Cull: each body's geometry is enclosed in a convex proxy (the primitive itself for
-///    spheres, capsules and boxes; an oriented bounding box for meshes and cylinders). The exact
+///    spheres, capsules and boxes; for meshes and cylinders an oriented bounding box, or with
+///    GeometrySpec::Proxy::kSphere the bounding sphere about the box centre). The exact
 ///    proxy-proxy distance is a lower bound of the true distance; a pair whose bound is at least
 ///    the activation distance is culled (unless all_pairs). A map pair counts as culled when no
 ///    voxel comes within the activation distance (the voxels' bounds dismissed them all).
@@ -23,7 +24,7 @@
 ///    the occupied voxels (cubes) near it, in closed form, with a local voxel cache per pair
 ///    that is refilled only when the body leaves it. Accuracy: exact for sphere/capsule/box
 ///    bodies (FCL too treats occupied leaves as cubes); for mesh and cylinder bodies the answer
-///    is the distance of the bounding box, hence never larger than the true distance
+///    is the distance of the proxy (bounding box or sphere), hence never larger than the true distance
 ///    (conservative), and smaller by at most the gap between the box and the mesh in the
 ///    direction of the nearest voxel (measured on geb079: <= 1 mm for the 2x4 beam, <= 5 cm for
 ///    the Husky chassis; for a round base whose nearest voxel is diagonal up to (sqrt 2 - 1) r).
