@@ -171,6 +171,17 @@ void BM_MapProxyMeshGliding(benchmark::State& s) {
 void BM_MapProxyMeshJumping(benchmark::State& s) {
   map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions::MapQuery::kConvexProxy, true, 0.17);
 }
+GeometrySpec round_base_as_sphere() {
+  GeometrySpec g = mesh("meshes/pmb2/base_collision.stl");
+  g.proxy = GeometrySpec::Proxy::kSphere;
+  return g;
+}
+void BM_MapSphereProxyMeshGliding(benchmark::State& s) {
+  map_pair(s, round_base_as_sphere(), FclWorldOptions::MapQuery::kConvexProxy, false, 0.3);  // the sphere reaches 0.22 m below the box centre
+}
+void BM_MapSphereProxyMeshJumping(benchmark::State& s) {
+  map_pair(s, round_base_as_sphere(), FclWorldOptions::MapQuery::kConvexProxy, true, 0.3);
+}
 void BM_MapProxyCapsuleJumping(benchmark::State& s) {
   map_pair(s, kCapsule, FclWorldOptions::MapQuery::kConvexProxy, true, 0.35);
 }
@@ -191,6 +202,8 @@ BENCHMARK(BM_GlidingMeshBox);
 BENCHMARK(BM_GlidingMeshMesh);
 BENCHMARK(BM_MapProxyMeshGliding);
 BENCHMARK(BM_MapProxyMeshJumping);
+BENCHMARK(BM_MapSphereProxyMeshGliding);
+BENCHMARK(BM_MapSphereProxyMeshJumping);
 BENCHMARK(BM_MapProxyCapsuleJumping);
 BENCHMARK(BM_MapExactMeshJumping);
 BENCHMARK(BM_MapExactCapsuleJumping);
