@@ -69,12 +69,8 @@ void BM_RightHandSideMeshesMap(benchmark::State& state) {
 }
 BENCHMARK(BM_RightHandSideMeshesMap)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-/// Whole plans of the bundled scenes with obstacles (100 Hz output; clearance not included).
-void BM_WholePlanScene(benchmark::State& state, const std::string& scene_file) {
-  const tandem::SceneModel scene = tandem::load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/" + scene_file);
-  auto world = tandem::make_scene_world(scene);
-  tandem::PlanOptions options;
-  options.world = world.get();
+/// Plans `scene` once per iteration; counters: the motion time and the real-time factor.
+void time_whole_plans(benchmark::State& state, const tandem::SceneModel& scene, const tandem::PlanOptions& options) {
   double motion = 0.0;
   for (auto _ : state) {
     const tandem::PlanResult r = tandem::plan(scene, options);
@@ -84,22 +80,23 @@ void BM_WholePlanScene(benchmark::State& state, const std::string& scene_file) {
   state.counters["motion_s"] = motion;
   state.counters["realtime_factor"] = benchmark::Counter(motion * state.iterations(), benchmark::Counter::kIsRate);
 }
+
+/// Whole plans of the bundled scenes with obstacles (100 Hz output; clearance not included).
+void BM_WholePlanScene(benchmark::State& state, const std::string& scene_file) {
+  const tandem::SceneModel scene = tandem::load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/" + scene_file);
+  auto world = tandem::make_scene_world(scene);
+  tandem::PlanOptions options;
+  options.world = world.get();
+  time_whole_plans(state, scene, options);
+}
 BENCHMARK_CAPTURE(BM_WholePlanScene, geb079_corridor, std::string("geb079-corridor.yaml"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_WholePlanScene, paper_meshes, std::string("paper-meshes.yaml"))->Unit(benchmark::kMillisecond);
 
 void BM_WholePlanCase1(benchmark::State& state) {
   const auto method = static_cast<tandem::Method>(state.range(0));
-  const tandem::SceneModel scene = paper_scene(method);
   tandem::PlanOptions options;
   options.sample_output = state.range(1) != 0;
-  double motion = 0.0;
-  for (auto _ : state) {
-    const tandem::PlanResult r = tandem::plan(scene, options);
-    motion = r.final_time_s;
-    benchmark::DoNotOptimize(r.steps);
-  }
-  state.counters["motion_s"] = motion;
-  state.counters["realtime_factor"] = benchmark::Counter(motion * state.iterations(), benchmark::Counter::kIsRate);
+  time_whole_plans(state, paper_scene(method), options);
   state.SetLabel(std::string(method == tandem::Method::kLeaderFollower ? "leader-follower" : "centralized") +
                  (options.sample_output ? ", 100 Hz output" : ", no output"));
 }
