@@ -7,12 +7,22 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${TANDEM_JOBS:-2}
 
-echo "== release build and tests"
+# Each stage prints its name, and the time the previous one took (CI output shows where time goes).
+stage_started=$SECONDS
+stage() {
+  [ -n "${stage_name:-}" ] && echo "== ${stage_name}: $((SECONDS - stage_started)) s"
+  stage_name=$1
+  stage_started=$SECONDS
+  [ -n "$stage_name" ] && echo "== $stage_name"
+  return 0
+}
+
+stage "release build and tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-echo "== sanitizer build (ASan + UBSan) and tests"
+stage "sanitizer build (ASan + UBSan) and tests"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTANDEM_SANITIZE=ON -DTANDEM_BUILD_BENCHMARKS=OFF
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
@@ -26,7 +36,7 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tool
 # heap took more than 10 minutes here) instead of CI's time.
 fuzz_seconds=${TANDEM_FUZZ_SECONDS:-60}
 if [ "$fuzz_seconds" != "0" ]; then
-  echo "== scene-parser fuzzer (${fuzz_seconds} s)"
+  stage "scene-parser fuzzer (${fuzz_seconds} s)"
   CXX=clang++ cmake -S tools/fuzz -B build-fuzz
   cmake --build build-fuzz -j"$jobs"
   corpus=$(mktemp -d)
@@ -35,4 +45,5 @@ if [ "$fuzz_seconds" != "0" ]; then
   timeout -k 10 $((fuzz_seconds + 300)) \
     build-fuzz/scene_fuzzer -max_total_time="$fuzz_seconds" -rss_limit_mb=4096 -artifact_prefix=build-fuzz/ "$corpus"
 fi
-echo "== all test stages passed"
+stage ""
+echo "== all test stages passed in ${SECONDS} s"
