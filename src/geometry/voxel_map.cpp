@@ -80,12 +80,12 @@ std::shared_ptr<octomap::OcTree> read_thresholded(const ObstacleSpec& map) {
                    std::to_string(map.occupancy_min_z_m) + ", " + std::to_string(map.occupancy_max_z_m) + "]");
   auto tree = read_octree(map.octomap_file);
   tree->setOccupancyThres(map.occupancy_threshold);
-  if (!std::isfinite(map.occupancy_min_z_m) && !std::isfinite(map.occupancy_max_z_m)) return tree;
+  if (!map.has_height_band()) return tree;
   return cropped_to_height_band(*tree, map.occupancy_min_z_m, map.occupancy_max_z_m);
 }
 
 std::string height_band_text(const ObstacleSpec& map) {
-  if (!std::isfinite(map.occupancy_min_z_m) && !std::isfinite(map.occupancy_max_z_m)) return "";
+  if (!map.has_height_band()) return "";
   return " with its centre at z in [" + std::to_string(map.occupancy_min_z_m) + ", " +
          std::to_string(map.occupancy_max_z_m) + "] m";
 }

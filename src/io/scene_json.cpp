@@ -1,7 +1,5 @@
 #include "io/scene_json.hpp"
 
-#include <cmath>
-
 namespace tandem::io {
 namespace {
 
@@ -77,7 +75,7 @@ nlohmann::json scene_to_json(const SceneModel& s) {
     json j = {{"name", o.name}};
     if (o.type == ObstacleSpec::Type::kOctomap) {
       j["octomap"] = {{"file", o.octomap_file}, {"occupancy_threshold", o.occupancy_threshold}};
-      if (std::isfinite(o.occupancy_min_z_m) || std::isfinite(o.occupancy_max_z_m))
+      if (o.has_height_band())
         j["octomap"]["z_range_m"] = {o.occupancy_min_z_m, o.occupancy_max_z_m};
       j["origin_xyz_m"] = vec(o.X_WM.translation());
     } else {

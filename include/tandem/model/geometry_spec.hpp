@@ -45,6 +45,11 @@ struct ObstacleSpec {
   /// octomap_server's occupancy_min_z / occupancy_max_z do. Default: everything.
   double occupancy_min_z_m = -std::numeric_limits<double>::infinity();
   double occupancy_max_z_m = std::numeric_limits<double>::infinity();
+  /// Whether the height band drops anything (either bound is finite).
+  bool has_height_band() const {
+    return occupancy_min_z_m > -std::numeric_limits<double>::infinity() ||
+           occupancy_max_z_m < std::numeric_limits<double>::infinity();
+  }
 };
 
 }  // namespace tandem
