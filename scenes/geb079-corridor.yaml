@@ -88,7 +88,7 @@ collision:
   enabled: true
   delta_m: 0.04                               # the margin the penalties keep (they are soft: checked in clearance.json)
   epsilon_m: 0.2                              # narrow band: the side walls and a low box near the end wall stay outside it;
-                                              # epsilon 0.25 or 0.3 (rho_c 5-10) push the leader sideways and diverge (docs/scenes.md)
+                                              # epsilon 0.25 diverges and 0.5 ends in contact (0.3 converges; docs/scenes.md)
   rho_c: 5                                    # 3 and 8 converge too (clearance 0.123 / 0.148 m)
   penalty: cubic
 
