@@ -44,6 +44,9 @@ target_link_libraries(tandem
   PRIVATE Boost::boost yaml-cpp nlohmann_json::nlohmann_json fcl ${OCTOMAP_LIBRARIES} assimp::assimp
           ${HTTPLIB_LIBRARY} Threads::Threads)
 target_compile_options(tandem PRIVATE -Wall -Wextra -Wpedantic)
+# tandem/version.hpp, generated from the project version.
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/tandem/version.hpp @ONLY)
+target_include_directories(tandem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 
 # ---- command-line tool -----------------------------------------------------
 file(GLOB TANDEM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)

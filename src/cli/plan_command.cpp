@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <unistd.h>
 
 #include "cli/commands.hpp"
@@ -99,16 +100,16 @@ int run_plan(const PlanCommand& cmd) {
   const PlanResult result = plan(scene, options);
   write_trajectory_csv(scene, result, out + "/trajectory.csv");
   write_summary_json(scene, result, out + "/summary.json");
-  long violations = 0;
   if (!cmd.quiet) print_summary(scene, result, out);
+  std::optional<ClearanceReport> clearance;
   if (world) {
-    const ClearanceReport report = compute_clearance(scene, *world, result.samples);
-    write_clearance(scene, report, out);
-    violations = report.violations();
-    if (!cmd.quiet) print_clearance(scene, report, out);
+    clearance = compute_clearance(scene, *world, result.samples);
+    write_clearance(scene, *clearance, out);
+    if (!cmd.quiet) print_clearance(scene, *clearance, out);
   }
+  const long violations = clearance ? clearance->violations() : 0;
   if (cmd.report) {
-    write_report(out);
+    write_file_atomically(out + "/report.html", report_html(scene, result, clearance ? &*clearance : nullptr));
     if (!cmd.quiet) std::fprintf(stderr, "  wrote %s/report.html\n", out.c_str());
   }
   if (cmd.json) std::cout << summary_json(scene, result);

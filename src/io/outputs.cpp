@@ -11,6 +11,7 @@
 
 #include "io/scene_json.hpp"
 #include <tandem/core/error.hpp>
+#include <tandem/version.hpp>
 
 namespace tandem {
 namespace {
@@ -25,12 +26,15 @@ std::vector<std::string> coordinate_names(const RobotModel& robot, int index) {
   return names;
 }
 
-nlohmann::json per_robot(const SceneModel& scene, const std::vector<Eigen::VectorXd>& values) {
-  nlohmann::json out = nlohmann::json::object();
+nlohmann::ordered_json finite_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json per_robot(const SceneModel& scene, const std::vector<Eigen::VectorXd>& values) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
   for (size_t i = 0; i < values.size(); ++i) {
-    nlohmann::json list = nlohmann::json::array();
-    for (int k = 0; k < values[i].size(); ++k)
-      list.push_back(std::isfinite(values[i][k]) ? nlohmann::json(values[i][k]) : nlohmann::json(nullptr));
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (int k = 0; k < values[i].size(); ++k) list.push_back(finite_or_null(values[i][k]));
     out[scene.robots[i].name] = list;
   }
   return out;
@@ -95,8 +99,8 @@ void write_trajectory_csv(const SceneModel& scene, const PlanResult& result, con
 }
 
 std::string summary_json(const SceneModel& scene, const PlanResult& r) {
-  nlohmann::json j;
-  j["method"] = scene.generator.method == Method::kLeaderFollower ? "leader-follower" : "centralized";
+  nlohmann::ordered_json j;
+  j["method"] = io::method_name(scene.generator.method);
   j["scene"] = scene.name;
   j["status"] = status_name(r.status);
   j["message"] = r.message;
@@ -114,14 +118,16 @@ std::string summary_json(const SceneModel& scene, const PlanResult& r) {
   j["joint_limit_use_max"] = r.metrics.joint_limit_use_max;
   j["cond_E_max"] = r.metrics.cond_E_max;
   j["cond_JR_max"] = r.metrics.cond_JR_max;
+  j["min_distance_m"] = finite_or_null(r.metrics.min_distance_m);
   j["steps"] = r.steps;
   j["rhs_evaluations"] = r.rhs_evaluations;
   j["compute_time_s"] = r.compute_time_s;
   j["samples"] = r.samples.size();
-  nlohmann::json search = nlohmann::json::array();
+  nlohmann::ordered_json search = nlohmann::ordered_json::array();
   for (const auto& [lambda, ratio] : r.gain_search)
-    search.push_back({{"lambda_L", lambda}, {"max_torque_ratio", std::isfinite(ratio) ? nlohmann::json(ratio) : nlohmann::json(nullptr)}});
+    search.push_back({{"lambda_L", lambda}, {"max_torque_ratio", finite_or_null(ratio)}});
   j["gain_search"] = search;
+  j["provenance"] = {{"source_file", scene.source_file}, {"tandem_version", kVersion}};
   j["parameters"] = io::scene_to_json(scene);
   return j.dump(2) + "\n";
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <set>
 
+#include "io/origin.hpp"
 #include "io/scene_parts.hpp"
 
 namespace tandem::io_detail {
@@ -88,9 +89,7 @@ Eigen::Isometry3d read_origin(YamlReader& origin) {
   if (std::optional<YamlReader> xyz = origin.optional("xyz_m")) X.translation() = to_vector3(xyz->as_numbers(3));
   if (std::optional<YamlReader> rpy = origin.optional("rpy_rad")) {
     const std::vector<double> a = rpy->as_numbers(3);
-    X.linear() = (Eigen::AngleAxisd(a[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(a[1], Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(a[0], Eigen::Vector3d::UnitX()))
-                     .toRotationMatrix();
+    X.linear() = rotation_from_rpy({a[0], a[1], a[2]});
   }
   origin.finish();
   return X;

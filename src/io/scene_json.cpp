@@ -1,59 +1,162 @@
+// The scene echo, key by key the inverse of the scene parser (scene_loader.cpp,
+// scene_geometry.cpp, scene_settings.cpp; the format is docs/scene-format.md).
+
 #include "io/scene_json.hpp"
+
+#include <filesystem>
+
+#include "io/origin.hpp"
 
 namespace tandem::io {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
-json vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+json numbers(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+json numbers(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-json geometry(const GeometrySpec& g) {
-  static const char* names[] = {"none", "box", "cylinder", "capsule", "sphere", "mesh"};
-  json j = {{"type", names[static_cast<int>(g.type)]}};
-  if (g.type == GeometrySpec::Type::kBox) j["size_m"] = vec(g.size_m);
-  if (g.type == GeometrySpec::Type::kCylinder || g.type == GeometrySpec::Type::kCapsule) j["length_m"] = g.length_m;
-  if (g.type != GeometrySpec::Type::kBox && g.type != GeometrySpec::Type::kMesh && g.type != GeometrySpec::Type::kNone)
-    j["radius_m"] = g.radius_m;
-  if (g.type == GeometrySpec::Type::kMesh) {
-    j["file"] = g.mesh_file;
-    j["scale"] = vec(g.mesh_scale);
+/// A file path as the parser resolved it, made absolute (against the folder the scene was read
+/// from, which is the current folder of the process that read it).
+std::string absolute_path(const std::string& file) {
+  return std::filesystem::absolute(file).lexically_normal().string();
+}
+
+json origin(const Eigen::Isometry3d& X) {
+  const std::array<double, 3> rpy = io_detail::rpy_from_rotation(X.linear());
+  return {{"xyz_m", numbers(Eigen::Vector3d(X.translation()))}, {"rpy_rad", {rpy[0], rpy[1], rpy[2]}}};
+}
+
+const char* shape_kind(GeometrySpec::Type type) {
+  switch (type) {
+    case GeometrySpec::Type::kBox: return "box";
+    case GeometrySpec::Type::kCylinder: return "cylinder";
+    case GeometrySpec::Type::kCapsule: return "capsule";
+    case GeometrySpec::Type::kSphere: return "sphere";
+    case GeometrySpec::Type::kMesh: return "mesh";
+    case GeometrySpec::Type::kNone: break;
   }
-  j["origin_xyz_m"] = vec(g.X_BG.translation());
+  return "none";
+}
+
+/// The shape mapping (`{size_m: ...}`, `{radius_m, length_m}`, `{file, scale}`).
+json shape(const GeometrySpec& g) {
+  switch (g.type) {
+    case GeometrySpec::Type::kBox: return {{"size_m", numbers(g.size_m)}};
+    case GeometrySpec::Type::kCylinder:
+    case GeometrySpec::Type::kCapsule: return {{"radius_m", g.radius_m}, {"length_m", g.length_m}};
+    case GeometrySpec::Type::kSphere: return {{"radius_m", g.radius_m}};
+    case GeometrySpec::Type::kMesh: return {{"file", absolute_path(g.mesh_file)}, {"scale", numbers(g.mesh_scale)}};
+    case GeometrySpec::Type::kNone: break;
+  }
+  return json::object();
+}
+
+/// A body's `geometry` mapping; adds nothing for a body without geometry.
+void add_geometry(json& body, const GeometrySpec& g) {
+  if (g.type == GeometrySpec::Type::kNone) return;
+  json j = {{shape_kind(g.type), shape(g)}, {"origin", origin(g.X_BG)}};
   if (g.type == GeometrySpec::Type::kMesh || g.type == GeometrySpec::Type::kCylinder)
     j["proxy"] = g.proxy == GeometrySpec::Proxy::kSphere ? "sphere" : "box";
+  body["geometry"] = j;
+}
+
+json platform(const PlatformModel& p) {
+  json j = {{"wheel_radius_m", p.wheel_radius_m},
+            {"half_axle_m", p.half_axle_m},
+            {"mass_kg", p.mass_kg},
+            {"com_x_m", p.com_x_m},
+            {"inertia_zz_kgm2", p.inertia_zz_kgm2},
+            {"wheel",
+             {{"mass_kg", p.wheel_mass_kg},
+              {"spin_inertia_kgm2", p.wheel_spin_inertia_kgm2},
+              {"yaw_inertia_kgm2", p.wheel_yaw_inertia_kgm2},
+              {"viscous_friction_Nms", p.wheel_viscous_friction_Nms}}}};
+  add_geometry(j, p.geometry);
   return j;
 }
 
-json robot(const RobotModel& r) {
+json arm(const ArmModel& a) {
   json links = json::array();
-  for (const LinkModel& l : r.arm.links)
-    links.push_back({{"length_m", l.length_m}, {"mass_kg", l.mass_kg}, {"com_m", l.com_m},
-                     {"inertia_zz_kgm2", l.inertia_zz_kgm2}, {"limits_rad", {l.lower_limit_rad, l.upper_limit_rad}},
-                     {"viscous_friction_Nms", l.viscous_friction_Nms}, {"geometry", geometry(l.geometry)}});
-  const PlatformModel& p = r.platform;
-  return {{"name", r.name},
-          {"platform",
-           {{"wheel_radius_m", p.wheel_radius_m}, {"half_axle_m", p.half_axle_m}, {"mass_kg", p.mass_kg},
-            {"com_x_m", p.com_x_m}, {"inertia_zz_kgm2", p.inertia_zz_kgm2},
-            {"wheel",
-             {{"mass_kg", p.wheel_mass_kg}, {"spin_inertia_kgm2", p.wheel_spin_inertia_kgm2},
-              {"yaw_inertia_kgm2", p.wheel_yaw_inertia_kgm2}, {"viscous_friction_Nms", p.wheel_viscous_friction_Nms}}},
-            {"geometry", geometry(p.geometry)}}},
-          {"arm", {{"base_offset_m", r.arm.base_offset_m}, {"plane_height_m", r.arm.plane_height_m}, {"links", links}}},
-          {"grasp", {{"x_m", r.grasp.x_m}, {"y_m", r.grasp.y_m}, {"phi_rad", r.grasp.phi_rad}}},
-          {"initial_q", vec(r.initial_q)},
-          {"torque_limits_Nm", vec(r.torque_limits)}};
+  for (const LinkModel& l : a.links) {
+    json link = {{"length_m", l.length_m},
+                 {"mass_kg", l.mass_kg},
+                 {"com_m", l.com_m},
+                 {"inertia_zz_kgm2", l.inertia_zz_kgm2},
+                 {"limits_rad", {l.lower_limit_rad, l.upper_limit_rad}},
+                 {"viscous_friction_Nms", l.viscous_friction_Nms}};
+    add_geometry(link, l.geometry);
+    links.push_back(link);
+  }
+  return {{"base_offset_m", a.base_offset_m}, {"plane_height_m", a.plane_height_m}, {"links", links}};
+}
+
+json robot(const RobotModel& r) {
+  const Eigen::VectorXd& q = r.initial_q;
+  json joints = json::array();
+  for (int k = 0; k < r.joint_count(); ++k) joints.push_back(q[kPlatformCoordinates + k]);
+  json j = {{"name", r.name},
+            {"platform", platform(r.platform)},
+            {"arm", arm(r.arm)},
+            {"grasp", {{"x_m", r.grasp.x_m}, {"y_m", r.grasp.y_m}, {"phi_rad", r.grasp.phi_rad}}},
+            {"initial", {{"x_m", q[0]}, {"y_m", q[1]}, {"theta_rad", q[2]}, {"wheels_rad", {q[3], q[4]}}, {"joints_rad", joints}}}};
+  if (r.torque_limits.size() > 0) j["torque_limits_Nm"] = numbers(r.torque_limits);
+  return j;
+}
+
+json object(const ObjectModel& o) {
+  json j = {{"name", o.name}, {"mass_kg", o.mass_kg}, {"inertia_zz_kgm2", o.inertia_zz_kgm2}, {"plane_height_m", o.plane_height_m}};
+  add_geometry(j, o.geometry);
+  return j;
+}
+
+json obstacle(const ObstacleSpec& o) {
+  json j = {{"name", o.name}};
+  if (o.type == ObstacleSpec::Type::kOctomap) {
+    json map = {{"file", absolute_path(o.octomap_file)}, {"occupancy_threshold", o.occupancy_threshold}};
+    if (o.has_height_band()) map["z_range_m"] = {o.occupancy_min_z_m, o.occupancy_max_z_m};
+    j["octomap"] = map;
+    j["origin"] = origin(o.X_WM);
+  } else {
+    // An obstacle's geometry has its shape and origin at the entry's level, and no proxy key.
+    j[shape_kind(o.geometry.type)] = shape(o.geometry);
+    j["origin"] = origin(o.geometry.X_BG);
+  }
+  return j;
+}
+
+json pairs(const std::vector<BodyPairSpec>& list) {
+  json j = json::array();
+  for (const BodyPairSpec& p : list) j.push_back({p.a, p.b});
+  return j;
+}
+
+json collision(const CollisionSettings& c) {
+  return {{"enabled", c.enabled},
+          {"delta_m", c.delta_m},
+          {"epsilon_m", c.epsilon_m},
+          {"rho_c", c.rho_c},
+          {"penalty", c.shape == CollisionSettings::Shape::kQuadratic ? "quadratic" : "cubic"},
+          {"extra_pairs", pairs(c.extra_pairs)},
+          {"skip_pairs", pairs(c.skip_pairs)}};
+}
+
+json task(const TaskModel& t) {
+  json j = json::object();
+  if (t.expected_start) j["start"] = numbers(*t.expected_start);
+  j["start_tolerance_m"] = t.expected_start_tolerance_m;
+  j["goal"] = numbers(t.goal);
+  return j;
 }
 
 json generator(const GeneratorSettings& g) {
-  return {{"method", g.method == Method::kLeaderFollower ? "leader-follower" : "centralized"},
+  return {{"method", method_name(g.method)},
           {"gains",
            {{"mode", g.gain_mode == GainMode::kConstant ? "constant" : "auto"},
             {"lambda_L", g.lambda_L},
             {"lambda_V_ratio", g.lambda_V_ratio},
             {"lambda_II", g.lambda_II},
-            {"follower_lambda_L", g.follower_lambda_L},
-            {"reading", g.reading == GainReading::kLiteral ? "literal" : "time-scaling"}}},
+            {"reading", g.reading == GainReading::kLiteral ? "literal" : "time-scaling"},
+            {"follower_lambda_L", g.follower_lambda_L}}},
           {"sigma", g.sigma},
           {"rho_m", g.rho_m},
           {"manipulability", g.manipulability == ManipulabilityMeasure::kFull ? "full" : "arm"},
@@ -67,40 +170,22 @@ json generator(const GeneratorSettings& g) {
 
 }  // namespace
 
-nlohmann::json scene_to_json(const SceneModel& s) {
+const char* method_name(Method method) {
+  return method == Method::kLeaderFollower ? "leader-follower" : "centralized";
+}
+
+nlohmann::ordered_json scene_to_json(const SceneModel& s) {
   json robots = json::array();
   for (const RobotModel& r : s.robots) robots.push_back(robot(r));
   json obstacles = json::array();
-  for (const ObstacleSpec& o : s.obstacles) {
-    json j = {{"name", o.name}};
-    if (o.type == ObstacleSpec::Type::kOctomap) {
-      j["octomap"] = {{"file", o.octomap_file}, {"occupancy_threshold", o.occupancy_threshold}};
-      if (o.has_height_band())
-        j["octomap"]["z_range_m"] = {o.occupancy_min_z_m, o.occupancy_max_z_m};
-      j["origin_xyz_m"] = vec(o.X_WM.translation());
-    } else {
-      j["geometry"] = geometry(o.geometry);
-    }
-    obstacles.push_back(j);
-  }
-  const CollisionSettings& c = s.collision;
-  json pairs_extra = json::array(), pairs_skip = json::array();
-  for (const auto& p : c.extra_pairs) pairs_extra.push_back({p.a, p.b});
-  for (const auto& p : c.skip_pairs) pairs_skip.push_back({p.a, p.b});
-  json task = {{"goal", vec(s.task.goal)}};
-  if (s.task.expected_start) task["start"] = vec(*s.task.expected_start);
-  return {{"name", s.name},
-          {"source_file", s.source_file},
+  for (const ObstacleSpec& o : s.obstacles) obstacles.push_back(obstacle(o));
+  return {{"format", "tandem-scene/1"},
+          {"name", s.name},
           {"robots", robots},
-          {"object",
-           {{"name", s.object.name}, {"mass_kg", s.object.mass_kg}, {"inertia_zz_kgm2", s.object.inertia_zz_kgm2},
-            {"plane_height_m", s.object.plane_height_m}, {"geometry", geometry(s.object.geometry)}}},
+          {"object", object(s.object)},
           {"obstacles", obstacles},
-          {"collision",
-           {{"enabled", c.enabled}, {"delta_m", c.delta_m}, {"epsilon_m", c.epsilon_m}, {"rho_c", c.rho_c},
-            {"penalty", c.shape == CollisionSettings::Shape::kQuadratic ? "quadratic" : "cubic"},
-            {"extra_pairs", pairs_extra}, {"skip_pairs", pairs_skip}}},
-          {"task", task},
+          {"collision", collision(s.collision)},
+          {"task", task(s.task)},
           {"generator", generator(s.generator)},
           {"output", {{"rate_hz", s.output.rate_hz}}}};
 }

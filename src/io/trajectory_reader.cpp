@@ -1,5 +1,7 @@
-// Reads trajectory.csv files (tandem's own or another planner's) for clearance reports.
+// Reads trajectory.csv files (tandem's own or another planner's) for clearance reports and the
+// visual report.
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -57,6 +59,23 @@ std::vector<TrajectorySample> read_trajectory_csv(const SceneModel& scene, const
     (ddot ? qdd_cols : dot ? qd_cols : q_cols).push_back(column(name, !ddot));
   }
   const int t_col = column("t", true);
+  // Torques, manipulability, w_total and the object pose: read when every one of their columns is
+  // there (another planner's file may have none of them).
+  std::vector<int> u_cols, w_cols, tail_cols;
+  for (int i = 0; i < scene.robot_count(); ++i) {
+    const std::string p = "r" + std::to_string(i + 1) + ".";
+    for (int k = 1; k <= scene.robots[i].control_count(); ++k) u_cols.push_back(column(p + "u" + std::to_string(k), false));
+    w_cols.push_back(column(p + "w", false));
+  }
+  for (const char* name : {"w_total", "obj.x", "obj.y", "obj.phi"}) tail_cols.push_back(column(name, false));
+  const auto all_present = [](const std::vector<int>& cols) {
+    return std::all_of(cols.begin(), cols.end(), [](int c) { return c >= 0; });
+  };
+  const bool has_u = all_present(u_cols), has_w = all_present(w_cols), has_tail = all_present(tail_cols);
+  const auto read_into = [&](Eigen::VectorXd& v, const std::vector<int>& cols, const std::vector<std::string>& cells, int row) {
+    v.resize(static_cast<Eigen::Index>(cols.size()));
+    for (size_t k = 0; k < cols.size(); ++k) v[k] = parse_cell(file, row, header[cols[k]], cells[cols[k]]);
+  };
   std::vector<TrajectorySample> samples;
   int row = 1;
   while (std::getline(in, line)) {
@@ -75,6 +94,14 @@ std::vector<TrajectorySample> read_trajectory_csv(const SceneModel& scene, const
       s.q[k] = parse_cell(file, row, header[q_cols[k]], cells[q_cols[k]]);
       s.qd[k] = parse_cell(file, row, header[qd_cols[k]], cells[qd_cols[k]]);
       if (qdd_cols[k] >= 0) s.qdd[k] = parse_cell(file, row, header[qdd_cols[k]], cells[qdd_cols[k]]);
+    }
+    if (has_u) read_into(s.u, u_cols, cells, row);
+    if (has_w) read_into(s.w, w_cols, cells, row);
+    if (has_tail) {
+      Eigen::VectorXd tail;
+      read_into(tail, tail_cols, cells, row);
+      s.w_total = tail[0];
+      s.object_pose = tail.tail<3>();
     }
     throw_unless(samples.empty() || s.t > samples.back().t,
                  file + ": row " + std::to_string(row) + ": time must increase, got t = " + cells[t_col]);

@@ -4,23 +4,14 @@
 #include <cmath>
 #include <sstream>
 
+#include "io/scene_json.hpp"
 #include "report/figures.hpp"
 #include "report/svg.hpp"
 
 namespace tandem::report {
 namespace {
 
-using nlohmann::json;
-
 const char* kPanelDash[] = {"", "7 4", "2 3"};
-
-std::string value_text(const json& j, int digits = 4) {
-  if (j.is_null()) return "-";
-  if (j.is_boolean()) return j.get<bool>() ? "yes" : "no";
-  if (j.is_number()) return fmt(j.get<double>(), digits);
-  if (j.is_string()) return j.get<std::string>();
-  return j.dump();
-}
 
 std::string section(const std::string& id, const std::string& title, const std::string& caption,
                     const std::string& body) {
@@ -36,95 +27,83 @@ std::string control_label(int k) {
                : "u" + std::to_string(k + 1) + " joint " + std::to_string(k - 1);
 }
 
-}  // namespace
+std::string yes_no(bool value) { return value ? "yes" : "no"; }
 
-std::string summary_section(const ReportData& d) {
-  const json& s = d.summary;
-  auto get = [&](const char* key) -> json { return s.contains(key) ? s.at(key) : json(); };
+std::string summary_rows(const ReportData& d) {
+  const PlanResult& r = *d.result;
+  const PlanMetrics& m = r.metrics;
   std::ostringstream rows;
   auto row = [&](const std::string& name, const std::string& value, const std::string& cls = "") {
     rows << "<tr" << (cls.empty() ? "" : " class=\"" + cls + "\"") << "><th>" << esc(name) << "</th><td>"
          << esc(value) << "</td></tr>\n";
   };
-  const std::string status = value_text(get("status"));
-  row("status", status, status == "converged" ? "ok" : "bad");
-  if (s.contains("message")) row("message", value_text(get("message")));
-  if (s.contains("scene")) row("scene", value_text(get("scene")));
-  if (s.contains("method")) row("method", value_text(get("method")));
-  row("final time T [s]", value_text(get("final_time_s")));
-  if (s.contains("converged")) row("converged", value_text(get("converged")));
-  if (s.contains("limits_satisfied")) row("limits satisfied", value_text(get("limits_satisfied")));
-  if (s.contains("lambda_L")) row("lambda_L", value_text(get("lambda_L")));
+  row("status", status_name(r.status), r.status == PlanStatus::kConverged ? "ok" : "bad");
+  row("message", r.message);
+  row("scene", d.scene->name);
+  row("method", io::method_name(d.scene->generator.method));
+  row("final time T [s]", fmt(r.final_time_s));
+  row("converged", yes_no(r.converged));
+  row("limits satisfied", yes_no(r.limits_satisfied));
+  row("lambda_L", fmt(r.lambda_L));
   bool any_torque_limit = false;
-  for (const RobotTrack& r : d.robots)
-    for (double v : r.torque_limits) any_torque_limit = any_torque_limit || std::isfinite(v);
-  if (any_torque_limit) {
-    row("peak torque ratio |u|/u_max", value_text(get("max_torque_ratio")));
-  } else {
-    row("peak torque ratio |u|/u_max", "- (no torque limits in the scene)");
+  for (const RobotModel& robot : d.scene->robots) any_torque_limit = any_torque_limit || robot.torque_limits.size() > 0;
+  row("peak torque ratio |u|/u_max", any_torque_limit ? fmt(m.max_torque_ratio) : "- (no torque limits in the scene)");
+  for (std::size_t i = 0; i < m.max_abs_torque.size() && i < d.robots.size(); ++i) {
+    std::string text;
+    for (int k = 0; k < m.max_abs_torque[i].size(); ++k) text += (k ? ", " : "") + fmt(m.max_abs_torque[i][k]);
+    row("peak |u| [N m], " + d.robots[i].name(), text);
   }
-  if (s.contains("max_abs_torque") && s.at("max_abs_torque").is_object())
-    for (const auto& [name, list] : s.at("max_abs_torque").items()) {
-      std::string text;
-      if (list.is_array())
-        for (const json& v : list) text += (text.empty() ? "" : ", ") + value_text(v);
-      row("peak |u| [N m], " + name, text);
-    }
-  if (s.contains("closed_chain_residual_max_m")) row("closed-chain residual max [m]", value_text(get("closed_chain_residual_max_m")));
-  if (s.contains("closed_chain_orientation_residual_max_rad"))
-    row("closed-chain orientation residual max [rad]", value_text(get("closed_chain_orientation_residual_max_rad")));
-  if (s.contains("initial_closed_chain_residual_m")) row("initial closed-chain residual [m]", value_text(get("initial_closed_chain_residual_m")));
-  if (s.contains("nonholonomic_residual_max")) row("nonholonomic residual max", value_text(get("nonholonomic_residual_max")));
-  if (s.contains("joint_limit_use_max")) row("joint-limit use max", value_text(get("joint_limit_use_max")));
-  if (s.contains("cond_E_max")) row("cond(E) max", value_text(get("cond_E_max")));
-  if (d.clearance.json.is_object()) {
-    const json& c = d.clearance.json;
-    row("min clearance [m]", c.contains("min_clearance_m") ? value_text(c.at("min_clearance_m")) : "-",
-        c.contains("violations") && c.at("violations").is_number() && c.at("violations").get<double>() > 0 ? "bad" : "");
-    row("safety margin delta [m]", fmt(d.clearance.delta_m));
-    if (c.contains("violations")) row("samples below delta", value_text(c.at("violations")));
-  } else if (d.clearance.present) {
-    double m = std::numeric_limits<double>::infinity();
-    for (const auto& v : d.clearance.d)
-      for (double x : v)
-        if (std::isfinite(x)) m = std::min(m, x);
-    row("min clearance [m]", fmt(m));
+  row("closed-chain residual max [m]", fmt(m.closed_chain_residual_max_m));
+  row("closed-chain orientation residual max [rad]", fmt(m.closed_chain_orientation_residual_max_rad));
+  row("initial closed-chain residual [m]", fmt(m.initial_closed_chain_residual_m));
+  row("nonholonomic residual max", fmt(m.nonholonomic_residual_max));
+  row("joint-limit use max", fmt(m.joint_limit_use_max));
+  row("cond(E) max", fmt(m.cond_E_max));
+  if (const ClearanceReport* c = d.clearance.report) {
+    row("min clearance [m]", fmt(c->min_clearance_m), c->violations() > 0 ? "bad" : "");
+    row("safety margin delta [m]", fmt(c->delta_m));
+    row("samples below delta", std::to_string(c->violations()));
   } else {
     row("min clearance [m]", "- (no clearance data)");
   }
   row("samples", std::to_string(d.t.size()));
-  if (s.contains("steps")) row("integrator steps", value_text(get("steps")));
-  if (s.contains("compute_time_s")) row("compute time [s]", value_text(get("compute_time_s")));
+  row("integrator steps", std::to_string(r.steps));
+  row("compute time [s]", fmt(r.compute_time_s));
+  return rows.str();
+}
 
+/// The checked pairs, closest first.
+std::string pairs_table(const ReportData& d) {
+  const ClearanceReport* c = d.clearance.report;
+  if (!c || c->pairs.empty()) return "";
+  std::vector<const PairClearance*> pairs;
+  for (const PairClearance& p : c->pairs) pairs.push_back(&p);
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const PairClearance* a, const PairClearance* b) { return a->min_distance_m < b->min_distance_m; });
   std::ostringstream body;
-  body << "<table class=\"summary\" id=\"summary-table\">\n" << rows.str() << "</table>\n";
-  // Pair table from clearance.json, closest first.
-  if (d.clearance.json.is_object() && d.clearance.json.contains("pairs") && d.clearance.json.at("pairs").is_array() &&
-      !d.clearance.json.at("pairs").empty()) {
-    std::vector<json> pairs(d.clearance.json.at("pairs").begin(), d.clearance.json.at("pairs").end());
-    auto dist = [](const json& p) {
-      const json& v = p.at("min_distance_m");
-      return v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity();
-    };
-    std::stable_sort(pairs.begin(), pairs.end(), [&](const json& a, const json& b) { return dist(a) < dist(b); });
-    body << "<details><summary>" << pairs.size()
-         << " checked pairs (closest first)</summary>\n<table class=\"pairs\" id=\"pairs-table\"><tr><th>a</th><th>b</th>"
-            "<th>class</th><th>min distance [m]</th><th>at t [s]</th><th>samples below delta</th></tr>\n";
-    for (const json& p : pairs) {
-      auto f = [&](const char* k) { return p.contains(k) ? value_text(p.at(k)) : std::string("-"); };
-      body << "<tr><td>" << esc(f("a")) << "</td><td>" << esc(f("b")) << "</td><td>" << esc(f("class")) << "</td><td>"
-           << esc(f("min_distance_m")) << "</td><td>" << esc(f("t_min_s")) << "</td><td>" << esc(f("violations"))
-           << "</td></tr>\n";
-    }
-    body << "</table></details>\n";
-  }
+  body << "<details><summary>" << pairs.size()
+       << " checked pairs (closest first)</summary>\n<table class=\"pairs\" id=\"pairs-table\"><tr><th>a</th><th>b</th>"
+          "<th>class</th><th>min distance [m]</th><th>at t [s]</th><th>samples below delta</th></tr>\n";
+  for (const PairClearance* p : pairs)
+    body << "<tr><td>" << esc(body_name(*d.scene, p->a)) << "</td><td>" << esc(body_name(*d.scene, p->b)) << "</td><td>"
+         << pair_class_name(classify_pair(p->a, p->b)) << "</td><td>" << fmt(p->min_distance_m) << "</td><td>"
+         << fmt(p->t_min_s) << "</td><td>" << p->violations << "</td></tr>\n";
+  body << "</table></details>\n";
+  return body.str();
+}
+
+}  // namespace
+
+std::string summary_section(const ReportData& d) {
+  std::ostringstream body;
+  body << "<table class=\"summary\" id=\"summary-table\">\n" << summary_rows(d) << "</table>\n" << pairs_table(d);
   if (!d.notes.empty()) {
     body << "<ul class=\"notes\">";
     for (const std::string& n : d.notes) body << "<li>" << esc(n) << "</li>";
     body << "</ul>\n";
   }
-  return section("fig-summary", "Summary", "Numbers from summary.json" +
-                                               std::string(d.clearance.json.is_object() ? " and clearance.json" : "") + ".",
+  return section("fig-summary", "Summary",
+                 std::string("The plan's result") + (d.clearance.report ? " and its clearance report" : "") + ".",
                  body.str());
 }
 
@@ -135,14 +114,15 @@ std::string joints_figure(const ReportData& d) {
     const RobotTrack& r = d.robots[i];
     PlotSpec p;
     p.id = "plot-joints-r" + std::to_string(i + 1);
-    p.title = "Joints of robot " + std::to_string(i + 1) + " (" + r.name + ")";
+    p.title = "Joints of robot " + std::to_string(i + 1) + " (" + r.name() + ")";
     p.x_label = "t [s]";
     p.y_label = "q [rad]";
     for (int k = 0; k < r.joint_count(); ++k) {
       const std::string colour = palette(k);
       p.series.push_back({"q" + std::to_string(k + 1), colour, "", &d.t, &r.q[k]});
       const std::string dash = k == 0 ? "7 4" : "2 3";  // the paper: dashed for joint 1, dotted for 2 and 3
-      for (double limit : r.joint_limits[k])
+      const LinkModel& link = r.model->arm.links[k];
+      for (double limit : {link.lower_limit_rad, link.upper_limit_rad})
         p.hlines.push_back({limit, "q" + std::to_string(k + 1) + " limits", colour, dash, "limit joint-limit"});
     }
     body << line_plot(p);
@@ -162,18 +142,19 @@ std::string torques_figure(const ReportData& d) {
     const RobotTrack& r = d.robots[i];
     PlotSpec p;
     p.id = "plot-torques-r" + std::to_string(i + 1);
-    p.title = "Torques of robot " + std::to_string(i + 1) + " (" + r.name + ")";
+    p.title = "Torques of robot " + std::to_string(i + 1) + " (" + r.name() + ")";
     p.x_label = "t [s]";
     p.y_label = "u [N m]";
     p.include_zero = true;
     for (int k = 0; k < static_cast<int>(r.u.size()); ++k) {
       const std::string colour = palette(k);
       p.series.push_back({control_label(k), colour, "", &d.t, &r.u[k]});
-      if (k < static_cast<int>(r.torque_limits.size()) && std::isfinite(r.torque_limits[k])) {
+      const Eigen::VectorXd& u_max = r.model->torque_limits;
+      if (k < u_max.size()) {
         any_limit = true;
         const std::string dash = k < 2 ? "7 4" : "2 3";
         for (double sign : {1.0, -1.0})
-          p.hlines.push_back({sign * r.torque_limits[k], "u" + std::to_string(k + 1) + " limit", colour, dash,
+          p.hlines.push_back({sign * u_max[k], "u" + std::to_string(k + 1) + " limit", colour, dash,
                               "limit torque-limit"});
       }
     }
@@ -197,7 +178,7 @@ std::string manipulability_figure(const ReportData& d) {
   p.height = 300;
   p.include_zero = true;
   for (std::size_t i = 0; i < d.robots.size(); ++i)
-    p.series.push_back({"w robot " + std::to_string(i + 1) + " (" + d.robots[i].name + ")", palette(static_cast<int>(i)),
+    p.series.push_back({"w robot " + std::to_string(i + 1) + " (" + d.robots[i].name() + ")", palette(static_cast<int>(i)),
                         kPanelDash[std::min<std::size_t>(i, 2)], &d.t, &d.robots[i].w});
   p.series.push_back({"w_total (eq. 55)", "#000", "", &d.t, &d.w_total, 2.2});
   return section("fig-manipulability", "Manipulability (Pajak 2018 Figs. 18, 19)",
@@ -209,9 +190,10 @@ std::string clearance_figure(const ReportData& d) {
   const ClearanceData& c = d.clearance;
   if (!c.present)
     return section("fig-clearance", "Clearance",
-                   "No clearance data: the plan folder has no clearance.csv (no body of the scene has collision "
-                   "geometry, or the plan was made without it).",
+                   "No clearance data: no body of the scene has collision geometry, or the plan folder has no "
+                   "clearance.json and clearance.csv.",
                    "<p class=\"nodata\">no data</p>\n");
+  const double delta_m = c.report->delta_m, epsilon_m = c.report->epsilon_m;
   PlotSpec p;
   p.id = "plot-clearance";
   p.title = "Minimum distance per pair class";
@@ -222,18 +204,16 @@ std::string clearance_figure(const ReportData& d) {
   p.include_zero = true;
   static const char* colours[] = {"#9467bd", "#2ca02c", "#8c564b", "#17becf", "#ff7f0e"};
   for (int k = 0; k < kPairClassCount; ++k)
-    if (c.has_class[k]) p.series.push_back({kPairClassNames[k], colours[k], "", &c.t, &c.d[k]});
-  p.hlines.push_back({c.delta_m, "delta (safety margin)", "#d62728", "7 4", "limit delta"});
-  if (c.epsilon_m > 0)
-    p.hlines.push_back({c.delta_m + c.epsilon_m, "delta + epsilon (penalty active below)", "#ff7f0e", "2 3", "limit activation"});
-  std::string caption = "Smallest distance over the checked pairs of each class at each sample (clearance.csv). "
-                        "Red dashed: the safety margin delta = " + fmt(c.delta_m) + " m";
-  if (c.epsilon_m > 0) caption += "; orange dotted: delta + epsilon = " + fmt(c.delta_m + c.epsilon_m) + " m";
+    if (c.has_class[k])
+      p.series.push_back({pair_class_name(static_cast<PairClass>(k)), colours[k], "", &c.t, &c.d[k]});
+  p.hlines.push_back({delta_m, "delta (safety margin)", "#d62728", "7 4", "limit delta"});
+  if (epsilon_m > 0)
+    p.hlines.push_back({delta_m + epsilon_m, "delta + epsilon (penalty active below)", "#ff7f0e", "2 3", "limit activation"});
+  std::string caption = "Smallest distance over the checked pairs of each class at each sample. "
+                        "Red dashed: the safety margin delta = " + fmt(delta_m) + " m";
+  if (epsilon_m > 0) caption += "; orange dotted: delta + epsilon = " + fmt(delta_m + epsilon_m) + " m";
   caption += ".";
-  const json collision = d.summary.contains("parameters") && d.summary.at("parameters").contains("collision")
-                             ? d.summary.at("parameters").at("collision")
-                             : json();
-  if (collision.is_object() && collision.contains("enabled") && collision.at("enabled") == false)
+  if (!d.scene->collision.enabled)
     caption += " Collision avoidance was off for this plan (collision.enabled: false): the distances are measured, not enforced.";
   if (p.series.empty()) caption += " No class has a checked pair.";
   return section("fig-clearance", "Clearance", esc(caption), line_plot(p));

@@ -3,10 +3,10 @@
 #include <filesystem>
 #include <sstream>
 
+#include "io/scene_json.hpp"
 #include "report/figures.hpp"
 #include "report/report_data.hpp"
 #include "report/svg.hpp"
-#include <tandem/core/error.hpp>
 #include <tandem/io/outputs.hpp>
 
 namespace tandem {
@@ -39,21 +39,16 @@ ul.notes { font-size: 12px; color: #8a6d3b; }
 
 }  // namespace
 
-std::string report_html(const std::string& out_dir) {
-  const report::ReportData data = report::load_report_data(out_dir);
-  const nlohmann::json& s = data.summary;
-  auto text = [&](const char* key) {
-    return s.contains(key) && s.at(key).is_string() ? s.at(key).get<std::string>() : std::string();
-  };
-  const std::string scene = text("scene").empty() ? std::string("plan") : text("scene");
+std::string report_html(const SceneModel& scene, const PlanResult& result, const ClearanceReport* clearance) {
+  const report::ReportData data = report::build_report_data(scene, result, clearance);
+  const std::string name = report::esc(scene.name);
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>tandem report: "
-    << report::esc(scene) << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
-  o << "<h1>tandem plan report: " << report::esc(scene) << "</h1>\n<p class=\"sub\">"
-    << report::esc(text("method")) << (text("method").empty() ? "" : ", ") << "status " << report::esc(text("status"))
-    << ", T = " << report::fmt(s.at("final_time_s").get<double>()) << " s; folder "
-    << report::esc(std::filesystem::absolute(out_dir).lexically_normal().string())
-    << ". Trajectory generation for two cooperating mobile manipulators (Pajak 2018).</p>\n";
+  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>tandem report: " << name
+    << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
+  o << "<h1>tandem plan report: " << name << "</h1>\n<p class=\"sub\">" << io::method_name(scene.generator.method)
+    << ", status " << status_name(result.status) << ", T = " << report::fmt(result.final_time_s) << " s"
+    << (scene.source_file.empty() ? std::string() : "; scene " + report::esc(scene.source_file))
+    << ". Trajectory generation for cooperating mobile manipulators (Pajak 2018).</p>\n";
   o << report::summary_section(data) << report::motion_figure(data) << report::joints_figure(data)
     << report::torques_figure(data) << report::manipulability_figure(data) << report::clearance_figure(data)
     << report::playback_figure(data);
@@ -62,7 +57,8 @@ std::string report_html(const std::string& out_dir) {
 }
 
 void write_report(const std::string& out_dir) {
-  const std::string html = report_html(out_dir);
+  const PlanFolder plan = read_plan_folder(out_dir);
+  const std::string html = report_html(plan.scene, plan.result, plan.clearance ? &*plan.clearance : nullptr);
   write_file_atomically((std::filesystem::path(out_dir) / "report.html").string(), html);
 }
 

@@ -1,54 +1,51 @@
 #pragma once
-// The inputs of the report (a plan's output folder) read and checked once; the figure builders
-// only see this plain data.
+// What the report draws, built once from the model (the scene, the plan's samples, the
+// clearance report): time series per robot for the plots, outlines of every body on the ground
+// plane, the map slice. The top views place the moving bodies with the kinematics module's frames
+// (kin::chain_frames); the figure builders see only this data.
 
 #include <array>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include <tandem/model/system_model.hpp>
+#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/plan.hpp>
+
+#include "kinematics/planar_kinematics.hpp"
+#include "report/footprint.hpp"
 
 namespace tandem::report {
 
 inline constexpr int kPairClassCount = 5;
-inline constexpr std::array<const char*, kPairClassCount> kPairClassNames = {
-    "robot-robot", "robot-object", "robot-map", "object-map", "robot-self"};
-
-/// A rectangle of half extents (hx, hy) centred on (cx, cy) in a body frame, rotated by yaw.
-struct Rect2 {
-  double cx = 0.0, cy = 0.0, hx = 0.25, hy = 0.25, yaw = 0.0;
-};
 
 struct RobotTrack {
-  std::string name;
-  double base_offset_m = 0.0;                       ///< l0
-  std::vector<double> link_lengths_m;               ///< l1..lK
-  std::vector<std::array<double, 2>> joint_limits;  ///< per joint [lower, upper] (NaN: none)
-  std::vector<double> torque_limits;                ///< per control (NaN: none); empty: none
-  Rect2 platform;                                   ///< footprint in the platform frame P
-  // samples
+  const RobotModel* model = nullptr;
+  int offset = 0;                     ///< first coordinate of the robot in the stacked q
+  std::vector<P2> footprint_P;        ///< platform outline in its frame P
   std::vector<double> x, y, theta, w;
   std::vector<std::vector<double>> q;  ///< per joint
-  std::vector<std::vector<double>> u;  ///< per control (wheels first)
-  int joint_count() const { return static_cast<int>(link_lengths_m.size()); }
+  std::vector<std::vector<double>> u;  ///< per control (wheels first); empty without torques
+  const std::string& name() const { return model->name; }
+  int joint_count() const { return model->joint_count(); }
 };
 
 /// A static obstacle projected on the ground plane, world frame.
 struct Shape2 {
-  enum class Kind { kRect, kCircle, kPolygon };
-  Kind kind = Kind::kRect;
   std::string name;
-  Rect2 rect;                                   ///< kRect (in W)
-  double cx = 0.0, cy = 0.0, r = 0.0;           ///< kCircle
-  std::vector<std::array<double, 2>> polygon;   ///< kPolygon (convex hull)
+  bool circle = false;
+  P2 centre{};
+  double radius = 0.0;        ///< circle
+  std::vector<P2> polygon;    ///< otherwise: the outline
 };
 
 /// Occupied map cells in the plan's height band, projected on the ground plane.
 struct MapSlice {
   std::string name, file;
-  double z_lo = 0.0, z_hi = 0.0;                 ///< the height band, m
-  std::vector<std::array<double, 3>> squares;    ///< (cx, cy, edge), world frame, deduplicated
-  long voxels_in_band = 0;                       ///< before deduplication and cropping
+  double z_lo = 0.0, z_hi = 0.0;                     ///< the height band, m (world)
+  Eigen::Isometry3d X_WM = Eigen::Isometry3d::Identity();
+  bool axis_aligned = true;                          ///< the map frame's x, y are the world's
+  std::vector<std::array<double, 3>> squares;        ///< (cx, cy, edge) in the map frame, deduplicated
 };
 
 struct ClearanceData {
@@ -56,25 +53,31 @@ struct ClearanceData {
   std::vector<double> t;
   std::array<std::vector<double>, kPairClassCount> d;  ///< NaN: no pair of that class
   std::array<bool, kPairClassCount> has_class{};
-  double delta_m = 0.0, epsilon_m = 0.0;
-  nlohmann::json json;                                 ///< clearance.json (null when absent)
+  const ClearanceReport* report = nullptr;
 };
 
 struct ReportData {
-  std::string dir;
-  nlohmann::json summary;
+  const SceneModel* scene = nullptr;
+  const PlanResult* result = nullptr;
   std::vector<double> t;
   std::vector<RobotTrack> robots;
-  std::vector<double> w_total, obj_x, obj_y, obj_phi;
-  double beam_length_m = 1.69;
-  double beam_offset_x = 0.0, beam_offset_y = 0.0;  ///< beam centre in the object frame O
+  std::vector<double> w_total;
+  std::vector<P2> object_footprint_O;  ///< the object's outline in its frame O (empty: none)
   std::vector<Shape2> obstacles;
   std::vector<MapSlice> maps;
   ClearanceData clearance;
-  std::vector<std::string> notes;  ///< things the report could not show exactly
+  std::vector<std::string> notes;      ///< what the report could not show exactly
+
+  /// Frames of robot i at sample k (kin::chain_frames on the sample's q).
+  kin::ChainFrames<double> frames(std::size_t robot, std::size_t k) const;
 };
 
-/// Reads and checks `dir`. @throws Error naming the file (and the row, column or key).
-ReportData load_report_data(const std::string& dir);
+/// @throws Error when the scene and the samples do not fit together or a mesh or map file
+///         cannot be read.
+ReportData build_report_data(const SceneModel& scene, const PlanResult& result, const ClearanceReport* clearance);
+
+/// The map slices of the scene's OctoMaps (report_maps.cpp): voxels in the height band of the
+/// moving bodies, within the region the plan covers.
+void add_map_slices(ReportData& data);
 
 }  // namespace tandem::report

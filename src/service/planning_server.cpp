@@ -199,25 +199,13 @@ struct PlanningServer::Impl {
     res.set_content(summary_json(*j.scene, j.outcome->result), "application/json");
   }
 
-  /// report.html of a finished plan: the outputs are written to a private temporary folder and
-  /// rendered by the same code as `tandem report` (map files were checked against the scene
-  /// root when the plan was accepted).
+  /// report.html of a finished plan, rendered from the plan in memory by the same code as
+  /// `tandem report` (map and mesh files were checked against the scene root when the plan was
+  /// accepted).
   void get_report(const Request& req, Response& res) {
     const service::JobSnapshot j = done_job(req);
-    namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("tandem-report-" + j.id + "-" + std::to_string(::getpid()) + "-" +
-                                                      std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
-    fs::create_directories(dir);
-    try {
-      write_trajectory_csv(*j.scene, j.outcome->result, (dir / "trajectory.csv").string());
-      write_summary_json(*j.scene, j.outcome->result, (dir / "summary.json").string());
-      if (j.outcome->clearance) write_clearance(*j.scene, *j.outcome->clearance, dir.string());
-      res.set_content(report_html(dir.string()), "text/html; charset=utf-8");
-    } catch (...) {
-      fs::remove_all(dir);
-      throw;
-    }
-    fs::remove_all(dir);
+    const ClearanceReport* clearance = j.outcome->clearance ? &*j.outcome->clearance : nullptr;
+    res.set_content(report_html(*j.scene, j.outcome->result, clearance), "text/html; charset=utf-8");
   }
 };
 

@@ -1,6 +1,7 @@
 #pragma once
-// A synthetic plan output folder (trajectory.csv, summary.json, clearance.*) for the report
-// tests: two robots with three joints, torque limits, a box and a cylinder obstacle.
+// Inputs for the report tests, built from the model: a scene (paper-case2.yaml, with its torque
+// limits, plus obstacles given as YAML), a made-up plan result (50 samples of a smooth motion)
+// and a clearance report, and temporary folders.
 
 #include <unistd.h>
 
@@ -11,7 +12,9 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include <tandem/io/scene.hpp>
+#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/plan.hpp>
 
 namespace tandem::testing {
 
@@ -46,121 +49,105 @@ inline std::string read_text(const std::string& file) {
   return s.str();
 }
 
-inline nlohmann::json geometry_box(double x, double y, double z, double ox = 0, double oy = 0, double oz = 0) {
-  return {{"type", "box"}, {"size_m", {x, y, z}}, {"origin_xyz_m", {ox, oy, oz}}};
+/// Two obstacles: a box `crate` and a vertical cylinder `pillar`.
+inline const char* kFixtureObstacles = R"(obstacles:
+  - name: crate
+    box: {size_m: [0.6, 0.4, 1.0]}
+    origin: {xyz_m: [2.5, -0.5, 0.5]}
+  - name: pillar
+    cylinder: {radius_m: 0.2, length_m: 2.0}
+    origin: {xyz_m: [4.5, 0.0, 1.0]}
+)";
+
+/// scenes/<base>.yaml with `obstacles` (YAML block text, or "") inserted before its collision
+/// section; relative files resolve against scenes/.
+inline SceneModel fixture_scene(const std::string& obstacles = kFixtureObstacles, const std::string& base = "paper-case2") {
+  const std::string dir = std::string(TANDEM_SOURCE_DIR) + "/scenes";
+  std::string text = read_text(dir + "/" + base + ".yaml");
+  text.insert(text.find("\ncollision:") + 1, obstacles);
+  return parse_scene(text, "fixture.yaml", dir);
 }
 
-inline nlohmann::json robot_json(const std::string& name, bool torque_limits) {
-  const double pi = 3.14159265358979323846;
-  nlohmann::json links = nlohmann::json::array();
-  const double lengths[] = {0.5, 0.5, 0.3};
-  const double limits[] = {2 * pi / 5, pi / 3, pi / 3};
-  for (int k = 0; k < 3; ++k)
-    links.push_back({{"length_m", lengths[k]},
-                     {"limits_rad", {-limits[k], limits[k]}},
-                     {"geometry", geometry_box(lengths[k], 0.06, 0.06, lengths[k] / 2)}});
-  nlohmann::json robot = {{"name", name},
-                          {"platform", {{"geometry", geometry_box(0.5, 0.5, 0.3, 0, 0, 0.15)}}},
-                          {"arm", {{"base_offset_m", 0.3}, {"plane_height_m", 0.5}, {"links", links}}},
-                          {"torque_limits_Nm", nlohmann::json::array()}};
-  if (torque_limits) robot["torque_limits_Nm"] = {5.0, 5.0, 1.0, 1.0, 1.0};
-  return robot;
-}
-
-inline nlohmann::json summary_json(bool torque_limits = true) {
-  nlohmann::json obstacles = nlohmann::json::array();
-  obstacles.push_back({{"name", "crate"}, {"geometry", geometry_box(0.6, 0.4, 1.0, 2.5, -0.5, 0.5)}});
-  obstacles.push_back({{"name", "pillar"},
-                       {"geometry", {{"type", "cylinder"}, {"radius_m", 0.2}, {"length_m", 2.0}, {"origin_xyz_m", {4.5, 0.0, 1.0}}}}});
-  return {{"status", "converged"},
-          {"message", "stop criterion (eq. 78) met"},
-          {"scene", "report-fixture"},
-          {"method", "leader-follower"},
-          {"converged", true},
-          {"limits_satisfied", true},
-          {"final_time_s", 4.9},
-          {"lambda_L", 1.0},
-          {"max_torque_ratio", 0.75},
-          {"closed_chain_residual_max_m", 1e-10},
-          {"nonholonomic_residual_max", 1e-9},
-          {"parameters",
-           {{"name", "report-fixture"},
-            {"robots", {robot_json("leader", torque_limits), robot_json("follower", torque_limits)}},
-            {"object", {{"name", "beam"}, {"plane_height_m", 0.5}, {"geometry", geometry_box(1.69, 0.08, 0.08)}}},
-            {"obstacles", obstacles},
-            {"collision", {{"enabled", true}, {"delta_m", 0.05}, {"epsilon_m", 0.1}}},
-            {"task", {{"goal", {4.0, 2.0, -1.5707963}}}}}}};
-}
-
-/// 50 samples of a made-up motion; `drop` removes one column from the header and rows.
-inline std::string trajectory_csv(const std::string& drop = "") {
-  std::vector<std::string> cols = {"t"};
-  for (int i = 1; i <= 2; ++i) {
-    const std::string p = "r" + std::to_string(i) + ".";
-    for (const char* suffix : {"", "_dot", "_ddot"})
-      for (const char* c : {"x", "y", "theta", "phi1", "phi2", "q1", "q2", "q3"}) cols.push_back(p + c + suffix);
-    for (int k = 1; k <= 5; ++k) cols.push_back(p + "u" + std::to_string(k));
-    cols.push_back(p + "w");
+/// `count` samples, 0.1 s apart, of a made-up smooth motion from the scene's start: platforms
+/// drive along x, joints swing, torques and manipulability are sines.
+inline PlanResult fixture_result(const SceneModel& scene, int count = 50) {
+  PlanResult r;
+  r.status = PlanStatus::kConverged;
+  r.message = "stop criterion (eq. 78) met";
+  r.converged = r.limits_satisfied = true;
+  r.final_time_s = 0.1 * (count - 1);
+  r.lambda_L = 1.0;
+  r.metrics.max_torque_ratio = 0.75;
+  r.metrics.closed_chain_residual_max_m = 1e-10;
+  r.metrics.nonholonomic_residual_max = 1e-9;
+  r.steps = 123;
+  for (const RobotModel& robot : scene.robots) {
+    r.metrics.max_abs_torque.push_back(Eigen::VectorXd::Constant(robot.control_count(), 0.5));
+    r.metrics.torque_ratio.push_back(Eigen::VectorXd::Constant(robot.control_count(), 0.1));
   }
-  for (const char* c : {"w_total", "obj.x", "obj.y", "obj.phi"}) cols.push_back(c);
-  std::ostringstream out;
-  bool first = true;
-  for (const auto& c : cols)
-    if (c != drop) out << (first ? "" : ",") << c, first = false;
-  out << "\n";
-  for (int s = 0; s < 50; ++s) {
-    const double t = 0.1 * s;
-    first = true;
-    for (const auto& c : cols) {
-      if (c == drop) continue;
-      double v = std::sin(0.3 * t + static_cast<double>(c.size()));
-      if (c == "t") v = t;
-      if (c == "r1.x" || c == "r2.x") v = 0.5 * t;
-      if (c == "r1.y") v = -1.0 + 0.2 * t;
-      if (c == "r2.y") v = 2.0 + 0.1 * t;
-      if (c == "obj.x") v = 1.15 + 0.5 * t;
-      if (c == "obj.y") v = 0.5 + 0.15 * t;
-      if (c.find(".q") != std::string::npos && c.find("_") == std::string::npos) v = 0.8 * std::sin(0.5 * t);
-      out << (first ? "" : ",") << v;
-      first = false;
+  for (int s = 0; s < count; ++s) {
+    TrajectorySample sample;
+    sample.t = 0.1 * s;
+    sample.q.resize(scene.coordinate_count());
+    sample.u.resize(0);
+    int offset = 0;
+    std::vector<double> u;
+    for (const RobotModel& robot : scene.robots) {
+      Eigen::VectorXd q = robot.initial_q;
+      q[0] += 0.5 * sample.t;
+      q[2] += 0.2 * std::sin(0.3 * sample.t);
+      for (int k = 0; k < robot.joint_count(); ++k) q[5 + k] += 0.3 * std::sin(0.5 * sample.t + k);
+      sample.q.segment(offset, q.size()) = q;
+      offset += static_cast<int>(q.size());
+      for (int k = 0; k < robot.control_count(); ++k) u.push_back(0.8 * std::sin(0.3 * sample.t + k));
     }
-    out << "\n";
+    sample.qd = sample.qdd = Eigen::VectorXd::Zero(sample.q.size());
+    sample.u = Eigen::Map<Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+    sample.w = Eigen::VectorXd::Constant(scene.robot_count(), 0.2 + 0.01 * s);
+    sample.w_total = 0.04 + 0.001 * s;
+    sample.object_pose = Eigen::Vector3d(1.15 + 0.05 * s, 0.5, M_PI / 2);
+    r.samples.push_back(sample);
   }
-  return out.str();
+  return r;
 }
 
-inline std::string clearance_csv() {
-  std::ostringstream out;
-  out << "t,robot-robot,robot-object,robot-map,object-map,robot-self\n";
-  for (int s = 0; s < 50; ++s) out << 0.1 * s << ',' << 1.0 + 0.01 * s << ',' << 0.2 + 0.001 * s << ",,," << 0.3 << "\n";
-  return out.str();
-}
-
-inline nlohmann::json clearance_json() {
-  return {{"delta_m", 0.05},
-          {"epsilon_m", 0.1},
-          {"min_clearance_m", 0.2},
-          {"violations", 0},
-          {"samples", 50},
-          {"pairs",
-           {{{"a", "leader.platform"}, {"b", "beam"}, {"class", "robot-object"}, {"min_distance_m", 0.2}, {"t_min_s", 0.0}, {"violations", 0}},
-            {{"a", "leader.platform"}, {"b", "follower.platform"}, {"class", "robot-robot"}, {"min_distance_m", 1.0}, {"t_min_s", 0.0}, {"violations", 0}}}}};
-}
-
-/// Writes the full fixture into `dir`.
-inline void write_fixture(const std::string& dir, bool torque_limits = true, bool clearance = true) {
-  write_text(dir + "/summary.json", summary_json(torque_limits).dump(2));
-  write_text(dir + "/trajectory.csv", trajectory_csv());
-  if (clearance) {
-    write_text(dir + "/clearance.csv", clearance_csv());
-    write_text(dir + "/clearance.json", clearance_json().dump(2));
+/// A clearance report of the fixture's samples: robot-robot, robot-object and robot-self
+/// distances (the map classes have no pair).
+inline ClearanceReport fixture_clearance(const SceneModel& scene, const PlanResult& result) {
+  ClearanceReport c;
+  c.delta_m = scene.collision.delta_m;
+  c.epsilon_m = scene.collision.epsilon_m;
+  c.min_clearance_m = 0.2;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < result.samples.size(); ++s) {
+    c.t.push_back(result.samples[s].t);
+    c.class_min.push_back({1.0 + 0.01 * s, 0.2 + 0.001 * s, inf, inf, 0.3});
   }
+  PairClearance object_pair;
+  object_pair.a = {BodyId::Kind::kPlatform, 0, -1};
+  object_pair.b = {BodyId::Kind::kObject, -1, -1};
+  object_pair.min_distance_m = 0.2;
+  PairClearance robots_pair;
+  robots_pair.a = {BodyId::Kind::kPlatform, 0, -1};
+  robots_pair.b = {BodyId::Kind::kPlatform, 1, -1};
+  robots_pair.min_distance_m = 1.0;
+  c.pairs = {robots_pair, object_pair};
+  return c;
 }
 
 inline std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + what.size())) ++n;
   return n;
+}
+
+/// The text of the first `<tag ... id="id">...</tag>` element's content, e.g. the pb-data JSON.
+inline std::string element_text(const std::string& html, const std::string& open) {
+  const std::size_t a = html.find(open);
+  if (a == std::string::npos) return "";
+  const std::size_t start = html.find('>', a) + 1;
+  const std::string tag = open.substr(1, open.find(' ') - 1);
+  return html.substr(start, html.find("</" + tag + ">", start) - start);
 }
 
 }  // namespace tandem::testing

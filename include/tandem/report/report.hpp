@@ -1,11 +1,9 @@
 #pragma once
 /// @file
 /// The visual report of a plan: one self-contained `report.html` (inline SVG figures and inline
-/// JavaScript, no network) built from the files a plan writes into its output folder:
-/// - `trajectory.csv` and `summary.json` (required; the scene is read back from
-///   summary.json's `parameters`);
-/// - `clearance.csv` and `clearance.json` (optional; the clearance figure says "no data" without
-///   them).
+/// JavaScript, no network), drawn from the model: the scene, the plan's result and, when the
+/// scene has collision geometry, the clearance report. `tandem plan --report` renders it from
+/// memory; `tandem report DIR` reads a plan folder back first (read_plan_folder).
 ///
 /// Figures (element ids): `fig-motion` (top view, four snapshots and the map slice, Pajak 2018
 /// Figs. 4 and 8), `fig-joints` (joint trajectories with their limits, Figs. 5 and 9),
@@ -14,16 +12,35 @@
 /// delta), `fig-playback` (animated top view with play/pause and a time slider); the summary
 /// numbers are in `summary-table`. docs/report.md describes the figures.
 
+#include <optional>
 #include <string>
+
+#include <tandem/model/system_model.hpp>
+#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/plan.hpp>
 
 namespace tandem {
 
-/// The report of the plan in `out_dir` as an HTML document.
-/// @throws Error naming the file when an input is missing or malformed (including an obstacle's
-///         map or mesh file named by summary.json).
-std::string report_html(const std::string& out_dir);
+/// The report of a plan as an HTML document. `clearance` may be null (no clearance figure).
+/// Mesh and map files of the scene are read for the outlines and the map slice.
+/// @throws Error when the result has no samples, a sample does not fit the scene, or a mesh or
+///         map file cannot be read.
+std::string report_html(const SceneModel& scene, const PlanResult& result, const ClearanceReport* clearance = nullptr);
 
-/// Writes `out_dir/report.html` (through a temporary file and a rename: whole or not at all).
+/// A plan read back from the folder `tandem plan --out DIR` wrote.
+struct PlanFolder {
+  SceneModel scene;                         ///< summary.json's scene echo (parse_scene)
+  PlanResult result;                        ///< summary.json's numbers and trajectory.csv's samples
+  std::optional<ClearanceReport> clearance; ///< clearance.json and clearance.csv, when both are there
+};
+
+/// Reads `dir`/summary.json, `dir`/trajectory.csv and, when present, `dir`/clearance.json and
+/// `dir`/clearance.csv. @throws Error naming the file (and the key path, row or column) when one
+/// is missing or malformed.
+PlanFolder read_plan_folder(const std::string& dir);
+
+/// Writes `out_dir/report.html` for the plan in `out_dir` (read_plan_folder, then report_html;
+/// through a temporary file and a rename: whole or not at all).
 /// @throws Error naming the file when an input is missing or malformed or the report cannot be
 ///         written.
 void write_report(const std::string& out_dir);
