@@ -22,3 +22,9 @@ foreach(dir ${TANDEM_TEST_DIRS})
     endif()
   endif()
 endforeach()
+
+# The report's screenshot checks decode PNG (Debian: libpng-dev).
+if(TARGET test_report)
+  find_package(PNG REQUIRED)
+  target_link_libraries(test_report PRIVATE PNG::PNG)
+endif()

@@ -8,7 +8,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
-  chromium clang libclang-rt-14-dev
+  chromium libpng-dev clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
