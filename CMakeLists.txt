@@ -56,10 +56,30 @@ target_include_directories(tandem_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem_cli PRIVATE tandem::tandem CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(tandem_cli PRIVATE -Wall -Wextra -Wpedantic)
 
-# ---- tests and benchmarks --------------------------------------------------
+# ---- install and export: find_package(tandem) from an installed prefix -------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+target_include_directories(tandem PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS tandem EXPORT tandemTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS tandem_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/tandem ${CMAKE_CURRENT_BINARY_DIR}/include/tandem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(TANDEM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tandem)
+install(EXPORT tandemTargets NAMESPACE tandem:: DESTINATION ${TANDEM_CMAKE_DIR})
+configure_package_config_file(cmake/tandemConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/tandemConfig.cmake
+                              INSTALL_DESTINATION ${TANDEM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tandemConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tandemConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/tandemConfigVersion.cmake
+        DESTINATION ${TANDEM_CMAKE_DIR})
+
+# ---- tests, examples and benchmarks ------------------------------------------
+option(TANDEM_BUILD_EXAMPLES "Build the examples (run by the test suite)" ON)
 if(TANDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(TANDEM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 if(TANDEM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -79,7 +79,7 @@ def params_from_scene(path):
         size = pl.get("geometry", {}).get("box", {}).get("size_m", [0.5, 0.5, 0.3])
         robots.append({
             "name": r.get("name", "robot"),
-            "platform": {"geometry": {"size_m": [scene_number(s) for s in size]}},
+            "platform": {"geometry": {"box": {"size_m": [scene_number(s) for s in size]}}},
             "arm": {
                 "base_offset_m": scene_number(r["arm"]["base_offset_m"]),
                 "links": [{"length_m": scene_number(l["length_m"]),
@@ -94,7 +94,7 @@ def params_from_scene(path):
     return {
         "name": sc.get("name", ""),
         "robots": robots,
-        "object": {"geometry": {"size_m": [scene_number(s) for s in osize]} if osize else {}},
+        "object": {"geometry": {"box": {"size_m": [scene_number(s) for s in osize]}} if osize else {}},
         "task": {"goal": [scene_number(x) for x in sc["task"]["goal"]]},
     }
 
@@ -113,7 +113,7 @@ def load(out_dir, scene=None):
 
 def robot_geometry(params, i):
     r = params["robots"][i]
-    size = r["platform"].get("geometry", {}).get("size_m", [0.5, 0.5])
+    size = r["platform"].get("geometry", {}).get("box", {}).get("size_m", [0.5, 0.5])
     return {
         "name": r.get("name", "robot %d" % (i + 1)),
         "size": (size[0], size[1]),
@@ -126,7 +126,7 @@ def robot_geometry(params, i):
 
 
 def beam_length(params):
-    size = params.get("object", {}).get("geometry", {}).get("size_m")
+    size = params.get("object", {}).get("geometry", {}).get("box", {}).get("size_m")
     if size:
         return size[0]
     # no box: the two virtual sticks end at the object origin, so the grippers are 2 x_O apart

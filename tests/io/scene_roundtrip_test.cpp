@@ -160,6 +160,41 @@ bool rebuilds_exactly(const std::array<double, 3>& a) {
   return (io_detail::rotation_from_rpy(io_detail::rpy_from_rotation(R)).array() == R.array()).all();
 }
 
+TEST(SceneEcho, TheEchoOfTheLargestSceneWithinTheLimitsReadsBack) {
+  // 16 robots of 8 links with geometry, 1000 rotated obstacles, 2 x 256 pairs (the limits of
+  // docs/scene-format.md): the echo, which writes every key, stays within the parser's byte and
+  // node limits (1 MiB, 100000 nodes) and reads back to the same model.
+  SceneModel scene = load_scene(kSourceDir + "/scenes/close-pass.yaml");
+  RobotModel robot = scene.robots[0];
+  while (robot.arm.links.size() < 8) robot.arm.links.push_back(robot.arm.links.back());
+  robot.initial_q.conservativeResize(13);
+  robot.initial_q.tail<5>().setZero();
+  robot.torque_limits = Eigen::VectorXd::Constant(10, 5.0);
+  scene.robots.clear();
+  for (int i = 0; i < 16; ++i) {
+    robot.name = "r" + std::to_string(i);
+    robot.initial_q[1] = 2.0 * i;
+    scene.robots.push_back(robot);
+  }
+  scene.generator.free_joints = {1, 2, 3, 4, 5, 6, 7};
+  ObstacleSpec box;
+  box.geometry.type = GeometrySpec::Type::kBox;
+  box.geometry.size_m = {0.5, 0.4, 0.3};
+  scene.obstacles.clear();
+  for (int o = 0; o < 1000; ++o) {
+    box.name = "o" + std::to_string(o);
+    box.geometry.X_BG.translation() = Eigen::Vector3d(o, 50, 0.15);
+    box.geometry.X_BG.linear() = io_detail::rotation_from_rpy({0, 0, std::strtod(std::to_string(0.001 * o).c_str(), nullptr)});
+    scene.obstacles.push_back(box);
+  }
+  scene.collision.extra_pairs.assign(256, {"r0/link8", "r15/platform"});
+  scene.collision.skip_pairs.assign(256, {"robots", "obstacle:o999"});
+  const std::string echo = io::scene_to_json(scene).dump(2);
+  EXPECT_LT(echo.size(), 1u << 20);
+  const std::vector<std::string> diff = testing::scene_differences(scene, parse_scene(echo, "echo", "/"));
+  EXPECT_TRUE(diff.empty()) << diff.size() << " fields differ, the first: " << diff.front();
+}
+
 TEST(SceneEcho, WrittenAnglesRebuildTheRotationExactly) {
   // Seeded property over angles as scene files write them: decimals and m*pi/n, pitch within
   // [-pi/2, pi/2] and including +-pi/2 exactly (gimbal lock, as the bundled capsules have).
