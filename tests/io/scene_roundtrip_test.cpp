@@ -254,10 +254,13 @@ TEST(SceneEcho, AnyAnglesRebuildTheRotationToAFewUlp) {
 TEST(SceneEcho, RelativePathsBecomeAbsolute) {
   const fs::path previous = fs::current_path();
   fs::current_path(kSourceDir);
+  // The resolved path is relative to the folder the scene was read from (here the current one);
+  // the echo, written from the same folder, makes it absolute.
   const SceneModel scene = load_scene("scenes/paper-meshes.yaml");
+  const std::string echo = io::scene_to_json(scene).dump(2);
   fs::current_path(previous);
   ASSERT_EQ(scene.robots[0].platform.geometry.mesh_file, "meshes/pmb2/base_collision.stl");
-  const SceneModel again = reparse(scene);
+  const SceneModel again = parse_scene(echo, "echo", "/");
   EXPECT_EQ(again.robots[0].platform.geometry.mesh_file, kSourceDir + "/meshes/pmb2/base_collision.stl");
 }
 
