@@ -7,20 +7,18 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(tandem 0.1 REQUIRED)
 
-# Example 1, built against the installed library.
-add_executable(plan_scene ../01_plan_scene.cpp)
-target_link_libraries(plan_scene PRIVATE tandem::tandem)
-
-# Every installed public header, in one translation unit: what the install ships compiles with
-# nothing but Eigen (install_test.cmake checks that nothing else is included).
+# Example 1 built against the installed library, in one translation unit that first includes
+# every installed public header: what the install ships compiles with nothing but Eigen
+# (install_test.cmake checks that nothing else is included).
 get_target_property(include_dirs tandem::tandem INTERFACE_INCLUDE_DIRECTORIES)
-set(all_headers ${CMAKE_CURRENT_BINARY_DIR}/all_headers.cpp)
-file(WRITE ${all_headers} "")
+set(source ${CMAKE_CURRENT_BINARY_DIR}/plan_scene.cpp)
+file(WRITE ${source} "// generated: every public header of tandem, then examples/01_plan_scene.cpp\n")
 foreach(dir ${include_dirs})
   file(GLOB_RECURSE headers RELATIVE ${dir} ${dir}/tandem/*.hpp)
   foreach(header ${headers})
-    file(APPEND ${all_headers} "#include <${header}>\n")
+    file(APPEND ${source} "#include <${header}>\n")
   endforeach()
 endforeach()
-add_library(header_check OBJECT ${all_headers})
-target_link_libraries(header_check PRIVATE tandem::tandem)
+file(APPEND ${source} "#include \"${CMAKE_CURRENT_SOURCE_DIR}/../01_plan_scene.cpp\"\n")
+add_executable(plan_scene ${source})
+target_link_libraries(plan_scene PRIVATE tandem::tandem)
