@@ -51,6 +51,15 @@ int main(int argc, char** argv) {
       std::printf("  %-18s - %-18s %.4f m at t = %.2f s\n", tandem::body_name(scene, pairs[k].a).c_str(),
                   tandem::body_name(scene, pairs[k].b).c_str(), pairs[k].min_distance_m, pairs[k].t_min_s);
 
+    // The obstacle's closest body (pairs are sorted, so the first one that names it).
+    for (const tandem::PairClearance& p : pairs)
+      if (p.a.kind == tandem::BodyId::Kind::kObstacle || p.b.kind == tandem::BodyId::Kind::kObstacle) {
+        const tandem::BodyId& other = p.a.kind == tandem::BodyId::Kind::kObstacle ? p.b : p.a;
+        std::printf("  crate: closest to %s, %.4f m at t = %.2f s\n", tandem::body_name(scene, other).c_str(),
+                    p.min_distance_m, p.t_min_s);
+        break;
+      }
+
     std::filesystem::create_directories(argv[2]);
     tandem::write_clearance(scene, report, argv[2]);
     return result.converged && report.violations() == 0 ? 0 : 1;
