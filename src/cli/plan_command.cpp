@@ -8,6 +8,7 @@
 #include <tandem/core/error.hpp>
 #include <tandem/io/outputs.hpp>
 #include <tandem/io/scene.hpp>
+#include <tandem/model/names.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
 #include <tandem/report/report.hpp>
@@ -16,12 +17,10 @@ namespace tandem::cli {
 namespace {
 
 void apply_overrides(const PlanCommand& cmd, SceneModel& scene) {
-  if (cmd.method == "leader-follower") scene.generator.method = Method::kLeaderFollower;
-  if (cmd.method == "centralized") scene.generator.method = Method::kCentralized;
-  if (cmd.reading == "literal") scene.generator.reading = GainReading::kLiteral;
-  if (cmd.reading == "time-scaling") scene.generator.reading = GainReading::kTimeScaling;
-  if (cmd.gains == "constant") scene.generator.gain_mode = GainMode::kConstant;
-  if (cmd.gains == "auto") scene.generator.gain_mode = GainMode::kAutoScale;
+  // The option values were checked against the same tables by CLI11.
+  if (auto method = value_named(kMethodNames, cmd.method)) scene.generator.method = *method;
+  if (auto reading = value_named(kGainReadingNames, cmd.reading)) scene.generator.reading = *reading;
+  if (auto gains = value_named(kGainModeNames, cmd.gains)) scene.generator.gain_mode = *gains;
 }
 
 /// Progress on stderr: a bar redrawn in place on a terminal, plain lines otherwise.
@@ -45,7 +44,7 @@ std::function<bool(double, double)> progress_printer(const SceneModel& scene, bo
 
 void print_summary(const SceneModel& scene, const PlanResult& r, const std::string& out) {
   std::fprintf(stderr, "%s%s: %s, %s after %.3f s of motion (%ld steps, %ld evaluations, %.3f s compute)\n",
-               isatty(fileno(stderr)) ? "\r\n" : "", scene.name.c_str(), scene.generator.method == Method::kLeaderFollower ? "leader-follower" : "centralized",
+               isatty(fileno(stderr)) ? "\r\n" : "", scene.name.c_str(), method_name(scene.generator.method),
                status_name(r.status), r.final_time_s, r.steps, r.rhs_evaluations, r.compute_time_s);
   std::fprintf(stderr, "  %s\n", r.message.c_str());
   std::fprintf(stderr, "  closed-chain residual %.2e m, nonholonomic residual %.2e, joint-limit use %.3f, cond(EE) max %.3g\n",
@@ -74,11 +73,11 @@ void add_plan_command(CLI::App& app, PlanCommand& cmd) {
   CLI::App* sub = app.add_subcommand("plan", "Plan the scene's task and write trajectory.csv and summary.json");
   sub->add_option("scene", cmd.scene, "Scene file (YAML)")->required();
   sub->add_option("--method", cmd.method, "Override the scene's generator")
-      ->check(CLI::IsMember({"leader-follower", "centralized"}));
+      ->check(CLI::IsMember(names_of(kMethodNames)));
   sub->add_option("--reading", cmd.reading, "Override how scaled gains are read (design.md section 5)")
-      ->check(CLI::IsMember({"literal", "time-scaling"}));
+      ->check(CLI::IsMember(names_of(kGainReadingNames)));
   sub->add_option("--gains", cmd.gains, "constant: the scene's lambda_L; auto: the largest that keeps |u| <= u_max")
-      ->check(CLI::IsMember({"constant", "auto"}));
+      ->check(CLI::IsMember(names_of(kGainModeNames)));
   sub->add_option("--out", cmd.out, "Output folder (default: out/<scene name>)");
   sub->add_flag("--quiet,-q", cmd.quiet, "No progress or summary on stderr");
   sub->add_flag("--json", cmd.json, "Print summary.json to stdout");

@@ -40,12 +40,7 @@ Eigen::MatrixXd null_space(const Eigen::MatrixXd& X) {
 void reduced_dynamics(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                       ReducedDynamics& out) {
   const int robots = scene.robot_count();
-  int n = 0, nu = 0, np = 0;
-  for (const auto& r : scene.robots) {
-    n += r.coordinate_count();
-    nu += r.control_count();
-    np += r.coordinate_count() - kPlatformConstraints;
-  }
+  const int n = scene.coordinate_count(), nu = scene.control_count(), np = n - kPlatformConstraints * robots;
   out.M.setZero(n, n);
   out.F.setZero(n);
   out.B.setZero(n, nu);
@@ -53,11 +48,11 @@ void reduced_dynamics(const SceneModel& scene, const Eigen::VectorXd& q, const E
   Eigen::MatrixXd Jcc = Eigen::MatrixXd::Zero(kTaskDimension * (robots - 1), n);
   out.constraints.setZero(kPlatformConstraints * robots + Jcc.rows(), n);
   Eigen::MatrixXd J0;
-  int offset = 0, offset_u = 0, offset_p = 0;
   RobotDynamics rd;
   for (int i = 0; i < robots; ++i) {
     const RobotModel& robot = scene.robots[i];
-    const int ni = robot.coordinate_count();
+    const int ni = robot.coordinate_count(), offset = scene.coordinate_offset(i), offset_u = scene.control_offset(i);
+    const int offset_p = offset - kPlatformConstraints * i;  // null(A_i) has n_i - 3 columns
     robot_dynamics(robot, scene.object, 1.0 / robots, q.data() + offset, qdot.data() + offset, rd);
     out.M.block(offset, offset, ni, ni) = rd.M;
     out.F.segment(offset, ni) = rd.F;
@@ -72,9 +67,6 @@ void reduced_dynamics(const SceneModel& scene, const Eigen::VectorXd& q, const E
       Jcc.block(kTaskDimension * (i - 1), 0, kTaskDimension, J0.cols()) = J0;
       Jcc.block(kTaskDimension * (i - 1), offset, kTaskDimension, ni) = -Ji;
     }
-    offset += ni;
-    offset_u += robot.control_count();
-    offset_p += ni - kPlatformConstraints;
   }
   out.constraints.bottomRows(Jcc.rows()) = Jcc;
 

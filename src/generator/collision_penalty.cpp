@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "kinematics/planar_kinematics.hpp"
+#include <tandem/planning/plan_status.hpp>
 
 namespace tandem::gen {
 namespace {
@@ -46,10 +47,9 @@ S penalty(const CollisionSettings& c, const S& psi) {
 
 BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot) {
   BodyPoses poses;
-  int offset = 0;
   for (int i = 0; i < scene.robot_count(); ++i) {
     const RobotModel& robot = scene.robots[i];
-    const auto f = kin::chain_frames(robot, q_all.data() + offset);
+    const auto f = kin::chain_frames(robot, q_all.data() + scene.coordinate_offset(i));
     poses.X_WP.push_back(planar_pose(f.platform.origin.x, f.platform.origin.y, f.platform.heading, 0.0));
     poses.X_WL.emplace_back();
     for (int k = 0; k < robot.joint_count(); ++k)
@@ -57,26 +57,20 @@ BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_a
           planar_pose(f.link[k].origin.x, f.link[k].origin.y, f.link[k].heading, robot.arm.plane_height_m));
     if (i == object_robot)
       poses.X_WO = planar_pose(f.object.origin.x, f.object.origin.y, f.object.heading, scene.object.plane_height_m);
-    offset += robot.coordinate_count();
   }
   return poses;
 }
 
 CollisionPenalty::CollisionPenalty(const SceneModel& scene, CollisionWorld* world)
-    : scene_(scene), settings_(scene.collision), world_(world) {
-  int offset = 0;
-  for (const auto& r : scene.robots) {
-    global_offset_.push_back(offset);
-    offset += r.coordinate_count();
-  }
-}
+    : scene_(scene), settings_(scene.collision), world_(world) {}
 
 void CollisionPenalty::update(const Eigen::VectorXd& q_all) {
   DistanceRequest request;
   request.activation_distance_m = settings_.delta_m + settings_.epsilon_m;
   world_->distances(compute_body_poses(scene_, q_all, 0), request, result_);
   for (const auto& p : result_.pairs)
-    if (!(p.distance_m > 0.0)) throw ContactReached(p);
+    if (!(p.distance_m > 0.0))
+      throw PlanStop(PlanStatus::kContact, body_name(scene_, p.a) + " touched " + body_name(scene_, p.b));
 }
 
 void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
@@ -122,7 +116,7 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
         }
         std::array<S, kin::kMaxCoordinates> qr;
         const int nr = scene_.robots[r].coordinate_count();
-        for (int c = 0; c < nr; ++c) qr[c] = layout[r] >= 0 ? x[layout[r] + c] : S(q_all[global_offset_[r] + c]);
+        for (int c = 0; c < nr; ++c) qr[c] = layout[r] >= 0 ? x[layout[r] + c] : S(q_all[scene_.coordinate_offset(r) + c]);
         const auto frames = kin::chain_frames(scene_.robots[r], qr.data());
         const auto p = body_frame(scene_, bodies[s], frames).transform(local[s].x(), local[s].y());
         d += sign * (nhat.x() * p.x + nhat.y() * p.y + nhat.z() * (body_height(scene_, bodies[s]) + local[s].z()));

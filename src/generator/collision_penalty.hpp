@@ -5,7 +5,6 @@
 // bodies at the query, and d(q) ~ nhat . (p_B(q) - p_A(q)) (surface curvature neglected).
 
 #include <Eigen/Core>
-#include <stdexcept>
 #include <vector>
 
 #include "generator/index_terms.hpp"
@@ -13,12 +12,6 @@
 #include <tandem/model/system_model.hpp>
 
 namespace tandem::gen {
-
-/// Thrown inside a right-hand side when a checked pair touches (distance 0).
-struct ContactReached : std::runtime_error {
-  explicit ContactReached(PairDistance pair) : std::runtime_error("contact"), pair(std::move(pair)) {}
-  PairDistance pair;
-};
 
 /// World poses of all moving bodies; the object is placed by robot `object_robot`'s kinematics.
 BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot = 0);
@@ -29,7 +22,7 @@ class CollisionPenalty {
   bool enabled() const { return world_ != nullptr && settings_.enabled; }
 
   /// Queries the world at the stacked configuration (once per right-hand side).
-  /// @throws ContactReached when a pair is in contact.
+  /// @throws PlanStop (PlanStatus::kContact) when a pair is in contact.
   void update(const Eigen::VectorXd& q_all);
   const std::vector<PairDistance>& active_pairs() const { return result_.pairs; }
 
@@ -43,7 +36,6 @@ class CollisionPenalty {
   const SceneModel& scene_;
   CollisionSettings settings_;
   CollisionWorld* world_;
-  std::vector<int> global_offset_;
   DistanceResult result_;
 };
 

@@ -1,5 +1,9 @@
 #include "generator/error_measure.hpp"
 
+#include <sstream>
+
+#include <tandem/planning/plan_status.hpp>
+
 namespace tandem::gen {
 
 void BlockSolver::factorize(const ErrorMeasure& e, double singular_condition) {
@@ -9,7 +13,11 @@ void BlockSolver::factorize(const ErrorMeasure& e, double singular_condition) {
   lu_.compute(EE);
   const double rcond = lu_.rcond();
   condition_ = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
-  if (!(condition_ < singular_condition)) throw SingularSystem(condition_);
+  if (!(condition_ < singular_condition)) {
+    std::ostringstream s;
+    s << "singular EE (cond " << condition_ << ")";
+    throw PlanStop(PlanStatus::kSingular, s.str());
+  }
 }
 
 Eigen::VectorXd BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g) const {

@@ -5,7 +5,6 @@
 // together with its gain-linear form qdd = Acal Lambda + b (eq. 43, 67).
 
 #include <Eigen/Dense>
-#include <stdexcept>
 
 namespace tandem::gen {
 
@@ -30,15 +29,10 @@ struct Gains {
   }
 };
 
-/// Thrown when EE is numerically singular; the integrator reports the time and configuration.
-struct SingularSystem : std::runtime_error {
-  explicit SingularSystem(double condition) : std::runtime_error("singular EE"), condition(condition) {}
-  double condition;
-};
-
 class BlockSolver {
  public:
-  /// Factorises EE = [E1_q; A]; throws SingularSystem above `singular_condition`.
+  /// Factorises EE = [E1_q; A].
+  /// @throws PlanStop (PlanStatus::kSingular) when cond(EE) is not below `singular_condition`.
   void factorize(const ErrorMeasure& e, double singular_condition);
   double condition() const { return condition_; }
   /// qdd = -EE^-1 [E1_bias + V*E1_dot + L*E1; E2_bias + II*E2].

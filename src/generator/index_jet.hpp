@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "autodiff/dual.hpp"
+#include "core/check.hpp"
+#include "generator/limits.hpp"
 
 namespace tandem::gen {
 
@@ -28,8 +30,6 @@ struct IndexJet {
   }
 };
 
-inline constexpr int kMaxBlockCoordinates = 64;
-
 /// Adds h(q) to `out`, where h depends only on the coordinates `vars` (indices into q). `h` is a
 /// generic callable receiving a pointer to all block coordinates as Jet3<N> numbers (the
 /// coordinates not in `vars` are constants) and returning the term as a Jet3<N>.
@@ -37,6 +37,8 @@ template <int N, class Term>
 void accumulate_jet_fixed(const std::vector<int>& vars, const Eigen::VectorXd& q,
                           const Eigen::VectorXd& qdot, Term&& h, IndexJet& out) {
   using J = ad::Jet3<N>;
+  TANDEM_CHECK(q.size() <= kMaxBlockCoordinates, "a generator block of " + std::to_string(q.size()) +
+                                                     " coordinates (check_generator_limits lets none through)");
   std::array<J, kMaxBlockCoordinates> x;
   for (int i = 0; i < q.size(); ++i) x[i] = J(q[i]);
   for (int a = 0; a < static_cast<int>(vars.size()); ++a)

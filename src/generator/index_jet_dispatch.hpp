@@ -2,7 +2,8 @@
 // Instantiates accumulate_jet_fixed for the supported sizes (kept short: each size compiles the
 // terms once more).
 
-#include "tandem/core/error.hpp"
+#include "core/check.hpp"
+#include "generator/limits.hpp"
 
 namespace tandem::gen {
 
@@ -19,9 +20,10 @@ void accumulate_jet(const std::vector<int>& vars, const Eigen::VectorXd& q, cons
   if (n <= 8) return accumulate_jet_fixed<8>(vars, q, qdot, h, out);
   if (n <= 12) return accumulate_jet_fixed<12>(vars, q, qdot, h, out);
   if (n <= 16) return accumulate_jet_fixed<16>(vars, q, qdot, h, out);
-  if (n <= 24) return accumulate_jet_fixed<24>(vars, q, qdot, h, out);
-  throw Error("performance index term over " + std::to_string(n) +
-              " coordinates: at most 24 are supported (4 robots with 3 joints)");
+  static_assert(kMaxJetVariables == 24, "instantiate accumulate_jet_fixed up to kMaxJetVariables");
+  TANDEM_CHECK(n <= kMaxJetVariables, "an index term over " + std::to_string(n) +
+                                          " variables (check_generator_limits lets none through)");
+  return accumulate_jet_fixed<24>(vars, q, qdot, h, out);
 }
 
 }  // namespace tandem::gen

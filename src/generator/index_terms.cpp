@@ -1,8 +1,10 @@
 #include "generator/index_terms.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "kinematics/planar_kinematics.hpp"
+#include <tandem/planning/plan_status.hpp>
 
 namespace tandem::gen {
 namespace {
@@ -27,6 +29,12 @@ S cooperative_w(const SceneModel& scene, const BlockLayout& layout, const S* x) 
     for (int k = 0; k < 6; ++k) sum[k] += adj[k] * inv_det;
   }
   return 1.0 / sqrt(kin::determinant3(sum));
+}
+
+[[noreturn]] void throw_joint_limit(const RobotModel& robot, int joint, double value) {
+  std::ostringstream s;
+  s << "joint " << joint + 1 << " of robot '" << robot.name << "' reached its limit (" << value << " rad)";
+  throw PlanStop(PlanStatus::kJointLimitReached, s.str());
 }
 
 }  // namespace
@@ -55,7 +63,7 @@ void add_cooperative_manipulability(const SceneModel& scene, const BlockLayout& 
                  out);
 }
 
-void add_joint_limit_penalties(const RobotModel& robot, int robot_index, int offset,
+void add_joint_limit_penalties(const RobotModel& robot, int offset,
                                const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, double rho_m,
                                IndexJet& out) {
   for (int k = 0; k < robot.joint_count(); ++k) {
@@ -64,7 +72,7 @@ void add_joint_limit_penalties(const RobotModel& robot, int robot_index, int off
     // psi = +(q - q_min) and psi = -(q - q_max); kappa = rho/psi and its derivatives in q.
     for (const auto& [psi, sign] : {std::pair{q[i] - link.lower_limit_rad, 1.0},
                                     std::pair{link.upper_limit_rad - q[i], -1.0}}) {
-      if (!(psi > 0.0)) throw JointLimitReached(robot_index, k, q[i]);
+      if (!(psi > 0.0)) throw_joint_limit(robot, k, q[i]);
       const double k1 = -rho_m / (psi * psi), k2 = 2.0 * rho_m / (psi * psi * psi),
                    k3 = -6.0 * rho_m / (psi * psi * psi * psi);
       out.value += rho_m / psi;
@@ -81,11 +89,7 @@ double single_manipulability(const RobotModel& robot, const double* q, Manipulab
 
 double cooperative_manipulability(const SceneModel& scene, const Eigen::VectorXd& q) {
   BlockLayout layout;
-  int offset = 0;
-  for (const auto& r : scene.robots) {
-    layout.push_back(offset);
-    offset += r.coordinate_count();
-  }
+  for (int i = 0; i < scene.robot_count(); ++i) layout.push_back(scene.coordinate_offset(i));
   return cooperative_w(scene, layout, q.data());
 }
 

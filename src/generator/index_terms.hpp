@@ -3,7 +3,6 @@
 // 1/(sigma + w) with the single-robot manipulability (eq. 22) or the cooperative one (eq. 55),
 // and the joint-limit penalties rho_m / psi (Sec. 7.1).
 
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -11,15 +10,6 @@
 #include <tandem/model/system_model.hpp>
 
 namespace tandem::gen {
-
-/// Thrown inside a right-hand side when a joint reaches its limit (psi <= 0); the integrator
-/// turns it into a status.
-struct JointLimitReached : std::runtime_error {
-  JointLimitReached(int robot, int joint, double value)
-      : std::runtime_error("joint limit reached"), robot(robot), joint(joint), value(value) {}
-  int robot, joint;
-  double value;
-};
 
 /// Where each robot's coordinates start in a block's coordinate vector (-1: not in the block).
 using BlockLayout = std::vector<int>;
@@ -35,8 +25,8 @@ void add_cooperative_manipulability(const SceneModel& scene, const BlockLayout& 
                                     IndexJet& out);
 
 /// Adds sum_k rho_m/(q_k - q_min,k) + rho_m/(q_max,k - q_k) for every joint of the robot.
-/// @throws JointLimitReached when a joint is at or beyond a limit.
-void add_joint_limit_penalties(const RobotModel& robot, int robot_index, int offset,
+/// @throws PlanStop (PlanStatus::kJointLimitReached) when a joint is at or beyond a limit.
+void add_joint_limit_penalties(const RobotModel& robot, int offset,
                                const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, double rho_m,
                                IndexJet& out);
 

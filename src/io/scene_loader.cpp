@@ -11,6 +11,7 @@
 #include <tandem/core/error.hpp>
 
 #include "io/scene_parts.hpp"
+#include "generator/limits.hpp"
 #include "io/yaml_document.hpp"
 
 namespace tandem {
@@ -216,6 +217,7 @@ SceneModel parse_scene(const std::string& yaml_text, const std::string& source_n
   io_detail::YamlReader root(io_detail::load_yaml_document(yaml_text, source_name), source_name);
   SceneModel scene = io_detail::read_scene(root, std::filesystem::path(base_dir));
   scene.source_file = source_name;
+  gen::check_generator_limits(scene);
   return scene;
 }
 

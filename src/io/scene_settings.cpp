@@ -76,14 +76,13 @@ void read_gains(YamlReader& generator, GeneratorSettings& s) {
   std::optional<YamlReader> gains = generator.optional_map("gains");
   if (!gains) return;
   if (std::optional<YamlReader> mode = gains->optional("mode")) {
-    s.gain_mode = mode->as_choice<GainMode>({{"constant", GainMode::kConstant}, {"auto", GainMode::kAutoScale}});
+    s.gain_mode = mode->as_choice(kGainModeNames);
   }
   s.lambda_L = gains->number_or("lambda_L", s.lambda_L, kPositive);
   s.lambda_V_ratio = gains->number_or("lambda_V_ratio", s.lambda_V_ratio, kPositive);
   s.lambda_II = gains->number_or("lambda_II", s.lambda_II, kPositive);
   if (std::optional<YamlReader> reading = gains->optional("reading")) {
-    s.reading = reading->as_choice<GainReading>(
-        {{"literal", GainReading::kLiteral}, {"time-scaling", GainReading::kTimeScaling}});
+    s.reading = reading->as_choice(kGainReadingNames);
   }
   s.follower_lambda_L = gains->number_or("follower_lambda_L", s.follower_lambda_L, kPositive);
   gains->finish();
@@ -147,8 +146,7 @@ CollisionSettings read_collision(YamlReader& root, const SceneModel& scene) {
   c.epsilon_m = collision->number_or("epsilon_m", c.epsilon_m, kPositive);
   c.rho_c = collision->number_or("rho_c", c.rho_c, kNonNegative);
   if (std::optional<YamlReader> penalty = collision->optional("penalty")) {
-    c.shape = penalty->as_choice<CollisionSettings::Shape>(
-        {{"quadratic", CollisionSettings::Shape::kQuadratic}, {"cubic", CollisionSettings::Shape::kCubic}});
+    c.shape = penalty->as_choice(kPenaltyShapeNames);
   }
   const std::set<std::string> names = body_pair_names(scene);
   c.extra_pairs = read_pairs(*collision, "extra_pairs", names);
@@ -166,15 +164,13 @@ GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
     return s;
   }
   if (std::optional<YamlReader> method = generator->optional("method")) {
-    s.method = method->as_choice<Method>(
-        {{"leader-follower", Method::kLeaderFollower}, {"centralized", Method::kCentralized}});
+    s.method = method->as_choice(kMethodNames);
   }
   read_gains(*generator, s);
   s.sigma = generator->number_or("sigma", s.sigma, kPositive);
   s.rho_m = generator->number_or("rho_m", s.rho_m, kNonNegative);
   if (std::optional<YamlReader> measure = generator->optional("manipulability")) {
-    s.manipulability = measure->as_choice<ManipulabilityMeasure>(
-        {{"full", ManipulabilityMeasure::kFull}, {"arm", ManipulabilityMeasure::kArmOnly}});
+    s.manipulability = measure->as_choice(kManipulabilityNames);
   }
   read_free_joints(*generator, scene, s);
   s.project_follower_start = generator->bool_or("project_follower_start", s.project_follower_start);

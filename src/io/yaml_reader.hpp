@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <initializer_list>
 #include <limits>
 #include <memory>
@@ -14,6 +15,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <tandem/model/names.hpp>
 
 namespace tandem::io_detail {
 
@@ -58,6 +61,9 @@ class YamlReader {
   /// The value of a string out of `choices` (`{"literal", kLiteral}, ...`).
   template <typename Enum>
   Enum as_choice(std::initializer_list<std::pair<const char*, Enum>> choices) const;
+  /// The value of a string out of a name table of tandem/model/names.hpp.
+  template <typename Enum, size_t N>
+  Enum as_choice(const std::array<EnumName<Enum>, N>& table) const;
   bool is_mapping() const { return node_.IsMap(); }
 
   // ---- this node as a mapping; each key asked for counts as allowed for finish() ----
@@ -108,6 +114,14 @@ Enum YamlReader::as_choice(std::initializer_list<std::pair<const char*, Enum>> c
   const std::string text = node_.Scalar();
   for (const auto& [name, value] : choices)
     if (text == name) return value;
+  fail(expected);
+}
+
+template <typename Enum, size_t N>
+Enum YamlReader::as_choice(const std::array<EnumName<Enum>, N>& table) const {
+  const std::string expected = "one of " + joined_names(table);
+  if (!node_.IsScalar()) fail(expected);
+  if (const std::optional<Enum> value = value_named(table, node_.Scalar())) return *value;
   fail(expected);
 }
 

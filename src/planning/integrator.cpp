@@ -22,12 +22,12 @@ struct Integrator::Impl {
         stepper(odeint::make_dense_output(s.abs_tol, s.rel_tol, s.max_step, odeint::runge_kutta_dopri5<State>())),
         q(n), qd(n), qdd(n), counter(counter) {}
 
-  void operator()(const State& x, State& dxdt, double /*t*/) {
+  void operator()(const State& x, State& dxdt, double t) {
     for (int i = 0; i < n; ++i) {
       q[i] = x[i];
       qd[i] = x[n + i];
     }
-    acceleration(q, qd, qdd);
+    acceleration(t, q, qd, qdd);
     ++*counter;
     for (int i = 0; i < n; ++i) {
       dxdt[i] = qd[i];

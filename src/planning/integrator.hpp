@@ -18,7 +18,8 @@ struct IntegratorSettings {
 
 class Integrator {
  public:
-  using Acceleration = std::function<void(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd)>;
+  using Acceleration =
+      std::function<void(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd)>;
 
   Integrator(int n, Acceleration acceleration, const IntegratorSettings& settings);
   ~Integrator();

@@ -5,25 +5,13 @@
 #include "generator/collision_penalty.hpp"
 #include "generator/error_measure.hpp"
 #include "generator/index_terms.hpp"
+#include "generator/limits.hpp"
 #include "planning/integrator.hpp"
 #include "planning/sampling.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/planning/plan.hpp>
 
 namespace tandem {
-
-const char* status_name(PlanStatus s) {
-  switch (s) {
-    case PlanStatus::kConverged: return "converged";
-    case PlanStatus::kSingular: return "singular";
-    case PlanStatus::kJointLimitReached: return "joint_limit_reached";
-    case PlanStatus::kContact: return "contact";
-    case PlanStatus::kNotConverged: return "not_converged";
-    case PlanStatus::kComputeTimeLimit: return "compute_time_limit";
-    case PlanStatus::kIntegratorFailure: return "integrator_failure";
-  }
-  return "?";
-}
 
 namespace {
 
@@ -34,15 +22,16 @@ void check_start(const SceneModel& scene, gen::Generator& generator, const Eigen
   Eigen::VectorXd qdd;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q0.size());
   try {
-    generator.acceleration(q0, zero, qdd);
-  } catch (const gen::SingularSystem& e) {
+    generator.acceleration(0.0, q0, zero, qdd);
+  } catch (const PlanStop& stop) {
     std::ostringstream s;
-    s << scene.source_file << ": singular start: cond(EE) = " << e.condition << " at q = [" << q0.transpose()
-      << "] (a singular arm posture or a poor generator.free_joints split)";
-    throw Error(s.str());
-  } catch (const gen::ContactReached& e) {
-    throw Error(scene.source_file + ": start in collision: " + body_name(scene, e.pair.a) + " touches " +
-                body_name(scene, e.pair.b));
+    if (stop.status() == PlanStatus::kSingular) {
+      s << scene.source_file << ": singular start: " << stop.what() << " at q = [" << q0.transpose()
+        << "] (a singular arm posture or a poor generator.free_joints split)";
+      throw Error(s.str());
+    }
+    if (stop.status() == PlanStatus::kContact) throw Error(scene.source_file + ": start in collision: " + stop.what());
+    throw;
   }
   throw_unless(qdd.allFinite(), scene.source_file + ": the generator gives non-finite accelerations at the start");
 }
@@ -71,24 +60,19 @@ void check_goal(const SceneModel& scene, CollisionWorld* world, const Eigen::Vec
   }
 }
 
-/// Describes an expected outcome raised inside the right-hand side.
-PlanStatus classify_failure(const SceneModel& scene, std::exception_ptr error, double t, std::string& message) {
+/// The status and message of an outcome raised inside the right-hand side.
+PlanStatus classify_failure(std::exception_ptr error, double t, std::string& message) {
   std::ostringstream s;
   try {
     std::rethrow_exception(error);
-  } catch (const gen::SingularSystem& e) {
-    s << "singular EE (cond " << e.condition << ") near t = " << t << " s";
+  } catch (const PlanStop& stop) {
+    s << stop.what() << " near t = " << t << " s";
     message = s.str();
-    return PlanStatus::kSingular;
-  } catch (const gen::JointLimitReached& e) {
-    s << "joint " << e.joint + 1 << " of robot '" << scene.robots[e.robot].name << "' reached its limit ("
-      << e.value << " rad) near t = " << t << " s";
-    message = s.str();
-    return PlanStatus::kJointLimitReached;
-  } catch (const gen::ContactReached& e) {
-    s << body_name(scene, e.pair.a) << " touched " << body_name(scene, e.pair.b) << " near t = " << t << " s";
-    message = s.str();
-    return PlanStatus::kContact;
+    return stop.status();
+  } catch (const Error&) {
+    throw;  // invalid input found late stays invalid input
+  } catch (const InternalError&) {
+    throw;
   } catch (const std::exception& e) {
     s << "integration failed near t = " << t << " s: " << e.what();
     message = s.str();
@@ -104,14 +88,17 @@ struct Run {
   PlanResult result;
   double next_sample = 0.0;
   double dt_sample;
+  double arrival_s;  // the stop criterion counts from here (the reference's arrival)
   Eigen::VectorXd q, qd;
 
   Run(const SceneModel& s, const PlanOptions& o, gen::Generator& g)
       : scene(s), options(o), generator(g),
         integrator(g.coordinate_count(),
-                   [&g](const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd) { g.acceleration(q, qd, qdd); },
+                   [&g](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd) {
+                     g.acceleration(t, q, qd, qdd);
+                   },
                    planning::IntegratorSettings{s.generator.rel_tol, s.generator.abs_tol, s.generator.max_step_s, 1e-4}),
-        dt_sample(1.0 / s.output.rate_hz) {}
+        dt_sample(1.0 / s.output.rate_hz), arrival_s(o.reference ? o.reference->arrival_time_s() : 0.0) {}
 
   void sample(double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds) {
     gen::GeneratorDiagnostics diag;
@@ -153,8 +140,8 @@ struct Run {
         t_last = t1;
         integrator.state_at(t1, q, qd);
         if (!q.allFinite() || !qd.allFinite()) throw std::runtime_error("non-finite state");
-        if (planning::stop_criterion_met(scene, q, qd)) {
-          const double T = stop_time(t0, t1);
+        if (t1 >= arrival_s && planning::stop_criterion_met(scene, q, qd)) {
+          const double T = stop_time(std::max(t0, arrival_s), t1);
           sample_step(T - 1e-12);
           integrator.state_at(T, q, qd);
           if (result.samples.empty() || result.samples.back().t < T - 1e-9 || !options.sample_output) sample(T, q, qd);
@@ -173,13 +160,13 @@ struct Run {
           break;
         }
         if (options.progress && !options.progress(t1, planning::goal_distance(scene, q))) {
-          finish(PlanStatus::kComputeTimeLimit, t1, "cancelled");
+          finish(PlanStatus::kCancelled, t1, "cancelled by the caller");
           break;
         }
       }
     } catch (...) {
       std::string message;
-      const PlanStatus status = classify_failure(scene, std::current_exception(), t_last, message);
+      const PlanStatus status = classify_failure(std::current_exception(), t_last, message);
       finish(status, t_last, message);
     }
     result.rhs_evaluations = integrator.rhs_evaluations();
@@ -198,9 +185,10 @@ struct Run {
 }  // namespace
 
 PlanResult plan_once(const SceneModel& scene, const PlanOptions& options) {
+  gen::check_generator_limits(scene);
   double residual = 0.0;
   const Eigen::VectorXd q0 = consistent_start(scene, &residual);
-  auto generator = gen::make_generator(scene, options.world);
+  auto generator = gen::make_generator(scene, options.world, options.reference);
   check_start(scene, *generator, q0);
   check_goal(scene, options.world, q0);
   Run run(scene, options, *generator);

@@ -12,16 +12,14 @@ TrajectorySample make_sample(const SceneModel& scene, gen::Generator& generator,
   s.t = t;
   s.q = q;
   s.qd = qd;
-  generator.acceleration(q, qd, s.qdd, &diag);
+  generator.acceleration(t, q, qd, s.qdd, &diag);
   dyn::ReducedDynamics d;
   dyn::reduced_dynamics(scene, q, qd, d);
   s.u = dyn::torques(d, s.qdd);
   s.w.resize(scene.robot_count());
-  int offset = 0;
-  for (int i = 0; i < scene.robot_count(); ++i) {
-    s.w[i] = gen::single_manipulability(scene.robots[i], q.data() + offset, scene.generator.manipulability);
-    offset += scene.robots[i].coordinate_count();
-  }
+  for (int i = 0; i < scene.robot_count(); ++i)
+    s.w[i] = gen::single_manipulability(scene.robots[i], q.data() + scene.coordinate_offset(i),
+                                        scene.generator.manipulability);
   s.w_total = gen::cooperative_manipulability(scene, q);
   s.object_pose = kin::object_pose(scene.robots[0], q.data());
   return s;
@@ -36,12 +34,11 @@ void accumulate_metrics(const SceneModel& scene, const TrajectorySample& s, cons
       m.torque_ratio.push_back(Eigen::VectorXd::Constant(r.control_count(), r.torque_limits.size() ? 0.0 : NAN));
     }
   }
-  int offset = 0, offset_u = 0;
   const Eigen::Vector3d p0 = s.object_pose;
   for (int i = 0; i < R; ++i) {
     const RobotModel& robot = scene.robots[i];
-    const int nu = robot.control_count();
-    const Eigen::VectorXd u = s.u.segment(offset_u, nu).cwiseAbs();
+    const int nu = robot.control_count(), offset = scene.coordinate_offset(i);
+    const Eigen::VectorXd u = s.u.segment(scene.control_offset(i), nu).cwiseAbs();
     m.max_abs_torque[i] = m.max_abs_torque[i].cwiseMax(u);
     if (robot.torque_limits.size()) {
       m.torque_ratio[i] = m.torque_ratio[i].cwiseMax(u.cwiseQuotient(robot.torque_limits));
@@ -67,8 +64,6 @@ void accumulate_metrics(const SceneModel& scene, const TrajectorySample& s, cons
       const double use = q >= 0 ? q / l.upper_limit_rad : q / l.lower_limit_rad;
       m.joint_limit_use_max = std::max(m.joint_limit_use_max, use);
     }
-    offset += robot.coordinate_count();
-    offset_u += nu;
   }
   m.cond_E_max = std::max(m.cond_E_max, diag.condition_E);
   m.cond_JR_max = std::max(m.cond_JR_max, diag.condition_JR);
@@ -81,11 +76,9 @@ double goal_distance(const SceneModel& scene, const Eigen::VectorXd& q) {
 
 bool stop_criterion_met(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   if (!(goal_distance(scene, q) < scene.generator.e_p)) return false;
-  int offset = 0;
-  for (const auto& r : scene.robots) {
-    if (!(qd.segment(offset, r.coordinate_count()).norm() < scene.generator.e_v)) return false;
-    offset += r.coordinate_count();
-  }
+  for (int i = 0; i < scene.robot_count(); ++i)
+    if (!(qd.segment(scene.coordinate_offset(i), scene.robots[i].coordinate_count()).norm() < scene.generator.e_v))
+      return false;
   return true;
 }
 

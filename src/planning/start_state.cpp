@@ -50,11 +50,8 @@ void project_onto(const RobotModel& robot, const Eigen::Vector3d& target, double
 Eigen::VectorXd consistent_start(const SceneModel& scene, double* residual_before) {
   check_joint_limits(scene);
   Eigen::VectorXd q(scene.coordinate_count());
-  int offset = 0;
-  for (const RobotModel& robot : scene.robots) {
-    q.segment(offset, robot.coordinate_count()) = robot.initial_q;
-    offset += robot.coordinate_count();
-  }
+  for (int i = 0; i < scene.robot_count(); ++i)
+    q.segment(scene.coordinate_offset(i), scene.robots[i].coordinate_count()) = scene.robots[i].initial_q;
   const Eigen::Vector3d p0 = kin::object_pose(scene.robots[0], q.data());
   if (scene.task.expected_start) {
     const double gap = (p0.head<2>() - scene.task.expected_start->head<2>()).norm();
@@ -64,9 +61,9 @@ Eigen::VectorXd consistent_start(const SceneModel& scene, double* residual_befor
     throw_unless(gap <= scene.task.expected_start_tolerance_m, s.str());
   }
   double worst = 0.0;
-  offset = scene.robots[0].coordinate_count();
   for (int i = 1; i < scene.robot_count(); ++i) {
     const RobotModel& robot = scene.robots[i];
+    const int offset = scene.coordinate_offset(i);
     const Eigen::Vector3d pi = kin::object_pose(robot, q.data() + offset);
     worst = std::max(worst, (pi.head<2>() - p0.head<2>()).norm());
     const double orientation_gap = std::remainder(pi[2] - p0[2], 2 * M_PI);
@@ -79,7 +76,6 @@ Eigen::VectorXd consistent_start(const SceneModel& scene, double* residual_befor
       target[2] = pi[2] - orientation_gap;  // keep the follower's branch of the angle
       project_onto(robot, target, q.data() + offset, scene.source_file);
     }
-    offset += robot.coordinate_count();
   }
   if (residual_before) *residual_before = worst;
   return q;

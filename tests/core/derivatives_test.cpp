@@ -14,6 +14,7 @@
 #include "generator/index_terms.hpp"
 #include "generator/robot_taylor.hpp"
 #include "generator/transversality.hpp"
+#include "generator/block.hpp"
 #include "generator/generator.hpp"
 #include "kinematics/planar_kinematics.hpp"
 
@@ -60,7 +61,7 @@ gen::IndexJet single_index(const SceneModel& scene, int robot, const Eigen::Vect
   gen::IndexJet jet;
   jet.reset(static_cast<int>(q.size()));
   gen::add_single_manipulability(scene.robots[robot], 0, q, qd, scene.generator, jet);
-  gen::add_joint_limit_penalties(scene.robots[robot], robot, 0, q, qd, scene.generator.rho_m, jet);
+  gen::add_joint_limit_penalties(scene.robots[robot], 0, q, qd, scene.generator.rho_m, jet);
   return jet;
 }
 
@@ -74,7 +75,7 @@ gen::IndexJet cooperative_index(const SceneModel& scene, const Eigen::VectorXd& 
   gen::IndexJet jet;
   jet.reset(static_cast<int>(q.size()));
   gen::add_cooperative_manipulability(scene, {0, 8}, q, qd, jet);
-  for (int i = 0; i < 2; ++i) gen::add_joint_limit_penalties(scene.robots[i], i, 8 * i, q, qd, scene.generator.rho_m, jet);
+  for (int i = 0; i < 2; ++i) gen::add_joint_limit_penalties(scene.robots[i], 8 * i, q, qd, scene.generator.rho_m, jet);
   return jet;
 }
 
@@ -169,7 +170,7 @@ gen::Transversality leader_transversality(const SceneModel& scene, const Eigen::
   JJ.set_block(0, 0, rt.J, 0);
   JJ.set_block(3, 0, rt.A, 0);
   gen::ColumnSplit split;
-  gen::append_split(scene.robots[0], scene.generator, 0, split.related, split.free);
+  gen::append_split(scene.robots[0], scene.generator, 0, split);
   gen::Transversality tr;
   gen::evaluate_transversality(JJ, single_index(scene, 0, q, qd), qd, split, tr);
   return tr;

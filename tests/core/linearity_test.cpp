@@ -20,7 +20,7 @@ TEST(GainLinearity, AccelerationAndTorquesAreAffineInTheGains) {
     const TrajectorySample& s = run.samples[100];  // t = 1 s
     Eigen::MatrixXd Acal;
     Eigen::VectorXd b;
-    gen::make_generator(scene, nullptr)->linear_form(s.q, s.qd, Acal, b);
+    gen::make_generator(scene, nullptr)->linear_form(s.t, s.q, s.qd, Acal, b);
     dyn::ReducedDynamics d;
     dyn::reduced_dynamics(scene, s.q, s.qd, d);
     for (double lambda : {1.0, 0.5, 0.18, 2.0}) {
@@ -28,7 +28,7 @@ TEST(GainLinearity, AccelerationAndTorquesAreAffineInTheGains) {
       other.generator.lambda_L = lambda;
       auto g = gen::make_generator(other, nullptr);
       Eigen::VectorXd qdd;
-      g->acceleration(s.q, s.qd, qdd);
+      g->acceleration(s.t, s.q, s.qd, qdd);
       const Eigen::VectorXd predicted = Acal * g->scaled_gains() + b;
       EXPECT_LT((qdd - predicted).norm(), 1e-9 * (1 + qdd.norm())) << "lambda " << lambda;
       const Eigen::VectorXd u = dyn::torques(d, qdd);

@@ -49,7 +49,7 @@ TEST_P(PaperReference, ConvergesWithinEveryConstraint) {
                before.qd.head(8).norm() < scene.generator.e_v && before.qd.tail(8).norm() < scene.generator.e_v);
   EXPECT_NEAR(r.final_time_s, c.expected_T, 0.01 * c.expected_T);
   std::printf("%s %s: T = %.3f s (paper %.2f s), peak torque ratio %.3f\n", c.scene,
-              c.method == Method::kLeaderFollower ? "leader-follower" : "centralized", r.final_time_s, c.paper_T,
+              method_name(c.method), r.final_time_s, c.paper_T,
               r.metrics.max_torque_ratio);
 }
 

@@ -26,10 +26,10 @@ void BM_RightHandSide(benchmark::State& state) {
   const Eigen::VectorXd q = tandem::consistent_start(scene);
   Eigen::VectorXd qd = Eigen::VectorXd::Constant(q.size(), 0.1), qdd;
   for (auto _ : state) {
-    generator->acceleration(q, qd, qdd);
+    generator->acceleration(0.0, q, qd, qdd);
     benchmark::DoNotOptimize(qdd.data());
   }
-  state.SetLabel(method == tandem::Method::kLeaderFollower ? "leader-follower" : "centralized");
+  state.SetLabel(tandem::method_name(method));
 }
 BENCHMARK(BM_RightHandSide)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
@@ -51,7 +51,7 @@ void right_hand_side_with_geometry(benchmark::State& state, const std::string& s
     qd = s.qd;
   }
   for (auto _ : state) {
-    generator->acceleration(q, qd, qdd);
+    generator->acceleration(0.0, q, qd, qdd);
     benchmark::DoNotOptimize(qdd.data());
   }
   state.SetLabel(what + (state.range(0) == 0 ? ", at the start" : ", 1 s before the end (penalty active)"));
@@ -97,7 +97,7 @@ void BM_WholePlanCase1(benchmark::State& state) {
   tandem::PlanOptions options;
   options.sample_output = state.range(1) != 0;
   time_whole_plans(state, paper_scene(method), options);
-  state.SetLabel(std::string(method == tandem::Method::kLeaderFollower ? "leader-follower" : "centralized") +
+  state.SetLabel(std::string(tandem::method_name(method)) +
                  (options.sample_output ? ", 100 Hz output" : ", no output"));
 }
 BENCHMARK(BM_WholePlanCase1)->Args({0, 1})->Args({0, 0})->Args({1, 1})->Args({1, 0})->Unit(benchmark::kMillisecond);

@@ -12,7 +12,8 @@ find_package(yaml-cpp REQUIRED)
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 add_executable(scene_fuzzer scene_fuzzer.cpp
   ${root}/src/io/scene_loader.cpp ${root}/src/io/scene_geometry.cpp ${root}/src/io/scene_settings.cpp
-  ${root}/src/io/yaml_reader.cpp ${root}/src/io/yaml_document.cpp ${root}/src/io/number_expression.cpp)
+  ${root}/src/io/yaml_reader.cpp ${root}/src/io/yaml_document.cpp ${root}/src/io/number_expression.cpp
+  ${root}/src/generator/limits.cpp)
 target_include_directories(scene_fuzzer PRIVATE ${root}/include ${root}/src)
 target_compile_options(scene_fuzzer PRIVATE -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 target_link_options(scene_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

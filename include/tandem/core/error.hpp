@@ -17,6 +17,13 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+/// A broken internal invariant: a bug in tandem, not in the input (src/core/check.hpp,
+/// TANDEM_CHECK). The CLI exits with 3, the service answers 500.
+class InternalError : public std::logic_error {
+ public:
+  explicit InternalError(const std::string& message) : std::logic_error(message) {}
+};
+
 /// Throws tandem::Error with `message` unless `condition` holds (user-input checks).
 inline void throw_unless(bool condition, const std::string& message) {
   if (!condition) throw Error(message);

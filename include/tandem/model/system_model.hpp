@@ -171,9 +171,20 @@ struct SceneModel {
   OutputSettings output;
 
   int robot_count() const { return static_cast<int>(robots.size()); }
-  int coordinate_count() const {
+  /// Coordinates of all robots, stacked q = [q_1; q_2; ...].
+  int coordinate_count() const { return coordinate_offset(robot_count()); }
+  /// Controls of all robots, stacked u = [u_1; u_2; ...].
+  int control_count() const { return control_offset(robot_count()); }
+  /// Where robot i's coordinates start in the stacked q (i = robot_count(): their number).
+  int coordinate_offset(int i) const {
     int n = 0;
-    for (const auto& r : robots) n += r.coordinate_count();
+    for (int k = 0; k < i; ++k) n += robots[k].coordinate_count();
+    return n;
+  }
+  /// Where robot i's controls start in the stacked u (i = robot_count(): their number).
+  int control_offset(int i) const {
+    int n = 0;
+    for (int k = 0; k < i; ++k) n += robots[k].control_count();
     return n;
   }
 };

@@ -10,19 +10,10 @@
 
 #include <tandem/collision/collision_world.hpp>
 #include <tandem/model/system_model.hpp>
+#include <tandem/planning/plan_status.hpp>
+#include <tandem/planning/reference.hpp>
 
 namespace tandem {
-
-enum class PlanStatus {
-  kConverged,        ///< stop criterion met (eq. 78)
-  kSingular,         ///< EE numerically singular at some time
-  kJointLimitReached,
-  kContact,          ///< a checked pair touched
-  kNotConverged,     ///< motion time limit reached before the stop criterion
-  kComputeTimeLimit, ///< wall-clock limit reached
-  kIntegratorFailure ///< step size collapsed or the state became non-finite
-};
-const char* status_name(PlanStatus s);
 
 /// One output sample (stacked over robots: q = [q_1; q_2; ...], u = [u_1; u_2; ...]).
 struct TrajectorySample {
@@ -66,6 +57,9 @@ struct PlanResult {
 
 struct PlanOptions {
   CollisionWorld* world = nullptr;     ///< collision penalties; null: none
+  /// The object's reference motion the task rows track; null: the scene's goal at rest (the
+  /// paper's point-to-point task). Must end at the scene's goal.
+  const ObjectReference* reference = nullptr;
   /// Called now and then with (motion time t, ||f_1 - p_f||); return false to cancel.
   std::function<bool(double, double)> progress;
   bool sample_output = true;           ///< false: no samples (benchmarks of the bare integration)

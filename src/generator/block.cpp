@@ -1,0 +1,158 @@
+#include "generator/block.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "generator/index_terms.hpp"
+#include "kinematics/planar_kinematics.hpp"
+
+namespace tandem::gen {
+namespace {
+
+/// Fills E^II = A qd, its qd-Jacobian A and Adot qd for a robot placed at (row, col) of the block.
+void place_nonholonomic_rows(const RobotTaylor& rt, const Eigen::VectorXd& qd_robot, int row, int col,
+                             ErrorMeasure& e) {
+  const int n = rt.A.cols();
+  e.A.block(row, col, 3, n) = rt.A.v;
+  e.E2.segment(row, 3) = rt.A.v * qd_robot;
+  e.E2_bias.segment(row, 3) = rt.A.s1 * qd_robot;  // Adot qd = DA[qd] qd
+}
+
+}  // namespace
+
+void append_split(const RobotModel& robot, const GeneratorSettings& settings, int offset, ColumnSplit& split) {
+  for (int c = 0; c < robot.coordinate_count(); ++c) {
+    bool is_free = false;
+    for (int j : settings.free_joints) is_free = is_free || (c == kin::kFirstJoint + j);
+    (is_free ? split.free : split.related).push_back(offset + c);
+  }
+}
+
+TaskTarget leader_target(const SceneModel& scene, const ObjectReference* reference, double t) {
+  if (reference) return reference->at(t);
+  TaskTarget goal;
+  goal.pose = scene.task.goal;
+  return goal;
+}
+
+GeneratorDiagnostics block_diagnostics(std::span<const GeneratorBlock> blocks, const CollisionPenalty& penalty) {
+  GeneratorDiagnostics d;
+  for (const GeneratorBlock& b : blocks) {
+    d.condition_E = std::max(d.condition_E, b.condition_E());
+    d.condition_JR = std::max(d.condition_JR, b.condition_JR());
+  }
+  d.collision_pairs_active = static_cast<long>(penalty.active_pairs().size());
+  for (const auto& p : penalty.active_pairs()) d.min_distance_m = std::min(d.min_distance_m, p.distance_m);
+  return d;
+}
+
+Gains block_gains(const GeneratorSettings& settings, double lambda_L, GainReading reading, int task_and_transversality,
+                  int nonholonomic) {
+  Gains g;
+  g.L = Eigen::VectorXd::Constant(task_and_transversality, lambda_L);
+  const double velocity_gain = reading == GainReading::kLiteral ? settings.lambda_V_ratio * lambda_L
+                                                                : settings.lambda_V_ratio * std::sqrt(lambda_L);
+  g.V = Eigen::VectorXd::Constant(task_and_transversality, velocity_gain);
+  g.II = Eigen::VectorXd::Constant(nonholonomic, settings.lambda_II);
+  return g;
+}
+
+GeneratorBlock::GeneratorBlock(const SceneModel& scene, const BlockSpec& spec)
+    : scene_(scene), spec_(spec), offset_(scene.coordinate_offset(spec.first_robot)),
+      robot_taylor_(spec.robot_count) {
+  for (int k = 0; k < spec.robot_count; ++k) {
+    const RobotModel& robot = scene.robots[spec.first_robot + k];
+    robot_offset_.push_back(n_);
+    append_split(robot, scene.generator, n_, split_);
+    n_ += robot.coordinate_count();
+  }
+  const int nonholonomic = kPlatformConstraints * spec.robot_count;
+  gains_ = block_gains(scene.generator, spec.lambda_L, spec.reading, n_ - nonholonomic, nonholonomic);
+}
+
+void GeneratorBlock::evaluate(const Eigen::VectorXd& q_all, const Eigen::VectorXd& qd_all, const TaskTarget& target,
+                              const CollisionPenalty& penalty) {
+  const Eigen::VectorXd q = q_all.segment(offset_, n_), qd = qd_all.segment(offset_, n_);
+  for (int k = 0; k < spec_.robot_count; ++k)
+    evaluate_robot_taylor(scene_.robots[spec_.first_robot + k], q.data() + robot_offset_[k],
+                          qd.data() + robot_offset_[k], robot_taylor_[k]);
+  fill_constraint_matrix();
+  evaluate_index(q_all, q, qd, penalty);
+  evaluate_transversality(JJ_, index_, qd, split_, tr_);
+  fill_task_rows(qd, target);
+  assemble(qd);
+  solver_.factorize(e_, scene_.generator.singular_condition);
+}
+
+void GeneratorBlock::fill_constraint_matrix() {
+  const int task_rows = kTaskDimension * static_cast<int>(spec_.groups.size());
+  JJ_.resize(task_rows + kPlatformConstraints * spec_.robot_count, n_, n_);
+  for (int k = 0; k < spec_.robot_count; ++k)
+    JJ_.set_block(task_rows + kPlatformConstraints * k, robot_offset_[k], robot_taylor_[k].A, robot_offset_[k]);
+  for (int g = 0; g < static_cast<int>(spec_.groups.size()); ++g) {
+    const TaskRowGroup& group = spec_.groups[g];
+    const int a = group.robot_a, b = group.robot_b;
+    JJ_.set_block(kTaskDimension * g, robot_offset_[a], robot_taylor_[a].J, robot_offset_[a]);
+    if (b >= 0) JJ_.set_block(kTaskDimension * g, robot_offset_[b], robot_taylor_[b].J, robot_offset_[b], -1.0);
+  }
+}
+
+void GeneratorBlock::evaluate_index(const Eigen::VectorXd& q_all, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                    const CollisionPenalty& penalty) {
+  index_.reset(n_);
+  BlockLayout layout(scene_.robot_count(), -1);
+  for (int k = 0; k < spec_.robot_count; ++k) layout[spec_.first_robot + k] = robot_offset_[k];
+  if (spec_.manipulability == BlockManipulability::kCooperative) {
+    add_cooperative_manipulability(scene_, layout, q, qd, index_);
+  } else {
+    for (int k = 0; k < spec_.robot_count; ++k)
+      add_single_manipulability(scene_.robots[spec_.first_robot + k], robot_offset_[k], q, qd, scene_.generator,
+                                index_);
+  }
+  for (int k = 0; k < spec_.robot_count; ++k)
+    add_joint_limit_penalties(scene_.robots[spec_.first_robot + k], robot_offset_[k], q, qd, scene_.generator.rho_m,
+                              index_);
+  if (penalty.enabled()) penalty.add_to_index(layout, spec_.first_robot, q, qd, q_all, index_);
+}
+
+void GeneratorBlock::fill_task_rows(const Eigen::VectorXd& qd, const TaskTarget& target) {
+  const int rows = kTaskDimension * static_cast<int>(spec_.groups.size());
+  task_.value.resize(rows);
+  task_.bias.resize(rows);
+  task_.jacobian = JJ_.v.topRows(rows);
+  task_.rate = task_.jacobian * qd;
+  for (int g = 0; g < static_cast<int>(spec_.groups.size()); ++g) {
+    const RobotTaylor& a = robot_taylor_[spec_.groups[g].robot_a];
+    const int b = spec_.groups[g].robot_b;
+    if (b >= 0) {
+      task_.value.segment<kTaskDimension>(kTaskDimension * g) = a.pose() - robot_taylor_[b].pose();
+      task_.bias.segment<kTaskDimension>(kTaskDimension * g) =
+          a.second_directional() - robot_taylor_[b].second_directional();
+    } else {
+      task_.value.segment<kTaskDimension>(kTaskDimension * g) = a.pose() - target.pose;
+      task_.rate.segment<kTaskDimension>(kTaskDimension * g) -= target.velocity;
+      task_.bias.segment<kTaskDimension>(kTaskDimension * g) = a.second_directional() - target.acceleration;
+    }
+  }
+}
+
+void GeneratorBlock::assemble(const Eigen::VectorXd& qd) {
+  const int task_rows = static_cast<int>(task_.value.size()), t = static_cast<int>(tr_.T.size());
+  e_.E1.resize(task_rows + t);
+  e_.E1 << task_.value, tr_.T;
+  e_.E1_q.resize(task_rows + t, n_);
+  e_.E1_q << task_.jacobian, tr_.T_q;
+  e_.E1_dot.resize(task_rows + t);
+  e_.E1_dot << task_.rate, tr_.T_dot;
+  e_.E1_bias.resize(task_rows + t);
+  e_.E1_bias << task_.bias, tr_.T_ddot;
+  const int constraints = kPlatformConstraints * spec_.robot_count;
+  e_.A.setZero(constraints, n_);
+  e_.E2.resize(constraints);
+  e_.E2_bias.resize(constraints);
+  for (int k = 0; k < spec_.robot_count; ++k)
+    place_nonholonomic_rows(robot_taylor_[k], qd.segment(robot_offset_[k], robot_taylor_[k].A.cols()),
+                            kPlatformConstraints * k, robot_offset_[k], e_);
+}
+
+}  // namespace tandem::gen
