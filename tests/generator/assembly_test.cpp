@@ -27,7 +27,7 @@
 
 #include <random>
 
-#include "core/fixtures.hpp"
+#include "support/paper_system.hpp"
 #include "generator/block.hpp"
 #include "generator/generator.hpp"
 #include "kinematics/planar_kinematics.hpp"

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/fixtures.hpp"
+#include "support/paper_system.hpp"
 #include <tandem/io/scene.hpp>
 
 namespace tandem {

@@ -21,7 +21,8 @@ enum class PlanStatus {
   kNotConverged,      ///< motion time limit reached before the stop criterion
   kComputeTimeLimit,  ///< wall-clock limit reached
   kCancelled,         ///< the caller cancelled the plan (PlanOptions::progress returned false)
-  kIntegratorFailure  ///< step size collapsed or the state became non-finite
+  kIntegratorFailure  ///< step size collapsed or the state became non-finite (stays last: the name
+                      ///< table test counts the values up to it)
 };
 
 inline constexpr std::array<EnumName<PlanStatus>, 8> kPlanStatusNames{{

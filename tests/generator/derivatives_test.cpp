@@ -9,7 +9,7 @@
 
 #include <random>
 
-#include "core/fixtures.hpp"
+#include "support/paper_system.hpp"
 #include "dynamics/robot_dynamics.hpp"
 #include "generator/index_terms.hpp"
 #include "generator/robot_taylor.hpp"

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/fixtures.hpp"
+#include "support/paper_system.hpp"
 #include "generator/collision_penalty.hpp"
 #include <tandem/collision/sphere_world.hpp>
 #include <tandem/planning/plan.hpp>

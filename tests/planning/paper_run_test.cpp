@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "core/fixtures.hpp"
+#include "support/paper_system.hpp"
 #include <tandem/planning/plan.hpp>
 
 namespace tandem {

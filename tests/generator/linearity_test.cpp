@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/fixtures.hpp"
+#include "support/paper_system.hpp"
 #include "dynamics/reduced_dynamics.hpp"
 #include "generator/generator.hpp"
 #include <tandem/planning/plan.hpp>

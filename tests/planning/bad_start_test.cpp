@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/fixtures.hpp"
+#include "support/paper_system.hpp"
 #include <tandem/collision/sphere_world.hpp>
 #include <tandem/core/error.hpp>
 #include <tandem/planning/plan.hpp>
