@@ -16,6 +16,8 @@ struct PlanCommand {
   std::string method;    // "" = as in the scene
   std::string reading;   // "" = as in the scene
   std::string gains;     // "" | constant | auto
+  std::string timing;    // "" | paper | optimal
+  std::string torque_split;  // "" | minimum-norm | optimized
   std::string out;
   bool quiet = false;
   bool json = false;

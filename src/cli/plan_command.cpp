@@ -11,6 +11,7 @@
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
 #include <tandem/report/report.hpp>
+#include <tandem/timing/plan_timing.hpp>
 
 namespace tandem::cli {
 namespace {
@@ -22,6 +23,10 @@ void apply_overrides(const PlanCommand& cmd, SceneModel& scene) {
   if (cmd.reading == "time-scaling") scene.generator.reading = GainReading::kTimeScaling;
   if (cmd.gains == "constant") scene.generator.gain_mode = GainMode::kConstant;
   if (cmd.gains == "auto") scene.generator.gain_mode = GainMode::kAutoScale;
+  if (cmd.timing == "paper") scene.timing.mode = TimingMode::kPaper;
+  if (cmd.timing == "optimal") scene.timing.mode = TimingMode::kOptimal;
+  if (cmd.torque_split == "minimum-norm") scene.timing.torque_split = TorqueSplit::kMinimumNorm;
+  if (cmd.torque_split == "optimized") scene.timing.torque_split = TorqueSplit::kOptimized;
 }
 
 /// Progress on stderr: a bar redrawn in place on a terminal, plain lines otherwise.
@@ -54,6 +59,10 @@ void print_summary(const SceneModel& scene, const PlanResult& r, const std::stri
   if (r.metrics.max_torque_ratio > 0)
     std::fprintf(stderr, "  lambda_L %.5g, peak |u|/u_max %.4f (%s)\n", r.lambda_L, r.metrics.max_torque_ratio,
                  r.limits_satisfied ? "within limits" : "LIMIT EXCEEDED");
+  if (r.timing)
+    std::fprintf(stderr, "  timing: optimal (%s split): T = %.3f s on the generator's path of %.3f s (%zu grid points, %.3f s compute), wrote %s/timing.json\n",
+                 r.timing->torque_split.c_str(), r.final_time_s, r.timing->path_time_s, r.timing->s.size(),
+                 r.timing->compute_time_s, out.c_str());
   std::fprintf(stderr, "  wrote %s/trajectory.csv and %s/summary.json\n", out.c_str(), out.c_str());
 }
 
@@ -79,6 +88,10 @@ void add_plan_command(CLI::App& app, PlanCommand& cmd) {
       ->check(CLI::IsMember({"literal", "time-scaling"}));
   sub->add_option("--gains", cmd.gains, "constant: the scene's lambda_L; auto: the largest that keeps |u| <= u_max")
       ->check(CLI::IsMember({"constant", "auto"}));
+  sub->add_option("--timing", cmd.timing, "paper: the generator's timing; optimal: TOPP-RA along its path (timing.json)")
+      ->check(CLI::IsMember({"paper", "optimal"}));
+  sub->add_option("--torque-split", cmd.torque_split, "With --timing optimal: minimum-norm (eq. 14) or optimized")
+      ->check(CLI::IsMember({"minimum-norm", "optimized"}));
   sub->add_option("--out", cmd.out, "Output folder (default: out/<scene name>)");
   sub->add_flag("--quiet,-q", cmd.quiet, "No progress or summary on stderr");
   sub->add_flag("--json", cmd.json, "Print summary.json to stdout");
@@ -99,6 +112,7 @@ int run_plan(const PlanCommand& cmd) {
   const PlanResult result = plan(scene, options);
   write_trajectory_csv(scene, result, out + "/trajectory.csv");
   write_summary_json(scene, result, out + "/summary.json");
+  if (result.timing) timing::write_timing_json(scene, *result.timing, out + "/timing.json");
   long violations = 0;
   if (!cmd.quiet) print_summary(scene, result, out);
   if (world) {

@@ -128,6 +128,12 @@ RobotModel read_robot(YamlReader& entry, const fs::path& base_dir) {
         "positive torque limits (2 wheels, then " + std::to_string(r.joint_count()) + " joints)");
     r.torque_limits = Eigen::Map<const Eigen::VectorXd>(u_max.data(), static_cast<Eigen::Index>(u_max.size()));
   }
+  if (std::optional<YamlReader> limits = entry.optional("velocity_limits_rad_s")) {
+    const std::vector<double> v_max = numbers_of_size(
+        *limits, r.control_count(), kPositive,
+        "positive velocity limits in rad/s (2 wheels, then " + std::to_string(r.joint_count()) + " joints)");
+    r.velocity_limits = Eigen::Map<const Eigen::VectorXd>(v_max.data(), static_cast<Eigen::Index>(v_max.size()));
+  }
   entry.finish();
   return r;
 }
@@ -188,6 +194,7 @@ SceneModel read_scene(YamlReader& root, const fs::path& base_dir) {
   scene.collision = read_collision(root, scene);
   scene.task = read_task(root);
   scene.generator = read_generator(root, scene);
+  scene.timing = read_timing(root);
   scene.output = read_output(root, scene.generator);
   root.finish();
   return scene;

@@ -42,6 +42,9 @@ CollisionSettings read_collision(YamlReader& root, const SceneModel& scene);
 /// The optional `generator` section; free_joints are checked against the robots of `scene`.
 GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene);
 
+/// The optional `timing` key: `paper` | `optimal`, or a mapping with `mode` and the options.
+TimingSettings read_timing(YamlReader& root);
+
 /// The optional `output` section; the sample count rate_hz x (time_limit_s + max_step_s) of
 /// `generator` is bounded.
 OutputSettings read_output(YamlReader& root, const GeneratorSettings& generator);

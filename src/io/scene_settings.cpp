@@ -20,6 +20,10 @@ constexpr size_t kMaxListedPairs = 256;
 /// this bounds it to about 1.3 GB at worst. The paper scenes take about 12000 (120 s at 100 Hz).
 constexpr double kMaxTrajectorySamples = 200000;
 
+/// Grid points of timing: optimal: each holds a few vectors over the actuators (16 robots of 8
+/// links: 160), about 4 kB, so this bounds the grid to about 400 MB at worst.
+constexpr long long kMaxGridPoints = 100000;
+
 std::string format_number(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.6g", value);
@@ -181,6 +185,32 @@ GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
   read_stop_and_integrator(*generator, s);
   generator->finish();
   return s;
+}
+
+TimingSettings read_timing(YamlReader& root) {
+  TimingSettings t;
+  std::optional<YamlReader> timing = root.optional("timing");
+  if (!timing) return t;
+  const auto read_mode = [](const YamlReader& value) {
+    return value.as_choice<TimingMode>({{"paper", TimingMode::kPaper}, {"optimal", TimingMode::kOptimal}});
+  };
+  if (!timing->is_mapping()) {
+    t.mode = read_mode(*timing);
+    return t;
+  }
+  if (std::optional<YamlReader> mode = timing->optional("mode")) t.mode = read_mode(*mode);
+  if (std::optional<YamlReader> split = timing->optional("torque_split")) {
+    t.torque_split = split->as_choice<TorqueSplit>(
+        {{"minimum-norm", TorqueSplit::kMinimumNorm}, {"optimized", TorqueSplit::kOptimized}});
+  }
+  t.grid_tolerance = timing->number_or("grid_tolerance", t.grid_tolerance, kPositive);
+  if (std::optional<YamlReader> points = timing->optional("max_grid_points")) {
+    const long long n = points->as_integer();
+    if (n < 2 || n > kMaxGridPoints) points->fail("an integer from 2 to " + std::to_string(kMaxGridPoints));
+    t.max_grid_points = static_cast<int>(n);
+  }
+  timing->finish();
+  return t;
 }
 
 OutputSettings read_output(YamlReader& root, const GeneratorSettings& generator) {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <tandem/planning/plan.hpp>
+#include <tandem/timing/plan_timing.hpp>
 
 namespace tandem {
 namespace {
@@ -22,7 +23,8 @@ double score(const PlanResult& r) { return r.converged ? r.metrics.max_torque_ra
 
 }  // namespace
 
-PlanResult plan(const SceneModel& scene, const PlanOptions& options) {
+/// The generator's plan: constant gains or the gain search.
+static PlanResult plan_generator(const SceneModel& scene, const PlanOptions& options) {
   if (scene.generator.gain_mode != GainMode::kAutoScale || !has_torque_limits(scene)) return plan_once(scene, options);
   constexpr double kMargin = 0.995;  // aim just inside the limits
   constexpr double kRelativeTolerance = 0.005;
@@ -77,6 +79,12 @@ PlanResult plan(const SceneModel& scene, const PlanOptions& options) {
   }
   best.gain_search = history;
   return best;
+}
+
+PlanResult plan(const SceneModel& scene, const PlanOptions& options) {
+  if (scene.timing.mode == TimingMode::kPaper) return plan_generator(scene, options);
+  timing::check_timing_input(scene);  // before the generator runs
+  return timing::retime_plan(scene, plan_generator(scene, options));
 }
 
 }  // namespace tandem

@@ -13,6 +13,7 @@
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
+#include <tandem/timing/plan_timing.hpp>
 
 namespace tandem::service {
 namespace {
@@ -37,11 +38,11 @@ json parse_body(const std::string& body) {
     throw RequestError(400, "invalid_json", std::string("request body: not valid JSON: ") + e.what());
   }
   if (!request.is_object()) throw bad_request("request body: expected a JSON object, got " + std::string(request.type_name()));
-  static const std::set<std::string> kKeys = {"scene", kInlineYamlName, kInlineJsonName, "method", "reading", "gains", "task"};
+  static const std::set<std::string> kKeys = {"scene", kInlineYamlName, kInlineJsonName, "method", "reading", "gains", "timing", "task"};
   for (const auto& [key, value] : request.items())
     if (!kKeys.count(key))
       throw bad_request("request body: unknown key '" + key +
-                        "' (expected scene, scene_yaml, scene_json, method, reading, gains, task)");
+                        "' (expected scene, scene_yaml, scene_json, method, reading, gains, timing, task)");
   return request;
 }
 
@@ -117,7 +118,7 @@ void apply_task_override(const json& task, SceneModel& scene) {
   if (task.contains("start")) scene.task.expected_start = pose(task, "start");
 }
 
-/// The same overrides as `tandem plan --method --reading --gains`.
+/// The same overrides as `tandem plan --method --reading --gains --timing`.
 void apply_overrides(const json& request, SceneModel& scene) {
   if (request.contains("method"))
     scene.generator.method = choice(request, "method", {"leader-follower", "centralized"}) == 0 ? Method::kLeaderFollower
@@ -127,6 +128,8 @@ void apply_overrides(const json& request, SceneModel& scene) {
                                                                                           : GainReading::kTimeScaling;
   if (request.contains("gains"))
     scene.generator.gain_mode = choice(request, "gains", {"constant", "auto"}) == 0 ? GainMode::kConstant : GainMode::kAutoScale;
+  if (request.contains("timing"))
+    scene.timing.mode = choice(request, "timing", {"paper", "optimal"}) == 0 ? TimingMode::kPaper : TimingMode::kOptimal;
   if (request.contains("task")) apply_task_override(request["task"], scene);
 }
 
@@ -138,6 +141,7 @@ PlanRequest parse_plan_request(const std::string& body, const SceneRoot& root) {
     SceneModel scene = read_scene(request, root);
     apply_overrides(request, scene);
     consistent_start(scene);  // a start the planner would refuse is refused now
+    timing::check_timing_input(scene);
     PlanRequest out;
     out.world = make_scene_world(scene);
     out.scene = std::make_shared<const SceneModel>(std::move(scene));

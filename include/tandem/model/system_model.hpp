@@ -70,6 +70,9 @@ struct RobotModel {
   GraspModel grasp;
   Eigen::VectorXd initial_q;             ///< n_i start coordinates
   Eigen::VectorXd torque_limits;         ///< n_i - h_i limits |u| <= u_max, wheels first; empty: none
+  /// n_i - h_i limits |phidot|, |qdot| <= v_max in rad/s of the actuated coordinates (the two
+  /// wheels, then the joints); empty: none. Used by `timing: optimal` only.
+  Eigen::VectorXd velocity_limits;
 
   int joint_count() const { return static_cast<int>(arm.links.size()); }
   int coordinate_count() const { return kPlatformCoordinates + joint_count(); }
@@ -154,6 +157,25 @@ struct GeneratorSettings {
   double singular_condition = 1e12;      ///< cond(E) above which E counts as singular
 };
 
+/// The stage after the generator that sets the timing along its path (docs/design.md, "Timing").
+enum class TimingMode {
+  kPaper,    ///< the generator's own timing, as in the paper
+  kOptimal,  ///< the time-optimal timing of the generator's path under the torque and velocity limits (TOPP-RA)
+};
+
+/// How `timing: optimal` splits the torques of the over-actuated chain.
+enum class TorqueSplit {
+  kMinimumNorm,  ///< the paper's minimum-norm solution of eq. (14)
+  kOptimized,    ///< any split that produces the motion, chosen inside each LP of the timing
+};
+
+struct TimingSettings {
+  TimingMode mode = TimingMode::kPaper;
+  TorqueSplit torque_split = TorqueSplit::kMinimumNorm;
+  double grid_tolerance = 1e-4;          ///< largest deviation of the path from a grid chord (rad or m)
+  int max_grid_points = 20000;
+};
+
 struct OutputSettings {
   double rate_hz = 100.0;
 };
@@ -168,6 +190,7 @@ struct SceneModel {
   CollisionSettings collision;
   TaskModel task;
   GeneratorSettings generator;
+  TimingSettings timing;
   OutputSettings output;
 
   int robot_count() const { return static_cast<int>(robots.size()); }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,10 @@
 #include <tandem/model/system_model.hpp>
 
 namespace tandem {
+
+namespace timing {
+struct TimingReport;
+}
 
 enum class PlanStatus {
   kConverged,        ///< stop criterion met (eq. 78)
@@ -62,6 +67,8 @@ struct PlanResult {
   double compute_time_s = 0.0;
   std::vector<std::pair<double, double>> gain_search;  ///< (lambda_L, max torque ratio) per trial run
   bool limits_satisfied = false;       ///< every torque within its limit (true when none given)
+  /// Set by `timing: optimal` (tandem/timing/plan_timing.hpp): the re-timing's grid profile.
+  std::shared_ptr<const timing::TimingReport> timing;
 };
 
 struct PlanOptions {

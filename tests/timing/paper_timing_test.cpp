@@ -1,0 +1,84 @@
+// Issue 13's acceptance on the paper's case 2 (time-scaling reading, both methods): the
+// re-timed trajectory is within u_max at every output sample and at 1 kHz, takes at most 1.1
+// times the TOPP bound measured in the issue, keeps the generator's residuals and follows the
+// case-1 path.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <tandem/io/scene.hpp>
+#include <tandem/planning/plan.hpp>
+#include <tandem/timing/plan_timing.hpp>
+
+namespace tandem {
+namespace {
+
+SceneModel scene_file(const std::string& name, Method method) {
+  SceneModel s = load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/" + name);
+  s.generator.method = method;
+  s.generator.reading = GainReading::kTimeScaling;
+  return s;
+}
+
+/// Peak |u| / u_max over samples.
+double peak_ratio(const SceneModel& scene, const std::vector<TrajectorySample>& samples) {
+  double peak = 0.0;
+  for (const TrajectorySample& s : samples) {
+    int offset = 0;
+    for (const RobotModel& r : scene.robots) {
+      for (int k = 0; k < r.control_count(); ++k) peak = std::max(peak, std::abs(s.u[offset + k]) / r.torque_limits[k]);
+      offset += r.control_count();
+    }
+  }
+  return peak;
+}
+
+/// Joint-angle range (min, max) per stacked coordinate.
+std::pair<Eigen::VectorXd, Eigen::VectorXd> ranges(const std::vector<TrajectorySample>& samples) {
+  Eigen::VectorXd lo = samples.front().q, hi = lo;
+  for (const auto& s : samples) lo = lo.cwiseMin(s.q), hi = hi.cwiseMax(s.q);
+  return {lo, hi};
+}
+
+class PaperCase2Optimal : public testing::TestWithParam<Method> {};
+
+TEST_P(PaperCase2Optimal, FastWithinLimitsOnTheSamePath) {
+  const Method method = GetParam();
+  SceneModel scene = scene_file("paper-case2.yaml", method);
+  const PlanResult generated = plan(scene);  // timing: paper, the generator's own
+  ASSERT_TRUE(generated.converged);
+  scene.timing.mode = TimingMode::kOptimal;
+  const PlanResult r = timing::retime_plan(scene, generated);
+  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.timing);
+  // The issue's bounds: 1.1 x the TOPP times 4.52 s (leader-follower) and 4.36 s (centralized).
+  EXPECT_LE(r.final_time_s, method == Method::kLeaderFollower ? 4.97 : 4.80);
+  EXPECT_TRUE(r.limits_satisfied);
+  EXPECT_LE(r.metrics.max_torque_ratio, 1.0);
+  // At 1 kHz: every torque within its limit between the output samples too.
+  const std::vector<TrajectorySample> fine = timing::resample_retimed(scene, generated, *r.timing, 1000.0);
+  EXPECT_GT(fine.size(), 10 * r.samples.size() - 20);
+  EXPECT_LE(peak_ratio(scene, fine), 1.0);
+  // Re-timing moves along the same q(s): the closed chain holds as well as the generator's
+  // samples (the Hermite path between them adds < 1e-9 m, measured 1e-11), and A(q) qdot = 0
+  // scales with s_dot (at most ~30 here, against 1 in the generator's time).
+  EXPECT_LT(r.metrics.closed_chain_residual_max_m, std::max(2 * generated.metrics.closed_chain_residual_max_m, 1e-9));
+  EXPECT_LT(r.metrics.nonholonomic_residual_max, 1e-6);
+  // The path of case 1: the same joint ranges (the time-scaling reading does not change it).
+  const PlanResult case1 = plan(scene_file("paper-case1.yaml", method));
+  const auto [lo1, hi1] = ranges(case1.samples);
+  const auto [lo2, hi2] = ranges(r.samples);
+  // 100 Hz samples of the two timings land on different path points: 2e-3 rad covers the
+  // sampling of the extremes (the docs compare to three decimals).
+  EXPECT_LT((lo1 - lo2).cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_LT((hi1 - hi2).cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_EQ(r.timing->s.size(), r.timing->binding.size());
+  EXPECT_NEAR(r.timing->s.back(), generated.final_time_s, 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, PaperCase2Optimal, testing::Values(Method::kLeaderFollower, Method::kCentralized),
+                         [](const auto& info) { return info.param == Method::kLeaderFollower ? "LeaderFollower" : "Centralized"; });
+
+}  // namespace
+}  // namespace tandem
