@@ -44,6 +44,12 @@ HermitePath::HermitePath(std::vector<PathKnot> knots) {
   knots_ = drop_close_knots(std::move(knots));
 }
 
+std::vector<double> HermitePath::breakpoints() const {
+  std::vector<double> s;
+  for (const PathKnot& k : knots_) s.push_back(k.s);
+  return s;
+}
+
 void HermitePath::evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const {
   s = std::clamp(s, s_begin(), s_end());
   const auto it = std::upper_bound(knots_.begin(), knots_.end(), s, [](double v, const PathKnot& k) { return v < k.s; });

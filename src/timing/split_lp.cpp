@@ -35,7 +35,17 @@ double clp_bound(double v) { return std::isfinite(v) ? v : (v > 0 ? COIN_DBL_MAX
 
 }  // namespace
 
-SplitLp::SplitLp() : lp_(std::make_unique<ClpSimplex>()) { lp_->setLogLevel(0); }
+/// Clp for these tiny LPs: no log, and no scaling (with scaling, Clp 1.17 reported optimal
+/// solutions of the scaled problem that broke rows of the unscaled one: secondary status 3).
+static void quiet(ClpSimplex& lp) {
+  lp.setLogLevel(0);
+  lp.scaling(0);
+}
+
+/// Optimal and feasible in the unscaled problem too.
+static bool solved(const ClpSimplex& lp) { return lp.isProvenOptimal() && lp.secondaryStatus() != 2 && lp.secondaryStatus() != 3; }
+
+SplitLp::SplitLp() : lp_(std::make_unique<ClpSimplex>()) { quiet(*lp_); }
 SplitLp::~SplitLp() = default;
 
 void SplitLp::set_interval(const SplitRows& start, const SplitRows& end, double two_delta, const Range& x_bounds,
@@ -68,9 +78,9 @@ double SplitLp::solve(int column, double direction) {
   lp_->primal();
   if (lp_->isProvenPrimalInfeasible()) return std::numeric_limits<double>::quiet_NaN();
   if (lp_->isProvenDualInfeasible()) return direction > 0 ? -kInf : kInf;
-  if (!lp_->isProvenOptimal()) {
+  if (!solved(*lp_)) {
     lp_->dual();  // a second method before giving up on the LP
-    if (!lp_->isProvenOptimal()) return std::numeric_limits<double>::quiet_NaN();
+    if (!solved(*lp_)) return std::numeric_limits<double>::quiet_NaN();
   }
   return lp_->primalColumnSolution()[column];
 }
@@ -121,11 +131,12 @@ double best_split_load(const Eigen::VectorXd& u_min, const Eigen::MatrixXd& N, c
   std::vector<double> col_lo(r + 1, -COIN_DBL_MAX), col_hi(r + 1, COIN_DBL_MAX);
   col_lo[r] = 0.0;
   ClpSimplex lp;
-  lp.setLogLevel(0);
+  quiet(lp);
   load(lp, A, col_lo, col_hi, row_lo, row_hi);
   lp.setObjectiveCoefficient(static_cast<int>(r), 1.0);
   lp.primal();
-  throw_unless(lp.isProvenOptimal(), "timing: the torque-split LP failed");
+  if (!solved(lp)) lp.dual();
+  throw_unless(solved(lp), "timing: the torque-split LP failed");
   const Eigen::Map<const Eigen::VectorXd> z(lp.primalColumnSolution(), r);
   const Eigen::VectorXd u = u_min + N * z;
   if (u_best) *u_best = u;

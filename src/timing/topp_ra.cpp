@@ -18,9 +18,6 @@ namespace {
 using detail::HalfPlane;
 using detail::Range;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// The LPs use limits shrunk by this fraction, so that rounding and the LP tolerances (Clp:
-/// 1e-7 absolute) cannot put a grid point past the true limit.
-constexpr double kLimitMargin = 1e-6;
 /// Two bounds of a controllable set that cross by less than this (relative) are rounding.
 constexpr double kCrossingTolerance = 1e-9;
 
@@ -35,11 +32,12 @@ struct Point {
 class Solver {
  public:
   Solver(const Path& path, const PathDynamics& dynamics, const ActuatorLimits& limits, const ToppSettings& settings)
-      : path_(path), dynamics_(dynamics), limits_(limits), settings_(settings) {}
+      : path_(path), dynamics_(dynamics), limits_(limits), settings_(settings), breakpoints_(path.breakpoints()) {}
 
   ToppResult run() {
     std::vector<double> grid = curvature_grid();
     for (double s : grid) points_.push_back(evaluate(s));
+    for (size_t i = 0; i + 1 < points_.size(); ++i) inner_.push_back(interior_points(points_[i].s, points_[i + 1].s));
     ToppResult out;
     for (;;) {
       out = solve_once();
@@ -52,10 +50,7 @@ class Solver {
         return out;
       }
       const int rounds = out.refinements + 1;
-      for (auto it = broken.rbegin(); it != broken.rend(); ++it) {
-        const double mid = 0.5 * (points_[*it].s + points_[*it + 1].s);
-        points_.insert(points_.begin() + *it + 1, evaluate(mid));
-      }
+      for (auto it = broken.rbegin(); it != broken.rend(); ++it) split_interval(*it);
       refinements_ = rounds;
     }
     return out;
@@ -79,7 +74,7 @@ class Solver {
     p.rate = std::move(c.rate);
     p.N = split() ? std::move(c.null_basis) : Eigen::MatrixXd(actuators(), 0);
     for (int j = 0; j < actuators(); ++j) {
-      const double v = limits_.velocity[j] * (1 - kLimitMargin);
+      const double v = limits_.velocity[j] * (1 - settings_.limit_margin);
       if (std::isfinite(v) && p.rate[j] != 0.0) p.x_velocity = std::min(p.x_velocity, (v / p.rate[j]) * (v / p.rate[j]));
     }
     p.tangent = dq.cwiseAbs().maxCoeff();
@@ -117,8 +112,40 @@ class Solver {
     return grid;
   }
 
+  /// The points checked inside (s0, s1): the fractions k / (checks + 1) and the path's
+  /// breakpoints, sorted; points of `known` inside the interval are reused.
+  std::vector<Point> interior_points(double s0, double s1, const std::vector<Point>& known = {}) const {
+    std::vector<Point> inner;
+    for (const Point& p : known)
+      if (p.s > s0 && p.s < s1) inner.push_back(p);
+    const int checks = std::max(0, settings_.interior_checks);
+    for (int k = 1; k <= checks; ++k) {
+      const double s = s0 + (s1 - s0) * k / (checks + 1);
+      const bool have = std::any_of(inner.begin(), inner.end(), [&](const Point& p) { return p.s == s; });
+      if (!have) inner.push_back(evaluate(s));
+    }
+    if (known.empty()) {
+      const auto first = std::upper_bound(breakpoints_.begin(), breakpoints_.end(), s0);
+      for (auto it = first; it != breakpoints_.end() && *it < s1; ++it) inner.push_back(evaluate(*it));
+    }
+    std::sort(inner.begin(), inner.end(), [](const Point& a, const Point& b) { return a.s < b.s; });
+    return inner;
+  }
+
+  /// Halves interval i; its interior points are shared out to the halves (the midpoint, when
+  /// it is one of them, becomes the new grid point).
+  void split_interval(int i) {
+    const double s0 = points_[i].s, s1 = points_[i + 1].s, mid = 0.5 * (s0 + s1);
+    const std::vector<Point> inner = std::move(inner_[i]);
+    const auto same = std::find_if(inner.begin(), inner.end(), [&](const Point& p) { return p.s == mid; });
+    Point middle = same != inner.end() ? *same : evaluate(mid);
+    inner_[i] = interior_points(s0, mid, inner);
+    inner_.insert(inner_.begin() + i + 1, interior_points(mid, s1, inner));
+    points_.insert(points_.begin() + i + 1, std::move(middle));
+  }
+
   /// Torque limit of actuator j in the LPs (shrunk by the margin).
-  double lp_limit(int j) const { return limits_.torque[j] * (1 - kLimitMargin); }
+  double lp_limit(int j) const { return limits_.torque[j] * (1 - settings_.limit_margin); }
 
   void add_torque_rows(const Eigen::VectorXd& cu, const Eigen::VectorXd& cx, std::vector<HalfPlane>& rows) const {
     for (int j = 0; j < actuators(); ++j) {
@@ -262,17 +289,15 @@ class Solver {
   /// Intervals whose interior breaks a limit at one of the checked fractions.
   std::vector<int> check_interiors(ToppResult& out) {
     std::vector<int> broken;
-    const int checks = std::max(0, settings_.interior_checks);
     out.max_interior_load = 0.0;
     for (size_t i = 0; i + 1 < points_.size(); ++i) {
-      const double delta = points_[i + 1].s - points_[i].s;
       bool bad = false;
-      for (int k = 1; k <= checks; ++k) {
-        const double f = static_cast<double>(k) / (checks + 1);
+      for (const Point& p : inner_[i]) {
         int index = -1;
-        const double l = load(evaluate(points_[i].s + f * delta), out.s_ddot[i], out.x[i] + 2 * f * delta * out.s_ddot[i], &index);
+        const double x = out.x[i] + 2 * (p.s - points_[i].s) * out.s_ddot[i];
+        const double l = load(p, out.s_ddot[i], x, &index);
         out.max_interior_load = std::max(out.max_interior_load, l);
-        bad = bad || l > 1.0;
+        bad = bad || l > 1.0 - 0.5 * settings_.limit_margin;  // keeps room for the excursions between checks
       }
       if (bad) broken.push_back(static_cast<int>(i));
     }
@@ -284,6 +309,8 @@ class Solver {
   const ActuatorLimits& limits_;
   const ToppSettings& settings_;
   std::vector<Point> points_;
+  std::vector<double> breakpoints_;
+  std::vector<std::vector<Point>> inner_;  // per interval: the points its interior is checked at
   detail::SplitLp lp_;
   int refinements_ = 0;
 };

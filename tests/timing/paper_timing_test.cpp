@@ -34,10 +34,11 @@ double peak_ratio(const SceneModel& scene, const std::vector<TrajectorySample>& 
   return peak;
 }
 
-/// Joint-angle range (min, max) per stacked coordinate.
+/// Arm-joint ranges (min, max) of robots 1 and 2 (coordinates 5..7 and 13..15).
 std::pair<Eigen::VectorXd, Eigen::VectorXd> ranges(const std::vector<TrajectorySample>& samples) {
-  Eigen::VectorXd lo = samples.front().q, hi = lo;
-  for (const auto& s : samples) lo = lo.cwiseMin(s.q), hi = hi.cwiseMax(s.q);
+  const auto joints = [](const Eigen::VectorXd& q) { return Eigen::VectorXd((Eigen::VectorXd(6) << q.segment(5, 3), q.segment(13, 3)).finished()); };
+  Eigen::VectorXd lo = joints(samples.front().q), hi = lo;
+  for (const auto& s : samples) lo = lo.cwiseMin(joints(s.q)), hi = hi.cwiseMax(joints(s.q));
   return {lo, hi};
 }
 
@@ -65,7 +66,8 @@ TEST_P(PaperCase2Optimal, FastWithinLimitsOnTheSamePath) {
   // scales with s_dot (at most ~30 here, against 1 in the generator's time).
   EXPECT_LT(r.metrics.closed_chain_residual_max_m, std::max(2 * generated.metrics.closed_chain_residual_max_m, 1e-9));
   EXPECT_LT(r.metrics.nonholonomic_residual_max, 1e-6);
-  // The path of case 1: the same joint ranges (the time-scaling reading does not change it).
+  // The path of case 1: the same joint ranges (the time-scaling reading does not change it; its
+  // stop criterion ends the path a little earlier in the tail, where the joints barely move).
   const PlanResult case1 = plan(scene_file("paper-case1.yaml", method));
   const auto [lo1, hi1] = ranges(case1.samples);
   const auto [lo2, hi2] = ranges(r.samples);

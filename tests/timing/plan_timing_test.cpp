@@ -9,6 +9,7 @@
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/plan.hpp>
 #include <tandem/timing/plan_timing.hpp>
+#include <tandem/timing/topp.hpp>
 
 #include "core/fixtures.hpp"
 
@@ -61,15 +62,16 @@ TEST(PlanTiming, StraightLineTakesTheBangBangTime) {
   const double L = 1.0, a = max_acceleration(scene);
   const PlanResult r = timing::retime_plan(scene, straight_line(scene, L));
   ASSERT_TRUE(r.timing);
-  const double T = 2 * std::sqrt(L / a);  // 0.948 s: accelerate to L/2 at a, brake at a
-  // The limits enter the LPs shrunk by 1e-6 (T longer by 5e-7 relative) and the grid has L/2.
-  EXPECT_NEAR(r.final_time_s, T, 2e-6 * T);
+  // 0.948 s: accelerate to L/2 at a, brake at a; the stage's LPs use the limits shrunk by the
+  // margin 5e-4 (topp.hpp), i.e. a (1 - 5e-4). The grid has L/2: exact to rounding otherwise.
+  const double T = 2 * std::sqrt(L / (a * (1 - timing::ToppSettings{}.limit_margin)));
+  EXPECT_NEAR(r.final_time_s, T, 1e-9 * T);
   EXPECT_TRUE(r.limits_satisfied);
-  EXPECT_NEAR(r.metrics.max_torque_ratio, 1.0, 1e-5);  // the wheels are at their limit
-  EXPECT_NEAR(r.metrics.torque_ratio[0][0], 1.0, 1e-5);
+  EXPECT_NEAR(r.metrics.max_torque_ratio, 1 - 5e-4, 1e-9);  // the wheels at their (shrunk) limit
+  EXPECT_NEAR(r.metrics.torque_ratio[0][0], 1 - 5e-4, 1e-9);
   EXPECT_LT(r.metrics.torque_ratio[0].tail(3).maxCoeff(), 1e-9);  // joints: nothing
-  EXPECT_NEAR(r.samples.front().u[0], 5.0, 1e-4);
-  EXPECT_NEAR(r.samples.back().u[0], -5.0, 1e-4);
+  EXPECT_NEAR(r.samples.front().u[0], 5.0 * (1 - 5e-4), 1e-8);
+  EXPECT_NEAR(r.samples.back().u[0], -5.0 * (1 - 5e-4), 1e-8);
   EXPECT_NEAR(r.samples.back().q[0], L, 1e-12);
   EXPECT_EQ(r.samples.back().qd.norm(), 0.0);
   for (const std::string& b : r.timing->binding) EXPECT_TRUE(b == "leader/u1" || b == "leader/u2") << b;
@@ -80,12 +82,16 @@ TEST(PlanTiming, WheelRateLimitGivesTheTrapezoid) {
   scene.robots[0].velocity_limits = (Eigen::VectorXd(5) << 10, 10, 1, 1, 1).finished();  // 0.8 m/s
   const double L = 1.0, a = max_acceleration(scene), v = 10 * scene.robots[0].platform.wheel_radius_m;
   const PlanResult r = timing::retime_plan(scene, straight_line(scene, L));
-  const double T = L / v + v / a;  // v^2 / a = 0.14 m < L: cruise at v
-  // The two switching points fall inside grid intervals: O(h^2) with h = L/32, below 1e-3.
-  EXPECT_NEAR(r.final_time_s, T, 1e-3 * T);
+  const double shrink = 1 - timing::ToppSettings{}.limit_margin;  // the LPs' limits (topp.hpp)
+  const double T = L / (v * shrink) + v * shrink / (a * shrink);   // v^2 / a = 0.14 m < L: cruise at v
+  // The two switching points fall inside intervals of the 32-interval grid (a straight line has
+  // no curvature to refine on), where the discrete x profile cuts the corner: measured 1.3e-3
+  // relative, longer than T (the profile stays inside the feasible set).
+  EXPECT_GE(r.final_time_s, T);
+  EXPECT_LT(r.final_time_s, T * (1 + 3e-3));
   EXPECT_TRUE(r.limits_satisfied);
   EXPECT_LE(r.timing->max_velocity_ratio, 1.0);
-  EXPECT_GT(r.timing->max_velocity_ratio, 0.999);
+  EXPECT_GT(r.timing->max_velocity_ratio, 0.999);  // 1 - 5e-4 at the cruise
 }
 
 TEST(PlanTiming, RefusesFrictionAndScenesWithoutLimits) {

@@ -53,6 +53,12 @@ class PointMass final : public PathDynamics {
   Eigen::VectorXd shares_;
 };
 
+ToppSettings fine_margin() {
+  ToppSettings s;
+  s.limit_margin = 1e-6;
+  return s;
+}
+
 ActuatorLimits limits(std::initializer_list<double> torque, double velocity = kInf) {
   ActuatorLimits l;
   l.torque = Eigen::Map<const Eigen::VectorXd>(torque.begin(), static_cast<Eigen::Index>(torque.size()));
@@ -60,14 +66,14 @@ ActuatorLimits limits(std::initializer_list<double> torque, double velocity = kI
   return l;
 }
 
-// The LPs shrink the limits by 1e-6 (topp_ra.cpp), which lengthens T by 1/sqrt(1 - 1e-6) - 1 =
-// 5e-7; the grid of 32 intervals has L/2, the switching point, as a grid point, so the piecewise
+// The tests set the LPs' limit margin to 1e-6, which lengthens T by 1/sqrt(1 - 1e-6) - 1 = 5e-7;
+// the grid of 32 intervals has L/2, the switching point, as a grid point, so the piecewise
 // constant s_ddot is exact otherwise. 2e-6 relative holds both.
 constexpr double kExactTolerance = 2e-6;
 
 TEST(ToppReference, BangBangTimeOfConstantInertia) {
   const double L = 2.0, m = 3.0, U = 1.5;
-  const ToppResult r = solve_topp(line(L), PointMass(m, 0.0, Eigen::VectorXd::Ones(1)), limits({U}));
+  const ToppResult r = solve_topp(line(L), PointMass(m, 0.0, Eigen::VectorXd::Ones(1)), limits({U}), fine_margin());
   ASSERT_EQ(r.status, ToppStatus::kOk) << r.message;
   const double T = 2.0 * std::sqrt(L * m / U);  // accelerate at U/m to L/2, brake to rest
   EXPECT_NEAR(r.duration_s(), T, kExactTolerance * T);
@@ -80,7 +86,7 @@ TEST(ToppReference, BangBangTimeOfConstantInertia) {
 
 TEST(ToppReference, VelocityLimitGivesTrapezoid) {
   const double L = 2.0, m = 3.0, U = 1.5, v = 0.8;  // v^2 m / U = 1.28 < L: the cruise is reached
-  const ToppResult r = solve_topp(line(L), PointMass(m, 0.0, Eigen::VectorXd::Ones(1)), limits({U}, v));
+  const ToppResult r = solve_topp(line(L), PointMass(m, 0.0, Eigen::VectorXd::Ones(1)), limits({U}, v), fine_margin());
   ASSERT_EQ(r.status, ToppStatus::kOk) << r.message;
   const double T = L / v + v * m / U;
   // The velocity bound enters the LPs shrunk by 1e-6 as well; the switching points
@@ -104,7 +110,7 @@ TEST(ToppReference, DragTermConvergesToClosedForm) {
   const double T = drag_time(L, m, c, U);
   double previous_error = kInf;
   for (int intervals : {16, 64, 256}) {
-    ToppSettings settings;
+    ToppSettings settings = fine_margin();
     settings.initial_intervals = intervals;
     const ToppResult r = solve_topp(line(L), PointMass(m, c, Eigen::VectorXd::Ones(1)), limits({U}), settings);
     ASSERT_EQ(r.status, ToppStatus::kOk) << r.message;
@@ -123,7 +129,7 @@ TEST(ToppReference, OptimizedSplitUsesBothActuators) {
   // equally: |f| / 2 <= 1, so f <= 2. Any split: f <= 1 + 3 = 4.
   const double L = 2.0, m = 3.0;
   const PointMass two(m, 0.0, Eigen::VectorXd::Ones(2));
-  ToppSettings settings;
+  ToppSettings settings = fine_margin();
   const ToppResult min_norm = solve_topp(line(L), two, limits({1.0, 3.0}), settings);
   settings.split = Split::kOptimized;
   const ToppResult optimized = solve_topp(line(L), two, limits({1.0, 3.0}), settings);
@@ -145,7 +151,7 @@ TEST(ToppReference, OptimizedSplitUsesBothActuators) {
 TEST(ToppReference, OptimizedSplitWithoutNullSpaceMatchesClosedForm) {
   // One actuator: the Clp LPs and the closed-form LPs solve the same problem.
   const double L = 2.0, m = 3.0, c = 2.0, U = 1.5;
-  ToppSettings settings;
+  ToppSettings settings = fine_margin();
   const PointMass dyn(m, c, Eigen::VectorXd::Ones(1));
   const ToppResult closed = solve_topp(line(L), dyn, limits({U}, 1.2), settings);
   settings.split = Split::kOptimized;
@@ -157,7 +163,7 @@ TEST(ToppReference, OptimizedSplitWithoutNullSpaceMatchesClosedForm) {
 
 TEST(ToppReference, PathStateFollowsTheProfile) {
   const double L = 2.0, m = 3.0, U = 1.5;
-  const ToppResult r = solve_topp(line(L), PointMass(m, 0.0, Eigen::VectorXd::Ones(1)), limits({U}));
+  const ToppResult r = solve_topp(line(L), PointMass(m, 0.0, Eigen::VectorXd::Ones(1)), limits({U}), fine_margin());
   const double T = r.duration_s();
   EXPECT_NEAR(path_state(r, 0.0).s, 0.0, 1e-15);
   EXPECT_NEAR(path_state(r, T).s, L, 1e-12);
@@ -176,7 +182,7 @@ TEST(ToppReference, InfeasibleWithoutLimitsAtAStartAtRest) {
     k[i].dq = Eigen::VectorXd::Constant(1, i);
     k[i].ddq = Eigen::VectorXd::Ones(1);
   }
-  const ToppResult r = solve_topp(HermitePath(k), PointMass(1.0, 0.0, Eigen::VectorXd::Ones(1)), limits({kInf}));
+  const ToppResult r = solve_topp(HermitePath(k), PointMass(1.0, 0.0, Eigen::VectorXd::Ones(1)), limits({kInf}), fine_margin());
   EXPECT_EQ(r.status, ToppStatus::kInfeasible);
 }
 

@@ -18,6 +18,9 @@ class Path {
   virtual int dimension() const = 0;
   /// Evaluates the path at s (clamped to [s_begin, s_end]).
   virtual void evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const = 0;
+  /// Where the path is less smooth than elsewhere (the knots of a piecewise path), increasing;
+  /// the timing checks its limits there too. Default: none.
+  virtual std::vector<double> breakpoints() const { return {}; }
 };
 
 /// One knot of a HermitePath: q and its first two derivatives with respect to s.
@@ -40,6 +43,8 @@ class HermitePath final : public Path {
   int dimension() const override { return static_cast<int>(knots_.front().q.size()); }
   void evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const override;
   const std::vector<PathKnot>& knots() const { return knots_; }
+  /// The knots' s (q''' jumps there).
+  std::vector<double> breakpoints() const override;
 
  private:
   std::vector<PathKnot> knots_;

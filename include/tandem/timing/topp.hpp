@@ -61,8 +61,15 @@ struct ToppSettings {
   int initial_intervals = 32;     ///< uniform start of the curvature refinement
   int max_grid_points = 20000;
   int max_refinements = 12;       ///< rounds of refinement where an interval's interior breaks a limit
-  /// Interior points checked per interval after each solve (fractions i/(n+1) of the interval).
-  int interior_checks = 3;
+  /// Interior points checked per interval after each solve: fractions k/(n+1) of the interval,
+  /// and the path's breakpoints inside it. Their dynamics are evaluated once and kept; on a
+  /// split the midpoint becomes a grid point and the others go to the halves.
+  int interior_checks = 1;
+  /// The LPs use the limits shrunk by this fraction, and an interior check above 1 - margin/2
+  /// refines: the torques between the checked points stay inside the true limits (excursions of
+  /// up to 4.4e-5 between checks were measured on the paper's case 2), and rounding and Clp's
+  /// tolerance (1e-7) cannot cross them. Costs T a factor 1/sqrt(1 - margin).
+  double limit_margin = 5e-4;
 };
 
 enum class ToppStatus { kOk, kInfeasible, kGridLimit };
