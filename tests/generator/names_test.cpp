@@ -31,6 +31,8 @@ TEST(Names, EveryEnumerationHasOneNamePerValue) {
   expect_a_bijection(kGainModeNames, 2);
   expect_a_bijection(kManipulabilityNames, 2);
   expect_a_bijection(kPenaltyShapeNames, 2);
+  expect_a_bijection(kTimingModeNames, 2);
+  expect_a_bijection(kTorqueSplitNames, 2);
   expect_a_bijection(kPlanStatusNames, static_cast<int>(PlanStatus::kIntegratorFailure) + 1);
 }
 

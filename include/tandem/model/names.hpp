@@ -31,6 +31,10 @@ inline constexpr std::array<EnumName<ManipulabilityMeasure>, 2> kManipulabilityN
     {{ManipulabilityMeasure::kFull, "full"}, {ManipulabilityMeasure::kArmOnly, "arm"}}};
 inline constexpr std::array<EnumName<CollisionSettings::Shape>, 2> kPenaltyShapeNames{
     {{CollisionSettings::Shape::kQuadratic, "quadratic"}, {CollisionSettings::Shape::kCubic, "cubic"}}};
+inline constexpr std::array<EnumName<TimingMode>, 2> kTimingModeNames{
+    {{TimingMode::kPaper, "paper"}, {TimingMode::kOptimal, "optimal"}}};
+inline constexpr std::array<EnumName<TorqueSplit>, 2> kTorqueSplitNames{
+    {{TorqueSplit::kMinimumNorm, "minimum-norm"}, {TorqueSplit::kOptimized, "optimized"}}};
 
 /// The name of `value` in `table` ("?" for a value the table lacks, which a test rules out).
 template <class Enum, std::size_t N>
@@ -69,5 +73,7 @@ inline const char* gain_reading_name(GainReading r) { return name_of(kGainReadin
 inline const char* gain_mode_name(GainMode g) { return name_of(kGainModeNames, g); }
 inline const char* manipulability_name(ManipulabilityMeasure m) { return name_of(kManipulabilityNames, m); }
 inline const char* penalty_shape_name(CollisionSettings::Shape s) { return name_of(kPenaltyShapeNames, s); }
+inline const char* timing_mode_name(TimingMode m) { return name_of(kTimingModeNames, m); }
+inline const char* torque_split_name(TorqueSplit s) { return name_of(kTorqueSplitNames, s); }
 
 }  // namespace tandem
