@@ -9,20 +9,22 @@
 #include <tandem/core/error.hpp>
 #include <tandem/io/outputs.hpp>
 #include <tandem/io/scene.hpp>
+#include <tandem/model/names.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
 #include <tandem/report/report.hpp>
+#include <tandem/timing/plan_timing.hpp>
 
 namespace tandem::cli {
 namespace {
 
 void apply_overrides(const PlanCommand& cmd, SceneModel& scene) {
-  if (cmd.method == "leader-follower") scene.generator.method = Method::kLeaderFollower;
-  if (cmd.method == "centralized") scene.generator.method = Method::kCentralized;
-  if (cmd.reading == "literal") scene.generator.reading = GainReading::kLiteral;
-  if (cmd.reading == "time-scaling") scene.generator.reading = GainReading::kTimeScaling;
-  if (cmd.gains == "constant") scene.generator.gain_mode = GainMode::kConstant;
-  if (cmd.gains == "auto") scene.generator.gain_mode = GainMode::kAutoScale;
+  // The option values were checked against the same tables by CLI11.
+  if (auto method = value_named(kMethodNames, cmd.method)) scene.generator.method = *method;
+  if (auto reading = value_named(kGainReadingNames, cmd.reading)) scene.generator.reading = *reading;
+  if (auto gains = value_named(kGainModeNames, cmd.gains)) scene.generator.gain_mode = *gains;
+  if (auto timing = value_named(kTimingModeNames, cmd.timing)) scene.timing.mode = *timing;
+  if (auto split = value_named(kTorqueSplitNames, cmd.torque_split)) scene.timing.torque_split = *split;
 }
 
 /// Progress on stderr: a bar redrawn in place on a terminal, plain lines otherwise.
@@ -46,7 +48,7 @@ std::function<bool(double, double)> progress_printer(const SceneModel& scene, bo
 
 void print_summary(const SceneModel& scene, const PlanResult& r, const std::string& out) {
   std::fprintf(stderr, "%s%s: %s, %s after %.3f s of motion (%ld steps, %ld evaluations, %.3f s compute)\n",
-               isatty(fileno(stderr)) ? "\r\n" : "", scene.name.c_str(), scene.generator.method == Method::kLeaderFollower ? "leader-follower" : "centralized",
+               isatty(fileno(stderr)) ? "\r\n" : "", scene.name.c_str(), method_name(scene.generator.method),
                status_name(r.status), r.final_time_s, r.steps, r.rhs_evaluations, r.compute_time_s);
   std::fprintf(stderr, "  %s\n", r.message.c_str());
   std::fprintf(stderr, "  closed-chain residual %.2e m, nonholonomic residual %.2e, joint-limit use %.3f, cond(EE) max %.3g\n",
@@ -55,6 +57,10 @@ void print_summary(const SceneModel& scene, const PlanResult& r, const std::stri
   if (r.metrics.max_torque_ratio > 0)
     std::fprintf(stderr, "  lambda_L %.5g, peak |u|/u_max %.4f (%s)\n", r.lambda_L, r.metrics.max_torque_ratio,
                  r.limits_satisfied ? "within limits" : "LIMIT EXCEEDED");
+  if (r.timing)
+    std::fprintf(stderr, "  timing: optimal (%s split): T = %.3f s on the generator's path of %.3f s (%zu grid points, %.3f s compute), wrote %s/timing.json\n",
+                 r.timing->torque_split.c_str(), r.final_time_s, r.timing->path_time_s, r.timing->s.size(),
+                 r.timing->compute_time_s, out.c_str());
   std::fprintf(stderr, "  wrote %s/trajectory.csv and %s/summary.json\n", out.c_str(), out.c_str());
 }
 
@@ -75,11 +81,15 @@ void add_plan_command(CLI::App& app, PlanCommand& cmd) {
   CLI::App* sub = app.add_subcommand("plan", "Plan the scene's task and write trajectory.csv and summary.json");
   sub->add_option("scene", cmd.scene, "Scene file (YAML)")->required();
   sub->add_option("--method", cmd.method, "Override the scene's generator")
-      ->check(CLI::IsMember({"leader-follower", "centralized"}));
+      ->check(CLI::IsMember(names_of(kMethodNames)));
   sub->add_option("--reading", cmd.reading, "Override how scaled gains are read (design.md section 5)")
-      ->check(CLI::IsMember({"literal", "time-scaling"}));
+      ->check(CLI::IsMember(names_of(kGainReadingNames)));
   sub->add_option("--gains", cmd.gains, "constant: the scene's lambda_L; auto: the largest that keeps |u| <= u_max")
-      ->check(CLI::IsMember({"constant", "auto"}));
+      ->check(CLI::IsMember(names_of(kGainModeNames)));
+  sub->add_option("--timing", cmd.timing, "paper: the generator's timing; optimal: TOPP-RA along its path (timing.json)")
+      ->check(CLI::IsMember(names_of(kTimingModeNames)));
+  sub->add_option("--torque-split", cmd.torque_split, "With --timing optimal: minimum-norm (eq. 14) or optimized")
+      ->check(CLI::IsMember(names_of(kTorqueSplitNames)));
   sub->add_option("--out", cmd.out, "Output folder (default: out/<scene name>)");
   sub->add_flag("--quiet,-q", cmd.quiet, "No progress or summary on stderr");
   sub->add_flag("--json", cmd.json, "Print summary.json to stdout");
@@ -100,6 +110,7 @@ int run_plan(const PlanCommand& cmd) {
   const PlanResult result = plan(scene, options);
   write_trajectory_csv(scene, result, out + "/trajectory.csv");
   write_summary_json(scene, result, out + "/summary.json");
+  if (result.timing) timing::write_timing_json(scene, *result.timing, out + "/timing.json");
   if (!cmd.quiet) print_summary(scene, result, out);
   std::optional<ClearanceReport> clearance;
   if (world) {

@@ -11,6 +11,7 @@
 
 #include "io/scene_json.hpp"
 #include <tandem/core/error.hpp>
+#include <tandem/model/names.hpp>
 #include <tandem/version.hpp>
 
 namespace tandem {
@@ -100,7 +101,7 @@ void write_trajectory_csv(const SceneModel& scene, const PlanResult& result, con
 
 std::string summary_json(const SceneModel& scene, const PlanResult& r) {
   nlohmann::ordered_json j;
-  j["method"] = io::method_name(scene.generator.method);
+  j["method"] = method_name(scene.generator.method);
   j["scene"] = scene.name;
   j["status"] = status_name(r.status);
   j["message"] = r.message;

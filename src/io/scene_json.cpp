@@ -5,6 +5,8 @@
 
 #include <filesystem>
 
+#include <tandem/model/names.hpp>
+
 #include "io/origin.hpp"
 
 namespace tandem::io {
@@ -100,6 +102,7 @@ json robot(const RobotModel& r) {
             {"grasp", {{"x_m", r.grasp.x_m}, {"y_m", r.grasp.y_m}, {"phi_rad", r.grasp.phi_rad}}},
             {"initial", {{"x_m", q[0]}, {"y_m", q[1]}, {"theta_rad", q[2]}, {"wheels_rad", {q[3], q[4]}}, {"joints_rad", joints}}}};
   if (r.torque_limits.size() > 0) j["torque_limits_Nm"] = numbers(r.torque_limits);
+  if (r.velocity_limits.size() > 0) j["velocity_limits_rad_s"] = numbers(r.velocity_limits);
   return j;
 }
 
@@ -135,7 +138,7 @@ json collision(const CollisionSettings& c) {
           {"delta_m", c.delta_m},
           {"epsilon_m", c.epsilon_m},
           {"rho_c", c.rho_c},
-          {"penalty", c.shape == CollisionSettings::Shape::kQuadratic ? "quadratic" : "cubic"},
+          {"penalty", penalty_shape_name(c.shape)},
           {"extra_pairs", pairs(c.extra_pairs)},
           {"skip_pairs", pairs(c.skip_pairs)}};
 }
@@ -151,15 +154,15 @@ json task(const TaskModel& t) {
 json generator(const GeneratorSettings& g) {
   return {{"method", method_name(g.method)},
           {"gains",
-           {{"mode", g.gain_mode == GainMode::kConstant ? "constant" : "auto"},
+           {{"mode", gain_mode_name(g.gain_mode)},
             {"lambda_L", g.lambda_L},
             {"lambda_V_ratio", g.lambda_V_ratio},
             {"lambda_II", g.lambda_II},
-            {"reading", g.reading == GainReading::kLiteral ? "literal" : "time-scaling"},
+            {"reading", gain_reading_name(g.reading)},
             {"follower_lambda_L", g.follower_lambda_L}}},
           {"sigma", g.sigma},
           {"rho_m", g.rho_m},
-          {"manipulability", g.manipulability == ManipulabilityMeasure::kFull ? "full" : "arm"},
+          {"manipulability", manipulability_name(g.manipulability)},
           {"free_joints", g.free_joints},
           {"project_follower_start", g.project_follower_start},
           {"stop", {{"e_p", g.e_p}, {"e_v", g.e_v}, {"time_limit_s", g.time_limit_s}, {"wall_time_limit_s", g.wall_time_limit_s}}},
@@ -168,11 +171,14 @@ json generator(const GeneratorSettings& g) {
             {"singular_condition", g.singular_condition}}}};
 }
 
-}  // namespace
-
-const char* method_name(Method method) {
-  return method == Method::kLeaderFollower ? "leader-follower" : "centralized";
+json timing(const TimingSettings& t) {
+  return {{"mode", timing_mode_name(t.mode)},
+          {"torque_split", torque_split_name(t.torque_split)},
+          {"grid_tolerance", t.grid_tolerance},
+          {"max_grid_points", t.max_grid_points}};
 }
+
+}  // namespace
 
 nlohmann::ordered_json scene_to_json(const SceneModel& s) {
   json robots = json::array();
@@ -187,6 +193,7 @@ nlohmann::ordered_json scene_to_json(const SceneModel& s) {
           {"collision", collision(s.collision)},
           {"task", task(s.task)},
           {"generator", generator(s.generator)},
+          {"timing", timing(s.timing)},
           {"output", {{"rate_hz", s.output.rate_hz}}}};
 }
 

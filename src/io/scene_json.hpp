@@ -16,7 +16,4 @@ namespace tandem::io {
 /// SceneModel::source_file is not part of the scene (summary.json keeps it under `provenance`).
 nlohmann::ordered_json scene_to_json(const SceneModel& scene);
 
-/// Name of a generator method as scenes and summaries spell it.
-const char* method_name(Method method);
-
 }  // namespace tandem::io

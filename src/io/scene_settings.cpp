@@ -20,6 +20,10 @@ constexpr size_t kMaxListedPairs = 256;
 /// this bounds it to about 1.3 GB at worst. The paper scenes take about 12000 (120 s at 100 Hz).
 constexpr double kMaxTrajectorySamples = 200000;
 
+/// Grid points of timing: optimal: each holds a few vectors over the actuators (16 robots of 8
+/// links: 160), about 4 kB, so this bounds the grid to about 400 MB at worst.
+constexpr long long kMaxGridPoints = 100000;
+
 std::string format_number(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.6g", value);
@@ -76,14 +80,13 @@ void read_gains(YamlReader& generator, GeneratorSettings& s) {
   std::optional<YamlReader> gains = generator.optional_map("gains");
   if (!gains) return;
   if (std::optional<YamlReader> mode = gains->optional("mode")) {
-    s.gain_mode = mode->as_choice<GainMode>({{"constant", GainMode::kConstant}, {"auto", GainMode::kAutoScale}});
+    s.gain_mode = mode->as_choice(kGainModeNames);
   }
   s.lambda_L = gains->number_or("lambda_L", s.lambda_L, kPositive);
   s.lambda_V_ratio = gains->number_or("lambda_V_ratio", s.lambda_V_ratio, kPositive);
   s.lambda_II = gains->number_or("lambda_II", s.lambda_II, kPositive);
   if (std::optional<YamlReader> reading = gains->optional("reading")) {
-    s.reading = reading->as_choice<GainReading>(
-        {{"literal", GainReading::kLiteral}, {"time-scaling", GainReading::kTimeScaling}});
+    s.reading = reading->as_choice(kGainReadingNames);
   }
   s.follower_lambda_L = gains->number_or("follower_lambda_L", s.follower_lambda_L, kPositive);
   gains->finish();
@@ -147,8 +150,7 @@ CollisionSettings read_collision(YamlReader& root, const SceneModel& scene) {
   c.epsilon_m = collision->number_or("epsilon_m", c.epsilon_m, kPositive);
   c.rho_c = collision->number_or("rho_c", c.rho_c, kNonNegative);
   if (std::optional<YamlReader> penalty = collision->optional("penalty")) {
-    c.shape = penalty->as_choice<CollisionSettings::Shape>(
-        {{"quadratic", CollisionSettings::Shape::kQuadratic}, {"cubic", CollisionSettings::Shape::kCubic}});
+    c.shape = penalty->as_choice(kPenaltyShapeNames);
   }
   const std::set<std::string> names = body_pair_names(scene);
   c.extra_pairs = read_pairs(*collision, "extra_pairs", names);
@@ -166,21 +168,44 @@ GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
     return s;
   }
   if (std::optional<YamlReader> method = generator->optional("method")) {
-    s.method = method->as_choice<Method>(
-        {{"leader-follower", Method::kLeaderFollower}, {"centralized", Method::kCentralized}});
+    s.method = method->as_choice(kMethodNames);
   }
   read_gains(*generator, s);
   s.sigma = generator->number_or("sigma", s.sigma, kPositive);
   s.rho_m = generator->number_or("rho_m", s.rho_m, kNonNegative);
   if (std::optional<YamlReader> measure = generator->optional("manipulability")) {
-    s.manipulability = measure->as_choice<ManipulabilityMeasure>(
-        {{"full", ManipulabilityMeasure::kFull}, {"arm", ManipulabilityMeasure::kArmOnly}});
+    s.manipulability = measure->as_choice(kManipulabilityNames);
   }
   read_free_joints(*generator, scene, s);
   s.project_follower_start = generator->bool_or("project_follower_start", s.project_follower_start);
   read_stop_and_integrator(*generator, s);
   generator->finish();
   return s;
+}
+
+TimingSettings read_timing(YamlReader& root) {
+  TimingSettings t;
+  std::optional<YamlReader> timing = root.optional("timing");
+  if (!timing) return t;
+  const auto read_mode = [](const YamlReader& value) {
+    return value.as_choice(kTimingModeNames);
+  };
+  if (!timing->is_mapping()) {
+    t.mode = read_mode(*timing);
+    return t;
+  }
+  if (std::optional<YamlReader> mode = timing->optional("mode")) t.mode = read_mode(*mode);
+  if (std::optional<YamlReader> split = timing->optional("torque_split")) {
+    t.torque_split = split->as_choice(kTorqueSplitNames);
+  }
+  t.grid_tolerance = timing->number_or("grid_tolerance", t.grid_tolerance, kPositive);
+  if (std::optional<YamlReader> points = timing->optional("max_grid_points")) {
+    const long long n = points->as_integer();
+    if (n < 2 || n > kMaxGridPoints) points->fail("an integer from 2 to " + std::to_string(kMaxGridPoints));
+    t.max_grid_points = static_cast<int>(n);
+  }
+  timing->finish();
+  return t;
 }
 
 OutputSettings read_output(YamlReader& root, const GeneratorSettings& generator) {

@@ -16,14 +16,8 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 PlanStatus status_of(const JsonAt& value) {
-  const std::string name = value.string();
-  std::string known;
-  // Every enumerator in order: status_name gives "?" past the last one.
-  for (int s = 0; std::string(status_name(static_cast<PlanStatus>(s))) != "?"; ++s) {
-    if (name == status_name(static_cast<PlanStatus>(s))) return static_cast<PlanStatus>(s);
-    known += (known.empty() ? "" : ", ") + std::string(status_name(static_cast<PlanStatus>(s)));
-  }
-  value.fail("one of " + known);
+  if (const std::optional<PlanStatus> status = value_named(kPlanStatusNames, value.string())) return *status;
+  value.fail("one of " + joined_names(kPlanStatusNames));
 }
 
 /// `max_abs_torque` / `torque_ratio`: per robot name, per actuator (null: no limit).

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "io/scene_json.hpp"
+#include <tandem/model/names.hpp>
+
 #include "report/figures.hpp"
 #include "report/svg.hpp"
 
@@ -40,7 +41,7 @@ std::string summary_rows(const ReportData& d) {
   row("status", status_name(r.status), r.status == PlanStatus::kConverged ? "ok" : "bad");
   row("message", r.message);
   row("scene", d.scene->name);
-  row("method", io::method_name(d.scene->generator.method));
+  row("method", method_name(d.scene->generator.method));
   row("final time T [s]", fmt(r.final_time_s));
   row("converged", yes_no(r.converged));
   row("limits satisfied", yes_no(r.limits_satisfied));

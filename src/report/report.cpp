@@ -3,11 +3,11 @@
 #include <filesystem>
 #include <sstream>
 
-#include "io/scene_json.hpp"
 #include "report/figures.hpp"
 #include "report/report_data.hpp"
 #include "report/svg.hpp"
 #include <tandem/io/outputs.hpp>
+#include <tandem/model/names.hpp>
 
 namespace tandem {
 namespace {
@@ -45,7 +45,7 @@ std::string report_html(const SceneModel& scene, const PlanResult& result, const
   std::ostringstream o;
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>tandem report: " << name
     << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
-  o << "<h1>tandem plan report: " << name << "</h1>\n<p class=\"sub\">" << io::method_name(scene.generator.method)
+  o << "<h1>tandem plan report: " << name << "</h1>\n<p class=\"sub\">" << method_name(scene.generator.method)
     << ", status " << status_name(result.status) << ", T = " << report::fmt(result.final_time_s) << " s"
     << (scene.source_file.empty() ? std::string() : "; scene " + report::esc(scene.source_file))
     << ". Trajectory generation for cooperating mobile manipulators (Pajak 2018).</p>\n";

@@ -85,17 +85,11 @@ ReportData build_report_data(const SceneModel& scene, const PlanResult& result, 
     d.t.push_back(s.t);
     d.w_total.push_back(s.w.size() == scene.robot_count() ? s.w_total : kNaN);
   }
-  int controls = 0;
-  for (const RobotModel& robot : scene.robots) controls += robot.control_count();
   const bool torques = std::all_of(result.samples.begin(), result.samples.end(),
-                                   [&](const TrajectorySample& s) { return s.u.size() == controls; });
+                                   [&](const TrajectorySample& s) { return s.u.size() == scene.control_count(); });
   if (!torques) d.notes.push_back("the trajectory has no torques: the torque figure is empty");
-  int offset = 0, control_offset = 0;
-  for (int i = 0; i < scene.robot_count(); ++i) {
-    d.robots.push_back(robot_track(scene, result, i, offset, torques ? control_offset : -1, d.notes));
-    offset += scene.robots[i].coordinate_count();
-    control_offset += scene.robots[i].control_count();
-  }
+  for (int i = 0; i < scene.robot_count(); ++i)
+    d.robots.push_back(robot_track(scene, result, i, scene.coordinate_offset(i), torques ? scene.control_offset(i) : -1, d.notes));
   d.object_footprint_O = outline(scene.object.geometry, Eigen::Isometry3d::Identity()).hull;
   if (d.object_footprint_O.empty()) d.notes.push_back("the object has no geometry: drawn as its virtual sticks");
   add_obstacles(d);

@@ -1,6 +1,6 @@
 // The scene echo is a scene: scene_to_json is the inverse of parse_scene. For every bundled
 // scene and for scenes with rotated geometry, parse(emit(parse(file))) == parse(file) field by
-// field, exactly (tests/io/scene_compare.hpp); the echo summary.json writes under `parameters`
+// field, exactly (tests/support/scene_compare.hpp); the echo summary.json writes under `parameters`
 // plans to the same trajectory.csv byte for byte.
 //
 // Tolerances: none for scenes. Numbers are written in the shortest form that reads back to the
@@ -22,7 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/origin.hpp"
-#include "io/scene_compare.hpp"
+#include "support/scene_compare.hpp"
 #include "io/scene_json.hpp"
 #include <tandem/io/outputs.hpp>
 #include <tandem/io/scene.hpp>
@@ -140,6 +140,7 @@ TEST(SceneEcho, EveryKindOfGeometryMapAndSettingSurvivesTheRoundTrip) {
   scene.robots[1].arm.links[2].geometry = cylinder;
   scene.robots[1].torque_limits = Eigen::VectorXd();  // none
   scene.robots[0].torque_limits = Eigen::VectorXd::Constant(5, 1.0 / 3.0);
+  scene.robots[1].velocity_limits = Eigen::VectorXd::LinSpaced(5, 0.5, 2.5);
   scene.collision.extra_pairs = {{"leader/link3", "follower/link3"}};
   scene.collision.skip_pairs = {{"leader", "obstacle:crate"}, {"robots", "map:lab"}};
   scene.collision.shape = CollisionSettings::Shape::kCubic;
@@ -151,6 +152,10 @@ TEST(SceneEcho, EveryKindOfGeometryMapAndSettingSurvivesTheRoundTrip) {
   scene.generator.free_joints = {2, 0};
   scene.generator.project_follower_start = false;
   scene.generator.rel_tol = 1e-9 / 3;
+  scene.timing.mode = TimingMode::kOptimal;
+  scene.timing.torque_split = TorqueSplit::kOptimized;
+  scene.timing.grid_tolerance = 1e-5 / 3;
+  scene.timing.max_grid_points = 1234;
   scene.output.rate_hz = 1000.0 / 7;
   expect_round_trip(scene);
 }

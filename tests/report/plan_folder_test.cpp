@@ -16,7 +16,7 @@
 #include <tandem/io/outputs.hpp>
 #include <tandem/report/report.hpp>
 
-#include "io/scene_compare.hpp"
+#include "support/scene_compare.hpp"
 #include "report/report_fixture.hpp"
 
 namespace tandem {

@@ -5,24 +5,20 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <tandem/collision/collision_world.hpp>
 #include <tandem/model/system_model.hpp>
+#include <tandem/planning/plan_status.hpp>
+#include <tandem/planning/reference.hpp>
 
 namespace tandem {
 
-enum class PlanStatus {
-  kConverged,        ///< stop criterion met (eq. 78)
-  kSingular,         ///< EE numerically singular at some time
-  kJointLimitReached,
-  kContact,          ///< a checked pair touched
-  kNotConverged,     ///< motion time limit reached before the stop criterion
-  kComputeTimeLimit, ///< wall-clock limit reached
-  kIntegratorFailure ///< step size collapsed or the state became non-finite
-};
-const char* status_name(PlanStatus s);
+namespace timing {
+struct TimingReport;
+}
 
 /// One output sample (stacked over robots: q = [q_1; q_2; ...], u = [u_1; u_2; ...]).
 struct TrajectorySample {
@@ -62,10 +58,15 @@ struct PlanResult {
   double compute_time_s = 0.0;
   std::vector<std::pair<double, double>> gain_search;  ///< (lambda_L, max torque ratio) per trial run
   bool limits_satisfied = false;       ///< every torque within its limit (true when none given)
+  /// Set by `timing: optimal` (tandem/timing/plan_timing.hpp): the re-timing's grid profile.
+  std::shared_ptr<const timing::TimingReport> timing;
 };
 
 struct PlanOptions {
   CollisionWorld* world = nullptr;     ///< collision penalties; null: none
+  /// The object's reference motion the task rows track; null: the scene's goal at rest (the
+  /// paper's point-to-point task). Must end at the scene's goal.
+  const ObjectReference* reference = nullptr;
   /// Called now and then with (motion time t, ||f_1 - p_f||); return false to cancel.
   std::function<bool(double, double)> progress;
   bool sample_output = true;           ///< false: no samples (benchmarks of the bare integration)

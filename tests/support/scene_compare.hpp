@@ -18,14 +18,15 @@ static_assert(sizeof(PlatformModel) == 336, "PlatformModel changed: compare the 
 static_assert(sizeof(LinkModel) == 320, "LinkModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(ArmModel) == 40, "ArmModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(GraspModel) == 24, "GraspModel changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(RobotModel) == 464, "RobotModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(RobotModel) == 480, "RobotModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(ObjectModel) == 320, "ObjectModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(CollisionSettings) == 88, "CollisionSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TaskModel) == 64, "TaskModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(GeneratorSettings) == 168, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(SceneModel) == 768, "SceneModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(SceneModel) == 800, "SceneModel changed: compare the new field in scene_compare.hpp");
 
 class SceneComparison {
  public:
@@ -96,6 +97,7 @@ class SceneComparison {
     field(p + ".grasp.phi_rad", a.grasp.phi_rad, b.grasp.phi_rad);
     eigen(p + ".initial_q", a.initial_q, b.initial_q);
     eigen(p + ".torque_limits", a.torque_limits, b.torque_limits);
+    eigen(p + ".velocity_limits", a.velocity_limits, b.velocity_limits);
   }
 
   void obstacle(const std::string& p, const ObstacleSpec& a, const ObstacleSpec& b) {
@@ -151,6 +153,10 @@ class SceneComparison {
     field("generator.abs_tol", ga.abs_tol, gb.abs_tol);
     field("generator.max_step_s", ga.max_step_s, gb.max_step_s);
     field("generator.singular_condition", ga.singular_condition, gb.singular_condition);
+    field("timing.mode", static_cast<int>(a.timing.mode), static_cast<int>(b.timing.mode));
+    field("timing.torque_split", static_cast<int>(a.timing.torque_split), static_cast<int>(b.timing.torque_split));
+    field("timing.grid_tolerance", a.timing.grid_tolerance, b.timing.grid_tolerance);
+    field("timing.max_grid_points", a.timing.max_grid_points, b.timing.max_grid_points);
     field("output.rate_hz", a.output.rate_hz, b.output.rate_hz);
   }
 
