@@ -1,7 +1,10 @@
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <unistd.h>
 
 #include "cli/commands.hpp"
@@ -15,6 +18,57 @@
 namespace tandem::cli {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
+std::atomic<int> g_stop_signal{0};  // lock-free: set from the signal handler
+extern "C" void on_stop_signal(int signal) { g_stop_signal = signal; }
+
+/// While alive, SIGINT and SIGTERM ask the run to stop at its next step (the plan, the clearance
+/// report and the writing of outputs check it); a second signal ends the process at once.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    action.sa_flags = SA_RESETHAND;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_int_);
+    sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  static bool received() { return g_stop_signal != 0; }
+
+ private:
+  struct sigaction previous_int_ {}, previous_term_ {};
+};
+
+/// The exit code of a run stopped by a signal (128 + its number), with a note on stderr.
+int stopped_by_signal(const std::string& out) {
+  const int signal = g_stop_signal;
+  std::fprintf(stderr, "\ntandem: %s received: stopped; no outputs written (%s keeps its previous files)\n",
+               signal == SIGINT ? "SIGINT" : "SIGTERM", out.c_str());
+  return 128 + signal;
+}
+
+/// The end of the run's compute-time budget: the scene's wall_time_limit_s from `started` bounds
+/// the plan and every step after it (clearance, report).
+Clock::time_point deadline_of(const SceneModel& scene, Clock::time_point started) {
+  return started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(scene.generator.wall_time_limit_s));
+}
+
+ClearanceLimits clearance_limits(Clock::time_point deadline) { return {deadline, [] { return StopSignals::received(); }}; }
+
+void print_clearance_cut(const SceneModel& scene, const ClearanceReport& r, std::size_t samples) {
+  std::fprintf(stderr, "  clearance: stopped by the compute-time limit (generator.stop.wall_time_limit_s = %g s) after %zu of %zu "
+               "samples; no clearance report written\n", scene.generator.wall_time_limit_s, r.t.size(), samples);
+}
+
 void apply_overrides(const PlanCommand& cmd, SceneModel& scene) {
   if (cmd.method == "leader-follower") scene.generator.method = Method::kLeaderFollower;
   if (cmd.method == "centralized") scene.generator.method = Method::kCentralized;
@@ -24,13 +78,14 @@ void apply_overrides(const PlanCommand& cmd, SceneModel& scene) {
   if (cmd.gains == "auto") scene.generator.gain_mode = GainMode::kAutoScale;
 }
 
-/// Progress on stderr: a bar redrawn in place on a terminal, plain lines otherwise.
+/// Progress on stderr (unless quiet): a bar redrawn in place on a terminal, plain lines
+/// otherwise. Returns false (stop) once SIGINT or SIGTERM came.
 std::function<bool(double, double)> progress_printer(const SceneModel& scene, bool quiet) {
-  if (quiet) return {};
   const bool tty = isatty(fileno(stderr));
   auto last = std::make_shared<double>(-1.0);
-  return [tty, last, limit = scene.generator.time_limit_s](double t, double distance) {
-    if (t - *last < (tty ? 0.1 : 1.0)) return true;
+  return [quiet, tty, last, limit = scene.generator.time_limit_s](double t, double distance) {
+    if (StopSignals::received()) return false;
+    if (quiet || t - *last < (tty ? 0.1 : 1.0)) return true;
     *last = t;
     if (tty) {
       const int width = 30, filled = static_cast<int>(width * std::min(1.0, t / limit));
@@ -86,34 +141,43 @@ void add_plan_command(CLI::App& app, PlanCommand& cmd) {
 }
 
 int run_plan(const PlanCommand& cmd) {
+  const Clock::time_point started = Clock::now();
   SceneModel scene = load_scene(cmd.scene);
   apply_overrides(cmd, scene);
   const std::string out = cmd.out.empty() ? "out/" + scene.name : cmd.out;
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  throw_unless(!ec, out + ": cannot create the output folder: " + ec.message());
+  OutputFolder folder(out, plan_output_files());  // written as one unit at the end (commit)
+  const StopSignals stop_signals;
+  const Clock::time_point deadline = deadline_of(scene, started);
   const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
   PlanOptions options;
   options.progress = progress_printer(scene, cmd.quiet);
   if (scene.collision.enabled) options.world = world.get();
   const PlanResult result = plan(scene, options);
-  write_trajectory_csv(scene, result, out + "/trajectory.csv");
-  write_summary_json(scene, result, out + "/summary.json");
-  long violations = 0;
-  if (!cmd.quiet) print_summary(scene, result, out);
+  if (StopSignals::received()) return stopped_by_signal(out);
+  folder.add("trajectory.csv", trajectory_csv(scene, result));
+  folder.add("summary.json", summary_json(scene, result));
+  std::optional<ClearanceReport> report;
   if (world) {
-    const ClearanceReport report = compute_clearance(scene, *world, result.samples);
-    write_clearance(scene, report, out);
-    violations = report.violations();
-    if (!cmd.quiet) print_clearance(scene, report, out);
+    report = compute_clearance(scene, *world, result.samples, clearance_limits(deadline));
+    if (report->status == ClearanceStatus::kCancelled) return stopped_by_signal(out);
+    if (report->status == ClearanceStatus::kComplete) {
+      folder.add("clearance.json", clearance_json(scene, *report));
+      folder.add("clearance.csv", clearance_csv(*report));
+    }
   }
-  if (cmd.report) {
-    write_report(out);
-    if (!cmd.quiet) std::fprintf(stderr, "  wrote %s/report.html\n", out.c_str());
+  const bool clearance_cut = report && report->status != ClearanceStatus::kComplete;
+  if (cmd.report && !clearance_cut) folder.add("report.html", report_html(folder.staging_dir()));
+  if (StopSignals::received()) return stopped_by_signal(out);
+  folder.commit();
+  if (!cmd.quiet) {
+    print_summary(scene, result, out);
+    if (clearance_cut) print_clearance_cut(scene, *report, result.samples.size());
+    else if (report) print_clearance(scene, *report, out);
+    if (cmd.report && !clearance_cut) std::fprintf(stderr, "  wrote %s/report.html\n", out.c_str());
   }
   if (cmd.json) std::cout << summary_json(scene, result);
-  const bool clear = !scene.collision.enabled || violations == 0;
-  return result.converged && result.limits_satisfied && clear ? kExitOk : kExitPlanFailed;
+  const bool clear = !scene.collision.enabled || !report || report->violations() == 0;
+  return result.converged && result.limits_satisfied && clear && !clearance_cut ? kExitOk : kExitPlanFailed;
 }
 
 void add_clearance_command(CLI::App& app, ClearanceCommand& cmd) {
@@ -125,15 +189,22 @@ void add_clearance_command(CLI::App& app, ClearanceCommand& cmd) {
 }
 
 int run_clearance(const ClearanceCommand& cmd) {
+  const Clock::time_point started = Clock::now();
   const SceneModel scene = load_scene(cmd.scene);
   const std::vector<TrajectorySample> samples = read_trajectory_csv(scene, cmd.trajectory);
   const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
   throw_unless(world != nullptr, cmd.scene + ": no body has collision geometry: nothing to report");
-  std::error_code ec;
-  std::filesystem::create_directories(cmd.out, ec);
-  throw_unless(!ec, cmd.out + ": cannot create the output folder: " + ec.message());
-  const ClearanceReport report = compute_clearance(scene, *world, samples);
-  write_clearance(scene, report, cmd.out);
+  OutputFolder folder(cmd.out, {"clearance.json", "clearance.csv"});  // the folder's other files stay
+  const StopSignals stop_signals;
+  const ClearanceReport report = compute_clearance(scene, *world, samples, clearance_limits(deadline_of(scene, started)));
+  if (report.status == ClearanceStatus::kCancelled) return stopped_by_signal(cmd.out);
+  if (report.status == ClearanceStatus::kTimeLimit) {
+    print_clearance_cut(scene, report, samples.size());
+    return kExitPlanFailed;
+  }
+  folder.add("clearance.json", clearance_json(scene, report));
+  folder.add("clearance.csv", clearance_csv(report));
+  folder.commit();
   if (!cmd.quiet) print_clearance(scene, report, cmd.out);
   return report.violations() == 0 ? kExitOk : kExitPlanFailed;
 }

@@ -2,7 +2,12 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdio>
 #include <set>
+
+#include <tandem/core/error.hpp>
+#include <tandem/geometry/mesh.hpp>
+#include <tandem/geometry/octomap.hpp>
 
 #include "io/scene_parts.hpp"
 
@@ -38,31 +43,75 @@ std::string pick_kind(YamlReader& map, const std::vector<std::string>& kinds) {
 
 Eigen::Vector3d to_vector3(const std::vector<double>& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 
+std::string format_vector(const Eigen::Vector3d& v) {
+  char text[96];
+  std::snprintf(text, sizeof text, "[%.6g, %.6g, %.6g]", v.x(), v.y(), v.z());
+  return text;
+}
+
 Eigen::Vector3d read_mesh_scale(const YamlReader& scale) {
   if (scale.node().IsScalar()) {
-    return Eigen::Vector3d::Constant(scale.as_number(kPositive));
+    return Eigen::Vector3d::Constant(scale.as_number(kMeshScale));
   }
-  if (!scale.node().IsSequence()) scale.fail("a positive number or a list of 3 positive numbers");
-  return to_vector3(scale.as_numbers(3, kPositive));
+  if (!scale.node().IsSequence()) scale.fail(std::string(kMeshScale.description) + ", or a list of 3 such numbers");
+  return to_vector3(scale.as_numbers(3, kMeshScale));
+}
+
+/// Reads the mesh file now, so that a file assimp cannot use, or a mesh that its scale makes
+/// absurdly large or small, is refused at its key with the scene file named (issue 9, D1 and
+/// D10), not later inside the geometry backend.
+void check_mesh(const YamlReader& file, const std::optional<YamlReader>& scale, const GeometrySpec& g) {
+  TriangleMesh mesh;
+  try {
+    mesh = load_mesh(g.mesh_file, g.mesh_scale);
+  } catch (const Error& e) {
+    file.fail("a mesh file with triangles", "'" + file.as_string() + "' (" + e.what() + ")");
+  }
+  const MeshBounds bounds = mesh_bounds(mesh);
+  const double largest = bounds.size().maxCoeff();
+  const double farthest = std::max(bounds.min_G.cwiseAbs().maxCoeff(), bounds.max_G.cwiseAbs().maxCoeff());
+  if (largest >= kMinBodySize_m && largest <= kMaxBodySize_m && farthest <= kMaxCoordinate_m) return;
+  const YamlReader& at = scale ? *scale : file;
+  at.fail("a mesh (scaled) whose largest extent is in [0.0001, 1000] m and whose vertices lie within 100000 m of "
+          "its frame",
+          describe(at.node()) + " (extents " + format_vector(bounds.size()) + " m)");
+}
+
+/// Reads the OctoMap now (as check_mesh does for meshes): readable, an occupancy tree with a
+/// resolution in range and at least one occupied voxel in the height band.
+void check_octomap(const YamlReader& file, const ObstacleSpec& map) {
+  OccupiedVoxels voxels;
+  try {
+    voxels = load_occupied_voxels(map);
+  } catch (const Error& e) {
+    file.fail("an OctoMap file with occupied voxels", "'" + file.as_string() + "' (" + e.what() + ")");
+  }
+  if (!(voxels.resolution_m >= kMinMapResolution_m && voxels.resolution_m <= kMaxMapResolution_m)) {
+    file.fail("an OctoMap of resolution 0.001 to 10 m",
+              "'" + file.as_string() + "' of resolution " + std::to_string(voxels.resolution_m) + " m");
+  }
 }
 
 GeometrySpec read_shape(YamlReader& shape, const std::string& kind, const fs::path& base_dir) {
   GeometrySpec g;
   if (kind == "box") {
     g.type = GeometrySpec::Type::kBox;
-    g.size_m = to_vector3(shape.required("size_m", "a list of 3 positive numbers").as_numbers(3, kPositive));
+    g.size_m = to_vector3(shape.required("size_m", "a list of 3 sizes").as_numbers(3, kBodySize));
   } else if (kind == "cylinder" || kind == "capsule") {
     g.type = kind == "cylinder" ? GeometrySpec::Type::kCylinder : GeometrySpec::Type::kCapsule;
-    g.radius_m = shape.number("radius_m", kPositive);
+    g.radius_m = shape.number("radius_m", kBodySize);
     // A capsule of zero cylindrical length is a sphere; a cylinder needs a length.
-    g.length_m = shape.number("length_m", kind == "cylinder" ? kPositive : kNonNegative);
+    g.length_m = shape.number("length_m", kind == "cylinder" ? kBodySize : kBodySizeOrZero);
   } else if (kind == "sphere") {
     g.type = GeometrySpec::Type::kSphere;
-    g.radius_m = shape.number("radius_m", kPositive);
+    g.radius_m = shape.number("radius_m", kBodySize);
   } else {
     g.type = GeometrySpec::Type::kMesh;
-    g.mesh_file = resolve_existing_file(shape.required("file", "a file path"), base_dir);
-    if (std::optional<YamlReader> scale = shape.optional("scale")) g.mesh_scale = read_mesh_scale(*scale);
+    const YamlReader file = shape.required("file", "a file path");
+    g.mesh_file = resolve_existing_file(file, base_dir);
+    const std::optional<YamlReader> scale = shape.optional("scale");
+    if (scale) g.mesh_scale = read_mesh_scale(*scale);
+    check_mesh(file, scale, g);
   }
   shape.finish();
   return g;
@@ -85,7 +134,7 @@ std::string resolve_existing_file(const YamlReader& value, const fs::path& base_
 
 Eigen::Isometry3d read_origin(YamlReader& origin) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (std::optional<YamlReader> xyz = origin.optional("xyz_m")) X.translation() = to_vector3(xyz->as_numbers(3));
+  if (std::optional<YamlReader> xyz = origin.optional("xyz_m")) X.translation() = to_vector3(xyz->as_numbers(3, kCoordinate));
   if (std::optional<YamlReader> rpy = origin.optional("rpy_rad")) {
     const std::vector<double> a = rpy->as_numbers(3);
     X.linear() = (Eigen::AngleAxisd(a[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(a[1], Eigen::Vector3d::UnitY()) *
@@ -127,7 +176,7 @@ std::vector<ObstacleSpec> read_obstacles(YamlReader& root, const fs::path& base_
     if (std::optional<YamlReader> origin = entry.optional_map("origin")) X_W = read_origin(*origin);
     if (kind == "octomap") {
       o.type = ObstacleSpec::Type::kOctomap;
-      YamlReader file = shape.required("file", "a file path (.bt or .ot)");
+      const YamlReader file = shape.required("file", "a file path (.bt or .ot)");
       const std::string extension = fs::path(file.as_string()).extension().string();
       if (extension != ".bt" && extension != ".ot") file.fail("an OctoMap file ending in .bt or .ot");
       o.octomap_file = resolve_existing_file(file, base_dir);
@@ -143,6 +192,7 @@ std::vector<ObstacleSpec> read_obstacles(YamlReader& root, const fs::path& base_
       }
       shape.finish();
       o.X_WM = X_W;
+      check_octomap(file, o);
     } else {
       o.type = ObstacleSpec::Type::kGeometry;
       o.geometry = read_shape(shape, kind, base_dir);

@@ -4,6 +4,7 @@
 #include <tandem/io/scene.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -26,6 +27,12 @@ constexpr size_t kMaxLinks = 8;
 /// grow with the square of the bodies (9 a robot). The paper has 2.
 constexpr size_t kMaxRobots = 16;
 
+std::string format_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
 /// A list of exactly `size` numbers, with `what` saying what they are in the message.
 std::vector<double> numbers_of_size(const YamlReader& list, size_t size, const NumberRule& rule, const std::string& what) {
   if (!list.node().IsSequence() || list.node().size() != size) {
@@ -36,15 +43,15 @@ std::vector<double> numbers_of_size(const YamlReader& list, size_t size, const N
 
 PlatformModel read_platform(YamlReader& platform, const fs::path& base_dir) {
   PlatformModel p;
-  p.wheel_radius_m = platform.number("wheel_radius_m", kPositive);
-  p.half_axle_m = platform.number("half_axle_m", kPositive);
-  p.mass_kg = platform.number("mass_kg", kPositive);
-  p.com_x_m = platform.number_or("com_x_m", p.com_x_m);
-  p.inertia_zz_kgm2 = platform.number("inertia_zz_kgm2", kNonNegative);
+  p.wheel_radius_m = platform.number("wheel_radius_m", kBodySize);
+  p.half_axle_m = platform.number("half_axle_m", kBodySize);
+  p.mass_kg = platform.number("mass_kg", kMass);
+  p.com_x_m = platform.number_or("com_x_m", p.com_x_m, kBodyOffset);
+  p.inertia_zz_kgm2 = platform.number("inertia_zz_kgm2", kInertia);
   YamlReader wheel = platform.map("wheel");
-  p.wheel_mass_kg = wheel.number("mass_kg", kNonNegative);
-  p.wheel_spin_inertia_kgm2 = wheel.number("spin_inertia_kgm2", kNonNegative);
-  p.wheel_yaw_inertia_kgm2 = wheel.number("yaw_inertia_kgm2", kNonNegative);
+  p.wheel_mass_kg = wheel.number("mass_kg", kMassOrZero);
+  p.wheel_spin_inertia_kgm2 = wheel.number("spin_inertia_kgm2", kInertia);
+  p.wheel_yaw_inertia_kgm2 = wheel.number("yaw_inertia_kgm2", kInertia);
   p.wheel_viscous_friction_Nms = wheel.number_or("viscous_friction_Nms", p.wheel_viscous_friction_Nms, kNonNegative);
   wheel.finish();
   if (std::optional<YamlReader> geometry = platform.optional_map("geometry")) p.geometry = read_geometry(*geometry, base_dir);
@@ -54,10 +61,10 @@ PlatformModel read_platform(YamlReader& platform, const fs::path& base_dir) {
 
 LinkModel read_link(YamlReader& link, const fs::path& base_dir) {
   LinkModel l;
-  l.length_m = link.number("length_m", kPositive);
-  l.mass_kg = link.number("mass_kg", kPositive);
-  l.com_m = link.number("com_m");
-  l.inertia_zz_kgm2 = link.number("inertia_zz_kgm2", kNonNegative);
+  l.length_m = link.number("length_m", kBodySize);
+  l.mass_kg = link.number("mass_kg", kMass);
+  l.com_m = link.number("com_m", kBodyOffset);
+  l.inertia_zz_kgm2 = link.number("inertia_zz_kgm2", kInertia);
   YamlReader limits = link.required("limits_rad", "a list [lower, upper]");
   const std::vector<double> bounds = numbers_of_size(limits, 2, kAnyNumber, "angles [lower, upper]");
   if (bounds[0] >= bounds[1]) limits.fail("limits [lower, upper] with lower < upper");
@@ -71,8 +78,8 @@ LinkModel read_link(YamlReader& link, const fs::path& base_dir) {
 
 ArmModel read_arm(YamlReader& arm, const fs::path& base_dir) {
   ArmModel a;
-  a.base_offset_m = arm.number("base_offset_m", kNonNegative);
-  a.plane_height_m = arm.number_or("plane_height_m", a.plane_height_m, kPositive);
+  a.base_offset_m = arm.number("base_offset_m", kBodySizeOrZero);
+  a.plane_height_m = arm.number_or("plane_height_m", a.plane_height_m, kBodySize);
   for (YamlReader link : arm.required("links", "a list of 1 to 8 links").as_list(1, kMaxLinks)) {
     a.links.push_back(read_link(link, base_dir));
   }
@@ -82,28 +89,36 @@ ArmModel read_arm(YamlReader& arm, const fs::path& base_dir) {
 
 GraspModel read_grasp(YamlReader& grasp) {
   GraspModel g;
-  g.x_m = grasp.number("x_m");
-  g.y_m = grasp.number("y_m");
+  g.x_m = grasp.number("x_m", kBodyOffset);
+  g.y_m = grasp.number("y_m", kBodyOffset);
   g.phi_rad = grasp.number("phi_rad");
   grasp.finish();
   return g;
 }
 
-/// initial_q = (x, y, theta, phi1, phi2, joints...).
-Eigen::VectorXd read_initial(YamlReader& initial, int joint_count) {
+/// initial_q = (x, y, theta, phi1, phi2, joints...); each joint strictly inside its limits.
+Eigen::VectorXd read_initial(YamlReader& initial, const ArmModel& arm) {
+  const int joint_count = static_cast<int>(arm.links.size());
   Eigen::VectorXd q = Eigen::VectorXd::Zero(kPlatformCoordinates + joint_count);
-  q[0] = initial.number("x_m");
-  q[1] = initial.number("y_m");
+  q[0] = initial.number("x_m", kCoordinate);
+  q[1] = initial.number("y_m", kCoordinate);
   q[2] = initial.number("theta_rad");
   if (std::optional<YamlReader> wheels = initial.optional("wheels_rad")) {
     const std::vector<double> phi = numbers_of_size(*wheels, 2, kAnyNumber, "wheel angles [phi1, phi2]");
     q[3] = phi[0];
     q[4] = phi[1];
   }
-  const std::vector<double> joints =
-      numbers_of_size(initial.required("joints_rad", "a list of joint angles"), joint_count, kAnyNumber,
-                      "joint angles, one per arm link");
-  for (int k = 0; k < joint_count; ++k) q[kPlatformCoordinates + k] = joints[k];
+  const YamlReader list = initial.required("joints_rad", "a list of joint angles");
+  const std::vector<double> joints = numbers_of_size(list, joint_count, kAnyNumber, "joint angles, one per arm link");
+  const std::vector<YamlReader> entries = list.as_list();
+  for (int k = 0; k < joint_count; ++k) {
+    const LinkModel& link = arm.links[k];
+    if (!(joints[k] > link.lower_limit_rad && joints[k] < link.upper_limit_rad)) {
+      entries[k].fail("an angle strictly inside the joint limits (" + format_number(link.lower_limit_rad) + ", " +
+                      format_number(link.upper_limit_rad) + ") of arm.links[" + std::to_string(k) + "].limits_rad");
+    }
+    q[kPlatformCoordinates + k] = joints[k];
+  }
   initial.finish();
   return q;
 }
@@ -121,7 +136,7 @@ RobotModel read_robot(YamlReader& entry, const fs::path& base_dir) {
   YamlReader grasp = entry.map("grasp");
   r.grasp = read_grasp(grasp);
   YamlReader initial = entry.map("initial");
-  r.initial_q = read_initial(initial, r.joint_count());
+  r.initial_q = read_initial(initial, r.arm);
   if (std::optional<YamlReader> limits = entry.optional("torque_limits_Nm")) {
     const std::vector<double> u_max = numbers_of_size(
         *limits, r.control_count(), kPositive,
@@ -155,9 +170,9 @@ ObjectModel read_object(YamlReader& root, const fs::path& base_dir) {
   ObjectModel o;
   YamlReader object = root.map("object");
   if (object.has("name")) o.name = read_name(object, "name");
-  o.mass_kg = object.number("mass_kg", kPositive);
-  o.inertia_zz_kgm2 = object.number("inertia_zz_kgm2", kNonNegative);
-  o.plane_height_m = object.number_or("plane_height_m", o.plane_height_m, kPositive);
+  o.mass_kg = object.number("mass_kg", kMass);
+  o.inertia_zz_kgm2 = object.number("inertia_zz_kgm2", kInertia);
+  o.plane_height_m = object.number_or("plane_height_m", o.plane_height_m, kBodySize);
   if (std::optional<YamlReader> geometry = object.optional_map("geometry")) o.geometry = read_geometry(*geometry, base_dir);
   object.finish();
   return o;
@@ -168,6 +183,9 @@ TaskModel read_task(YamlReader& root) {
   YamlReader task = root.map("task");
   const auto pose = [](const YamlReader& list) {
     const std::vector<double> p = numbers_of_size(list, 3, kAnyNumber, "numbers [x, y, phi]");
+    const std::vector<YamlReader> entries = list.as_list();
+    for (int k = 0; k < 2; ++k)
+      if (!kCoordinate.accepts(p[k])) entries[k].fail(kCoordinate.description);
     return Eigen::Vector3d(p[0], p[1], p[2]);
   };
   if (std::optional<YamlReader> start = task.optional("start")) t.expected_start = pose(*start);

@@ -13,6 +13,24 @@
 
 namespace tandem::io_detail {
 
+// Physically meaningful ranges (docs/scene-format.md, "Ranges"). They keep every body, mass and
+// pose within what double-precision dynamics and FCL's distance queries handle: a mesh scaled by
+// 1e300 passed as "positive" and aborted the process inside FCL's GJK (issue 9, D1).
+inline constexpr double kMinBodySize_m = 1e-4;    ///< 0.1 mm: any dimension of a body
+inline constexpr double kMaxBodySize_m = 1e3;     ///< 1 km
+inline constexpr double kMaxCoordinate_m = 1e5;   ///< 100 km from the world (or body) origin
+inline constexpr NumberRule kBodySize{kMinBodySize_m, true, "a size in [0.0001, 1000] m", kMaxBodySize_m};
+inline constexpr NumberRule kBodySizeOrZero{0.0, true, "a size in [0, 1000] m", kMaxBodySize_m};
+inline constexpr NumberRule kBodyOffset{-kMaxBodySize_m, true, "an offset in [-1000, 1000] m", kMaxBodySize_m};
+inline constexpr NumberRule kCoordinate{-kMaxCoordinate_m, true, "a coordinate in [-100000, 100000] m",
+                                        kMaxCoordinate_m};
+inline constexpr NumberRule kMass{1e-4, true, "a mass in [0.0001, 100000] kg", 1e5};
+inline constexpr NumberRule kMassOrZero{0.0, true, "a mass in [0, 100000] kg", 1e5};
+inline constexpr NumberRule kInertia{0.0, true, "an inertia in [0, 1000000] kg m^2", 1e6};
+inline constexpr NumberRule kMeshScale{1e-4, true, "a scale in [0.0001, 10000]", 1e4};
+/// OctoMap voxel edge lengths (the finest resolution of the tree).
+inline constexpr double kMinMapResolution_m = 1e-3, kMaxMapResolution_m = 10.0;
+
 /// The allowed characters of robot and obstacle names, as written into messages.
 inline constexpr const char* kNameRule = "a name of letters, digits, '_' and '-'";
 bool is_valid_name(const std::string& name);

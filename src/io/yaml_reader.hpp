@@ -22,7 +22,8 @@ struct NumberRule {
   double lower = -std::numeric_limits<double>::infinity();
   bool lower_inclusive = true;
   const char* description = "a finite number";
-  bool accepts(double value) const { return lower_inclusive ? value >= lower : value > lower; }
+  double upper = std::numeric_limits<double>::infinity();  ///< always inclusive
+  bool accepts(double value) const { return (lower_inclusive ? value >= lower : value > lower) && value <= upper; }
 };
 
 inline constexpr NumberRule kAnyNumber{};

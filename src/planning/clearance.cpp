@@ -21,6 +21,20 @@ double sample_interval(const std::vector<TrajectorySample>& samples, size_t k) {
   return 0.0;
 }
 
+/// The entry of `pairs` for the reported pair `d`, searched from `cursor` on (result pairs come in
+/// checked_pairs() order, so the search is one step: a search from the start for every pair
+/// made the report quadratic in the pairs, ~118 s for a scene of 1000 obstacles); null if absent.
+PairClearance* find_pair(std::vector<PairClearance>& pairs, const PairDistance& d, size_t& cursor) {
+  for (size_t step = 0; step < pairs.size(); ++step) {
+    const size_t i = (cursor + step) % pairs.size();
+    if (pairs[i].a == d.a && pairs[i].b == d.b) {
+      cursor = i + 1;
+      return &pairs[i];
+    }
+  }
+  return nullptr;
+}
+
 nlohmann::json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -56,7 +70,7 @@ long ClearanceReport::violations() const {
 }
 
 ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world,
-                                  const std::vector<TrajectorySample>& samples) {
+                                  const std::vector<TrajectorySample>& samples, const ClearanceLimits& limits) {
   ClearanceReport report;
   report.delta_m = scene.collision.delta_m;
   report.epsilon_m = scene.collision.epsilon_m;
@@ -65,22 +79,29 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
   request.all_pairs = true;
   DistanceResult result;
   for (size_t k = 0; k < samples.size(); ++k) {
+    if (limits.cancelled && limits.cancelled()) {
+      report.status = ClearanceStatus::kCancelled;
+      break;
+    }
+    if (std::chrono::steady_clock::now() > limits.deadline) {
+      report.status = ClearanceStatus::kTimeLimit;
+      break;
+    }
     const TrajectorySample& s = samples[k];
     world.distances(gen::compute_body_poses(scene, s.q, 0), request, result);
     std::array<double, 5> class_min;
     class_min.fill(std::numeric_limits<double>::infinity());
+    size_t cursor = 0;
     for (const PairDistance& d : result.pairs) {
-      for (PairClearance& p : report.pairs) {
-        if (!(p.a == d.a && p.b == d.b)) continue;
-        if (d.distance_m < p.min_distance_m) {
-          p.min_distance_m = d.distance_m;
-          p.t_min_s = s.t;
-          p.witness_a = d.p_WA;
-          p.witness_b = d.p_WB;
+      if (PairClearance* p = find_pair(report.pairs, d, cursor)) {
+        if (d.distance_m < p->min_distance_m) {
+          p->min_distance_m = d.distance_m;
+          p->t_min_s = s.t;
+          p->witness_a = d.p_WA;
+          p->witness_b = d.p_WB;
         }
-        if (d.distance_m < report.delta_m + report.epsilon_m) p.time_below_activation_s += sample_interval(samples, k);
-        if (d.distance_m < report.delta_m) ++p.violations;
-        break;
+        if (d.distance_m < report.delta_m + report.epsilon_m) p->time_below_activation_s += sample_interval(samples, k);
+        if (d.distance_m < report.delta_m) ++p->violations;
       }
       double& m = class_min[static_cast<int>(classify_pair(d.a, d.b))];
       m = std::min(m, d.distance_m);

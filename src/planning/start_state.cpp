@@ -12,18 +12,22 @@
 namespace tandem {
 namespace {
 
+// The loader refuses such a start at its key already; this covers scenes built in code.
 void check_joint_limits(const SceneModel& scene) {
-  for (const RobotModel& robot : scene.robots)
+  for (int i = 0; i < scene.robot_count(); ++i) {
+    const RobotModel& robot = scene.robots[i];
     for (int k = 0; k < robot.joint_count(); ++k) {
       const double q = robot.initial_q[kin::kFirstJoint + k];
       const LinkModel& l = robot.arm.links[k];
       if (!(q > l.lower_limit_rad && q < l.upper_limit_rad)) {
         std::ostringstream s;
-        s << scene.source_file << ": robots[" << robot.name << "].initial.q[" << k << "]: start " << q
+        s << scene.source_file << ": robots[" << i << "].initial.joints_rad[" << k << "] (robot '" << robot.name
+          << "'): start " << q
           << " rad is not strictly inside the joint limits [" << l.lower_limit_rad << ", " << l.upper_limit_rad << "]";
         throw Error(s.str());
       }
     }
+  }
 }
 
 /// Moves robot i's joints (Newton, square arm Jacobian) until f_i = target.

@@ -177,7 +177,7 @@ struct PlanningServer::Impl {
   void get_trajectory(const Request& req, Response& res) {
     const service::JobSnapshot j = done_job(req);
     if (wants_alternative(req, "json", "csv", "text/csv")) {
-      res.set_content(service::trajectory_csv(*j.scene, j.outcome->result), "text/csv");
+      res.set_content(trajectory_csv(*j.scene, j.outcome->result), "text/csv");
     } else {
       res.set_content(service::trajectory_json(*j.scene, j.outcome->result), "application/json");
     }

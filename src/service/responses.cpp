@@ -1,9 +1,7 @@
 #include "service/responses.hpp"
 
 #include <cmath>
-#include <iomanip>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include <tandem/io/outputs.hpp>
 
@@ -62,40 +60,6 @@ std::string status_json(const JobSnapshot& job) {
   if (job.state == JobState::kFailed) j["error"] = {{"code", job.error_code}, {"message", job.error_message}};
   j["links"] = links_json(job);
   return j.dump(2) + "\n";
-}
-
-std::vector<double> trajectory_row(const SceneModel& scene, const TrajectorySample& s) {
-  std::vector<double> row = {s.t};
-  int offset = 0, offset_u = 0;
-  for (int i = 0; i < scene.robot_count(); ++i) {
-    const RobotModel& robot = scene.robots[i];
-    const int n = robot.coordinate_count(), nu = robot.control_count();
-    for (const Eigen::VectorXd* v : {&s.q, &s.qd, &s.qdd})
-      for (int k = 0; k < n; ++k) row.push_back((*v)[offset + k]);
-    for (int k = 0; k < nu; ++k) row.push_back(s.u[offset_u + k]);
-    row.push_back(s.w[i]);
-    offset += n;
-    offset_u += nu;
-  }
-  for (double v : {s.w_total, s.object_pose[0], s.object_pose[1], s.object_pose[2]}) row.push_back(v);
-  return row;
-}
-
-std::string trajectory_csv(const SceneModel& scene, const PlanResult& result) {
-  std::ostringstream out;
-  out << std::setprecision(12);  // as write_trajectory_csv
-  const std::vector<std::string> columns = trajectory_columns(scene);
-  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c];
-  out << '\n';
-  for (const TrajectorySample& s : result.samples) {
-    const std::vector<double> row = trajectory_row(scene, s);
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      if (c) out << ',';
-      out << row[c];
-    }
-    out << '\n';
-  }
-  return out.str();
 }
 
 std::string trajectory_json(const SceneModel& scene, const PlanResult& result) {

@@ -1,6 +1,6 @@
 #pragma once
-// Response bodies of the service, as text: job status, trajectory (CSV exactly as
-// trajectory.csv, or JSON {"columns": [...], "rows": [[...], ...]}) and error bodies.
+// Response bodies of the service, as text: job status, trajectory JSON
+// {"columns": [...], "rows": [[...], ...]} and error bodies.
 
 #include <string>
 #include <vector>
@@ -15,13 +15,8 @@ std::string error_body(const std::string& code, const std::string& message);
 /// GET /v1/plans/{id}: state, progress, plan status when done, error when failed, links.
 std::string status_json(const JobSnapshot& job);
 
-/// One row of trajectory.csv per sample, in the order of trajectory_columns().
-std::vector<double> trajectory_row(const SceneModel& scene, const TrajectorySample& sample);
-
-/// Byte for byte what write_trajectory_csv() writes.
-std::string trajectory_csv(const SceneModel& scene, const PlanResult& result);
-
-/// `{"columns": [...], "rows": [[...], ...]}` (non-finite values as null).
+/// `{"columns": [...], "rows": [[...], ...]}` (non-finite values as null), the rows of
+/// tandem::trajectory_row() (`?format=csv` is tandem::trajectory_csv(), trajectory.csv).
 std::string trajectory_json(const SceneModel& scene, const PlanResult& result);
 
 }  // namespace tandem::service

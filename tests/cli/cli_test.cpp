@@ -98,8 +98,10 @@ TEST(Cli, StartOutsideJointLimitsIsAnInputError) {
   const fs::path scene = edited_scene("outside", "joints_rad: [0, pi/4, pi/4]", "joints_rad: [0, 1.2, pi/4]");
   const CliRun r = run_cli("plan " + scene.string() + " --out " + fresh_dir("outside").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("not strictly inside the joint limits"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("1.2"), std::string::npos) << r.err;
+  // D10 (issue 9): the key the file has, not the model's `initial.q`.
+  EXPECT_NE(r.err.find(scene.string() + ": robots[0].initial.joints_rad[1]: expected an angle strictly inside the joint limits"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("got 1.2"), std::string::npos) << r.err;
 }
 
 TEST(Cli, SingularStartIsAnInputError) {

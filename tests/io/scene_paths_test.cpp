@@ -75,7 +75,8 @@ class SceneFileTest : public ::testing::Test {
   void SetUp() override {
     root_ = fs::path(::testing::TempDir()) / ("tandem_scene_paths_" + std::to_string(::getpid()));
     fs::create_directories(root_ / "scene_dir" / "meshes");
-    std::ofstream(root_ / "scene_dir" / "meshes" / "body.stl") << "solid empty\nendsolid empty\n";
+    // The loader reads the mesh (it must have triangles): a real one.
+    fs::copy_file(kSourceDir + "/tests/data/tetra_ascii.stl", root_ / "scene_dir" / "meshes" / "body.stl");
     std::ofstream(root_ / "scene_dir" / "s.yaml") << scene_with("{mesh: {file: meshes/body.stl}}");
   }
   void TearDown() override { fs::remove_all(root_); }
@@ -148,7 +149,7 @@ TEST(SceneValidationHints, MisspeltRequiredKeyIsPointedAt) {
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              "x.yaml: robots[0].platform.half_axle_m: expected a positive number, got nothing (the key is missing; "
+              "x.yaml: robots[0].platform.half_axle_m: expected a size in [0.0001, 1000] m, got nothing (the key is missing; "
               "is the key 'half_axle' a misspelling?)");
   }
 }

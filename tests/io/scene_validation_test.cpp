@@ -146,7 +146,7 @@ TEST(SceneValidation, RepeatedKeys) {
 TEST(SceneValidation, MissingRequiredKeys) {
   YAML::Node s = valid_scene();
   s["robots"][0]["platform"].remove("mass_kg");
-  expect_message(error_of(s), "robots[0].platform.mass_kg", "a positive number", "nothing (the key is missing)");
+  expect_message(error_of(s), "robots[0].platform.mass_kg", "a mass in", "nothing (the key is missing)");
   s = valid_scene();
   s.remove("task");
   expect_message(error_of(s), "task", "a mapping", "nothing");
@@ -161,7 +161,7 @@ TEST(SceneValidation, MissingRequiredKeys) {
 TEST(SceneValidation, WrongTypes) {
   YAML::Node s = valid_scene();
   s["robots"][1]["arm"]["links"][0]["length_m"] = "abc";
-  expect_message(error_of(s), "robots[1].arm.links[0].length_m", "a positive number", "got abc");
+  expect_message(error_of(s), "robots[1].arm.links[0].length_m", "a size in", "got abc");
   s = valid_scene();
   s["robots"][0]["platform"] = 5;
   expect_message(error_of(s), "robots[0].platform", "a mapping", "got 5");
@@ -204,28 +204,28 @@ TEST(SceneValidation, NonFiniteNumbers) {
 TEST(SceneValidation, NegativeMassesLengthsInertiasAndZeroRadii) {
   YAML::Node s = valid_scene();
   s["robots"][1]["arm"]["links"][0]["length_m"] = -0.5;
-  EXPECT_EQ(error_of(s), "x.yaml: robots[1].arm.links[0].length_m: expected a positive number, got -0.5");
+  EXPECT_EQ(error_of(s), "x.yaml: robots[1].arm.links[0].length_m: expected a size in [0.0001, 1000] m, got -0.5");
   s = valid_scene();
   s["robots"][0]["arm"]["links"][1]["mass_kg"] = -2;
-  expect_message(error_of(s), "robots[0].arm.links[1].mass_kg", "a positive number", "got -2");
+  expect_message(error_of(s), "robots[0].arm.links[1].mass_kg", "a mass in", "got -2");
   s = valid_scene();
   s["robots"][0]["platform"]["wheel"]["yaw_inertia_kgm2"] = -1e-3;
-  expect_message(error_of(s), "robots[0].platform.wheel.yaw_inertia_kgm2", "a non-negative number", "got -0.001");
+  expect_message(error_of(s), "robots[0].platform.wheel.yaw_inertia_kgm2", "an inertia in", "got -0.001");
   s = valid_scene();
   s["object"]["inertia_zz_kgm2"] = -0.1;
-  expect_message(error_of(s), "object.inertia_zz_kgm2", "a non-negative number", "got -0.1");
+  expect_message(error_of(s), "object.inertia_zz_kgm2", "an inertia in", "got -0.1");
   s = valid_scene();
   s["robots"][1]["platform"]["wheel_radius_m"] = 0;
-  expect_message(error_of(s), "robots[1].platform.wheel_radius_m", "a positive number", "got 0");
+  expect_message(error_of(s), "robots[1].platform.wheel_radius_m", "a size in", "got 0");
   s = valid_scene();
   s["robots"][0]["platform"]["geometry"]["sphere"]["radius_m"] = 0;
-  expect_message(error_of(s), "robots[0].platform.geometry.sphere.radius_m", "a positive number", "got 0");
+  expect_message(error_of(s), "robots[0].platform.geometry.sphere.radius_m", "a size in", "got 0");
   s = valid_scene();
   s["robots"][0]["arm"]["base_offset_m"] = -0.1;
-  expect_message(error_of(s), "robots[0].arm.base_offset_m", "a non-negative number", "got -0.1");
+  expect_message(error_of(s), "robots[0].arm.base_offset_m", "a size in [0, 1000]", "got -0.1");
   s = valid_scene();
   s["object"]["geometry"]["box"]["size_m"] = plain("[1.69, 0, 0.08]");
-  expect_message(error_of(s), "object.geometry.box.size_m[1]", "a positive number", "got 0");
+  expect_message(error_of(s), "object.geometry.box.size_m[1]", "a size in", "got 0");
 }
 
 TEST(SceneValidation, JointLimits) {
@@ -376,10 +376,10 @@ TEST(SceneValidation, Geometry) {
   expect_message(error_of(s), "object.geometry.origin.xyz_m", "a list of 3", "(2 entries)");
   s = valid_scene();
   s["object"]["geometry"] = plain("{cylinder: {radius_m: 0.1, length_m: 0}}");
-  expect_message(error_of(s), "object.geometry.cylinder.length_m", "a positive number", "got 0");
+  expect_message(error_of(s), "object.geometry.cylinder.length_m", "a size in", "got 0");
   s = valid_scene();
   s["object"]["geometry"] = plain("{mesh: {file: cube.ply, scale: [1, -1, 1]}}");
-  expect_message(error_of(s), "object.geometry.mesh.scale[1]", "a positive number", "got -1");
+  expect_message(error_of(s), "object.geometry.mesh.scale[1]", "a scale in", "got -1");
   s = valid_scene();
   s["obstacles"] = plain("[{name: lab, octomap: {file: cube.ply}}]");
   expect_message(error_of(s), "obstacles[0].octomap.file", "ending in .bt or .ot", "cube.ply");

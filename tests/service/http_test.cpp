@@ -33,8 +33,8 @@ Expected reference_plan(const SceneModel& scene) {
   const PlanResult result = plan(scene, options);
   Expected e;
   e.final_time_s = result.final_time_s;
-  for (const TrajectorySample& s : result.samples) e.rows.push_back(service::trajectory_row(scene, s));
-  e.csv = service::trajectory_csv(scene, result);
+  for (const TrajectorySample& s : result.samples) e.rows.push_back(trajectory_row(scene, s));
+  e.csv = trajectory_csv(scene, result);
   if (world) e.min_clearance_m = compute_clearance(scene, *world, result.samples).min_clearance_m;
   return e;
 }

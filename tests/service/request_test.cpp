@@ -148,12 +148,12 @@ TEST(ServiceResponses, TrajectoryCsvIsTrajectoryCsvByteForByte) {
   const PlanResult result = plan(scene);
   const fs::path file = fs::temp_directory_path() / ("tandem_service_csv_" + std::to_string(::getpid()) + ".csv");
   write_trajectory_csv(scene, result, file.string());
-  EXPECT_EQ(service::trajectory_csv(scene, result), read_file(file));
+  EXPECT_EQ(trajectory_csv(scene, result), read_file(file));
   fs::remove(file);
   const json j = json::parse(service::trajectory_json(scene, result));
   EXPECT_EQ(j["columns"], json(trajectory_columns(scene)));
   ASSERT_EQ(j["rows"].size(), result.samples.size());
-  EXPECT_EQ(j["rows"][5].get<std::vector<double>>(), service::trajectory_row(scene, result.samples[5]));
+  EXPECT_EQ(j["rows"][5].get<std::vector<double>>(), trajectory_row(scene, result.samples[5]));
 }
 
 }  // namespace

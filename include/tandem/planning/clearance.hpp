@@ -10,6 +10,8 @@
 /// `clearance.csv`: `t`, then the minimum distance per pair class (`robot-robot`, `robot-object`,
 /// `robot-map`, `object-map`, `robot-self`) at each sample; empty where a class has no pair.
 
+#include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,7 +38,11 @@ struct PairClearance {
   long violations = 0;
 };
 
+/// How far compute_clearance got: every sample, or stopped by its ClearanceLimits.
+enum class ClearanceStatus { kComplete, kTimeLimit, kCancelled };
+
 struct ClearanceReport {
+  ClearanceStatus status = ClearanceStatus::kComplete;  ///< not kComplete: t holds the samples checked
   double delta_m = 0.0, epsilon_m = 0.0;
   double min_clearance_m = std::numeric_limits<double>::infinity();
   std::vector<PairClearance> pairs;
@@ -45,9 +51,20 @@ struct ClearanceReport {
   long violations() const;
 };
 
-/// Distances of every checked pair at every sample (the object placed by robot 1).
+/// Bounds of one clearance computation, checked before each sample: the work is one exact
+/// distance query of every checked pair per sample (a scene of 1000 obstacles takes tens of ms
+/// a sample), so it runs under the plan's time limit and can be cancelled.
+struct ClearanceLimits {
+  /// Steady-clock instant after which the report stops with ClearanceStatus::kTimeLimit.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Asked before each sample; true stops the report with ClearanceStatus::kCancelled.
+  std::function<bool()> cancelled;
+};
+
+/// Distances of every checked pair at every sample (the object placed by robot 1), until the
+/// samples end or `limits` stop it (then `status` says why, and only the samples checked count).
 ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world,
-                                  const std::vector<TrajectorySample>& samples);
+                                  const std::vector<TrajectorySample>& samples, const ClearanceLimits& limits = {});
 
 std::string clearance_json(const SceneModel& scene, const ClearanceReport& report);
 std::string clearance_csv(const ClearanceReport& report);
