@@ -27,6 +27,7 @@ find_package(fcl 0.7 REQUIRED)                    # links ccd, Eigen, octomap
 find_package(octomap REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)                    # the service's token comparison (CRYPTO_memcmp, SHA-256)
 # cpp-httplib (Debian's libcpp-httplib-dev) ships a compiled library and no CMake config.
 find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
 find_library(HTTPLIB_LIBRARY NAMES cpp-httplib REQUIRED)
@@ -42,7 +43,7 @@ target_include_directories(tandem
 target_link_libraries(tandem
   PUBLIC  Eigen3::Eigen
   PRIVATE Boost::boost yaml-cpp nlohmann_json::nlohmann_json fcl ${OCTOMAP_LIBRARIES} assimp::assimp
-          ${HTTPLIB_LIBRARY} Threads::Threads)
+          ${HTTPLIB_LIBRARY} OpenSSL::Crypto Threads::Threads)
 target_compile_options(tandem PRIVATE -Wall -Wextra -Wpedantic)
 
 # ---- command-line tool -----------------------------------------------------

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ make
   libeigen3-dev libboost-dev libfcl-dev libccd-dev liboctomap-dev libassimp-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcpp-httplib-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcpp-httplib-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
   chromium clang libclang-rt-14-dev

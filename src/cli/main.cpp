@@ -14,6 +14,33 @@
 #include "cli/report_command.hpp"
 #include <tandem/core/error.hpp>
 
+namespace {
+
+/// `text` with every byte that is not part of a valid UTF-8 character written as \xNN: a
+/// message may quote input bytes (a 0xFF in a scene), which must not reach the terminal raw.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned char c = byte(i);
+    const std::size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size() && !(c == 0xC0 || c == 0xC1 || c > 0xF4);
+    for (std::size_t k = 1; valid && k < length; ++k) valid = (byte(i + k) & 0xC0) == 0x80;
+    if (valid) {
+      out.append(text, i, length);
+      i += length;
+    } else {
+      char escaped[5];
+      std::snprintf(escaped, sizeof escaped, "\\x%02X", c);
+      out += escaped;
+      ++i;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"tandem: trajectories for cooperating mobile manipulators carrying one object (Pajak 2018)"};
   app.require_subcommand(1);
@@ -36,10 +63,10 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("serve")) return tandem::cli::run_serve(serve);
     if (app.got_subcommand("report")) return tandem::cli::run_report(report);
   } catch (const tandem::Error& e) {
-    std::cerr << "tandem: error: " << e.what() << "\n";
+    std::cerr << "tandem: error: " << printable(e.what()) << "\n";
     return tandem::cli::kExitInvalidInput;
   } catch (const std::exception& e) {
-    std::cerr << "tandem: internal error: " << e.what() << "\n";
+    std::cerr << "tandem: internal error: " << printable(e.what()) << "\n";
     return tandem::cli::kExitInternal;
   }
   return tandem::cli::kExitInternal;

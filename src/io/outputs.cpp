@@ -261,8 +261,10 @@ OutputFolder::OutputFolder(std::string dir, std::vector<std::string> owned_names
   std::error_code ec;
   fs::path target = fs::absolute(dir_, ec).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();  // "out/" names "out"
-  if (fs::is_symlink(target, ec)) target = fs::canonical(target, ec);  // replace the folder it names
-  throw_unless(!ec, dir_ + ": cannot resolve the output folder: " + ec.message());
+  if (fs::is_symlink(fs::symlink_status(target, ec))) {  // replace the folder it names, not the link
+    target = fs::canonical(target, ec);
+    throw_unless(!ec, dir_ + ": cannot resolve the output folder: " + ec.message());
+  }
   if (fs::exists(target, ec)) {
     throw_unless(fs::is_directory(target, ec), dir_ + ": the output path exists and is not a folder");
     const fs::path folder = fs::canonical(target, ec), here = fs::current_path(ec);

@@ -89,7 +89,11 @@ std::string describe(const YAML::Node& node) {
   if (node.IsNull()) return "an empty value";
   std::string text;
   append_flow(node, text, kMaxDescribedLength);
-  if (text.size() > kMaxDescribedLength) text = text.substr(0, kMaxDescribedLength - 3) + "...";
+  if (text.size() > kMaxDescribedLength) {
+    std::size_t cut = kMaxDescribedLength - 3;
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+    text = text.substr(0, cut) + "...";
+  }
   return text;
 }
 

@@ -35,6 +35,10 @@ json parse_body(const std::string& body) {
     request = json::parse(body, limit_depth);
   } catch (const json::parse_error& e) {
     throw RequestError(400, "invalid_json", std::string("request body: not valid JSON: ") + e.what());
+  } catch (const json::out_of_range& e) {  // a number past the range of a double: 1e400
+    throw RequestError(400, "invalid_json", std::string("request body: a number out of the range of a double: ") + e.what());
+  } catch (const json::exception& e) {
+    throw RequestError(400, "invalid_json", std::string("request body: not valid JSON: ") + e.what());
   }
   if (!request.is_object()) throw bad_request("request body: expected a JSON object, got " + std::string(request.type_name()));
   static const std::set<std::string> kKeys = {"scene", kInlineYamlName, kInlineJsonName, "method", "reading", "gains", "task"};
@@ -62,7 +66,7 @@ const std::string& string_member(const json& request, const char* key) {
 /// Parses the YAML text after the lexical file check; files are then checked once resolved.
 SceneModel parse_checked(const std::string& text, const std::string& source, const std::string& base_dir,
                          const SceneRoot& root) {
-  root.check_file_keys(text, source);
+  root.check_file_keys(text, source, base_dir);
   SceneModel scene = parse_scene(text, source, base_dir);
   root.check_scene_files(scene);
   return scene;
@@ -138,8 +142,8 @@ PlanRequest parse_plan_request(const std::string& body, const SceneRoot& root) {
     SceneModel scene = read_scene(request, root);
     apply_overrides(request, scene);
     consistent_start(scene);  // a start the planner would refuse is refused now
+    default_checked_pairs(scene, bodies_with_geometry(scene));  // pairs naming unknown bodies (no FCL here)
     PlanRequest out;
-    out.world = make_scene_world(scene);
     out.scene = std::make_shared<const SceneModel>(std::move(scene));
     return out;
   } catch (const Error& e) {

@@ -10,7 +10,6 @@
 #include <memory>
 #include <string>
 
-#include <tandem/collision/collision_world.hpp>
 #include <tandem/model/system_model.hpp>
 
 namespace tandem::service {
@@ -18,8 +17,9 @@ namespace tandem::service {
 class SceneRoot;
 
 struct PlanRequest {
+  /// The scene with the overrides applied. Its collision world is built by the worker process
+  /// (FCL never runs in the service process itself).
   std::shared_ptr<const SceneModel> scene;
-  std::unique_ptr<CollisionWorld> world;  ///< null when no pair can be checked
 };
 
 /// Parses and validates a request body (JSON text).

@@ -1,8 +1,12 @@
 #include "service/plan_service.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <limits>
 
 #include "service/request_error.hpp"
@@ -21,24 +25,48 @@ const char* state_name(JobState state) {
   return "unknown";
 }
 
+namespace {
+
+/// How long a worker process may run past its deadline, or after a cancel, before it is killed:
+/// the plan and its clearance report check both every step, so this is only reached when a
+/// step cannot stop (a world being built from huge meshes, a library stuck).
+constexpr std::chrono::seconds kWorkerGrace{2};
+
+std::string make_spool(const ServiceConfig& config) {
+  const std::filesystem::path parent = config.spool_dir.empty() ? std::filesystem::temp_directory_path()
+                                                                : std::filesystem::path(config.spool_dir);
+  std::string name = (parent / "tandem-spool-XXXXXX").string();
+  throw_unless(::mkdtemp(name.data()) != nullptr,
+               "--spool-dir: cannot make a private spool folder under " + parent.string() + ": " + std::strerror(errno));
+  return name;
+}
+
+}  // namespace
+
 struct PlanService::Job {
   std::string id;
   JobState state = JobState::kQueued;
-  PlanRequest request;  // the worker's alone while running
+  PlanRequest request;
   std::atomic<bool> cancel_requested{false};
-  std::atomic<double> progress_t_s{0.0};
-  std::atomic<double> goal_distance_m{std::numeric_limits<double>::quiet_NaN()};
+  SharedWorkerPage* page = nullptr;  // while running: the worker's progress
+  double progress_t_s = 0.0;
+  double goal_distance_m = std::numeric_limits<double>::quiet_NaN();
   Clock::time_point submitted, started, ended;
   std::string error_code, error_message;
   std::shared_ptr<const JobOutcome> outcome;
   std::list<std::string>::iterator lru;  // position in finished_, once finished
 };
 
-PlanService::PlanService(const PlanServiceLimits& limits) : limits_(limits), id_generator_(std::random_device{}()) {
-  for (int i = 0; i < limits_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
+PlanService::PlanService(const ServiceConfig& config)
+    : config_(config), spool_(make_spool(config)), id_generator_(std::random_device{}()) {
+  for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
 }
 
-PlanService::~PlanService() { stop(); }
+PlanService::~PlanService() {
+  stop();
+  std::error_code ignored;
+  std::filesystem::remove_all(spool_, ignored);
+}
 
 std::string PlanService::new_id_locked() {
   for (;;) {
@@ -55,9 +83,9 @@ std::string PlanService::submit(PlanRequest request) {
   {
     std::lock_guard lock(mutex_);
     if (stopping_) throw RequestError(503, "shutting_down", "the service is shutting down");
-    if (static_cast<int>(queue_.size()) >= limits_.max_queue)
+    if (static_cast<int>(queue_.size()) >= config_.max_queue)
       throw RequestError(429, "queue_full", std::to_string(queue_.size()) + " plans are waiting (limit " +
-                                                std::to_string(limits_.max_queue) + ", --max-queue); retry later");
+                                                std::to_string(config_.max_queue) + ", --max-queue); retry later");
     job->id = new_id_locked();
     jobs_[job->id] = job;
     queue_.push_back(job);
@@ -84,48 +112,65 @@ void PlanService::worker_loop() {
 }
 
 void PlanService::run(Job& job) {
-  const SceneModel& scene = *job.request.scene;
-  CollisionWorld* world = job.request.world.get();  // one world per job: worlds are not thread-safe
-  const auto deadline = Clock::now() + std::chrono::duration<double>(limits_.max_plan_time_s);
-  bool timed_out = false;
-  PlanOptions options;
-  options.world = scene.collision.enabled ? world : nullptr;
-  options.progress = [&](double t, double distance) {
-    job.progress_t_s = t;
-    job.goal_distance_m = distance;
-    timed_out = timed_out || Clock::now() > deadline;
-    return !job.cancel_requested && !timed_out;
-  };
-  auto outcome = std::make_shared<JobOutcome>();
-  std::string error_code, error_message;
+  const auto limit = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config_.max_plan_time_s));
+  WorkerTask task;
+  task.scene = job.request.scene;
+  task.deadline = job.started + limit;
+  task.report_file = spool_ + "/" + job.id + ".report";
+  task.abort_at_start = !config_.abort_worker_for_scene.empty() && task.scene->name == config_.abort_worker_for_scene;
+  WorkerOutcome worker;
+  std::unique_ptr<SharedWorkerPage> page;
   try {
-    outcome->scene = job.request.scene;
-    outcome->result = plan(scene, options);
-    if (world && !job.cancel_requested && !timed_out)
-      outcome->clearance = compute_clearance(scene, *world, outcome->result.samples);
+    page = std::make_unique<SharedWorkerPage>();
+    {
+      std::lock_guard lock(mutex_);
+      job.page = page.get();
+    }
+    worker = run_in_worker_process(task, *page, job.cancel_requested, kWorkerGrace);
   } catch (const Error& e) {
-    error_code = "invalid_scene";
-    error_message = e.what();
-  } catch (const std::exception& e) {
-    error_code = "internal_error";
-    error_message = e.what();
+    worker.end = WorkerOutcome::End::kCrashed;
+    worker.crash = e.what();
   }
   std::lock_guard lock(mutex_);
   --running_;
-  job.request.world.reset();
-  JobState state = JobState::kDone;
-  if (job.cancel_requested) {
-    state = JobState::kCancelled;
-  } else if (!error_code.empty() || timed_out) {
-    state = JobState::kFailed;
-    job.error_code = timed_out ? "plan_time_limit" : error_code;
-    job.error_message = timed_out ? "the plan exceeded the service's plan time limit of " +
-                                        std::to_string(limits_.max_plan_time_s) + " s (--max-plan-time)"
-                                  : error_message;
-  } else {
-    job.outcome = std::move(outcome);
+  if (page) {
+    job.progress_t_s = (*page)->progress_t_s;
+    job.goal_distance_m = (*page)->goal_distance_m;
   }
-  finish_locked(jobs_.at(job.id), state);
+  job.page = nullptr;
+  worker_peak_rss_kb_ = std::max(worker_peak_rss_kb_, worker.peak_rss_kb);
+  finish_locked(jobs_.at(job.id), classify_locked(job, worker));
+}
+
+JobState PlanService::classify_locked(Job& job, WorkerOutcome& worker) {
+  using End = WorkerOutcome::End;
+  using Report = WorkerReport::End;
+  const bool reported = worker.end == End::kReported;
+  if (job.cancel_requested) return JobState::kCancelled;
+  if (worker.end == End::kKilledAtDeadline || (reported && worker.report.end == Report::kTimeLimit)) {
+    job.error_code = "plan_time_limit";
+    job.error_message = "the plan exceeded the service's plan time limit of " + std::to_string(config_.max_plan_time_s) +
+                        " s (--max-plan-time; the clearance report counts too)";
+    return JobState::kFailed;
+  }
+  if (worker.end == End::kCrashed || worker.end == End::kKilledAfterCancel || (reported && worker.report.end == Report::kCancelled)) {
+    ++workers_crashed_;
+    job.error_code = "worker_crashed";
+    job.error_message = "the plan's worker process " + (worker.crash.empty() ? std::string("ended unexpectedly") : worker.crash) +
+                        "; only this plan is lost, the service goes on";
+    return JobState::kFailed;
+  }
+  if (worker.report.end == Report::kError) {
+    job.error_code = worker.report.error_code;
+    job.error_message = worker.report.error_message;
+    return JobState::kFailed;
+  }
+  auto outcome = std::make_shared<JobOutcome>();
+  outcome->scene = job.request.scene;
+  outcome->result = std::move(worker.report.result);
+  outcome->clearance = std::move(worker.report.clearance);
+  job.outcome = std::move(outcome);
+  return JobState::kDone;
 }
 
 void PlanService::finish_locked(const std::shared_ptr<Job>& job, JobState state) {
@@ -133,7 +178,7 @@ void PlanService::finish_locked(const std::shared_ptr<Job>& job, JobState state)
   job->ended = Clock::now();
   finished_.push_front(job->id);
   job->lru = finished_.begin();
-  while (static_cast<int>(finished_.size()) > limits_.max_results) {
+  while (static_cast<int>(finished_.size()) > config_.max_results) {
     jobs_.erase(finished_.back());
     finished_.pop_back();
   }
@@ -153,8 +198,8 @@ JobSnapshot PlanService::snapshot_locked(const Job& job) const {
   s.id = job.id;
   s.state = job.state;
   s.scene = job.request.scene;
-  s.progress_t_s = job.progress_t_s;
-  s.goal_distance_m = job.goal_distance_m;
+  s.progress_t_s = job.page ? (*job.page)->progress_t_s.load() : job.progress_t_s;
+  s.goal_distance_m = job.page && (*job.page)->progress_t_s > 0.0 ? (*job.page)->goal_distance_m.load() : job.goal_distance_m;
   s.cancel_requested = job.cancel_requested;
   s.queued_s = seconds(job.submitted, started ? job.started : (ended ? job.ended : now));
   s.running_s = started ? seconds(job.started, ended ? job.ended : now) : 0.0;
@@ -192,7 +237,7 @@ JobSnapshot PlanService::cancel(const std::string& id) {
 
 PlanService::Counts PlanService::counts() const {
   std::lock_guard lock(mutex_);
-  return {static_cast<int>(queue_.size()), running_, static_cast<int>(finished_.size())};
+  return {static_cast<int>(queue_.size()), running_, static_cast<int>(finished_.size()), worker_peak_rss_kb_, workers_crashed_};
 }
 
 void PlanService::stop() {

@@ -1,7 +1,8 @@
 #pragma once
-// The plan service without HTTP: a table of jobs, a bounded queue, a pool of worker threads that
-// run tandem::plan(), and the finished results, of which the most recently used are kept.
-// Thread-safe; every public function may be called from any thread.
+// The plan service without HTTP: a table of jobs, a bounded queue, a pool of worker threads each
+// of which runs one plan at a time in a worker process (worker_process.hpp), and the finished
+// results, of which the most recently used are kept. Thread-safe; every public function may be
+// called from any thread.
 
 #include <atomic>
 #include <chrono>
@@ -19,8 +20,10 @@
 
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
+#include <tandem/service/service.hpp>
 
 #include "service/plan_request.hpp"
+#include "service/worker_process.hpp"
 
 namespace tandem::service {
 
@@ -47,16 +50,11 @@ struct JobSnapshot {
   std::shared_ptr<const JobOutcome> outcome;  ///< for kDone
 };
 
-struct PlanServiceLimits {
-  int workers = 2;
-  int max_queue = 32;
-  int max_results = 64;
-  double max_plan_time_s = 60.0;
-};
-
 class PlanService {
  public:
-  explicit PlanService(const PlanServiceLimits& limits);
+  /// Makes the private spool folder (under config.spool_dir, or the temp folder) and starts
+  /// config.workers worker threads. @throws Error when the spool folder cannot be made.
+  explicit PlanService(const ServiceConfig& config);
   ~PlanService();
   PlanService(const PlanService&) = delete;
   PlanService& operator=(const PlanService&) = delete;
@@ -71,6 +69,8 @@ class PlanService {
 
   struct Counts {
     int queued = 0, running = 0, finished = 0;
+    long worker_peak_rss_kb = 0;  ///< the largest peak resident set of a worker process so far
+    long workers_crashed = 0;     ///< worker processes that ended without a report
   };
   Counts counts() const;
   /// Cancels everything and joins the workers. Idempotent.
@@ -82,18 +82,21 @@ class PlanService {
 
   void worker_loop();
   void run(Job& job);
+  JobState classify_locked(Job& job, WorkerOutcome& worker);
   void finish_locked(const std::shared_ptr<Job>& job, JobState state);
   void touch_locked(Job& job);
   JobSnapshot snapshot_locked(const Job& job) const;
   std::string new_id_locked();
 
-  const PlanServiceLimits limits_;
+  const ServiceConfig config_;
+  std::string spool_;  ///< private folder (mode 0700) of the workers' reports
   mutable std::mutex mutex_;
   std::condition_variable work_available_;
   std::unordered_map<std::string, std::shared_ptr<Job>> jobs_;
   std::deque<std::shared_ptr<Job>> queue_;
   std::list<std::string> finished_;  ///< most recently used first
   int running_ = 0;
+  long worker_peak_rss_kb_ = 0, workers_crashed_ = 0;
   bool stopping_ = false;
   std::mt19937_64 id_generator_;
   std::vector<std::thread> workers_;

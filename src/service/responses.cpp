@@ -41,7 +41,9 @@ json links_json(const JobSnapshot& job) {
 }  // namespace
 
 std::string error_body(const std::string& code, const std::string& message) {
-  return json{{"error", {{"code", code}, {"message", message}}}}.dump() + "\n";
+  // Messages may quote request bytes that are not UTF-8 (a 0xFF in a JSON string, a text cut in
+  // the middle of a character): they become U+FFFD instead of making dump() throw (issue 9, D3).
+  return json{{"error", {{"code", code}, {"message", message}}}}.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::string status_json(const JobSnapshot& job) {
@@ -59,7 +61,7 @@ std::string status_json(const JobSnapshot& job) {
   if (job.state == JobState::kDone) j["plan"] = plan_json(*job.outcome);
   if (job.state == JobState::kFailed) j["error"] = {{"code", job.error_code}, {"message", job.error_message}};
   j["links"] = links_json(job);
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::string trajectory_json(const SceneModel& scene, const PlanResult& result) {

@@ -176,14 +176,14 @@ TEST(SceneValidation, WrongTypes) {
   expect_message(error_of(s), "collision.enabled", "true or false", "got yes");
   s = valid_scene();
   s["robots"][0]["grasp"]["x_m"] = plain("[1]");
-  expect_message(error_of(s), "robots[0].grasp.x_m", "a finite number", "[1]");
+  expect_message(error_of(s), "robots[0].grasp.x_m", "an offset in [-1000, 1000] m", "[1]");
   s = valid_scene();
   s["robots"][0]["grasp"]["y_m"] = plain("~");
-  expect_message(error_of(s), "robots[0].grasp.y_m", "a finite number", "an empty value");
+  expect_message(error_of(s), "robots[0].grasp.y_m", "an offset in", "an empty value");
   // A quoted number is a string.
   std::string text = kValidScene;
   text.replace(text.find("x_m: 0.845"), 10, "x_m: \"0.845\"");
-  expect_message(error_of_text(text), "robots[0].grasp.x_m", "a finite number", "\"0.845\"");
+  expect_message(error_of_text(text), "robots[0].grasp.x_m", "an offset in", "\"0.845\"");
   // A general expression is not a number.
   s = valid_scene();
   s["robots"][0]["initial"]["theta_rad"] = plain("pi+1");
@@ -194,7 +194,7 @@ TEST(SceneValidation, NonFiniteNumbers) {
   for (const std::string value : {".nan", ".inf", "-.inf", "1e999"}) {
     YAML::Node s = valid_scene();
     s["robots"][1]["grasp"]["x_m"] = plain(value);
-    expect_message(error_of(s), "robots[1].grasp.x_m", "a finite number", "got " + value + " (not a finite number)");
+    expect_message(error_of(s), "robots[1].grasp.x_m", "an offset in", "got " + value + " (not a finite number)");
   }
   YAML::Node s = valid_scene();
   s["task"]["goal"][2] = plain(".nan");
