@@ -1,7 +1,9 @@
-// The service over HTTP on a loopback port: 200 requests from 8 concurrent clients, a third of
-// them malformed; every plan equals the one tandem::plan() (and the CLI) computes for the same
-// scene, every malformed request gets a 4xx naming the problem, and the server stays up. Then the
-// limits: queue length (429), cancellation, plan time, results kept.
+// The service over HTTP on a loopback port. The load test: 300 requests from 16 concurrent
+// clients, about 30% of them malformed in many ways (bad JSON, overflowing numbers, bytes that
+// are not UTF-8, wrong types, path escapes, symbolic links out of the root, oversized bodies,
+// bogus ids, wrong methods and media types, absurd values); no answer is a 5xx, no connection is
+// reset, every malformed request gets a 4xx naming the problem, every plan equals the CLI's and
+// the server stays up. Then the limits: queue length (429), cancellation, plan time, results kept.
 
 #include "service_fixture.hpp"
 
@@ -25,6 +27,13 @@ struct Expected {
   std::optional<double> min_clearance_m;
 };
 
+/// `tandem plan FILE ARGS --out DIR` (exit 0), and DIR/NAME read back.
+std::string cli_output(const fs::path& file, const std::string& args, const fs::path& out, const std::string& name) {
+  const std::string command = std::string(TANDEM_CLI_PATH) + " plan " + file.string() + " " + args + " --out " + out.string() + " --quiet";
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+  return read_file(out / name);
+}
+
 /// The plan as `tandem plan` runs it (plan_command.cpp).
 Expected reference_plan(const SceneModel& scene) {
   const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
@@ -44,7 +53,7 @@ std::string with_collisions(const std::string& text) {
 }
 
 /// Submits `body`, waits for the plan and checks its summary, trajectory and clearance.
-void check_good_plan(httplib::Client& c, const std::string& body, const Expected& expected, bool also_csv) {
+void check_good_plan(httplib::Client& c, const std::string& body, const Expected& expected, bool also_report) {
   const Reply posted = post_json(c, body);
   ASSERT_EQ(posted.status, 202) << posted.body;
   const std::string id = posted.parsed()["id"];
@@ -56,8 +65,8 @@ void check_good_plan(httplib::Client& c, const std::string& body, const Expected
   const Reply trajectory = get(c, "/v1/plans/" + id + "/trajectory");
   ASSERT_EQ(trajectory.status, 200);
   EXPECT_EQ(trajectory.parsed()["rows"].get<std::vector<std::vector<double>>>(), expected.rows);
-  if (also_csv) {
-    EXPECT_EQ(get(c, "/v1/plans/" + id + "/trajectory?format=csv").body, expected.csv);
+  EXPECT_EQ(get(c, "/v1/plans/" + id + "/trajectory?format=csv").body, expected.csv);  // trajectory.csv of the CLI
+  if (also_report) {
     const Reply report = get(c, "/v1/plans/" + id + "/report");  // the same page as `tandem report`
     ASSERT_EQ(report.status, 200) << report.body.substr(0, 300);
     for (const char* figure : {"fig-motion", "fig-joints", "fig-torques", "fig-manipulability", "fig-clearance", "fig-playback"})
@@ -91,7 +100,7 @@ std::vector<Malformed> malformed_requests(const SceneRootFolder& folder) {
       {post(inline_yaml("format: tandem-scene/1\nrobots: [\n")), 400, "invalid_scene", "scene_yaml"},
       {post(inline_yaml(edited(case1_text(), "name: paper-case1", "name: paper-case1\ncolour: red"))), 400, "invalid_scene", "colour"},
       {post(R"({"scene": "../outside/paper-case1"})"), 403, "path_outside_scene_root", "../outside/paper-case1"},
-      {post(json{{"scene", absolute_scene}}.dump()), 403, "path_outside_scene_root", "absolute path"},
+      {post(json{{"scene", absolute_scene}}.dump()), 403, "path_outside_scene_root", "outside/paper-case1"},
       {post(R"({"scene": "escape"})"), 403, "path_outside_scene_root", "escape"},
       {post(R"({"scene": "elsewhere/paper-case1"})"), 403, "path_outside_scene_root", "elsewhere"},
       {post(object_mesh("../outside/tetra.stl")), 403, "path_outside_scene_root", "object.geometry.mesh.file"},
@@ -107,11 +116,34 @@ std::vector<Malformed> malformed_requests(const SceneRootFolder& folder) {
        415, "unsupported_media_type", "text/plain"},
       {[](httplib::Client& c) { return get(c, "/v1/plans/0123456789abcdef"); }, 404, "plan_not_found", "0123456789abcdef"},
       {[](httplib::Client& c) { return get(c, "/v1/nothing"); }, 404, "not_found", "/v1/nothing"},
+      // Issue 9: D2 numbers past a double, D3 bytes that are not UTF-8, D7 a multipart body, D1
+      // an absurd scale, wrong methods, wrong types, bogus ids.
+      {post(R"({"scene": "paper-case1", "x": -1e400})"), 400, "invalid_json", "out of the range of a double"},
+      {post(R"({"scene": "paper-case1", "task": {"goal": [1e999, 0, 0]}})"), 400, "invalid_json", "out of the range"},
+      {post("{\"scene\": \"paper\xFF\"}"), 400, "invalid_json", "UTF-8"},
+      {post(R"({"scene": "\ud800"})"), 400, "invalid_json", "surrogate"},
+      {post(inline_yaml(edited(case1_text(), "name: paper-case1", "name: [" + std::string(40, 'x') + ", \xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9]"))),
+       400, "invalid_scene", "name"},
+      {[](httplib::Client& c) {
+         return as_reply(c.Post("/v1/plans", "--x\r\nContent-Disposition: form-data; name=\"scene\"\r\n\r\npaper-case1\r\n--x--\r\n",
+                                "multipart/form-data; boundary=x"));
+       },
+       415, "unsupported_media_type", "multipart/form-data"},
+      {post(object_mesh("meshes/tetra.stl, scale: 1e300")), 400, "invalid_scene", "object.geometry.mesh.scale"},
+      {post(R"({"scene": "paper-case1", "method": 3})"), 400, "invalid_request", "method: expected a string"},
+      {post(R"({"scene": ["paper-case1"]})"), 400, "invalid_request", "scene: expected a string"},
+      {[](httplib::Client& c) { return as_reply(c.Put("/v1/plans", R"({"scene": "paper-case1"})", "application/json")); },
+       405, "method_not_allowed", "PUT /v1/plans"},
+      {[](httplib::Client& c) { return as_reply(c.Delete("/healthz")); }, 405, "method_not_allowed", "DELETE /healthz"},
+      {[](httplib::Client& c) { return get(c, "/v1/plans/not-an-id/summary"); }, 404, "plan_not_found", "not-an-id"},
+      {[](httplib::Client& c) { return get(c, "/v1/plans/0123456789abcdef/everything"); }, 404, "not_found", "everything"},
+      {[](httplib::Client& c) { return as_reply(c.Delete("/v1/plans/0123456789abcdef")); }, 404, "plan_not_found", "0123456789abcdef"},
   };
 }
 
 void check_malformed(httplib::Client& c, const Malformed& m) {
   const Reply r = m.send(c);
+  ASSERT_NE(r.status, 0) << "no answer (connection reset or timed out): " << m.code;
   EXPECT_EQ(r.status, m.status) << r.body;
   EXPECT_EQ(error_code(r), m.code) << r.body;
   EXPECT_NE(error_message(r).find(m.named), std::string::npos) << m.named << " not in " << r.body;
@@ -131,8 +163,8 @@ void check_cheap(httplib::Client& c, int kind) {
   }
 }
 
-TEST(ServiceHttp, TwoHundredRequestsFromEightClients) {
-  const SceneRootFolder folder("acceptance");
+TEST(ServiceLoad, ThreeHundredRequestsFromSixteenClients) {
+  const SceneRootFolder folder("load");
   ServiceConfig config;
   config.scene_root = folder.root.string();
   config.workers = 2;
@@ -140,27 +172,46 @@ TEST(ServiceHttp, TwoHundredRequestsFromEightClients) {
   const RunningServer server(config);
 
   const std::string case1 = case1_text();
+  std::ofstream(folder.base / "collisions.yaml") << with_collisions(case1);  // for the CLI only
   const SceneModel scene = parse_scene(case1, "case1", folder.root.string());
   SceneModel centralized = scene;
   centralized.generator.method = Method::kCentralized;
   const SceneModel colliding = parse_scene(with_collisions(case1), "case1-collisions", folder.root.string());
-  const std::vector<std::pair<std::string, Expected>> good = {
+  std::vector<std::pair<std::string, Expected>> good = {
       {R"({"scene": "paper-case1"})", reference_plan(scene)},
       {json{{"scene_yaml", case1}, {"method", "centralized"}}.dump(), reference_plan(centralized)},
       {json{{"scene_json", yaml_to_json(YAML::Load(case1))}, {"gains", "constant"}}.dump(), reference_plan(scene)},
       {json{{"scene_yaml", with_collisions(case1)}}.dump(), reference_plan(colliding)},
   };
+  // The CLI's own files for the same four plans: the service answers them byte for byte.
+  const fs::path out = folder.base / "cli";
+  const fs::path case1_file = folder.root / "paper-case1.yaml", collisions_file = folder.base / "collisions.yaml";
+  good[0].second.csv = cli_output(case1_file, "", out / "lf", "trajectory.csv");
+  good[1].second.csv = cli_output(case1_file, "--method centralized", out / "c", "trajectory.csv");
+  good[2].second.csv = good[0].second.csv;
+  good[3].second.csv = cli_output(collisions_file, "", out / "coll", "trajectory.csv");
+  const std::string cli_clearance = read_file(out / "coll" / "clearance.json");
   const std::vector<Malformed> malformed = malformed_requests(folder);
 
-  // 200 requests: 40 plans, 68 malformed, 92 cheap ones, in a fixed random order.
+  // 300 requests: 28 plans, 90 malformed (30%), 182 cheap good ones, in a fixed random order.
   std::vector<std::function<void(httplib::Client&)>> requests;
-  for (int i = 0; i < 40; ++i)
-    requests.push_back([&, i](httplib::Client& c) { check_good_plan(c, good[i % 4].first, good[i % 4].second, i % 8 < 2); });
-  for (int i = 0; i < 68; ++i) requests.push_back([&, i](httplib::Client& c) { check_malformed(c, malformed[i % malformed.size()]); });
-  for (int i = 0; i < 92; ++i) requests.push_back([i](httplib::Client& c) { check_cheap(c, i % 3); });
+  for (int i = 0; i < 28; ++i)
+    requests.push_back([&, i](httplib::Client& c) {
+      const auto& [body, expected] = good[i % 4];
+      check_good_plan(c, body, expected, i < 4);
+      if (i % 4 == 3) {
+        const Reply posted = post_json(c, body);  // the clearance report is clearance.json byte for byte
+        ASSERT_EQ(posted.status, 202);
+        const std::string id = posted.parsed()["id"];
+        ASSERT_EQ(wait_until_finished(c, id)["state"], "done");
+        EXPECT_EQ(get(c, "/v1/plans/" + id + "/clearance").body, cli_clearance);
+      }
+    });
+  for (int i = 0; i < 90; ++i) requests.push_back([&, i](httplib::Client& c) { check_malformed(c, malformed[i % malformed.size()]); });
+  for (int i = 0; i < 182; ++i) requests.push_back([i](httplib::Client& c) { check_cheap(c, i % 3); });
   std::shuffle(requests.begin(), requests.end(), std::mt19937(20240601));
 
-  constexpr int kClients = 8, kBatch = 40;
+  constexpr int kClients = 16, kBatch = 60;
   const auto health = server.client();
   for (int begin = 0; begin < static_cast<int>(requests.size()); begin += kBatch) {
     std::atomic<int> next{begin};
@@ -174,6 +225,7 @@ TEST(ServiceHttp, TwoHundredRequestsFromEightClients) {
     const Reply alive = get(*health, "/healthz");
     ASSERT_EQ(alive.status, 200) << "after request " << begin + kBatch;
     EXPECT_EQ(alive.parsed()["running"], 0);
+    EXPECT_EQ(alive.parsed()["workers_crashed"], 0);
   }
 }
 

@@ -48,6 +48,9 @@ inline std::string edited(std::string text, const std::string& from, const std::
   return text;
 }
 
+/// `text` with collision checking switched on (the paper scenes have it off).
+inline std::string with_collisions_enabled(const std::string& text) { return edited(text, "enabled: false", "enabled: true"); }
+
 /// Case 1 with a tiny largest step: about 15 s of compute on one core, so it is still running
 /// when a test cancels it or stops the server.
 inline std::string slow_case1_text() { return edited(case1_text(), "max_step_s: 0.05", "max_step_s: 0.0001"); }
