@@ -2,24 +2,37 @@ openapi: 3.0.3
 info:
   title: tandem planning service
   version: 0.1.0
+  license:
+    name: see the repository
+    url: https://github.com/
   description: >
-    Trajectory plans for cooperating mobile manipulators (`tandem serve`). Plans run on a bounded
-    worker pool; results are fetched by id. Every 4xx/5xx answer has an Error body.
-    See docs/service-api.md.
+    Trajectory plans for cooperating mobile manipulators (`tandem serve`). Plans run in worker
+    processes (at most --workers at a time); results are fetched by id. Every 4xx/5xx answer has
+    an Error body. With --auth-token-file every operation but getHealth needs
+    `Authorization: Bearer <token>`. See docs/service-api.md.
 servers:
   - url: http://127.0.0.1:8080
+    description: tandem serve on the loopback interface (TLS through a reverse proxy, docs/service-api.md)
+security:
+  - bearerAuth: []
 paths:
   /healthz:
     get:
+      operationId: getHealth
       summary: Liveness and load
+      description: Open without a token, so that monitors need none.
+      security: []
       responses:
         "200":
           description: The service is up
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Health"}
+        "405": {$ref: "#/components/responses/Error"}
+        "503": {$ref: "#/components/responses/Error"}
   /v1/scenes:
     get:
+      operationId: listScenes
       summary: Scene names under the scene root
       responses:
         "200":
@@ -31,8 +44,11 @@ paths:
                 required: [scenes]
                 properties:
                   scenes: {type: array, items: {type: string}, example: [paper-case1, paper-case2]}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "503": {$ref: "#/components/responses/Error"}
   /v1/plans:
     post:
+      operationId: submitPlan
       summary: Submit a plan
       requestBody:
         required: true
@@ -48,8 +64,10 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/PlanStatus"}
         "400": {$ref: "#/components/responses/Error"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "403": {$ref: "#/components/responses/Error"}
         "404": {$ref: "#/components/responses/Error"}
+        "408": {$ref: "#/components/responses/Error"}
         "413": {$ref: "#/components/responses/Error"}
         "415": {$ref: "#/components/responses/Error"}
         "429": {$ref: "#/components/responses/Error"}
@@ -58,6 +76,7 @@ paths:
     parameters:
       - {$ref: "#/components/parameters/PlanId"}
     get:
+      operationId: getPlan
       summary: Status and progress of a plan
       responses:
         "200":
@@ -65,8 +84,10 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/PlanStatus"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/Error"}
     delete:
+      operationId: cancelPlan
       summary: Cancel a queued or running plan
       responses:
         "200":
@@ -79,6 +100,7 @@ paths:
           content:
             application/json:
               schema: {$ref: "#/components/schemas/PlanStatus"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/Error"}
         "409": {$ref: "#/components/responses/Error"}
   /v1/plans/{id}/trajectory:
@@ -86,6 +108,7 @@ paths:
       - {$ref: "#/components/parameters/PlanId"}
       - {$ref: "#/components/parameters/Format"}
     get:
+      operationId: getTrajectory
       summary: The sampled trajectory (trajectory.csv, or its JSON form)
       responses:
         "200":
@@ -96,6 +119,7 @@ paths:
             text/csv:
               schema: {type: string}
         "400": {$ref: "#/components/responses/Error"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/Error"}
         "409": {$ref: "#/components/responses/Error"}
   /v1/plans/{id}/clearance:
@@ -103,6 +127,7 @@ paths:
       - {$ref: "#/components/parameters/PlanId"}
       - {$ref: "#/components/parameters/Format"}
     get:
+      operationId: getClearance
       summary: Collision-clearance report (clearance.json or clearance.csv)
       responses:
         "200":
@@ -113,12 +138,14 @@ paths:
             text/csv:
               schema: {type: string}
         "400": {$ref: "#/components/responses/Error"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/Error"}
         "409": {$ref: "#/components/responses/Error"}
   /v1/plans/{id}/summary:
     parameters:
       - {$ref: "#/components/parameters/PlanId"}
     get:
+      operationId: getSummary
       summary: summary.json of the plan
       responses:
         "200":
@@ -126,12 +153,14 @@ paths:
           content:
             application/json:
               schema: {type: object}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/Error"}
         "409": {$ref: "#/components/responses/Error"}
   /v1/plans/{id}/report:
     parameters:
       - {$ref: "#/components/parameters/PlanId"}
     get:
+      operationId: getReport
       summary: HTML report of a finished plan (the page `tandem report` writes)
       responses:
         "200":
@@ -139,6 +168,7 @@ paths:
           content:
             text/html:
               schema: {type: string}
+        "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/Error"}
         "409": {$ref: "#/components/responses/Error"}
 components:
@@ -154,9 +184,21 @@ components:
       required: false
       description: "json (default) or csv; without it, `Accept: text/csv` selects csv"
       schema: {type: string, enum: [json, csv]}
+  securitySchemes:
+    bearerAuth:
+      type: http
+      scheme: bearer
+      description: The token of the file given to `tandem serve --auth-token-file` (compared in constant time).
   responses:
     Error:
       description: The request was refused; the message names the problem
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+    Unauthorized:
+      description: No valid bearer token (the service runs with --auth-token-file)
+      headers:
+        WWW-Authenticate: {schema: {type: string, example: 'Bearer realm="tandem"'}, description: The scheme to use}
       content:
         application/json:
           schema: {$ref: "#/components/schemas/Error"}
@@ -171,10 +213,10 @@ components:
           properties:
             code:
               type: string
-              enum: [invalid_json, invalid_request, invalid_scene_name, invalid_scene, invalid_override,
-                     invalid_format, path_outside_scene_root, scene_not_found, plan_not_found, no_clearance,
-                     not_found, plan_not_done, plan_finished, payload_too_large, unsupported_media_type,
-                     queue_full, shutting_down, internal_error]
+              enum: [bad_request, invalid_json, invalid_request, invalid_scene_name, invalid_scene, invalid_override,
+                     invalid_format, unauthorized, path_outside_scene_root, scene_not_found, plan_not_found, no_clearance,
+                     not_found, method_not_allowed, request_timeout, plan_not_done, plan_finished, payload_too_large,
+                     unsupported_media_type, queue_full, shutting_down, too_many_connections, internal_error]
             message:
               type: string
               example: "scene_yaml: generator.gains.lambda_L: expected a positive number, got -1.0"
@@ -232,10 +274,17 @@ components:
             min_clearance_m: {type: number, nullable: true}
             clearance_violations: {type: integer}
         error:
-          description: Present when state is failed (codes invalid_scene, plan_time_limit, internal_error)
+          description: Present when state is failed
           type: object
           properties:
-            code: {type: string}
+            code:
+              type: string
+              enum: [invalid_scene, plan_time_limit, worker_crashed, internal_error]
+              description: >
+                invalid_scene: the planner refused the scene (start in collision, singular start, a collision
+                pair naming a body without geometry); plan_time_limit: --max-plan-time passed (clearance
+                included); worker_crashed: the plan's worker process ended without a report (a crash inside a
+                geometry library); the message says how it ended
             message: {type: string}
         links:
           type: object
@@ -256,3 +305,5 @@ components:
         queued: {type: integer}
         running: {type: integer}
         finished_kept: {type: integer}
+        workers_crashed: {type: integer, description: Worker processes that ended without a report since the start}
+        worker_peak_rss_kb: {type: integer, description: Largest peak resident set of a worker process so far (kB)}

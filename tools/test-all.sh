@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it: the release build and its tests, the same tests under
-# AddressSanitizer + UndefinedBehaviorSanitizer, and a libFuzzer run of the scene parser
-# (TANDEM_FUZZ_SECONDS, default 60; 0 skips it).
+# AddressSanitizer + UndefinedBehaviorSanitizer, and libFuzzer runs of the scene parser and of
+# the service's request parsing (TANDEM_FUZZ_SECONDS in all, default 60; 0 skips them).
 # Idempotent: build folders are reused.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,22 +28,28 @@ cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
 
-# The scene-parser fuzzer, in one process. Its seeds are tools/fuzz/corpus (among them the
-# inputs of the bugs it found) and the bundled scenes; a crash, a leak or an input that takes it
-# past 4 GB fails the stage, and libFuzzer writes that input to build-fuzz/ (crash-*, leak-*,
-# oom-*). The parser's size limits (docs/scene-format.md, "Limits") keep a run near 0.5 GB. The
-# timeout ends a run wedged in libFuzzer's out-of-memory report (its heap profile of a multi-GB
-# heap took more than 10 minutes here) instead of CI's time.
+# The fuzzers, one after the other: the scene parser (seeds: tools/fuzz/corpus, among them the
+# inputs of the bugs it found, and the bundled scenes) and the service's request parsing (seeds:
+# tools/fuzz/requests). TANDEM_FUZZ_SECONDS (default 60) is split between them. A crash, a leak
+# or an input that takes one past 4 GB fails the stage, and libFuzzer writes that input to
+# build-fuzz/ (crash-*, leak-*, oom-*). The parser's size limits (docs/scene-format.md,
+# "Limits") keep a run near 0.5 GB. The timeout ends a run wedged in libFuzzer's out-of-memory
+# report (its heap profile of a multi-GB heap took more than 10 minutes here) instead of CI's time.
 fuzz_seconds=${TANDEM_FUZZ_SECONDS:-60}
 if [ "$fuzz_seconds" != "0" ]; then
-  stage "scene-parser fuzzer (${fuzz_seconds} s)"
+  stage "fuzzers: scene parser and service requests (${fuzz_seconds} s in all)"
   CXX=clang++ cmake -S tools/fuzz -B build-fuzz
   cmake --build build-fuzz -j"$jobs"
-  corpus=$(mktemp -d)
-  trap 'rm -rf "$corpus"' EXIT
-  cp tools/fuzz/corpus/* scenes/*.yaml "$corpus"/
-  timeout -k 10 $((fuzz_seconds + 300)) \
-    build-fuzz/scene_fuzzer -max_total_time="$fuzz_seconds" -rss_limit_mb=4096 -artifact_prefix=build-fuzz/ "$corpus"
+  scene_corpus=$(mktemp -d)
+  request_corpus=$(mktemp -d)
+  trap 'rm -rf "$scene_corpus" "$request_corpus"' EXIT
+  cp tools/fuzz/corpus/* scenes/*.yaml "$scene_corpus"/
+  cp tools/fuzz/requests/* "$request_corpus"/
+  half=$(( (fuzz_seconds + 1) / 2 ))
+  timeout -k 10 $((half + 300)) \
+    build-fuzz/scene_fuzzer -max_total_time="$half" -rss_limit_mb=4096 -artifact_prefix=build-fuzz/ "$scene_corpus"
+  timeout -k 10 $((half + 300)) \
+    build-fuzz/request_fuzzer -max_total_time="$half" -rss_limit_mb=4096 -artifact_prefix=build-fuzz/ "$request_corpus"
 fi
 stage ""
 echo "== all test stages passed in ${SECONDS} s"

@@ -11,7 +11,6 @@
 #include "service/scene_root.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
-#include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
 
 namespace tandem::service {
@@ -142,7 +141,6 @@ PlanRequest parse_plan_request(const std::string& body, const SceneRoot& root) {
     SceneModel scene = read_scene(request, root);
     apply_overrides(request, scene);
     consistent_start(scene);  // a start the planner would refuse is refused now
-    default_checked_pairs(scene, bodies_with_geometry(scene));  // pairs naming unknown bodies (no FCL here)
     PlanRequest out;
     out.scene = std::make_shared<const SceneModel>(std::move(scene));
     return out;

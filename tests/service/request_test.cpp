@@ -4,6 +4,7 @@
 #include "service_fixture.hpp"
 
 #include "service/plan_request.hpp"
+#include "service/outcome_spool.hpp"
 #include "service/request_error.hpp"
 #include "service/responses.hpp"
 #include "service/scene_root.hpp"
@@ -154,6 +155,50 @@ TEST(ServiceResponses, TrajectoryCsvIsTrajectoryCsvByteForByte) {
   EXPECT_EQ(j["columns"], json(trajectory_columns(scene)));
   ASSERT_EQ(j["rows"].size(), result.samples.size());
   EXPECT_EQ(j["rows"][5].get<std::vector<double>>(), trajectory_row(scene, result.samples[5]));
+}
+
+}  // namespace
+}  // namespace tandem::service_test
+
+namespace tandem::service_test {
+namespace {
+
+TEST(ServiceSpool, AWorkerReportComesBackBitForBit) {
+  // What a worker process hands back must be what an in-process plan gives: the service's
+  // trajectory, summary and clearance answers are made from it.
+  const SceneModel scene = parse_scene(with_collisions_enabled(case1_text()), "c.yaml", std::string(TANDEM_SOURCE_DIR) + "/scenes");
+  const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
+  ASSERT_NE(world, nullptr);
+  PlanOptions options;
+  options.world = world.get();
+  service::WorkerReport report;
+  report.end = service::WorkerReport::End::kDone;
+  report.result = plan(scene, options);
+  report.clearance = compute_clearance(scene, *world, report.result.samples);
+  const std::string bytes = service::encode_report(report);
+  const service::WorkerReport back = service::decode_report(bytes);
+  ASSERT_EQ(back.end, service::WorkerReport::End::kDone);
+  EXPECT_EQ(trajectory_csv(scene, back.result), trajectory_csv(scene, report.result));
+  EXPECT_EQ(summary_json(scene, back.result), summary_json(scene, report.result));
+  ASSERT_TRUE(back.clearance);
+  EXPECT_EQ(clearance_json(scene, *back.clearance), clearance_json(scene, *report.clearance));
+  EXPECT_EQ(clearance_csv(*back.clearance), clearance_csv(*report.clearance));
+  ASSERT_EQ(back.result.samples.size(), report.result.samples.size());
+  for (std::size_t k = 0; k < report.result.samples.size(); ++k) {
+    EXPECT_EQ(back.result.samples[k].qdd, report.result.samples[k].qdd);
+    EXPECT_EQ(back.result.samples[k].u, report.result.samples[k].u);
+  }
+  EXPECT_EQ(back.result.metrics.max_abs_torque, report.result.metrics.max_abs_torque);
+  EXPECT_EQ(back.result.gain_search, report.result.gain_search);
+  // Truncated or foreign bytes are refused, never read past their end.
+  for (const std::size_t keep : {std::size_t{0}, std::size_t{7}, std::size_t{100}, bytes.size() - 1})
+    EXPECT_THROW(service::decode_report(bytes.substr(0, keep)), std::runtime_error) << keep;
+  service::WorkerReport error;
+  error.error_code = "invalid_scene";
+  error.error_message = "c.yaml: start in collision";
+  const service::WorkerReport error_back = service::decode_report(service::encode_report(error));
+  EXPECT_EQ(error_back.end, service::WorkerReport::End::kError);
+  EXPECT_EQ(error_back.error_message, error.error_message);
 }
 
 }  // namespace
