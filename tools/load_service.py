@@ -10,7 +10,8 @@ its largest worker process (from /healthz). Exits non-zero on any 5xx, connectio
 malformed request answered other than with a 4xx naming the problem, or a dead service.
 Loopback only; bounded in count and time.
 
-  /usr/bin/python3 tools/load_service.py [--requests 1200] [--clients 16] [--workers 2] [--binary build/tandem]
+  /usr/bin/python3 tools/load_service.py [--requests 1200] [--clients 16] [--workers 2] [--max-plan-time 60]
+                                        [--binary build/tandem]
 """
 import argparse
 import collections
@@ -97,6 +98,7 @@ def main():
     ap.add_argument("--clients", type=int, default=16)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--binary", default=os.path.join(ROOT, "build/tandem"))
+    ap.add_argument("--max-plan-time", type=float, default=60.0, help="tandem serve --max-plan-time")
     args = ap.parse_args()
 
     scratch = tempfile.mkdtemp(prefix="tandem-load-")
@@ -107,7 +109,8 @@ def main():
     case1 = open(os.path.join(scenes, "paper-case1.yaml")).read()
     port = free_port()
     server = subprocess.Popen([args.binary, "serve", "--port", str(port), "--scene-root", scenes, "--data-root", meshes,
-                               "--workers", str(args.workers), "--max-queue", "256", "--max-results", "2048"],
+                               "--workers", str(args.workers), "--max-queue", "256", "--max-results", "2048",
+                               "--max-plan-time", str(args.max_plan_time)],
                               stderr=subprocess.DEVNULL)
     client = Client(port)
     try:
@@ -194,9 +197,12 @@ def main():
                 got, answer = client.send("GET", "/v1/plans/" + pid)
                 polls += 1
                 record("poll", got, time.time() - t)
-                state = json.loads(answer)["state"] if got == 200 else "http_%d" % got
+                status_json = json.loads(answer) if got == 200 else {}
+                state = status_json.get("state", "http_%d" % got)
                 if state not in ("queued", "running"):
                     states[state] += 1
+                    if state != "done":
+                        problems.append("plan %s ended %s: %s" % (pid, state, status_json.get("error")))
                     break
                 time.sleep(0.05)
         total_s = time.time() - started

@@ -36,7 +36,8 @@ int milliseconds_until(Clock::time_point deadline) {
 /// only, so a client trickling a header line a second held a thread for ever).
 class DeadlineStream final : public httplib::Stream {
  public:
-  DeadlineStream(int sock, const ConnectionLimits& limits) : sock_(sock), limits_(limits) {}
+  DeadlineStream(int sock, const ConnectionLimits& limits, const std::atomic<socket_t>& listener)
+      : sock_(sock), limits_(limits), listener_(listener) {}
 
   /// Waits (in slices, so that a server stop is noticed) until a request starts arriving; false
   /// when the client closed, the keep-alive time passed or the server stopped.
@@ -93,13 +94,16 @@ class DeadlineStream final : public httplib::Stream {
     return std::min(phase, Clock::now() + limits_.read_timeout);
   }
 
+  /// Waits for `events` until `deadline`, in slices, so that a server stop ends the wait.
   bool wait(short events, Clock::time_point deadline) const {
-    for (;;) {
+    while (listener_ != INVALID_SOCKET) {
       pollfd p{sock_, events, 0};
-      const int ready = ::poll(&p, 1, milliseconds_until(deadline));
+      const int ready = ::poll(&p, 1, std::min(milliseconds_until(deadline), static_cast<int>(kPollSlice.count())));
       if (ready > 0) return (p.revents & (events | POLLHUP | POLLERR)) != 0;
-      if (ready == 0 || errno != EINTR) return false;
+      if (ready < 0 && errno != EINTR) return false;
+      if (ready == 0 && Clock::now() >= deadline) return false;
     }
+    return false;
   }
 
   bool fill() {
@@ -138,6 +142,7 @@ class DeadlineStream final : public httplib::Stream {
 
   const int sock_;
   const ConnectionLimits limits_;
+  const std::atomic<socket_t>& listener_;  ///< INVALID_SOCKET once the server stops
   ConnectionState* state_ = nullptr;
   std::vector<char> buffer_ = std::vector<char>(16 * 1024);
   std::size_t begin_ = 0, end_ = 0;
@@ -256,7 +261,7 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
 }
 
 bool GuardedServer::serve_connection(socket_t sock) {
-  DeadlineStream stream(sock, limits_);
+  DeadlineStream stream(sock, limits_, svr_sock_);
   bool ok = false;
   for (std::size_t count = CPPHTTPLIB_KEEPALIVE_MAX_COUNT; count > 0 && stream.wait_for_request(svr_sock_); --count) {
     ConnectionState state;
