@@ -29,6 +29,7 @@ find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)  # coinor-libclp-dev: the LPs of timing: optimal
+find_package(OpenSSL REQUIRED)                    # the service's token comparison (CRYPTO_memcmp, SHA-256)
 # cpp-httplib (Debian's libcpp-httplib-dev) ships a compiled library and no CMake config.
 find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
 find_library(HTTPLIB_LIBRARY NAMES cpp-httplib REQUIRED)
@@ -44,7 +45,7 @@ target_include_directories(tandem
 target_link_libraries(tandem
   PUBLIC  Eigen3::Eigen
   PRIVATE Boost::boost yaml-cpp nlohmann_json::nlohmann_json fcl ${OCTOMAP_LIBRARIES} assimp::assimp
-          ${HTTPLIB_LIBRARY} Threads::Threads PkgConfig::CLP)
+          ${HTTPLIB_LIBRARY} OpenSSL::Crypto Threads::Threads PkgConfig::CLP)
 target_compile_options(tandem PRIVATE -Wall -Wextra -Wpedantic)
 
 # ---- command-line tool -----------------------------------------------------

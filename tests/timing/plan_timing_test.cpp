@@ -11,7 +11,7 @@
 #include <tandem/timing/plan_timing.hpp>
 #include <tandem/timing/topp.hpp>
 
-#include "core/fixtures.hpp"
+#include "support/paper_system.hpp"
 
 namespace tandem {
 namespace {
