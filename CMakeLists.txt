@@ -30,6 +30,15 @@ find_package(Threads REQUIRED)
 # cpp-httplib (Debian's libcpp-httplib-dev) ships a compiled library and no CMake config.
 find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
 find_library(HTTPLIB_LIBRARY NAMES cpp-httplib REQUIRED)
+find_package(ompl 1.5 REQUIRED)                   # routes: RRT-Connect in SE(2)
+# OMPL_LIBRARIES also names the development links of Boost.Serialization and ODE, which OMPL's
+# shared library already pulls in and Debian's libompl-dev does not install: link libompl alone.
+find_library(OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIRS} REQUIRED)
+# OpenCV's exact distance transform for the route footprint fields; Debian's
+# libopencv-imgproc-dev ships no CMake config (only libopencv-dev does).
+find_path(OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(OPENCV_CORE_LIBRARY NAMES opencv_core REQUIRED)
+find_library(OPENCV_IMGPROC_LIBRARY NAMES opencv_imgproc REQUIRED)
 
 # ---- library ---------------------------------------------------------------
 file(GLOB_RECURSE TANDEM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -39,10 +48,11 @@ add_library(tandem::tandem ALIAS tandem)
 target_include_directories(tandem
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OCTOMAP_INCLUDE_DIRS})
+target_include_directories(tandem SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${OPENCV_INCLUDE_DIR})  # their headers warn under C++20
 target_link_libraries(tandem
   PUBLIC  Eigen3::Eigen
   PRIVATE Boost::boost yaml-cpp nlohmann_json::nlohmann_json fcl ${OCTOMAP_LIBRARIES} assimp::assimp
-          ${HTTPLIB_LIBRARY} Threads::Threads)
+          ${HTTPLIB_LIBRARY} Threads::Threads ${OMPL_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY})
 target_compile_options(tandem PRIVATE -Wall -Wextra -Wpedantic)
 
 # ---- command-line tool -----------------------------------------------------

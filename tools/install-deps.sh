@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libboost-dev libfcl-dev libccd-dev liboctomap-dev libassimp-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libompl-dev libopencv-imgproc-dev
   python3 python3-matplotlib
   chromium clang libclang-rt-14-dev
 )

@@ -18,7 +18,7 @@
 #include <tandem/core/error.hpp>
 
 namespace tandem {
-namespace {
+namespace geometry_detail {
 
 std::shared_ptr<octomap::OcTree> read_octree(const std::string& file) {
   std::error_code ec;
@@ -41,6 +41,12 @@ std::shared_ptr<octomap::OcTree> read_octree(const std::string& file) {
   any.release();
   return std::shared_ptr<octomap::OcTree>(tree);
 }
+
+}  // namespace geometry_detail
+
+namespace {
+
+using geometry_detail::read_octree;
 
 // A copy of `tree` without the occupied leaves whose centre lies outside [min_z, max_z] (map
 // frame), so that the FCL octree and the voxel grid both see the cropped map. (OcTree::deleteNode

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <octomap/OcTree.h>
 
 #include <cstdint>
 #include <memory>
@@ -51,6 +52,10 @@ class VoxelMap {
   double cell_size_m_ = 0.25;
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;
 };
+
+/// Reads an OctoMap file (.bt binary or .ot full) as it is: no threshold, no height band.
+/// @throws Error naming the file when it is missing, empty, unreadable or not an occupancy OcTree.
+std::shared_ptr<octomap::OcTree> read_octree(const std::string& file);
 
 /// Shared, loaded once per (file, threshold) and process; voxels() holds X_WM = identity (the
 /// pose is the world's business).

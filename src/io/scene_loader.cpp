@@ -163,7 +163,7 @@ ObjectModel read_object(YamlReader& root, const fs::path& base_dir) {
   return o;
 }
 
-TaskModel read_task(YamlReader& root) {
+TaskModel read_task(YamlReader& root, const SceneModel& scene) {
   TaskModel t;
   YamlReader task = root.map("task");
   const auto pose = [](const YamlReader& list) {
@@ -173,6 +173,7 @@ TaskModel read_task(YamlReader& root) {
   if (std::optional<YamlReader> start = task.optional("start")) t.expected_start = pose(*start);
   t.expected_start_tolerance_m = task.number_or("start_tolerance_m", t.expected_start_tolerance_m, kPositive);
   t.goal = pose(task.required("goal", "a list [x, y, phi]"));
+  t.route = read_route(task, scene);
   task.finish();
   return t;
 }
@@ -186,7 +187,7 @@ SceneModel read_scene(YamlReader& root, const fs::path& base_dir) {
   scene.object = read_object(root, base_dir);
   scene.obstacles = read_obstacles(root, base_dir);
   scene.collision = read_collision(root, scene);
-  scene.task = read_task(root);
+  scene.task = read_task(root, scene);
   scene.generator = read_generator(root, scene);
   scene.output = read_output(root, scene.generator);
   root.finish();

@@ -39,6 +39,10 @@ std::vector<ObstacleSpec> read_obstacles(YamlReader& root, const std::filesystem
 /// robots and obstacles must already be read.
 CollisionSettings read_collision(YamlReader& root, const SceneModel& scene);
 
+/// The optional `task.route` mapping (scene_route.cpp); min_clearance_m defaults to the
+/// collision margin of `scene`, whose collision settings must already be read.
+RouteSettings read_route(YamlReader& task, const SceneModel& scene);
+
 /// The optional `generator` section; free_joints are checked against the robots of `scene`.
 GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene);
 

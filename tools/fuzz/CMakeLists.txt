@@ -11,7 +11,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 add_executable(scene_fuzzer scene_fuzzer.cpp
-  ${root}/src/io/scene_loader.cpp ${root}/src/io/scene_geometry.cpp ${root}/src/io/scene_settings.cpp
+  ${root}/src/io/scene_loader.cpp ${root}/src/io/scene_geometry.cpp ${root}/src/io/scene_settings.cpp ${root}/src/io/scene_route.cpp
   ${root}/src/io/yaml_reader.cpp ${root}/src/io/yaml_document.cpp ${root}/src/io/number_expression.cpp)
 target_include_directories(scene_fuzzer PRIVATE ${root}/include ${root}/src)
 target_compile_options(scene_fuzzer PRIVATE -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)

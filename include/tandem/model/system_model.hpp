@@ -105,10 +105,49 @@ struct CollisionSettings {
   std::vector<BodyPairSpec> skip_pairs;  ///< removed from the checked set
 };
 
+/// `task.route` (docs/scene-format.md): how the object travels from its start pose to the goal.
+/// The route module (tandem/route) plans it in SE(2) against a conservative footprint of the
+/// formation and turns it into a smooth timed reference p_d(t) of the object pose.
+struct RouteSettings {
+  enum class Mode {
+    kStraight,   ///< the paper: the task rows drive the object straight to the goal (no route)
+    kAuto,       ///< a route planned around the obstacles (OMPL RRT-Connect), smoothed and timed
+    kWaypoints,  ///< through the given object waypoints, smoothed and timed
+  };
+  Mode mode = Mode::kStraight;
+  /// kWaypoints: object poses (x, y, phi) in W between the start and the goal; phi as written
+  /// (not wrapped: the user chooses the turning direction).
+  std::vector<Eigen::Vector3d> waypoints;
+
+  // ---- planner (kAuto) ----
+  unsigned seed = 1;                     ///< seed of the route's random numbers (OMPL local seeds)
+  long max_iterations = 20000;           ///< RRT-Connect samples: the deterministic budget
+  double time_budget_s = 10.0;           ///< wall-clock safety net over the search, s
+
+  // ---- footprint ----
+  double platform_slack_m = 0.15;        ///< platform disc radius beyond its geometry: the arm's give
+  double arm_slack_m = 0.05;             ///< added to every arm link's footprint radius
+  double min_clearance_m = 0.05;         ///< footprint clearance every route state keeps (default: collision.delta_m)
+  double preferred_clearance_m = 0.3;    ///< clearance term: route cost grows below this clearance
+  bool unknown_is_free = false;          ///< unknown map space is free (default: occupied)
+  double cell_m = 0.04;                  ///< cell of the 2D distance fields
+  std::optional<Eigen::Vector4d> bounds_m;  ///< (x0, x1, y0, y1) of the object's position; default: the map
+
+  // ---- smoothing and timing of the reference ----
+  double corner_m = 0.4;                 ///< length along each edge over which a corner is rounded
+  double max_speed_mps = 0.3;            ///< |d(x, y)/dt| of the object
+  double max_acceleration_mps2 = 0.3;
+  double max_jerk_mps3 = 1.0;
+  double max_angular_speed_radps = 0.4;  ///< |dphi/dt|
+  double max_angular_acceleration_radps2 = 0.4;
+  double max_angular_jerk_radps3 = 1.5;
+};
+
 struct TaskModel {
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();   ///< p_f = (x, y, phi)
   std::optional<Eigen::Vector3d> expected_start;    ///< p_0 as stated by the user, checked
   double expected_start_tolerance_m = 0.01;
+  RouteSettings route;                              ///< task.route
 };
 
 enum class Method { kLeaderFollower, kCentralized };

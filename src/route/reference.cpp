@@ -1,0 +1,137 @@
+// The route curve (Eigen's B-splines) and its time law (reference.hpp).
+
+#include <tandem/route/reference.hpp>
+
+#include <unsupported/Eigen/Splines>
+
+#include <algorithm>
+#include <cmath>
+
+#include <tandem/core/error.hpp>
+
+namespace tandem {
+
+struct RouteCurve::Spline {
+  Eigen::Spline<double, 3, RouteCurve::kDegree> spline;
+};
+
+namespace {
+
+/// The normalised time law u(tau), tau = t / T in [0, 1], with the ramp share rho: u and its
+/// first three derivatives in tau.
+struct TimeLaw {
+  double rho = 0.25;
+
+  std::array<double, 4> ramp(double x) const {  // speeding up, x = tau / rho in [0, 1]
+    const double U = 1.0 / (1.0 - rho);
+    const double x2 = x * x, x3 = x2 * x;
+    const double H = x3 * x * (2.5 - 3.0 * x + x2);          // integral of h, H(1) = 1/2
+    const double h = x3 * (10.0 - 15.0 * x + 6.0 * x2);      // quintic smoothstep
+    const double dh = 30.0 * x2 * (1.0 - x) * (1.0 - x);
+    const double ddh = 60.0 * x * (1.0 - 3.0 * x + 2.0 * x2);
+    return {U * rho * H, U * h, U / rho * dh, U / (rho * rho) * ddh};
+  }
+  std::array<double, 4> at(double tau) const {
+    if (tau <= 0.0) return {0.0, 0.0, 0.0, 0.0};
+    if (tau >= 1.0) return {1.0, 0.0, 0.0, 0.0};
+    const double U = 1.0 / (1.0 - rho);
+    if (tau < rho) return ramp(tau / rho);
+    if (tau <= 1.0 - rho) return {U * (tau - 0.5 * rho), U, 0.0, 0.0};
+    const std::array<double, 4> r = ramp((1.0 - tau) / rho);  // the mirror image
+    return {1.0 - r[0], r[1], -r[2], r[3]};
+  }
+};
+
+/// d^k p / dtau^k, k = 1..3, of p = c(u(tau)).
+std::array<Eigen::Vector3d, 3> chain_rule(const std::array<Eigen::Vector3d, 4>& c, const std::array<double, 4>& u) {
+  return {c[1] * u[1], c[2] * u[1] * u[1] + c[1] * u[2],
+          c[3] * u[1] * u[1] * u[1] + 3.0 * c[2] * u[1] * u[2] + c[1] * u[3]};
+}
+
+/// The six rates at one sample with T = 1: |.| of the planar part and of phi.
+std::array<double, 6> rates(const std::array<Eigen::Vector3d, 3>& d) {
+  return {d[0].head<2>().norm(), d[1].head<2>().norm(), d[2].head<2>().norm(),
+          std::fabs(d[0].z()), std::fabs(d[1].z()), std::fabs(d[2].z())};
+}
+
+/// The shortest T for which `law` keeps the limits at `samples` samples, and the peaks with it.
+double duration_for(const RouteCurve& curve, const TimeLaw& law, const ReferenceLimits& lim, int samples,
+                    std::array<double, 6>& peaks_at_1) {
+  peaks_at_1.fill(0.0);
+  for (int k = 0; k <= samples; ++k) {
+    const std::array<double, 4> u = law.at(static_cast<double>(k) / samples);
+    const std::array<double, 6> r = rates(chain_rule(curve.derivatives(u[0]), u));
+    for (int i = 0; i < 6; ++i) peaks_at_1[i] = std::max(peaks_at_1[i], r[i]);
+  }
+  // Rates scale with 1/T, 1/T^2, 1/T^3.
+  return std::max({peaks_at_1[0] / lim.speed_mps, std::sqrt(peaks_at_1[1] / lim.acceleration_mps2),
+                   std::cbrt(peaks_at_1[2] / lim.jerk_mps3), peaks_at_1[3] / lim.angular_speed_radps,
+                   std::sqrt(peaks_at_1[4] / lim.angular_acceleration_radps2),
+                   std::cbrt(peaks_at_1[5] / lim.angular_jerk_radps3)});
+}
+
+}  // namespace
+
+RouteCurve::RouteCurve(std::vector<Eigen::Vector3d> control_points) : control_points_(std::move(control_points)) {
+  const int n = static_cast<int>(control_points_.size());
+  throw_unless(n >= kDegree + 1, "route curve: expected at least 6 control points, got " + std::to_string(n));
+  Eigen::Array<double, 1, Eigen::Dynamic> knots(n + kDegree + 1);
+  const int interior = n - kDegree - 1;
+  for (int i = 0; i <= kDegree; ++i) {
+    knots[i] = 0.0;
+    knots[n + i] = 1.0;
+  }
+  for (int i = 1; i <= interior; ++i) knots[kDegree + i] = static_cast<double>(i) / (interior + 1);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> points(3, n);
+  for (int i = 0; i < n; ++i) points.col(i) = control_points_[i];
+  auto spline = std::make_shared<Spline>();
+  spline->spline = Eigen::Spline<double, 3, kDegree>(knots, points);
+  spline_ = spline;
+}
+
+std::array<Eigen::Vector3d, 4> RouteCurve::derivatives(double u) const {
+  const auto d = spline_->spline.derivatives<3>(std::clamp(u, 0.0, 1.0));
+  return {d.col(0).matrix(), d.col(1).matrix(), d.col(2).matrix(), d.col(3).matrix()};
+}
+
+RouteReference::RouteReference(RouteCurve curve, const ReferenceLimits& limits) : curve_(std::move(curve)) {
+  for (double l : {limits.speed_mps, limits.acceleration_mps2, limits.jerk_mps3, limits.angular_speed_radps,
+                   limits.angular_acceleration_radps2, limits.angular_jerk_radps3})
+    throw_unless(l > 0.0 && std::isfinite(l), "route reference: expected positive limits, got " + std::to_string(l));
+  const int n = static_cast<int>(curve_.control_points().size());
+  // The share is chosen on a coarse sampling, the duration set on a fine one.
+  std::array<double, 6> peaks{};
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= 10; ++k) {
+    const TimeLaw law{0.05 * k};
+    const double T = duration_for(curve_, law, limits, 1000 + 20 * n, peaks);
+    if (T < best) {
+      best = T;
+      ramp_share_ = law.rho;
+    }
+  }
+  duration_s_ = duration_for(curve_, TimeLaw{ramp_share_}, limits, 4000 + 60 * n, peaks);
+  const double T = duration_s_;
+  if (T > 0.0) peaks_ = {peaks[0] / T, peaks[1] / (T * T), peaks[2] / (T * T * T),
+                         peaks[3] / T, peaks[4] / (T * T), peaks[5] / (T * T * T)};
+}
+
+ReferenceState RouteReference::at(double t_s) const {
+  ReferenceState s;
+  if (curve_.control_points().empty()) return s;
+  if (duration_s_ <= 0.0 || t_s >= duration_s_) {
+    s.p = curve_.control_points().back();
+    return s;
+  }
+  const double T = duration_s_;
+  const std::array<double, 4> u = TimeLaw{ramp_share_}.at(t_s / T);
+  const std::array<Eigen::Vector3d, 4> c = curve_.derivatives(u[0]);
+  const std::array<Eigen::Vector3d, 3> d = chain_rule(c, u);
+  s.p = c[0];
+  s.v = d[0] / T;
+  s.a = d[1] / (T * T);
+  s.jerk = d[2] / (T * T * T);
+  return s;
+}
+
+}  // namespace tandem

@@ -1,0 +1,83 @@
+#pragma once
+// The steps of plan_route (route.cpp): the motion check, the OMPL search (search.cpp) and the
+// smoothing of the polyline into a curve (smoothing.cpp).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include <tandem/route/footprint_field.hpp>
+#include <tandem/route/reference.hpp>
+
+namespace tandem::route_detail {
+
+/// The footprint field with the clearance a state must keep, counting the states it checks.
+struct StateChecker {
+  const FootprintField& field;
+  double min_clearance_m = 0.0;
+  mutable long states_checked = 0;
+
+  bool valid(const Eigen::Vector3d& pose) const {
+    ++states_checked;
+    return field.clear(pose, min_clearance_m);
+  }
+  /// clearance(pose), exact below cap_m.
+  double clearance(const Eigen::Vector3d& pose, double cap_m) const {
+    ++states_checked;
+    return field.clearance(pose, cap_m);
+  }
+};
+
+/// Whether every pose on the straight segment a -> b (x, y, phi as given: phi not wrapped) keeps
+/// the checker's clearance. Steps by the clearance the last pose has to spare (no footprint point
+/// moves farther than footprint_displacement), and by at least the footprint's smallest feature
+/// where none is to spare: no obstacle thicker than zero fits between two checked poses.
+/// `last_valid` (optional) gets the fraction of the segment known clear before the first failure,
+/// `blocked_at` the fraction of the first pose found below the clearance.
+bool motion_clear(const StateChecker& checker, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                  double* last_valid = nullptr, double* blocked_at = nullptr);
+
+/// b with its phi moved by a multiple of 2 pi to within pi of a.z() (the shorter turn).
+Eigen::Vector3d nearest_turn(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+struct SearchRequest {
+  Eigen::Vector3d start, goal;          ///< phi of the goal in any turn: the search wraps it
+  Eigen::Vector4d bounds_m;             ///< (x0, x1, y0, y1) of the object's position
+  double preferred_clearance_m = 0.3;
+  unsigned seed = 1;
+  long max_iterations = 20000;
+  double time_budget_s = 10.0;
+};
+
+struct SearchResult {
+  bool found = false;
+  bool time_budget_hit = false;
+  std::vector<Eigen::Vector3d> path;    ///< start .. goal, phi unwrapped along it
+  long iterations = 0;
+  long tree_states = 0;
+  double search_time_s = 0.0;
+  double simplify_time_s = 0.0;
+};
+
+/// RRT-Connect (OMPL) in SE(2) from start to goal, then OMPL's path simplifier with a clearance
+/// term; seeded, with an iteration budget (search.cpp).
+SearchResult search_route(const StateChecker& checker, const SearchRequest& request);
+
+struct SmoothingResult {
+  bool ok = false;
+  RouteCurve curve;
+  double min_clearance_m = 0.0;         ///< lower bound along the curve
+  Eigen::Vector3d worst_pose = Eigen::Vector3d::Zero();
+  int rounds = 0;
+};
+
+/// The quintic B-spline through the polyline's corners, rounded over corner_m along each edge and
+/// less where the curve would come closer than the checker's clearance (smoothing.cpp).
+SmoothingResult smooth_polyline(const StateChecker& checker, const std::vector<Eigen::Vector3d>& polyline,
+                                double corner_m);
+
+/// Lower bound of the clearance along `curve`, and the pose where it is least.
+double curve_clearance(const StateChecker& checker, const RouteCurve& curve, Eigen::Vector3d& worst_pose,
+                       double& worst_u);
+
+}  // namespace tandem::route_detail

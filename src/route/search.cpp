@@ -1,0 +1,283 @@
+// The route search in SE(2): OMPL's RRT-Connect, seeded, with an iteration budget, then OMPL's
+// path simplifier with a clearance term (route_parts.hpp, design.md "Routes").
+//
+// Determinism: OMPL's global seed (ompl::RNG::setSeed) only takes effect before the first RNG of
+// the process is made, so every random number here comes from RNGs seeded locally from
+// request.seed: the state sampler, the planner's own and the simplifier's. The budget is counted
+// in samples (one per RRT-Connect iteration), so the same request gives the same route on any
+// machine and under any load; the wall-clock budget is a safety net that ends the search early
+// (reported as such) and is the only thing that can make two runs differ.
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "route/route_parts.hpp"
+
+namespace tandem::route_detail {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+Eigen::Vector3d pose_of(const ob::State* s) {
+  const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+  return {se2->getX(), se2->getY(), se2->getYaw()};
+}
+
+void set_pose(ob::State* s, const Eigen::Vector3d& p) {
+  auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+  se2->setXY(p.x(), p.y());
+  double yaw = std::remainder(p.z(), 2.0 * M_PI);  // OMPL's SO(2) holds [-pi, pi)
+  if (yaw >= M_PI) yaw -= 2.0 * M_PI;
+  se2->setYaw(yaw);
+}
+
+/// Where the object's origin may lie: a necessary condition of a valid pose, so that the sampler
+/// can skip the walls and the unknown space of a map without losing a valid state. If a footprint
+/// element covers O with room r to spare (its radius minus O's distance from its segment), every
+/// valid pose has O at least r + min_clearance from that element's obstacles.
+struct OriginTest {
+  const FootprintField* field = nullptr;
+  int layer = -1;
+  double least_m = 0.0;
+  bool operator()(double x, double y) const {
+    return layer < 0 || field->point_distance(layer, Eigen::Vector2d(x, y)) >= least_m;
+  }
+};
+
+OriginTest origin_test(const StateChecker& checker) {
+  OriginTest test;
+  const FootprintField& field = checker.field;
+  if (field.layer_count() == 0) return test;
+  for (int e = 0; e < static_cast<int>(field.footprint().elements.size()); ++e) {
+    const FootprintElement& el = field.footprint().elements[e];
+    const Eigen::Vector2d ab = el.p1_O - el.p0_O;
+    const double t = ab.squaredNorm() > 0.0 ? std::clamp(-el.p0_O.dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    const double room = el.radius_m - (el.p0_O + t * ab).norm();
+    if (room > 0.0 && room + checker.min_clearance_m > test.least_m) {
+      test.field = &field;
+      test.layer = field.element_layer(e);
+      test.least_m = room + checker.min_clearance_m;
+    }
+  }
+  return test;
+}
+
+/// Uniform samples of SE(2) from a locally seeded RNG, drawn again (up to 1000 times) while the
+/// object's origin falls where no valid pose has it; counts the samples (the budget).
+class SeededSampler : public ob::StateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, const Eigen::Vector4d& bounds, unsigned seed, const OriginTest& origin,
+                long* samples)
+      : ob::StateSampler(space), bounds_(bounds), origin_(origin), samples_(samples) {
+    rng_.setLocalSeed(seed);
+  }
+  void sampleUniform(ob::State* s) override {
+    ++*samples_;
+    double x = 0.0, y = 0.0;
+    for (int draw = 0; draw < 1000; ++draw) {
+      x = rng_.uniformReal(bounds_[0], bounds_[1]);
+      y = rng_.uniformReal(bounds_[2], bounds_[3]);
+      if (origin_(x, y)) break;
+    }
+    set_pose(s, {x, y, rng_.uniformReal(-M_PI, M_PI)});
+  }
+  void sampleUniformNear(ob::State* s, const ob::State* near, double distance) override {
+    const Eigen::Vector3d c = pose_of(near);
+    set_pose(s, {std::clamp(c.x() + rng_.uniformReal(-distance, distance), bounds_[0], bounds_[1]),
+                 std::clamp(c.y() + rng_.uniformReal(-distance, distance), bounds_[2], bounds_[3]),
+                 c.z() + rng_.uniformReal(-distance, distance)});
+  }
+  void sampleGaussian(ob::State* s, const ob::State* mean, double stddev) override {
+    const Eigen::Vector3d c = pose_of(mean);
+    set_pose(s, {std::clamp(c.x() + rng_.gaussian(0.0, stddev), bounds_[0], bounds_[1]),
+                 std::clamp(c.y() + rng_.gaussian(0.0, stddev), bounds_[2], bounds_[3]), c.z() + rng_.gaussian(0.0, stddev)});
+  }
+
+ private:
+  Eigen::Vector4d bounds_;
+  OriginTest origin_;
+  long* samples_;
+};
+
+class FootprintValidity : public ob::StateValidityChecker {
+ public:
+  FootprintValidity(const ob::SpaceInformationPtr& si, const StateChecker& checker)
+      : ob::StateValidityChecker(si), checker_(checker) {}
+  bool isValid(const ob::State* s) const override { return checker_.valid(pose_of(s)); }
+  double clearance(const ob::State* s) const override { return checker_.clearance(pose_of(s), 1e300); }
+
+ private:
+  const StateChecker& checker_;
+};
+
+/// The continuous check of motion_clear along OMPL's interpolation (the shorter turn).
+class FootprintMotion : public ob::MotionValidator {
+ public:
+  FootprintMotion(const ob::SpaceInformationPtr& si, const StateChecker& checker)
+      : ob::MotionValidator(si), checker_(checker) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const Eigen::Vector3d a = pose_of(s1);
+    const bool ok = motion_clear(checker_, a, nearest_turn(a, pose_of(s2)));
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
+    const Eigen::Vector3d a = pose_of(s1), b = nearest_turn(a, pose_of(s2));
+    double fraction = 0.0;
+    const bool ok = motion_clear(checker_, a, b, &fraction);
+    if (!ok) {
+      if (last.first) set_pose(last.first, a + fraction * (b - a));
+      last.second = fraction;
+    }
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+
+ private:
+  const StateChecker& checker_;
+};
+
+/// Path cost: its length in the footprint metric, each stretch weighted by 1 + w (1 - c / c_p)^2
+/// where its clearance c is below the preferred clearance c_p (the clearance term).
+class ClearanceObjective : public ob::OptimizationObjective {
+ public:
+  static constexpr double kWeight = 4.0;  ///< a stretch touching the margin costs 1 + 4 = 5 times its length
+  ClearanceObjective(const ob::SpaceInformationPtr& si, const StateChecker& checker, double preferred_m)
+      : ob::OptimizationObjective(si), checker_(checker), preferred_m_(preferred_m) {}
+  ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
+  ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
+    const Eigen::Vector3d a = pose_of(s1), b = nearest_turn(a, pose_of(s2));
+    const double length = footprint_displacement(checker_.field.footprint(), a, b);
+    const int n = 1 + static_cast<int>(std::ceil(length / kSampleSpacing_m));
+    double weight = 0.0;
+    for (int i = 0; i < n; ++i) weight += factor(a + ((i + 0.5) / n) * (b - a));
+    return ob::Cost(length * weight / n);
+  }
+
+ private:
+  static constexpr double kSampleSpacing_m = 0.25;
+  double factor(const Eigen::Vector3d& p) const {
+    if (preferred_m_ <= checker_.min_clearance_m) return 1.0;
+    const double c = checker_.clearance(p, preferred_m_);
+    const double x = std::clamp((preferred_m_ - c) / (preferred_m_ - checker_.min_clearance_m), 0.0, 1.0);
+    return 1.0 + kWeight * x * x;
+  }
+  const StateChecker& checker_;
+  double preferred_m_;
+};
+
+/// Longest RRT-Connect extension in the footprint metric: OMPL's default (a fifth of the space's
+/// extent, 8 m on geb079) nearly always runs into a wall in a 2.4 m corridor and the trees do
+/// not grow (23 states after 13765 iterations on geb079-route-pallets); 0.75 m is a few
+/// corridor widths of travel, or a turn of 15 degrees for a 3 m footprint reach.
+constexpr double kRange_m = 0.75;
+
+class SeededRRTConnect : public og::RRTConnect {
+ public:
+  SeededRRTConnect(const ob::SpaceInformationPtr& si, unsigned seed) : og::RRTConnect(si) { rng_.setLocalSeed(seed); }
+};
+
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, const ob::GoalPtr& goal, const ob::OptimizationObjectivePtr& obj,
+                   unsigned seed)
+      : og::PathSimplifier(si, goal, obj) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+ob::SpaceInformationPtr space_information(const StateChecker& checker, const SearchRequest& q, long* samples) {
+  auto space = std::make_shared<ob::SE2StateSpace>();
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, q.bounds_m[0]);
+  bounds.setHigh(0, q.bounds_m[1]);
+  bounds.setLow(1, q.bounds_m[2]);
+  bounds.setHigh(1, q.bounds_m[3]);
+  space->setBounds(bounds);
+  // OMPL's SE(2) distance w_xy |d(x, y)| + w_phi |dphi| becomes the footprint displacement.
+  space->setSubspaceWeight(0, 1.0);
+  space->setSubspaceWeight(1, std::max(1e-3, checker.field.footprint().reach_m));
+  const Eigen::Vector4d box = q.bounds_m;
+  const unsigned seed = q.seed;
+  const OriginTest origin = origin_test(checker);
+  space->setStateSamplerAllocator([box, seed, origin, samples](const ob::StateSpace* s) {
+    return std::make_shared<SeededSampler>(s, box, seed, origin, samples);
+  });
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<FootprintValidity>(si, checker));
+  si->setMotionValidator(std::make_shared<FootprintMotion>(si, checker));
+  si->setup();
+  return si;
+}
+
+/// The OMPL path as poses from `start` on (as given, not wrapped), phi unwrapped along it (each
+/// step the shorter turn, as OMPL moves).
+std::vector<Eigen::Vector3d> unwrapped(const og::PathGeometric& path, const Eigen::Vector3d& start) {
+  std::vector<Eigen::Vector3d> poses = {start};
+  for (size_t i = 1; i < path.getStateCount(); ++i) poses.push_back(nearest_turn(poses.back(), pose_of(path.getState(i))));
+  return poses;
+}
+
+}  // namespace
+
+SearchResult search_route(const StateChecker& checker, const SearchRequest& q) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  SearchResult result;
+  const auto t0 = std::chrono::steady_clock::now();
+  long samples = 0;
+  const ob::SpaceInformationPtr si = space_information(checker, q, &samples);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<ob::SE2StateSpace> start(si), goal(si);
+  set_pose(start.get(), q.start);
+  set_pose(goal.get(), q.goal);
+  pdef->setStartAndGoalStates(start, goal, 1e-9);
+  auto objective = std::make_shared<ClearanceObjective>(si, checker, q.preferred_clearance_m);
+  pdef->setOptimizationObjective(objective);
+
+  auto planner = std::make_shared<SeededRRTConnect>(si, q.seed + 1);
+  planner->setRange(kRange_m);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const ob::PlannerTerminationCondition stop([&] {
+    if (samples >= q.max_iterations) return true;
+    const bool late = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > q.time_budget_s;
+    result.time_budget_hit = result.time_budget_hit || late;
+    return late;
+  });
+  const ob::PlannerStatus status = planner->solve(stop);
+  result.iterations = samples;
+  ob::PlannerData data(si);
+  planner->getPlannerData(data);
+  result.tree_states = data.numVertices();
+  result.search_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) return result;
+  result.time_budget_hit = false;
+
+  const auto t1 = std::chrono::steady_clock::now();
+  og::PathGeometric path = *pdef->getSolutionPath()->as<og::PathGeometric>();
+  SeededSimplifier simplifier(si, pdef->getGoal(), objective, q.seed + 2);
+  simplifier.reduceVertices(path);          // shortest first, ignoring the clearance term
+  simplifier.collapseCloseVertices(path);
+  simplifier.shortcutPath(path);            // then the clearance term decides
+  for (int round = 0; round < 3; ++round) simplifier.perturbPath(path, 0.5);
+  simplifier.shortcutPath(path);
+  result.path = unwrapped(path, q.start);
+  result.simplify_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  result.found = true;
+  return result;
+}
+
+}  // namespace tandem::route_detail

@@ -1,0 +1,110 @@
+// The timed reference: rest at both ends, C3 continuity, derivatives against finite differences,
+// and the limits.
+
+#include <gtest/gtest.h>
+
+#include <tandem/core/error.hpp>
+#include <tandem/route/reference.hpp>
+
+namespace tandem {
+namespace {
+
+RouteCurve bent_curve() {
+  // A corner with pinched control points, as the smoothing builds them, and a turn of 1 rad.
+  return RouteCurve({{0, 0, 0}, {0.5, 0, 0.1}, {1.0, 0, 0.2}, {1.8, 0, 0.3}, {2.0, 0.0, 0.35}, {2.0, 0.2, 0.45},
+                     {2.0, 0.8, 0.7}, {2.0, 1.5, 0.9}, {2.0, 2.0, 1.0}});
+}
+
+TEST(RouteReference, EndsAtRestOnTheControlPolygonsEnds) {
+  const RouteReference ref(bent_curve(), ReferenceLimits{});
+  ASSERT_GT(ref.duration_s(), 0.0);
+  for (double t : {-1.0, 0.0}) {
+    const ReferenceState s = ref.at(t);
+    EXPECT_NEAR((s.p - Eigen::Vector3d(0, 0, 0)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(s.v.norm() + s.a.norm() + s.jerk.norm(), 0.0, 1e-12);
+  }
+  for (double t : {ref.duration_s(), ref.duration_s() + 5.0}) {
+    const ReferenceState s = ref.at(t);
+    EXPECT_NEAR((s.p - Eigen::Vector3d(2, 2, 1)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(s.v.norm() + s.a.norm() + s.jerk.norm(), 0.0, 1e-12);
+  }
+  // Just inside: velocity ~ t^3, acceleration ~ t^2, jerk ~ t near the ends (the smoothstep).
+  const ReferenceState early = ref.at(1e-4 * ref.duration_s());
+  EXPECT_LT(early.v.norm(), 1e-8);
+  EXPECT_LT(early.jerk.norm(), 1e-2);
+}
+
+// Central differences of p, v, a against v, a, jerk at 400 times, step 1e-5 s: the truncation
+// error is h^2/6 times the next derivative (< 1e-8 here), rounding ~1e-16 / 1e-5; 1e-6 covers both.
+TEST(RouteReference, DerivativesMatchFiniteDifferences) {
+  const RouteReference ref(bent_curve(), ReferenceLimits{});
+  const double h = 1e-5, T = ref.duration_s();
+  for (int k = 1; k < 400; ++k) {
+    const double t = T * k / 400.0;
+    const ReferenceState s = ref.at(t), plus = ref.at(t + h), minus = ref.at(t - h);
+    EXPECT_LT((s.v - (plus.p - minus.p) / (2 * h)).norm(), 1e-6) << t;
+    EXPECT_LT((s.a - (plus.v - minus.v) / (2 * h)).norm(), 1e-6) << t;
+    EXPECT_LT((s.jerk - (plus.a - minus.a) / (2 * h)).norm(), 1e-6) << t;
+  }
+}
+
+// C3: p, v, a and jerk are continuous, also across the ends of the ramps (where the snap
+// jumps). Steps of T / 20000: each quantity changes by at most its next derivative's bound
+// times the step; 1e-3 of the limits is far above that and far below a jump.
+TEST(RouteReference, ContinuousUpToJerk) {
+  const ReferenceLimits lim;
+  const RouteReference ref(bent_curve(), lim);
+  const double T = ref.duration_s(), dt = T / 20000.0;
+  ReferenceState last = ref.at(0.0);
+  for (int k = 1; k <= 20000; ++k) {
+    const ReferenceState s = ref.at(k * dt);
+    EXPECT_LT((s.jerk - last.jerk).norm(), 1e-3 * lim.jerk_mps3 + 50 * dt) << k * dt;
+    EXPECT_LT((s.a - last.a).norm(), 2 * lim.jerk_mps3 * dt + 1e-9);
+    last = s;
+  }
+}
+
+// The six limits hold on 50000 samples (finer than the 4000 + 60 n the timing uses), to 1%: a
+// peak between the timing's samples is higher by at most (spacing)^2 times the curvature of the
+// rate, well below 1% here.
+TEST(RouteReference, LimitsHold) {
+  ReferenceLimits lim;
+  lim.speed_mps = 0.5;
+  lim.angular_speed_radps = 0.2;  // the turn binds
+  const RouteReference ref(bent_curve(), lim);
+  const double T = ref.duration_s();
+  double v = 0, a = 0, j = 0, w = 0, al = 0, jl = 0;
+  for (int k = 0; k <= 50000; ++k) {
+    const ReferenceState s = ref.at(T * k / 50000.0);
+    v = std::max(v, s.v.head<2>().norm());
+    a = std::max(a, s.a.head<2>().norm());
+    j = std::max(j, s.jerk.head<2>().norm());
+    w = std::max(w, std::fabs(s.v.z()));
+    al = std::max(al, std::fabs(s.a.z()));
+    jl = std::max(jl, std::fabs(s.jerk.z()));
+  }
+  EXPECT_LE(v, 1.01 * lim.speed_mps);
+  EXPECT_LE(a, 1.01 * lim.acceleration_mps2);
+  EXPECT_LE(j, 1.01 * lim.jerk_mps3);
+  EXPECT_LE(w, 1.01 * lim.angular_speed_radps);
+  EXPECT_LE(al, 1.01 * lim.angular_acceleration_radps2);
+  EXPECT_LE(jl, 1.01 * lim.angular_jerk_radps3);
+  // ... and one of them is reached: the duration is the shortest for the time law.
+  const double used = std::max({v / lim.speed_mps, a / lim.acceleration_mps2, j / lim.jerk_mps3,
+                                w / lim.angular_speed_radps, al / lim.angular_acceleration_radps2,
+                                jl / lim.angular_jerk_radps3});
+  EXPECT_GT(used, 0.99);
+}
+
+TEST(RouteCurve, CollinearControlPointsGiveTheLine) {
+  const RouteCurve line({{0, 0, 0}, {1, 1, 0.1}, {2, 2, 0.2}, {3, 3, 0.3}, {4, 4, 0.4}, {5, 5, 0.5}});
+  for (int k = 0; k <= 100; ++k) {
+    const Eigen::Vector3d p = line.point(k / 100.0);
+    EXPECT_NEAR(p.x() - p.y(), 0.0, 1e-12);
+    EXPECT_NEAR(p.z() - 0.1 * p.x(), 0.0, 1e-12);
+  }
+  EXPECT_THROW(RouteCurve({{0, 0, 0}, {1, 0, 0}}), Error);
+}
+
+}  // namespace
+}  // namespace tandem
