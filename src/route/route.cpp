@@ -60,7 +60,8 @@ bool inside(const Eigen::Vector4d& box, const Eigen::Vector3d& p) {
 /// The polyline of an auto route: straight if clear (the shorter turn, then the other way round),
 /// else searched. Empty when there is none (the reason in `message`).
 std::vector<Eigen::Vector3d> auto_polyline(const SceneModel& scene, const StateChecker& checker,
-                                           const Eigen::Vector4d& bounds, RouteResult& r) {
+                                           const StateChecker& tight_checker, const Eigen::Vector4d& bounds,
+                                           RouteResult& r) {
   const RouteSettings& s = scene.task.route;
   const Eigen::Vector3d shorter = route_detail::nearest_turn(r.start, scene.task.goal);
   Eigen::Vector3d longer = shorter;
@@ -78,17 +79,26 @@ std::vector<Eigen::Vector3d> auto_polyline(const SceneModel& scene, const StateC
   q.seed = s.seed;
   q.max_iterations = s.max_iterations;
   q.time_budget_s = s.time_budget_s;
-  const route_detail::SearchResult found = route_detail::search_route(checker, q);
-  r.stats.iterations = found.iterations;
-  r.stats.tree_states = found.tree_states;
+  route_detail::SearchResult found = route_detail::search_route(checker, q);
   r.stats.search_time_s = found.search_time_s;
+  r.stats.iterations = found.iterations;
+  // A passage that only the bare min_clearance_m leaves open: search once more without the
+  // smoothing allowance (the same budget again; the curve then rounds its corners tighter).
+  if (!found.found && !found.time_budget_hit && checker.min_clearance_m > tight_checker.min_clearance_m) {
+    q.seed += 7;
+    q.time_budget_s = std::max(0.0, s.time_budget_s - found.search_time_s);
+    found = route_detail::search_route(tight_checker, q);
+    r.stats.search_time_s += found.search_time_s;
+    r.stats.iterations += found.iterations;
+  }
+  r.stats.tree_states = found.tree_states;
   r.stats.simplify_time_s = found.simplify_time_s;
   r.stats.time_budget_hit = found.time_budget_hit;
   if (!found.found) {
     std::ostringstream m;
-    m << "no route within the budget: " << found.iterations << " RRT-Connect iterations in " << found.search_time_s
-      << " s (task.route.planner: max_iterations " << s.max_iterations << ", time_budget_s " << s.time_budget_s << ")"
-      << (found.time_budget_hit ? "; the time budget ended the search" : "");
+    m << "no route within the budget: " << r.stats.iterations << " RRT-Connect iterations in " << r.stats.search_time_s
+      << " s (task.route.planner: max_iterations " << s.max_iterations << " per search, time_budget_s " << s.time_budget_s
+      << ")" << (found.time_budget_hit ? "; the time budget ended the search" : "");
     r.message = m.str();
   }
   return found.path;
@@ -180,8 +190,10 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field) {
   r.mode = s.mode;
   r.start = route_start_pose(scene);
   r.goal = scene.task.goal;
-  const StateChecker search_checker{field, s.min_clearance_m + kSmoothingAllowance_m};
   const StateChecker curve_checker{field, s.min_clearance_m};
+  // The search keeps the allowance where it can: not beyond what the start and the goal have.
+  const double spare = std::min(field.clearance(r.start), field.clearance(scene.task.goal)) - s.min_clearance_m;
+  const StateChecker search_checker{field, s.min_clearance_m + std::clamp(spare, 0.0, kSmoothingAllowance_m)};
   const auto finish = [&](RouteStatus status) {
     r.status = status;
     r.stats.states_checked = search_checker.states_checked + curve_checker.states_checked;
@@ -203,7 +215,7 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field) {
   }
   const Eigen::Vector4d bounds = state_bounds(scene, field, r.start, scene.task.goal);
   if (!ends_clear(scene, curve_checker, bounds, r)) return finish(RouteStatus::kNoRoute);
-  r.waypoints = s.mode == RouteSettings::Mode::kAuto ? auto_polyline(scene, search_checker, bounds, r)
+  r.waypoints = s.mode == RouteSettings::Mode::kAuto ? auto_polyline(scene, search_checker, curve_checker, bounds, r)
                                                       : waypoint_polyline(scene, curve_checker, r);
   if (r.waypoints.empty()) return finish(RouteStatus::kNoRoute);
 

@@ -98,39 +98,60 @@ std::vector<Eigen::Vector3d> without_repeats(const std::vector<Eigen::Vector3d>&
 
 }  // namespace
 
+namespace {
+
+/// One piece of the curve between two checked poses.
+struct Piece {
+  double u0, u1;
+  Eigen::Vector3d p0, p1;
+  double c0, c1;
+};
+
+}  // namespace
+
 double curve_clearance(const StateChecker& checker, const RouteCurve& curve, Eigen::Vector3d& worst_pose,
                        double& worst_u) {
   const Footprint& fp = checker.field.footprint();
-  // Poses at most `step` apart in the footprint metric: the interval between two of them is
-  // halved until they are (the curve's parametric speed varies with its control points).
+  // Poses at most `step` apart in the footprint metric (an interval is halved until they are:
+  // the curve's parametric speed varies with its control points); a piece whose bound falls
+  // short of the checker's clearance is halved further, down to 1 mm.
   const double step = std::max(1e-3, 0.5 * std::max(fp.smallest_feature_m, 0.02));
-  constexpr int kCoarse = 256, kMaxHalvings = 24;
+  constexpr int kCoarse = 256;
+  constexpr double kFinest_m = 1e-3;
   double least = std::numeric_limits<double>::infinity();
-  double u_prev = 0.0;
-  Eigen::Vector3d previous = curve.point(0.0);
-  double previous_clearance = checker.clearance(previous, 1e300);
-  worst_pose = previous;
+  worst_pose = curve.point(0.0);
   worst_u = 0.0;
-  for (int k = 1; k <= kCoarse; ++k) {
-    const double u_end = static_cast<double>(k) / kCoarse;
-    while (u_prev < u_end) {
-      double u = u_end;
-      Eigen::Vector3d p = curve.point(u);
-      for (int h = 0; h < kMaxHalvings && footprint_displacement(fp, previous, p) > step; ++h) {
-        u = 0.5 * (u_prev + u);
-        p = curve.point(u);
-      }
-      const double c = checker.clearance(p, 1e300);
-      // Between two poses a pose is within half their arc (~ chord, +1%) of one of them.
-      const double between = std::min(c, previous_clearance) - 0.505 * footprint_displacement(fp, previous, p);
-      if (between < least) {
-        least = between;
-        worst_pose = c < previous_clearance ? p : previous;
-        worst_u = u;
-      }
-      u_prev = u;
-      previous = p;
-      previous_clearance = c;
+  std::vector<Piece> stack;
+  const auto check = [&](double u) {
+    const Eigen::Vector3d p = curve.point(u);
+    return std::pair{p, checker.clearance(p, 1e300)};
+  };
+  auto [p_prev, c_prev] = check(0.0);
+  for (int k = kCoarse; k >= 1; --k) {  // pushed in reverse: popped from u = 0 on
+    const auto [p, c] = check(static_cast<double>(kCoarse - k + 1) / kCoarse);
+    stack.push_back({static_cast<double>(kCoarse - k) / kCoarse, static_cast<double>(kCoarse - k + 1) / kCoarse, p_prev, p, c_prev, c});
+    p_prev = p;
+    c_prev = c;
+  }
+  std::reverse(stack.begin(), stack.end());
+  while (!stack.empty()) {
+    const Piece piece = stack.back();
+    stack.pop_back();
+    const double length = footprint_displacement(fp, piece.p0, piece.p1);
+    // Between two poses a pose is within half their arc (~ chord, +1%) of one of them.
+    const double bound = std::min(piece.c0, piece.c1) - 0.505 * length;
+    const bool settled = length <= step && (bound >= checker.min_clearance_m || length <= kFinest_m);
+    if (!settled) {
+      const double um = 0.5 * (piece.u0 + piece.u1);
+      const auto [pm, cm] = check(um);
+      stack.push_back({um, piece.u1, pm, piece.p1, cm, piece.c1});
+      stack.push_back({piece.u0, um, piece.p0, pm, piece.c0, cm});
+      continue;
+    }
+    if (bound < least) {
+      least = bound;
+      worst_pose = piece.c0 < piece.c1 ? piece.p0 : piece.p1;
+      worst_u = piece.c0 < piece.c1 ? piece.u0 : piece.u1;
     }
   }
   return least;
