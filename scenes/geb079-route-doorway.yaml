@@ -1,6 +1,16 @@
-# geb079-route-doorway: a compact formation turns from the corridor of the real geb079 OctoMap
-# (meshes/maps/geb079.bt, see meshes/ATTRIBUTION.md) into the doorway at x = 17 m on its north
-# side and carries its object into the room behind it (task.route.mode: auto).
+# geb079-route-doorway: a compact formation turns from the corridor of the real OctoMap geb079.bt
+# (meshes/maps/geb079.bt, see meshes/ATTRIBUTION.md) into the doorway at x = 17 m on its north side
+# and carries its object into the room behind it (task.route.mode: auto).
+#
+# The doorway leaves 0.64-0.70 m at platform height. The paper's 1.69 m train does not fit into
+# the room at all: no pose of its footprint with the object in x [16.3, 18.6], y [1.4, 4.4] is free
+# (0 of the 0.05 m x 5 degree grid states; tests/route/bundled_routes_test.cpp keeps that case
+# as a no_route test). This formation is chosen to fit: TurtleBot-sized platforms (0.24 m round
+# hull, modelled as a cylinder), arms of 0.15 + 0.15 + 0.1 m at 0.3 m, a 0.6 m bar; footprint
+# 1.9 m x 0.45 m with platform slack 0.06 m and arm slack 0.02 m (the paper formation's 0.15 and
+# 0.05 scaled with the arm length). Joints (0, -+pi/4, +-pi/4) put each platform 0.7061 m along
+# the train from the bar's centre and 0.1061 m to its south. Dynamics scaled to the size (masses
+# about a twentieth of the paper's); gains as in the paper.
 format: tandem-scene/1
 name: geb079-route-doorway
 

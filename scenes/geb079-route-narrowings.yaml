@@ -1,6 +1,14 @@
-# geb079-route-doorway: a compact formation turns from the corridor of the real geb079 OctoMap
-# (meshes/maps/geb079.bt, see meshes/ATTRIBUTION.md) into the doorway at x = 17 m on its north
-# side and carries its object into the room behind it (task.route.mode: auto).
+# geb079-route-narrowings: the compact formation of geb079-route-doorway.yaml carried 17.5 m along
+# the corridor of the real OctoMap geb079.bt (meshes/maps/geb079.bt, see meshes/ATTRIBUTION.md)
+# past its narrowings (task.route.mode: auto): clutter on the north side at x = 1.5-2.4 m and
+# 5.9-6.3 m, a cabinet on the south side at x = 3.1-3.9 m, and at x = 11.3-11.7 m a pillar that
+# leaves 0.84 m to the clutter opposite. The straight line at y = 0.75 m runs into the north
+# clutter; the route dips to y = -0.3 m and back.
+#
+# The paper's train cannot do this: its footprint (0.8 m of platform disc) does not pass the
+# pillar (tests/route/bundled_routes_test.cpp), and west of the pillar it gets stuck at the
+# cabinet with the north clutter opposite (its free region ends at x = 4.9 m: tandem's
+# FreeRegions on a 0.05 m x 5 degree grid; still at 6.0 m with platform slack 0.05 m).
 format: tandem-scene/1
 name: geb079-route-narrowings
 

@@ -1,3 +1,17 @@
+# geb079-route-pallets: the beam of geb079-corridor.yaml carried 10 m east along the corridor of the
+# real OctoMap geb079.bt (Univ. Freiburg, building 079; meshes/maps/geb079.bt, see
+# meshes/ATTRIBUTION.md) past two obstacles placed on alternate sides (task.route.mode: auto).
+#
+# Robots, bodies, gains and penalties are those of geb079-corridor.yaml: the paper's robots with
+# PAL PMB2 hulls carrying the 1.69 m 2x4 beam, leader east facing the beam (heading pi), follower
+# west; both arms at (0, -+pi/4, +-pi/4), so each platform is 2.2986 m along the train from the
+# beam's centre and 0.3536 m south of it. Its route footprint is 5.4 m from disc to disc.
+#
+# Obstacles: a stack of goods (1.0 x 0.95 x 1.2 m box) against the north wall at x = 18.5 m, and a
+# low pallet (1.0 x 0.9 x 0.15 m) against the south wall at x = 24.1 m. The straight line at
+# y = 0.72 m runs into the stack; the route (docs/scenes.md) backs off, passes south of the stack
+# and climbs north before the leader's platform reaches the pallet, over which the beam and the
+# arms pass (2.5D footprint: the pallet only blocks the platforms).
 format: tandem-scene/1
 name: geb079-route-pallets
 

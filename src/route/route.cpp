@@ -193,7 +193,8 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field) {
   const StateChecker curve_checker{field, s.min_clearance_m};
   // The search keeps the allowance where it can: not beyond what the start and the goal have.
   const double spare = std::min(field.clearance(r.start), field.clearance(scene.task.goal)) - s.min_clearance_m;
-  const StateChecker search_checker{field, s.min_clearance_m + std::clamp(spare, 0.0, kSmoothingAllowance_m)};
+  // (1 nm less: (c - m) + m can round above c.)
+  const StateChecker search_checker{field, s.min_clearance_m + std::clamp(spare - 1e-9, 0.0, kSmoothingAllowance_m)};
   const auto finish = [&](RouteStatus status) {
     r.status = status;
     r.stats.states_checked = search_checker.states_checked + curve_checker.states_checked;

@@ -236,6 +236,8 @@ std::vector<Eigen::Vector3d> unwrapped(const og::PathGeometric& path, const Eige
 SearchResult search_route(const StateChecker& checker, const SearchRequest& q) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   SearchResult result;
+  // RRT-Connect waits for a valid goal until its budget ends: check both ends first.
+  if (!checker.valid(q.start) || !checker.valid(q.goal)) return result;
   const auto t0 = std::chrono::steady_clock::now();
   long samples = 0;
   const ob::SpaceInformationPtr si = space_information(checker, q, &samples);
