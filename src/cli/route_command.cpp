@@ -27,9 +27,10 @@ void print_route(const SceneModel& scene, const RouteResult& r, const std::strin
   }
   if (r.status != RouteStatus::kNoRoute) std::fprintf(stderr, "  footprint clearance >= %.4f m\n", s.min_clearance_m);
   std::fprintf(stderr,
-               "  %.3f s (field %.3f, search %.3f, simplify %.3f, smoothing %.3f), %ld states checked, %ld iterations%s\n",
-               s.planning_time_s, s.field_time_s, s.search_time_s, s.simplify_time_s, s.smoothing_time_s, s.states_checked,
-               s.iterations, s.direct ? " (straight motion clear: no search)" : "");
+               "  planned in %.3f s (search %.3f, simplify %.3f, smoothing %.3f), %ld states checked, %ld iterations%s;"
+               " footprint field built in %.3f s\n",
+               s.planning_time_s, s.search_time_s, s.simplify_time_s, s.smoothing_time_s, s.states_checked, s.iterations,
+               s.direct ? " (straight motion clear: no search)" : "", s.field_time_s);
   std::fprintf(stderr, "  wrote %s\n", file.c_str());
 }
 

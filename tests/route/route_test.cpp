@@ -107,7 +107,8 @@ TEST(PlanRoute, StartFootprintInCollision) {
   EXPECT_NE(r.message.find("object"), std::string::npos) << r.message;  // the beam is what touches
 }
 
-// The goal in a closed pen: no route within a budget of 3000 iterations, said so.
+// The goal in a closed pen: no route within a budget of 3000 iterations, said so (two searches:
+// with the smoothing allowance, then at the bare min_clearance_m).
 TEST(PlanRoute, NoRouteWithinTheBudget) {
   SceneModel scene = test::paper_scene_at({0.0, 0.0, M_PI / 2}, {12.0, 0.0, M_PI / 2});
   for (const auto& [name, x, y, sx, sy] : {std::tuple{"w", 8.0, 0.0, 0.3, 8.0}, std::tuple{"e", 16.0, 0.0, 0.3, 8.0},
@@ -118,7 +119,7 @@ TEST(PlanRoute, NoRouteWithinTheBudget) {
   const RouteResult r = plan_route(scene);
   EXPECT_EQ(r.status, RouteStatus::kNoRoute);
   EXPECT_NE(r.message.find("no route within the budget"), std::string::npos) << r.message;
-  EXPECT_EQ(r.stats.iterations, 3000);
+  EXPECT_EQ(r.stats.iterations, 2 * 3000);
   EXPECT_FALSE(r.stats.time_budget_hit);
 }
 
