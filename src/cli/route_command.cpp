@@ -1,5 +1,6 @@
 #include "cli/route_command.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -25,7 +26,10 @@ void print_route(const SceneModel& scene, const RouteResult& r, const std::strin
     std::fprintf(stderr, "  path %.3f m, rotation %.3f rad, off the straight line by up to %.3f m, reference %.2f s\n",
                  s.path_length_m, s.rotation_rad, s.max_deviation_m, r.reference->duration_s());
   }
-  if (r.status != RouteStatus::kNoRoute) std::fprintf(stderr, "  footprint clearance >= %.4f m\n", s.min_clearance_m);
+  if (r.status != RouteStatus::kNoRoute) {
+    if (std::isfinite(s.min_clearance_m)) std::fprintf(stderr, "  footprint clearance >= %.4f m\n", s.min_clearance_m);
+    else std::fprintf(stderr, "  no obstacles: the footprint is clear everywhere\n");
+  }
   std::fprintf(stderr,
                "  planned in %.3f s (search %.3f, simplify %.3f, smoothing %.3f), %ld states checked, %ld iterations%s;"
                " footprint field built in %.3f s\n",

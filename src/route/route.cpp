@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "kinematics/planar_kinematics.hpp"
@@ -207,7 +208,8 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field) {
     for (int k = 0; k <= RouteCurve::kDegree; ++k) line.push_back(r.start + (k / 5.0) * (r.goal - r.start));
     Eigen::Vector3d worst;
     double u = 0.0;
-    r.stats.min_clearance_m = route_detail::curve_clearance(curve_checker, RouteCurve(line), worst, u);
+    r.stats.min_clearance_m = field.layer_count() > 0 ? route_detail::curve_clearance(curve_checker, RouteCurve(line), worst, u)
+                                                       : std::numeric_limits<double>::infinity();
     r.waypoints = {r.start, r.goal};
     r.turn = r.goal.z() > r.start.z() ? 1 : (r.goal.z() < r.start.z() ? -1 : 0);
     r.message = "straight: no route planned; the straight line's footprint clearance is a lower bound of " +
@@ -223,7 +225,7 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field) {
   const auto t1 = std::chrono::steady_clock::now();
   const route_detail::SmoothingResult smooth = route_detail::smooth_polyline(curve_checker, r.waypoints, s.corner_m);
   r.stats.smoothing_rounds = smooth.rounds;
-  r.stats.min_clearance_m = smooth.min_clearance_m;
+  r.stats.min_clearance_m = field.layer_count() > 0 ? smooth.min_clearance_m : std::numeric_limits<double>::infinity();
   if (!smooth.ok) {
     r.message = "the route could not be smoothed: the curve comes to " + std::to_string(smooth.min_clearance_m) +
                 " m near " + pose_text(smooth.worst_pose);
@@ -237,7 +239,9 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field) {
   std::ostringstream m;
   m.precision(4);
   m << "route found: " << r.waypoints.size() << " waypoints, " << r.stats.path_length_m << " m, "
-    << r.reference->duration_s() << " s, footprint clearance >= " << r.stats.min_clearance_m << " m";
+    << r.reference->duration_s() << " s, ";
+  if (std::isfinite(r.stats.min_clearance_m)) m << "footprint clearance >= " << r.stats.min_clearance_m << " m";
+  else m << "no obstacles";
   r.message = m.str();
   return finish(RouteStatus::kFound);
 }

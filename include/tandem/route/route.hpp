@@ -47,7 +47,7 @@ struct RouteStatistics {
   int smoothing_rounds = 0;        ///< curves built until one kept the clearance
   double path_length_m = 0.0;      ///< (x, y) length of the curve
   double rotation_rad = 0.0;       ///< total |dphi| along the curve
-  double min_clearance_m = 0.0;    ///< footprint clearance along the curve (a lower bound)
+  double min_clearance_m = 0.0;    ///< footprint clearance along the curve (a lower bound; +inf without obstacles)
   double max_deviation_m = 0.0;    ///< largest (x, y) distance of the curve from the start-goal line
 };
 
