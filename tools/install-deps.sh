@@ -8,6 +8,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcpp-httplib-dev libssl-dev
   coinor-libclp-dev pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
+  libompl-dev libopencv-imgproc-dev
   python3 python3-matplotlib
   chromium clang libclang-rt-14-dev
 )

@@ -20,7 +20,7 @@ set(flags -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recov
 
 # The scene parser and the loader's mesh and map checks, shared by both fuzzers.
 add_library(fuzz_parser STATIC
-  ${root}/src/io/scene_loader.cpp ${root}/src/io/scene_geometry.cpp ${root}/src/io/scene_settings.cpp
+  ${root}/src/io/scene_loader.cpp ${root}/src/io/scene_geometry.cpp ${root}/src/io/scene_settings.cpp ${root}/src/io/scene_route.cpp
   ${root}/src/io/yaml_reader.cpp ${root}/src/io/yaml_document.cpp ${root}/src/io/number_expression.cpp
   ${root}/src/geometry/mesh_loader.cpp ${root}/src/geometry/voxel_map.cpp ${root}/src/geometry/convex_distance.cpp
   ${root}/src/generator/limits.cpp)
