@@ -12,7 +12,35 @@
 #include "cli/commands.hpp"
 #include "cli/serve_command.hpp"
 #include "cli/report_command.hpp"
+#include "cli/route_command.hpp"
 #include <tandem/core/error.hpp>
+
+namespace {
+
+/// `text` with every byte that is not part of a valid UTF-8 character written as \xNN: a
+/// message may quote input bytes (a 0xFF in a scene), which must not reach the terminal raw.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned char c = byte(i);
+    const std::size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size() && !(c == 0xC0 || c == 0xC1 || c > 0xF4);
+    for (std::size_t k = 1; valid && k < length; ++k) valid = (byte(i + k) & 0xC0) == 0x80;
+    if (valid) {
+      out.append(text, i, length);
+      i += length;
+    } else {
+      char escaped[5];
+      std::snprintf(escaped, sizeof escaped, "\\x%02X", c);
+      out += escaped;
+      ++i;
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"tandem: trajectories for cooperating mobile manipulators carrying one object (Pajak 2018)"};
@@ -25,6 +53,8 @@ int main(int argc, char** argv) {
   tandem::cli::add_serve_command(app, serve);
   tandem::cli::ReportCommand report;
   tandem::cli::add_report_command(app, report);
+  tandem::cli::RouteCommand route;
+  tandem::cli::add_route_command(app, route);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -35,11 +65,12 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("clearance")) return tandem::cli::run_clearance(clearance);
     if (app.got_subcommand("serve")) return tandem::cli::run_serve(serve);
     if (app.got_subcommand("report")) return tandem::cli::run_report(report);
+    if (app.got_subcommand("route")) return tandem::cli::run_route(route);
   } catch (const tandem::Error& e) {
-    std::cerr << "tandem: error: " << e.what() << "\n";
+    std::cerr << "tandem: error: " << printable(e.what()) << "\n";
     return tandem::cli::kExitInvalidInput;
   } catch (const std::exception& e) {
-    std::cerr << "tandem: internal error: " << e.what() << "\n";
+    std::cerr << "tandem: internal error: " << printable(e.what()) << "\n";
     return tandem::cli::kExitInternal;
   }
   return tandem::cli::kExitInternal;

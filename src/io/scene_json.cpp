@@ -143,11 +143,46 @@ json collision(const CollisionSettings& c) {
           {"skip_pairs", pairs(c.skip_pairs)}};
 }
 
+const char* route_mode(RouteSettings::Mode mode) {
+  switch (mode) {
+    case RouteSettings::Mode::kAuto: return "auto";
+    case RouteSettings::Mode::kWaypoints: return "waypoints";
+    case RouteSettings::Mode::kStraight: break;
+  }
+  return "straight";
+}
+
+json route(const RouteSettings& r) {
+  json j = {{"mode", route_mode(r.mode)}};
+  if (r.mode == RouteSettings::Mode::kWaypoints) {  // the parser takes waypoints in this mode only
+    json waypoints = json::array();
+    for (const Eigen::Vector3d& w : r.waypoints) waypoints.push_back(numbers(w));
+    j["waypoints"] = waypoints;
+  }
+  j["planner"] = {{"seed", r.seed}, {"max_iterations", r.max_iterations}, {"time_budget_s", r.time_budget_s}};
+  j["footprint"] = {{"platform_slack_m", r.platform_slack_m},
+                    {"arm_slack_m", r.arm_slack_m},
+                    {"min_clearance_m", r.min_clearance_m},
+                    {"preferred_clearance_m", r.preferred_clearance_m},
+                    {"unknown", r.unknown_is_free ? "free" : "occupied"},
+                    {"cell_m", r.cell_m}};
+  if (r.bounds_m) j["bounds_m"] = {(*r.bounds_m)[0], (*r.bounds_m)[1], (*r.bounds_m)[2], (*r.bounds_m)[3]};
+  j["corner_m"] = r.corner_m;
+  j["reference"] = {{"max_speed_mps", r.max_speed_mps},
+                    {"max_acceleration_mps2", r.max_acceleration_mps2},
+                    {"max_jerk_mps3", r.max_jerk_mps3},
+                    {"max_angular_speed_radps", r.max_angular_speed_radps},
+                    {"max_angular_acceleration_radps2", r.max_angular_acceleration_radps2},
+                    {"max_angular_jerk_radps3", r.max_angular_jerk_radps3}};
+  return j;
+}
+
 json task(const TaskModel& t) {
   json j = json::object();
   if (t.expected_start) j["start"] = numbers(*t.expected_start);
   j["start_tolerance_m"] = t.expected_start_tolerance_m;
   j["goal"] = numbers(t.goal);
+  j["route"] = route(t.route);
   return j;
 }
 

@@ -11,8 +11,8 @@
 #include "service/scene_root.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
-#include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
+#include <tandem/model/names.hpp>
 #include <tandem/timing/plan_timing.hpp>
 
 namespace tandem::service {
@@ -35,6 +35,10 @@ json parse_body(const std::string& body) {
   try {
     request = json::parse(body, limit_depth);
   } catch (const json::parse_error& e) {
+    throw RequestError(400, "invalid_json", std::string("request body: not valid JSON: ") + e.what());
+  } catch (const json::out_of_range& e) {  // a number past the range of a double: 1e400
+    throw RequestError(400, "invalid_json", std::string("request body: a number out of the range of a double: ") + e.what());
+  } catch (const json::exception& e) {
     throw RequestError(400, "invalid_json", std::string("request body: not valid JSON: ") + e.what());
   }
   if (!request.is_object()) throw bad_request("request body: expected a JSON object, got " + std::string(request.type_name()));
@@ -63,7 +67,7 @@ const std::string& string_member(const json& request, const char* key) {
 /// Parses the YAML text after the lexical file check; files are then checked once resolved.
 SceneModel parse_checked(const std::string& text, const std::string& source, const std::string& base_dir,
                          const SceneRoot& root) {
-  root.check_file_keys(text, source);
+  root.check_file_keys(text, source, base_dir);
   SceneModel scene = parse_scene(text, source, base_dir);
   root.check_scene_files(scene);
   return scene;
@@ -86,13 +90,13 @@ SceneModel read_scene(const json& request, const SceneRoot& root) {
   return parse_checked(inline_scene.dump(), kInlineJsonName, root.path().string(), root);  // JSON is YAML
 }
 
-/// `value` must be one of `names`; returns its index.
-std::size_t choice(const json& request, const char* key, const std::array<const char*, 2>& names) {
+/// The value named by the string `request[key]` in a name table of tandem/model/names.hpp.
+template <class Enum, std::size_t N>
+Enum choice(const json& request, const char* key, const std::array<EnumName<Enum>, N>& table) {
   const std::string& value = string_member(request, key);
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (value == names[i]) return i;
+  if (const std::optional<Enum> v = value_named(table, value)) return *v;
   throw RequestError(400, "invalid_override",
-                     std::string(key) + ": expected " + names[0] + " or " + names[1] + ", got '" + value + "'");
+                     std::string(key) + ": expected one of " + joined_names(table) + ", got '" + value + "'");
 }
 
 Eigen::Vector3d pose(const json& task, const char* key) {
@@ -120,16 +124,10 @@ void apply_task_override(const json& task, SceneModel& scene) {
 
 /// The same overrides as `tandem plan --method --reading --gains --timing`.
 void apply_overrides(const json& request, SceneModel& scene) {
-  if (request.contains("method"))
-    scene.generator.method = choice(request, "method", {"leader-follower", "centralized"}) == 0 ? Method::kLeaderFollower
-                                                                                              : Method::kCentralized;
-  if (request.contains("reading"))
-    scene.generator.reading = choice(request, "reading", {"literal", "time-scaling"}) == 0 ? GainReading::kLiteral
-                                                                                          : GainReading::kTimeScaling;
-  if (request.contains("gains"))
-    scene.generator.gain_mode = choice(request, "gains", {"constant", "auto"}) == 0 ? GainMode::kConstant : GainMode::kAutoScale;
-  if (request.contains("timing"))
-    scene.timing.mode = choice(request, "timing", {"paper", "optimal"}) == 0 ? TimingMode::kPaper : TimingMode::kOptimal;
+  if (request.contains("method")) scene.generator.method = choice(request, "method", kMethodNames);
+  if (request.contains("reading")) scene.generator.reading = choice(request, "reading", kGainReadingNames);
+  if (request.contains("gains")) scene.generator.gain_mode = choice(request, "gains", kGainModeNames);
+  if (request.contains("timing")) scene.timing.mode = choice(request, "timing", kTimingModeNames);
   if (request.contains("task")) apply_task_override(request["task"], scene);
 }
 
@@ -143,7 +141,6 @@ PlanRequest parse_plan_request(const std::string& body, const SceneRoot& root) {
     consistent_start(scene);  // a start the planner would refuse is refused now
     timing::check_timing_input(scene);
     PlanRequest out;
-    out.world = make_scene_world(scene);
     out.scene = std::make_shared<const SceneModel>(std::move(scene));
     return out;
   } catch (const Error& e) {

@@ -145,6 +145,14 @@ TEST(SceneEcho, EveryKindOfGeometryMapAndSettingSurvivesTheRoundTrip) {
   scene.collision.skip_pairs = {{"leader", "obstacle:crate"}, {"robots", "map:lab"}};
   scene.collision.shape = CollisionSettings::Shape::kCubic;
   scene.task.expected_start.reset();
+  scene.task.route.mode = RouteSettings::Mode::kWaypoints;
+  scene.task.route.waypoints = {{2.0, 1.0, M_PI / 3}, {3.0, 1.5, -0.1}};
+  scene.task.route.seed = 4294967295u;
+  scene.task.route.max_iterations = 123456;
+  scene.task.route.unknown_is_free = true;
+  scene.task.route.bounds_m = Eigen::Vector4d(-1, 9, -2.5, 4.25);
+  scene.task.route.min_clearance_m = 0.0;
+  scene.task.route.max_angular_jerk_radps3 = 1.0 / 7;
   scene.generator.method = Method::kCentralized;
   scene.generator.reading = GainReading::kTimeScaling;
   scene.generator.gain_mode = GainMode::kAutoScale;

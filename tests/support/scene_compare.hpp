@@ -22,11 +22,12 @@ static_assert(sizeof(RobotModel) == 480, "RobotModel changed: compare the new fi
 static_assert(sizeof(ObjectModel) == 320, "ObjectModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(CollisionSettings) == 88, "CollisionSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(TaskModel) == 64, "TaskModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(RouteSettings) == 224, "RouteSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(GeneratorSettings) == 168, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(SceneModel) == 800, "SceneModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(SceneModel) == 1024, "SceneModel changed: compare the new field in scene_compare.hpp");
 
 class SceneComparison {
  public:
@@ -119,6 +120,31 @@ class SceneComparison {
     }
   }
 
+  void route(const RouteSettings& a, const RouteSettings& b) {
+    field("task.route.mode", static_cast<int>(a.mode), static_cast<int>(b.mode));
+    field("task.route.waypoints.size", a.waypoints.size(), b.waypoints.size());
+    for (size_t k = 0; k < std::min(a.waypoints.size(), b.waypoints.size()); ++k)
+      eigen("task.route.waypoints[" + std::to_string(k) + "]", a.waypoints[k], b.waypoints[k]);
+    field("task.route.seed", a.seed, b.seed);
+    field("task.route.max_iterations", a.max_iterations, b.max_iterations);
+    field("task.route.time_budget_s", a.time_budget_s, b.time_budget_s);
+    field("task.route.platform_slack_m", a.platform_slack_m, b.platform_slack_m);
+    field("task.route.arm_slack_m", a.arm_slack_m, b.arm_slack_m);
+    field("task.route.min_clearance_m", a.min_clearance_m, b.min_clearance_m);
+    field("task.route.preferred_clearance_m", a.preferred_clearance_m, b.preferred_clearance_m);
+    field("task.route.unknown_is_free", a.unknown_is_free, b.unknown_is_free);
+    field("task.route.cell_m", a.cell_m, b.cell_m);
+    field("task.route.bounds_m.has_value", a.bounds_m.has_value(), b.bounds_m.has_value());
+    if (a.bounds_m && b.bounds_m) eigen("task.route.bounds_m", *a.bounds_m, *b.bounds_m);
+    field("task.route.corner_m", a.corner_m, b.corner_m);
+    field("task.route.max_speed_mps", a.max_speed_mps, b.max_speed_mps);
+    field("task.route.max_acceleration_mps2", a.max_acceleration_mps2, b.max_acceleration_mps2);
+    field("task.route.max_jerk_mps3", a.max_jerk_mps3, b.max_jerk_mps3);
+    field("task.route.max_angular_speed_radps", a.max_angular_speed_radps, b.max_angular_speed_radps);
+    field("task.route.max_angular_acceleration_radps2", a.max_angular_acceleration_radps2, b.max_angular_acceleration_radps2);
+    field("task.route.max_angular_jerk_radps3", a.max_angular_jerk_radps3, b.max_angular_jerk_radps3);
+  }
+
   void settings(const SceneModel& a, const SceneModel& b) {
     const CollisionSettings &ca = a.collision, &cb = b.collision;
     field("collision.enabled", ca.enabled, cb.enabled);
@@ -132,6 +158,7 @@ class SceneComparison {
     field("task.expected_start.has_value", a.task.expected_start.has_value(), b.task.expected_start.has_value());
     if (a.task.expected_start && b.task.expected_start) eigen("task.expected_start", *a.task.expected_start, *b.task.expected_start);
     field("task.expected_start_tolerance_m", a.task.expected_start_tolerance_m, b.task.expected_start_tolerance_m);
+    route(a.task.route, b.task.route);
     const GeneratorSettings &ga = a.generator, &gb = b.generator;
     field("generator.method", static_cast<int>(ga.method), static_cast<int>(gb.method));
     field("generator.lambda_L", ga.lambda_L, gb.lambda_L);
