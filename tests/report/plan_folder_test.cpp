@@ -119,7 +119,7 @@ TEST(PlanFolder, MalformedSummaryNamesTheFileAndKey) {
   s = good;
   s["parameters"]["robots"][1]["arm"]["links"][2]["length_m"] = -0.5;
   write_text(file, s.dump());
-  expect_error(p.dir.str(), {file + ": parameters: robots[1].arm.links[2].length_m", "a positive number", "-0.5"});
+  expect_error(p.dir.str(), {file + ": parameters: robots[1].arm.links[2].length_m", "expected a size", "-0.5"});
   s = good;
   s["parameters"]["robots"][0]["torque_limits_Nm"] = {1.0, 2.0};
   write_text(file, s.dump());
