@@ -177,7 +177,7 @@ int run_plan(const PlanCommand& cmd) {
     }
   }
   const bool clearance_cut = report && report->status != ClearanceStatus::kComplete;
-  if (cmd.report && !clearance_cut) folder.add("report.html", report_html(folder.staging_dir()));
+  if (cmd.report && !clearance_cut) folder.add("report.html", report_html(scene, result, report ? &*report : nullptr));
   if (StopSignals::received()) return stopped_by_signal(out);
   folder.commit();
   if (!cmd.quiet) {
