@@ -12,7 +12,7 @@
 #include <tandem/io/outputs.hpp>
 #include <tandem/io/scene.hpp>
 #include <tandem/model/names.hpp>
-#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/checked_plan.hpp>
 #include <tandem/planning/plan.hpp>
 #include <tandem/report/report.hpp>
 #include <tandem/timing/plan_timing.hpp>
@@ -157,24 +157,19 @@ int run_plan(const PlanCommand& cmd) {
   const std::string out = cmd.out.empty() ? "out/" + scene.name : cmd.out;
   OutputFolder folder(out, plan_output_files());  // written as one unit at the end (commit)
   const StopSignals stop_signals;
-  const Clock::time_point deadline = deadline_of(scene, started);
-  const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
-  PlanOptions options;
+  CheckedPlanOptions options;
   options.progress = progress_printer(scene, cmd.quiet);
-  if (scene.collision.enabled) options.world = world.get();
-  const PlanResult result = plan(scene, options);
-  if (StopSignals::received()) return stopped_by_signal(out);
+  options.clearance_limits = clearance_limits(deadline_of(scene, started));
+  const CheckedPlan checked = plan_checked(scene, options);
+  const PlanResult& result = checked.result;
+  const std::optional<ClearanceReport>& report = checked.clearance;
+  if (StopSignals::received() || (report && report->status == ClearanceStatus::kCancelled)) return stopped_by_signal(out);
   folder.add("trajectory.csv", trajectory_csv(scene, result));
   folder.add("summary.json", summary_json(scene, result));
   if (result.timing) folder.add("timing.json", timing::timing_json(scene, *result.timing));
-  std::optional<ClearanceReport> report;
-  if (world) {
-    report = compute_clearance(scene, *world, result.samples, clearance_limits(deadline));
-    if (report->status == ClearanceStatus::kCancelled) return stopped_by_signal(out);
-    if (report->status == ClearanceStatus::kComplete) {
-      folder.add("clearance.json", clearance_json(scene, *report));
-      folder.add("clearance.csv", clearance_csv(*report));
-    }
+  if (report && report->status == ClearanceStatus::kComplete) {
+    folder.add("clearance.json", clearance_json(scene, *report));
+    folder.add("clearance.csv", clearance_csv(*report));
   }
   const bool clearance_cut = report && report->status != ClearanceStatus::kComplete;
   if (cmd.report && !clearance_cut) folder.add("report.html", report_html(scene, result, report ? &*report : nullptr));
@@ -187,8 +182,7 @@ int run_plan(const PlanCommand& cmd) {
     if (cmd.report && !clearance_cut) std::fprintf(stderr, "  wrote %s/report.html\n", out.c_str());
   }
   if (cmd.json) std::cout << summary_json(scene, result);
-  const bool clear = !scene.collision.enabled || !report || report->violations() == 0;
-  return result.converged && result.limits_satisfied && clear && !clearance_cut ? kExitOk : kExitPlanFailed;
+  return plan_succeeded(result) && !clearance_cut ? kExitOk : kExitPlanFailed;
 }
 
 void add_clearance_command(CLI::App& app, ClearanceCommand& cmd) {

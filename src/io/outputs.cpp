@@ -167,6 +167,7 @@ std::string summary_json(const SceneModel& scene, const PlanResult& r) {
   j["message"] = r.message;
   j["converged"] = r.converged;
   j["limits_satisfied"] = r.limits_satisfied;
+  j["clearance_ok"] = r.clearance_ok ? nlohmann::json(*r.clearance_ok) : nlohmann::json(nullptr);
   j["final_time_s"] = r.final_time_s;
   j["lambda_L"] = r.lambda_L;
   j["max_abs_torque"] = per_robot(scene, r.metrics.max_abs_torque);

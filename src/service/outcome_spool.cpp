@@ -13,7 +13,7 @@ namespace {
 
 // A field added to one of these structs must be written and read below, or the service would
 // silently drop it; the sizes (x86-64) make the compiler point here when one changes.
-static_assert(sizeof(PlanResult) == 280, "PlanResult changed: update encode/decode in outcome_spool.cpp");
+static_assert(sizeof(PlanResult) == 288, "PlanResult changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(PlanMetrics) == 120, "PlanMetrics changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(TrajectorySample) == 120, "TrajectorySample changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(ClearanceReport) == 104, "ClearanceReport changed: update encode/decode in outcome_spool.cpp");
@@ -195,6 +195,7 @@ void write_result(Writer& w, const PlanResult& p) {
     w.f64(ratio);
   }
   w.u64(p.limits_satisfied);
+  w.i64(p.clearance_ok ? (*p.clearance_ok ? 1 : 0) : -1);
   w.u64(p.timing != nullptr);
   if (p.timing) write_timing(w, *p.timing);
 }
@@ -218,6 +219,7 @@ PlanResult read_result(Reader& r) {
     ratio = r.f64();
   }
   p.limits_satisfied = r.u64() != 0;
+  if (const std::int64_t ok = r.i64(); ok >= 0) p.clearance_ok = ok == 1;
   if (r.u64() != 0) p.timing = read_timing(r);
   return p;
 }

@@ -18,6 +18,7 @@ json plan_json(const JobOutcome& outcome) {
                {"message", r.message},
                {"converged", r.converged},
                {"limits_satisfied", r.limits_satisfied},
+               {"clearance_ok", r.clearance_ok ? json(*r.clearance_ok) : json(nullptr)},
                {"final_time_s", r.final_time_s},
                {"samples", r.samples.size()},
                {"compute_time_s", r.compute_time_s}};

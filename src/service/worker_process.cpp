@@ -14,7 +14,7 @@
 #include <unistd.h>
 
 #include <tandem/core/error.hpp>
-#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/checked_plan.hpp>
 #include <tandem/planning/plan.hpp>
 
 namespace tandem::service {
@@ -33,25 +33,23 @@ WorkerReport plan_in_worker(const WorkerTask& task, WorkerPage& page) {
   try {
     if (task.abort_at_start) std::abort();  // test only: a real crash of the worker process
     const SceneModel& scene = *task.scene;
-    const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
     bool timed_out = false;
     const auto stop = [&] {
       timed_out = timed_out || Clock::now() > task.deadline;
       return timed_out || page.cancel.load();
     };
-    PlanOptions options;
-    options.world = scene.collision.enabled ? world.get() : nullptr;
+    CheckedPlanOptions options;
     options.progress = [&](double t_s, double distance_m) {
       page.progress_t_s = t_s;
       page.goal_distance_m = distance_m;
       return !stop();
     };
-    report.result = plan(scene, options);
-    if (!stop() && world) {
-      const ClearanceLimits limits{task.deadline, [&] { return page.cancel.load(); }};
-      ClearanceReport clearance = compute_clearance(scene, *world, report.result.samples, limits);
-      timed_out = timed_out || clearance.status == ClearanceStatus::kTimeLimit;
-      if (clearance.status == ClearanceStatus::kComplete) report.clearance = std::move(clearance);
+    options.clearance_limits = {task.deadline, [&] { return page.cancel.load(); }};
+    CheckedPlan checked = plan_checked(scene, options);
+    report.result = std::move(checked.result);
+    if (checked.clearance) {
+      timed_out = timed_out || checked.clearance->status == ClearanceStatus::kTimeLimit;
+      if (checked.clearance->status == ClearanceStatus::kComplete) report.clearance = std::move(checked.clearance);
     }
     report.end = page.cancel ? WorkerReport::End::kCancelled
                              : (timed_out ? WorkerReport::End::kTimeLimit : WorkerReport::End::kDone);

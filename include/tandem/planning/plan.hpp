@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,9 @@ struct PlanResult {
   double compute_time_s = 0.0;
   std::vector<std::pair<double, double>> gain_search;  ///< (lambda_L, max torque ratio) per trial run
   bool limits_satisfied = false;       ///< every torque within its limit (true when none given)
+  /// Whether the exact clearance report found every checked pair at least delta apart at every
+  /// sample (apply_clearance_verdict, tandem/planning/checked_plan.hpp); empty: not checked.
+  std::optional<bool> clearance_ok;
   /// Set by `timing: optimal` (tandem/timing/plan_timing.hpp): the re-timing's grid profile.
   std::shared_ptr<const timing::TimingReport> timing;
 };

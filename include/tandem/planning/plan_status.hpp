@@ -21,11 +21,12 @@ enum class PlanStatus {
   kNotConverged,      ///< motion time limit reached before the stop criterion
   kComputeTimeLimit,  ///< wall-clock limit reached
   kCancelled,         ///< the caller cancelled the plan (PlanOptions::progress returned false)
+  kClearanceViolated, ///< converged, but the exact clearance report found a pair below delta
   kIntegratorFailure  ///< step size collapsed or the state became non-finite (stays last: the name
                       ///< table test counts the values up to it)
 };
 
-inline constexpr std::array<EnumName<PlanStatus>, 8> kPlanStatusNames{{
+inline constexpr std::array<EnumName<PlanStatus>, 9> kPlanStatusNames{{
     {PlanStatus::kConverged, "converged"},
     {PlanStatus::kSingular, "singular"},
     {PlanStatus::kJointLimitReached, "joint_limit_reached"},
@@ -33,6 +34,7 @@ inline constexpr std::array<EnumName<PlanStatus>, 8> kPlanStatusNames{{
     {PlanStatus::kNotConverged, "not_converged"},
     {PlanStatus::kComputeTimeLimit, "compute_time_limit"},
     {PlanStatus::kCancelled, "cancelled"},
+    {PlanStatus::kClearanceViolated, "clearance_violated"},
     {PlanStatus::kIntegratorFailure, "integrator_failure"},
 }};
 
