@@ -10,7 +10,6 @@ endif()
 
 option(TANDEM_BUILD_TESTS "Build the test suite" ON)
 option(TANDEM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(TANDEM_BUILD_SERVICE "Build the HTTP planning service" ON)
 option(TANDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(TANDEM_SANITIZE)

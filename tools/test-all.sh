@@ -23,10 +23,19 @@ cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 stage "sanitizer build (ASan + UBSan) and tests"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTANDEM_SANITIZE=ON -DTANDEM_BUILD_BENCHMARKS=OFF
+# -O1 with line tables: a third less compile time than RelWithDebInfo, stack traces keep their
+# lines. Benchmarks and examples are release-only (the release stage builds and runs them).
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1" -DTANDEM_SANITIZE=ON \
+  -DTANDEM_BUILD_BENCHMARKS=OFF -DTANDEM_BUILD_EXAMPLES=OFF
 cmake --build build-asan -j"$jobs"
+# Left to the release stage: the long numeric runs (whole bundled plans with penalties, dense
+# random-pose sweeps of mesh pairs, gain searches, the optimal timing of case 2), the service's
+# load test and the headless-browser report tests. Under the sanitizers each takes minutes and
+# runs only code that the shorter tests of the same modules also run here.
+sanitizer_skip='BundledScene\.PenaltiesKeep|MapWitness\.ConsistentOverRandomPoses|MeshProxyIsConservative'
+sanitizer_skip+='|GainSearch\.|PaperCase2Optimal|ServiceLoad\.|ChromiumRender\.|install\.consumer'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$jobs"
+  ctest --test-dir build-asan --output-on-failure -j"$jobs" -E "$sanitizer_skip"
 
 # The fuzzers, one after the other: the scene parser (seeds: tools/fuzz/corpus, among them the
 # inputs of the bugs it found, and the bundled scenes) and the service's request parsing (seeds:

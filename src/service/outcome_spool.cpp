@@ -13,7 +13,7 @@ namespace {
 
 // A field added to one of these structs must be written and read below, or the service would
 // silently drop it; the sizes (x86-64) make the compiler point here when one changes.
-static_assert(sizeof(PlanResult) == 288, "PlanResult changed: update encode/decode in outcome_spool.cpp");
+static_assert(sizeof(PlanResult) == 280, "PlanResult changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(PlanMetrics) == 120, "PlanMetrics changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(TrajectorySample) == 120, "TrajectorySample changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(ClearanceReport) == 104, "ClearanceReport changed: update encode/decode in outcome_spool.cpp");

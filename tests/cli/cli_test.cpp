@@ -121,6 +121,24 @@ TEST(Cli, NoConvergenceWithinTheTimeLimitExitsWithOne) {
   EXPECT_EQ(nlohmann::json::parse(js)["status"], "not_converged");
 }
 
+TEST(Cli, APlanThroughAnObstacleExitsWithOneClearanceViolated) {
+  // Penalties off (as bundled) and a post on the beam's straight path: the generator converges
+  // through it; the exact clearance report makes the verdict (issue 10, item 1).
+  const fs::path scene = edited_scene("post", "\ncollision:",
+                                      "\nobstacles:\n  - {name: post, cylinder: {radius_m: 0.1, length_m: 1.0}, "
+                                      "origin: {xyz_m: [2.79, 1.36, 0.5]}}\n\ncollision:");
+  const fs::path out = fresh_dir("post");
+  const CliRun r = run_cli("plan " + scene.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("clearance_violated"), std::string::npos) << r.err;
+  std::ifstream js(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(js);
+  EXPECT_EQ(summary["status"], "clearance_violated");
+  EXPECT_EQ(summary["clearance_ok"], false);
+  EXPECT_TRUE(fs::exists(out / "clearance.json"));
+  fs::remove_all(out);
+}
+
 TEST(Cli, HelpAndUnknownOptions) {
   EXPECT_EQ(run_cli("plan --help").exit_code, 0);
   EXPECT_EQ(run_cli("plan " + scene_path("paper-case1.yaml") + " --method sideways").exit_code, 2);
