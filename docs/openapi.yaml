@@ -264,10 +264,11 @@ components:
           type: object
           description: Present when state is done
           properties:
-            status: {type: string, enum: [converged, singular, joint_limit_reached, contact, not_converged, compute_time_limit, integrator_failure]}
+            status: {type: string, enum: [converged, singular, joint_limit_reached, contact, not_converged, compute_time_limit, cancelled, clearance_violated, integrator_failure]}
             message: {type: string}
             converged: {type: boolean}
             limits_satisfied: {type: boolean}
+            clearance_ok: {type: boolean, nullable: true, description: "every checked pair at least delta apart at every sample (null: no collision geometry)"}
             final_time_s: {type: number}
             samples: {type: integer}
             compute_time_s: {type: number}
