@@ -264,7 +264,7 @@ components:
           type: object
           description: Present when state is done
           properties:
-            status: {type: string, enum: [converged, singular, joint_limit_reached, contact, not_converged, compute_time_limit, cancelled, clearance_violated, integrator_failure]}
+            status: {type: string, enum: [converged, singular, joint_limit_reached, contact, not_converged, compute_time_limit, cancelled, clearance_violated, diverged, integrator_failure]}
             message: {type: string}
             converged: {type: boolean}
             limits_satisfied: {type: boolean}

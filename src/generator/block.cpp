@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "generator/index_terms.hpp"
+#include "generator/singularity.hpp"
 #include "kinematics/planar_kinematics.hpp"
 
 namespace tandem::gen {
@@ -81,7 +82,11 @@ void GeneratorBlock::evaluate(const Eigen::VectorXd& q_all, const Eigen::VectorX
   evaluate_transversality(JJ_, index_, qd, split_, tr_);
   fill_task_rows(qd, target);
   assemble(qd);
-  solver_.factorize(e_, scene_.generator.singular_condition);
+  if (!solver_.factorize(e_, scene_.generator.singular_condition)) {
+    BlockLayoutRows rows{spec_.first_robot, robot_offset_, {}, static_cast<int>(task_.value.size())};
+    for (int k = 0; k < spec_.robot_count; ++k) rows.robot_size.push_back(robot_taylor_[k].A.cols());
+    throw_singular_ee(scene_, rows, q, e_, solver_.condition());
+  }
 }
 
 void GeneratorBlock::fill_constraint_matrix() {

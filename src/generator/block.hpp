@@ -68,6 +68,7 @@ class GeneratorBlock {
 
   int offset() const { return offset_; }        // first stacked coordinate of the block
   int size() const { return n_; }               // coordinates of the block
+  int task_rows() const { return kTaskDimension * static_cast<int>(spec_.groups.size()); }  // E^I's first rows
   const Gains& gains() const { return gains_; }
   const ErrorMeasure& error() const { return e_; }
   /// Taylor data of the block's k-th robot (k from 0) at the last evaluation.

@@ -1,23 +1,16 @@
 #include "generator/error_measure.hpp"
 
-#include <sstream>
-
-#include <tandem/planning/plan_status.hpp>
 
 namespace tandem::gen {
 
-void BlockSolver::factorize(const ErrorMeasure& e, double singular_condition) {
+bool BlockSolver::factorize(const ErrorMeasure& e, double singular_condition) {
   const int n1 = static_cast<int>(e.E1_q.rows()), n2 = static_cast<int>(e.A.rows());
   Eigen::MatrixXd EE(n1 + n2, e.E1_q.cols());
   EE << e.E1_q, e.A;
   lu_.compute(EE);
   const double rcond = lu_.rcond();
   condition_ = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
-  if (!(condition_ < singular_condition)) {
-    std::ostringstream s;
-    s << "singular EE (cond " << condition_ << ")";
-    throw PlanStop(PlanStatus::kSingular, s.str());
-  }
+  return condition_ < singular_condition;
 }
 
 Eigen::VectorXd BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g) const {

@@ -31,9 +31,9 @@ struct Gains {
 
 class BlockSolver {
  public:
-  /// Factorises EE = [E1_q; A].
-  /// @throws PlanStop (PlanStatus::kSingular) when cond(EE) is not below `singular_condition`.
-  void factorize(const ErrorMeasure& e, double singular_condition);
+  /// Factorises EE = [E1_q; A]; false when cond(EE) is not below `singular_condition` (the
+  /// caller names the cause: generator/singularity.hpp).
+  [[nodiscard]] bool factorize(const ErrorMeasure& e, double singular_condition);
   double condition() const { return condition_; }
   /// qdd = -EE^-1 [E1_bias + V*E1_dot + L*E1; E2_bias + II*E2].
   Eigen::VectorXd acceleration(const ErrorMeasure& e, const Gains& g) const;

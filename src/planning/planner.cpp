@@ -6,6 +6,7 @@
 #include "generator/error_measure.hpp"
 #include "generator/index_terms.hpp"
 #include "generator/limits.hpp"
+#include "planning/divergence.hpp"
 #include "planning/integrator.hpp"
 #include "planning/sampling.hpp"
 #include <tandem/core/error.hpp>
@@ -25,7 +26,7 @@ void check_start(const SceneModel& scene, gen::Generator& generator, const Eigen
     generator.acceleration(0.0, q0, zero, qdd);
   } catch (const PlanStop& stop) {
     std::ostringstream s;
-    if (stop.status() == PlanStatus::kSingular) {
+    if (stop.status() == PlanStatus::kSingular || stop.status() == PlanStatus::kJointLimitReached) {
       s << scene.source_file << ": singular start: " << stop.what() << " at q = [" << q0.transpose()
         << "] (a singular arm posture or a poor generator.free_joints split)";
       throw Error(s.str());
@@ -90,6 +91,7 @@ struct Run {
   double dt_sample;
   double arrival_s;  // the stop criterion counts from here (the reference's arrival)
   Eigen::VectorXd q, qd;
+  planning::TermHistory history;  // the generator's term sizes over the last second of samples
 
   Run(const SceneModel& s, const PlanOptions& o, gen::Generator& g)
       : scene(s), options(o), generator(g),
@@ -103,6 +105,7 @@ struct Run {
   void sample(double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds) {
     gen::GeneratorDiagnostics diag;
     TrajectorySample s = planning::make_sample(scene, generator, t, qs, qds, diag);
+    history.record(planning::term_sizes(t, generator.blocks(), diag));
     planning::accumulate_metrics(scene, s, diag, result.metrics);
     if (options.sample_output) result.samples.push_back(std::move(s));
   }
@@ -126,6 +129,29 @@ struct Run {
     return t1;
   }
 
+  /// Stops with kDiverged when a rate of the state passes kDivergedRate, naming the terms that grew.
+  void check_divergence(double t) {
+    double rate = 0.0;
+    const std::string coordinate = planning::fastest_rate(scene, qd, rate);
+    if (rate < planning::kDivergedRate) return;
+    std::ostringstream s;
+    s << coordinate << " reached " << rate << " per s (the bound of a divergence: " << planning::kDivergedRate << ")";
+    try {
+      gen::GeneratorDiagnostics diag;
+      Eigen::VectorXd qdd;
+      generator.acceleration(t, q, qd, qdd, &diag);
+      s << "; " << history.growth(planning::term_sizes(t, generator.blocks(), diag));
+    } catch (const PlanStop& stop) {
+      s << "; the generator there: " << stop.what();
+    }
+    throw PlanStop(PlanStatus::kDiverged, s.str());
+  }
+
+  std::string non_finite_message() const {
+    const planning::TermSizes* last = history.last();
+    return last ? "non-finite state; up to the last sample, " + history.growth(*last) : "non-finite state";
+  }
+
   void execute(const Eigen::VectorXd& q0) {
     const auto start = Clock::now();
     const Eigen::VectorXd qd0 = Eigen::VectorXd::Zero(q0.size());
@@ -139,7 +165,8 @@ struct Run {
         ++result.steps;
         t_last = t1;
         integrator.state_at(t1, q, qd);
-        if (!q.allFinite() || !qd.allFinite()) throw std::runtime_error("non-finite state");
+        if (!q.allFinite() || !qd.allFinite()) throw std::runtime_error(non_finite_message());
+        check_divergence(t1);
         if (t1 >= arrival_s && planning::stop_criterion_met(scene, q, qd)) {
           const double T = stop_time(std::max(t0, arrival_s), t1);
           sample_step(T - 1e-12);

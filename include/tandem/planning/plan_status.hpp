@@ -22,11 +22,12 @@ enum class PlanStatus {
   kComputeTimeLimit,  ///< wall-clock limit reached
   kCancelled,         ///< the caller cancelled the plan (PlanOptions::progress returned false)
   kClearanceViolated, ///< converged, but the exact clearance report found a pair below delta
+  kDiverged,          ///< the state ran away (a rate beyond any robot's) before it became non-finite
   kIntegratorFailure  ///< step size collapsed or the state became non-finite (stays last: the name
                       ///< table test counts the values up to it)
 };
 
-inline constexpr std::array<EnumName<PlanStatus>, 9> kPlanStatusNames{{
+inline constexpr std::array<EnumName<PlanStatus>, 10> kPlanStatusNames{{
     {PlanStatus::kConverged, "converged"},
     {PlanStatus::kSingular, "singular"},
     {PlanStatus::kJointLimitReached, "joint_limit_reached"},
@@ -35,6 +36,7 @@ inline constexpr std::array<EnumName<PlanStatus>, 9> kPlanStatusNames{{
     {PlanStatus::kComputeTimeLimit, "compute_time_limit"},
     {PlanStatus::kCancelled, "cancelled"},
     {PlanStatus::kClearanceViolated, "clearance_violated"},
+    {PlanStatus::kDiverged, "diverged"},
     {PlanStatus::kIntegratorFailure, "integrator_failure"},
 }};
 
