@@ -112,7 +112,7 @@ generator:
   sigma: 0.01                                 # our choice: I~ = 1 / (sigma + w); small against w at the start
   rho_m: 0.01                                 # our choice: joint-limit penalty rho_m / psi, weak away from the limits
   manipulability: full                        # eq. (22) with the full Jacobian, as printed
-  free_joints: [1, 2]                         # our choice: F = (q2, q3), the split that converges (design.md section 2)
+  free_joints: [1, 2]                         # our choice: F = (q2, q3), the split that converges (docs/design.md, "The Jacobian split")
   project_follower_start: true                # our choice: the printed q(0) leave a 2.9 mm closed-chain residual
   stop:
     e_p: 0.01                                 # Sec. 7.1, eq. (78)

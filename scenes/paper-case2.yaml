@@ -110,12 +110,12 @@ generator:
     lambda_L: 0.18
     lambda_V_ratio: 2.1
     lambda_II: 1.0                            # our choice: Lambda_L^II is not given for case 2; kept at I as in case 1
-    reading: literal                          # the paper as printed (underdamped; design.md section 5; try time-scaling)
+    reading: literal                          # the paper as printed (underdamped; docs/design.md, "Choices where the paper is silent or wrong"; try time-scaling)
     follower_lambda_L: 1.0                    # our choice: the follower's gains are not given for case 2; kept at I as in case 1
   sigma: 0.01                                 # our choice: I~ = 1 / (sigma + w); small against w at the start
   rho_m: 0.01                                 # our choice: joint-limit penalty rho_m / psi, weak away from the limits
   manipulability: full                        # eq. (22) with the full Jacobian, as printed
-  free_joints: [1, 2]                         # our choice: F = (q2, q3), the split that converges (design.md section 2)
+  free_joints: [1, 2]                         # our choice: F = (q2, q3), the split that converges (docs/design.md, "The Jacobian split")
   project_follower_start: true                # our choice: the printed q(0) leave a 2.9 mm closed-chain residual
   stop:
     e_p: 0.01                                 # Sec. 7.1, eq. (78)

@@ -2,7 +2,7 @@
 // Forward-mode dual numbers over any scalar type T (double, Taylor2<M>, or another Dual):
 // x = v + sum_i d[i] delta_i with delta_i delta_j = 0. Nesting Dual<Taylor2<N>, N> evaluates a
 // scalar function h(z) once and returns its gradient as Taylor2 numbers, i.e. grad h, the
-// Hessian, Hessian * zdot and D^3 h[zdot, zdot, .] (design.md section 3).
+// Hessian, Hessian * zdot and D^3 h[zdot, zdot, .] (docs/design.md, "Derivatives").
 
 #include <array>
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// Truncated Taylor numbers for the ODE right-hand side (design.md section 3).
+// Truncated Taylor numbers for the ODE right-hand side (docs/design.md, "Derivatives").
 //
 // A Taylor2<N> represents f(q + s*qdot + eps) truncated to the monomials
 //   1, s, s^2, eps_1 .. eps_N      (s^3 = s*eps_j = eps_i*eps_j = 0),

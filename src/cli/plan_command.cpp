@@ -136,7 +136,7 @@ void add_plan_command(CLI::App& app, PlanCommand& cmd) {
   sub->add_option("scene", cmd.scene, "Scene file (YAML)")->required();
   sub->add_option("--method", cmd.method, "Override the scene's generator")
       ->check(CLI::IsMember(names_of(kMethodNames)));
-  sub->add_option("--reading", cmd.reading, "Override how scaled gains are read (design.md section 5)")
+  sub->add_option("--reading", cmd.reading, "Override how scaled gains are read (literal or time-scaling: docs/design.md)")
       ->check(CLI::IsMember(names_of(kGainReadingNames)));
   sub->add_option("--gains", cmd.gains, "constant: the scene's lambda_L; auto: the largest that keeps |u| <= u_max")
       ->check(CLI::IsMember(names_of(kGainModeNames)));

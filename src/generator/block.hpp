@@ -109,7 +109,7 @@ GeneratorDiagnostics block_diagnostics(std::span<const GeneratorBlock> blocks, c
 void append_split(const RobotModel& robot, const GeneratorSettings& settings, int offset, ColumnSplit& split);
 
 /// Gains of a block with `task_and_transversality` rows in E^I and `nonholonomic` rows in E^II:
-/// Lambda_L^I, Lambda_V^I from lambda_L in `reading` (design.md, "Gains"), Lambda_L^II.
+/// Lambda_L^I, Lambda_V^I from lambda_L in `reading` (docs/design.md, "Choices where the paper is silent or wrong"), Lambda_L^II.
 Gains block_gains(const GeneratorSettings& settings, double lambda_L, GainReading reading, int task_and_transversality,
                   int nonholonomic);
 

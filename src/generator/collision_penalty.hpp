@@ -1,5 +1,5 @@
 #pragma once
-// Collision penalties (design.md section 6): for each checked pair within the activation distance,
+// Collision penalties (docs/design.md, "Collision penalties"): for each checked pair within the activation distance,
 // psi = d - delta and kappa(psi) = rho_c (psi - eps)^2 (paper) or rho_c (eps - psi)^3 / eps (C2)
 // for psi <= eps. Derivatives by the witness-point model: the witness points are fixed in their
 // bodies at the query, and d(q) ~ nhat . (p_B(q) - p_A(q)) (surface curvature neglected).

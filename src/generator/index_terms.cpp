@@ -41,7 +41,7 @@ S cooperative_w(const SceneModel& scene, const BlockLayout& layout, const S* x) 
 
 void add_single_manipulability(const RobotModel& robot, int offset, const Eigen::VectorXd& q,
                                const Eigen::VectorXd& qdot, const GeneratorSettings& settings, IndexJet& out) {
-  // w_i is invariant to the platform pose and the wheel angles (design.md section 2), so the
+  // w_i is invariant to the platform pose and the wheel angles (docs/design.md, "The Jacobian split"), so the
   // term's variables are the arm joints.
   const double sigma = settings.sigma;
   const ManipulabilityMeasure measure = settings.manipulability;

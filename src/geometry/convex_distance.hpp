@@ -1,7 +1,7 @@
 #pragma once
 // Closed-form distances between "swept" convex primitives: a core (point, segment or box)
 // inflated by a radius. Sphere = point + r, capsule = segment + r, box = box + 0. They replace
-// FCL's GJK for primitive pairs (design.md section 7: GJK is off by up to centimetres for
+// FCL's GJK for primitive pairs (docs/design.md, "FCL, OctoMap and assimp": GJK is off by up to centimetres for
 // face-parallel boxes and for capsule-box pairs) and serve the voxel-map queries.
 //
 // Exactness: every routine is exact up to floating-point rounding (about 1e-12 m for inputs of

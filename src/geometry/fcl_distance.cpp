@@ -12,7 +12,7 @@ std::optional<Witness> one_solver(const fcl::CollisionGeometryd& a, const Eigen:
   request.enable_nearest_points = true;
   request.gjk_solver_type = solver;
   fcl::DistanceResultd result;
-  // Seed (design.md section 7): traversal prunes every bounding volume farther than the seed.
+  // Seed (docs/design.md, "FCL, OctoMap and assimp"): traversal prunes every bounding volume farther than the seed.
   if (std::isfinite(seed_m)) result.min_distance = seed_m;
   fcl::distance(&a, X_WA, &b, X_WB, request, result);
   if (result.o1 == nullptr && result.o2 == nullptr) return std::nullopt;  // nothing below seed

@@ -1,4 +1,4 @@
-// Mesh files through assimp (design.md section 7: flags, COLLADA units and up axis).
+// Mesh files through assimp (docs/design.md, "FCL, OctoMap and assimp": flags, COLLADA units and up axis).
 
 #include <tandem/core/error.hpp>
 #include <tandem/geometry/mesh.hpp>

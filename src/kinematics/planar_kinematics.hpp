@@ -106,7 +106,7 @@ void end_effector_jacobian(const RobotModel& robot, const S* q,
 }
 
 /// A_i(q_i) (3 x n_i): Pfaffian matrix of the (2,0) platform, derived from the velocity map
-/// thetadot = r/(2a) (phi2dot - phi1dot) (design.md section 5: the paper's printed third row
+/// thetadot = r/(2a) (phi2dot - phi1dot) (docs/design.md, "Choices where the paper is silent or wrong": the paper's printed third row
 /// has the opposite sign). Row-major: A[row][c]; arm columns are zero.
 template <class S>
 void pfaffian(const RobotModel& robot, const S* q, std::array<std::array<S, kMaxCoordinates>, 3>& A) {

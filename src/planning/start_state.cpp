@@ -1,5 +1,5 @@
 // The start configuration: validated against the joint limits and the task, with the followers
-// projected onto the closed chain (design.md section 5: the paper's own start is 2.9 mm apart).
+// projected onto the closed chain (docs/design.md, "Choices where the paper is silent or wrong": the paper's own start is 2.9 mm apart).
 
 #include <Eigen/Dense>
 #include <cmath>

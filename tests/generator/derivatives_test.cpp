@@ -1,4 +1,4 @@
-// Finite-difference checks of every derivative the generators use (design.md section 3).
+// Finite-difference checks of every derivative the generators use (docs/design.md, "Derivatives").
 // Central differences with step h have truncation error O(h^2 f''') and round-off O(e/h) (first
 // differences) or O(e/h^2) (second differences), e the absolute round-off of the differenced
 // quantity. Kinematic quantities have e ~ 1e-15; the index gradient, computed through a 3x3

@@ -1,5 +1,5 @@
 // Reference runs: the paper's Sec. 7 example from the bundled scenes, both methods, both cases,
-// and for case 2 both readings of the gains (design.md section 5). Checks the invariants the
+// and for case 2 both readings of the gains (docs/design.md, "Choices where the paper is silent or wrong"). Checks the invariants the
 // core guarantees along every trajectory and pins the final times we measured (regression
 // tolerance 1%: the integrator's tolerance moves T by far less; docs/paper-reproduction.md sets
 // them beside the paper's 11.31 / 11.62 / 23.22 / 23.91 s and explains the gap).

@@ -1,4 +1,4 @@
-// Distance-engine throughput (design.md section 7 has the FCL reference costs).
+// Distance-engine throughput (docs/design.md, "FCL, OctoMap and assimp" has the FCL reference costs).
 // Run: build-geo/tools/bench/bench_geometry   (or --benchmark_filter=Map)
 
 #include <benchmark/benchmark.h>

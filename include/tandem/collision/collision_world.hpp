@@ -4,7 +4,7 @@
 /// world-frame poses of every moving body at one instant and receives, for each checked pair
 /// that comes within the activation distance, the distance and the witness points
 /// (hpp-fcl/coal convention: `nhat_AB_W = (p_WB - p_WA) / distance`). The generator turns them
-/// into penalties with the witness-point derivative model (design.md section 6).
+/// into penalties with the witness-point derivative model (docs/design.md, "Collision penalties").
 ///
 /// Implementations: SphereCollisionWorld (analytic, in the core, for tests and for scenes
 /// without meshes) and the FCL backend in tandem/geometry.
@@ -75,7 +75,7 @@ struct DistanceResult {
 class CollisionWorld {
  public:
   virtual ~CollisionWorld() = default;
-  /// The pairs this world checks (defaults of design.md section 6, edited by the scene).
+  /// The pairs this world checks (defaults of docs/design.md, "Collision penalties", edited by the scene).
   virtual const std::vector<std::pair<BodyId, BodyId>>& checked_pairs() const = 0;
   /// Fills `result` for the poses; may keep caches between calls (temporal coherence), hence
   /// non-const. Not thread-safe: one world per planning thread.
@@ -83,7 +83,7 @@ class CollisionWorld {
                          DistanceResult& result) = 0;
 };
 
-/// The default checked pairs of design.md section 6, then `extra_pairs` added and `skip_pairs`
+/// The default checked pairs of docs/design.md, "Collision penalties", then `extra_pairs` added and `skip_pairs`
 /// removed (CollisionSettings). `has_geometry(body)` tells which bodies have collision geometry.
 /// @throws Error when a pair names an unknown body.
 std::vector<std::pair<BodyId, BodyId>> default_checked_pairs(

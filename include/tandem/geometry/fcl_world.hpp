@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The FCL 0.7 distance engine behind tandem::CollisionWorld (design.md sections 6 and 7).
+/// The FCL 0.7 distance engine behind tandem::CollisionWorld (docs/design.md, "Collision penalties" and "FCL, OctoMap and assimp").
 ///
 /// Per checked pair (A, B), every call of distances():
 /// 1. Cull: each body's geometry is enclosed in a convex proxy (the primitive itself for
@@ -18,7 +18,7 @@
 ///      without a mesh take the smaller answer of the libccd and the independent GJK solvers.
 ///      Temporal coherence: the last witness points of the pair, kept in the geometry frames,
 ///      bound the new distance from above and tighten the seed (the answer is unchanged).
-///    Accuracy (tests/geometry/test_fcl_world.cpp): closed forms, mesh-mesh and mesh-box within
+///    Accuracy (tests/geometry/fcl_world_test.cpp): closed forms, mesh-mesh and mesh-box within
 ///    1e-9 m; GJK pairs (cylinders, sphere/capsule against meshes) within 5e-5 m.
 /// 3. Narrow phase, map pairs (MapQuery::kConvexProxy, the default): the body's proxy against
 ///    the occupied voxels (cubes) near it, in closed form, with a local voxel cache per pair
@@ -37,7 +37,7 @@
 ///    voxel lies within the largest, the pair is reported with distance = that radius (a lower
 ///    bound), p_WA = p_WB = a point of body A and nhat_AB_W = 0.
 ///
-/// Contact (distance <= 0) is reported as distance 0 with a zero normal (design.md section 6).
+/// Contact (distance <= 0) is reported as distance 0 with a zero normal (docs/design.md, "Collision penalties").
 
 #include <memory>
 #include <utility>

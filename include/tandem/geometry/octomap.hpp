@@ -25,7 +25,7 @@ struct OccupiedVoxels {
 /// (map frame).
 /// @throws Error naming the file when it is missing or unreadable, not an occupancy OcTree,
 ///         when the threshold is not in (0, 1), or when no voxel is occupied (FCL crashes on
-///         empty octrees, design.md section 7), or when the z range is inverted.
+///         empty octrees, docs/design.md, "FCL, OctoMap and assimp"), or when the z range is inverted.
 OccupiedVoxels load_occupied_voxels(const ObstacleSpec& map);
 
 }  // namespace tandem

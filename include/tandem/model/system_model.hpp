@@ -155,7 +155,7 @@ struct TaskModel {
 
 enum class Method { kLeaderFollower, kCentralized };
 
-/// How the scaled gains are read (design.md section 5).
+/// How the scaled gains are read (docs/design.md, "Choices where the paper is silent or wrong").
 enum class GainReading {
   kLiteral,      ///< Lambda_L = lambda I, Lambda_V = ratio * Lambda_L (the paper as printed)
   kTimeScaling,  ///< Lambda_L = alpha^2 I, Lambda_V = ratio * alpha I with alpha^2 = lambda

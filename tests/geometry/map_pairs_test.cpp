@@ -59,7 +59,7 @@ double brute_force(const fcl::CollisionGeometryd& shape, double bounding_radius,
   return best < limit ? best : std::numeric_limits<double>::infinity();
 }
 
-// Brute force in closed form (certified exact in test_convex_distance.cpp): the proxy's
+// Brute force in closed form (certified exact in convex_distance_test.cpp): the proxy's
 // independent reference, without the bucket grid, the cache and the culling under test.
 double brute_force_closed_form(const GeometrySpec& spec, const Eigen::Isometry3d& X_WG,
                                const OccupiedVoxels& v, double limit) {
