@@ -12,6 +12,7 @@
 #include "cli/commands.hpp"
 #include "cli/serve_command.hpp"
 #include "cli/report_command.hpp"
+#include "cli/sweep_command.hpp"
 #include <tandem/core/error.hpp>
 
 int main(int argc, char** argv) {
@@ -25,6 +26,8 @@ int main(int argc, char** argv) {
   tandem::cli::add_serve_command(app, serve);
   tandem::cli::ReportCommand report;
   tandem::cli::add_report_command(app, report);
+  tandem::cli::SweepCommand sweep;
+  tandem::cli::add_sweep_command(app, sweep);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -35,6 +38,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("clearance")) return tandem::cli::run_clearance(clearance);
     if (app.got_subcommand("serve")) return tandem::cli::run_serve(serve);
     if (app.got_subcommand("report")) return tandem::cli::run_report(report);
+    if (app.got_subcommand("sweep")) return tandem::cli::run_sweep(sweep);
   } catch (const tandem::Error& e) {
     std::cerr << "tandem: error: " << e.what() << "\n";
     return tandem::cli::kExitInvalidInput;

@@ -10,6 +10,7 @@
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
+#include <tandem/planning/scene_plan.hpp>
 #include <tandem/report/report.hpp>
 
 namespace tandem::cli {
@@ -92,28 +93,17 @@ int run_plan(const PlanCommand& cmd) {
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   throw_unless(!ec, out + ": cannot create the output folder: " + ec.message());
-  const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
-  PlanOptions options;
-  options.progress = progress_printer(scene, cmd.quiet);
-  if (scene.collision.enabled) options.world = world.get();
-  const PlanResult result = plan(scene, options);
-  write_trajectory_csv(scene, result, out + "/trajectory.csv");
-  write_summary_json(scene, result, out + "/summary.json");
-  long violations = 0;
+  const ScenePlan planned = plan_scene(scene, progress_printer(scene, cmd.quiet));
+  const PlanResult& result = planned.result;
+  write_plan_outputs(scene, planned, out);
   if (!cmd.quiet) print_summary(scene, result, out);
-  if (world) {
-    const ClearanceReport report = compute_clearance(scene, *world, result.samples);
-    write_clearance(scene, report, out);
-    violations = report.violations();
-    if (!cmd.quiet) print_clearance(scene, report, out);
-  }
+  if (planned.clearance && !cmd.quiet) print_clearance(scene, *planned.clearance, out);
   if (cmd.report) {
     write_report(out);
     if (!cmd.quiet) std::fprintf(stderr, "  wrote %s/report.html\n", out.c_str());
   }
   if (cmd.json) std::cout << summary_json(scene, result);
-  const bool clear = !scene.collision.enabled || violations == 0;
-  return result.converged && result.limits_satisfied && clear ? kExitOk : kExitPlanFailed;
+  return planned.accepted ? kExitOk : kExitPlanFailed;
 }
 
 void add_clearance_command(CLI::App& app, ClearanceCommand& cmd) {

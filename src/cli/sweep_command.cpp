@@ -1,0 +1,282 @@
+// `tandem sweep`: draws the tasks, runs the units (tandem::sweep::run_task) on --jobs threads,
+// and collects the rows. Nothing here plans: a batch engine could run the same units.
+
+#include "cli/sweep_command.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include <tandem/core/error.hpp>
+#include <tandem/io/outputs.hpp>
+#include <tandem/io/scene.hpp>
+#include <tandem/planning/clearance.hpp>
+#include <tandem/sweep/draw.hpp>
+#include <tandem/sweep/sweep.hpp>
+
+namespace tandem::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using sweep::SweepRow;
+using sweep::SweepTask;
+
+std::string clock_text(double s) {
+  char b[32];
+  const long t = static_cast<long>(s + 0.5);
+  std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
+  return b;
+}
+
+/// Progress on stderr: a bar redrawn in place on a terminal, one line per run otherwise.
+class Progress {
+ public:
+  Progress(int total, bool quiet) : total_(total), quiet_(quiet), tty_(isatty(fileno(stderr))) {}
+
+  void start(int total) {
+    total_ = total;
+    start_ = Clock::now();
+  }
+
+  void finished(const SweepRow& r) {
+    std::lock_guard lock(mutex_);
+    ++done_;
+    ok_ += r.exit_code == 0;
+    if (quiet_) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (!tty_) {
+      std::fprintf(stderr, "run %d/%d: task %d %s: %s (exit %d, T = %.3f s, %.2f s compute)\n", done_, total_, r.task,
+                   r.method.c_str(), r.status.c_str(), r.exit_code, r.final_time_s, r.compute_time_s);
+      return;
+    }
+    const int width = 30, filled = width * done_ / total_;
+    const double left = elapsed / done_ * (total_ - done_);
+    std::fprintf(stderr, "\r[%.*s%*s] %d/%d runs, %d ok, %d failed, %s elapsed, ~%s left   ", filled,
+                 "##############################", width - filled, "", done_, total_, ok_, done_ - ok_,
+                 clock_text(elapsed).c_str(), clock_text(left).c_str());
+  }
+
+  void note(const std::string& line) {
+    if (!quiet_) std::fprintf(stderr, "%s\n", line.c_str());
+  }
+
+  void end() {
+    if (!quiet_ && tty_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::mutex mutex_;
+  int total_, done_ = 0, ok_ = 0;
+  bool quiet_, tty_;
+  Clock::time_point start_ = Clock::now();
+};
+
+std::optional<sweep::PoseRegion> region(const std::string& text, const std::string& option) {
+  if (text.empty()) return std::nullopt;
+  return sweep::parse_pose_region(text, option);
+}
+
+sweep::DrawSpec draw_spec(const SweepCommand& cmd) {
+  sweep::DrawSpec spec;
+  spec.seed = cmd.seed;
+  spec.start_region = region(cmd.start_region, "--start-region");
+  spec.goal_region = region(cmd.goal_region, "--goal-region");
+  throw_unless(spec.start_region || spec.goal_region,
+               "--goal-region / --start-region: give at least one region to draw the tasks from");
+  spec.free_space = cmd.free_space;
+  spec.margin_m = cmd.margin_m;
+  spec.path = cmd.path_check == "none"        ? sweep::PathCheck::kNone
+              : cmd.path_check == "formation" ? sweep::PathCheck::kFormation
+                                              : sweep::PathCheck::kObject;
+  spec.max_attempts = cmd.max_attempts;
+  return spec;
+}
+
+/// The overrides every task shares (method is set per unit).
+sweep::TaskOverrides shared_overrides(const SweepCommand& cmd) {
+  sweep::TaskOverrides o;
+  if (!cmd.penalties.empty()) o.penalties = cmd.penalties == "on";
+  if (cmd.gains == "constant") o.gains = GainMode::kConstant;
+  if (cmd.gains == "auto") o.gains = GainMode::kAutoScale;
+  if (cmd.reading == "literal") o.reading = GainReading::kLiteral;
+  if (cmd.reading == "time-scaling") o.reading = GainReading::kTimeScaling;
+  return o;
+}
+
+std::vector<Method> methods(const SweepCommand& cmd, const SceneModel& scene) {
+  if (cmd.method == "both") return {Method::kLeaderFollower, Method::kCentralized};
+  if (cmd.method == "leader-follower") return {Method::kLeaderFollower};
+  if (cmd.method == "centralized") return {Method::kCentralized};
+  return {scene.generator.method};
+}
+
+/// Every unit of the sweep in row order: per task, per method.
+std::vector<SweepTask> draw_units(const SweepCommand& cmd, const SceneModel& scene, sweep::DrawStats& stats,
+                                  Progress& progress) {
+  const sweep::DrawSpec spec = draw_spec(cmd);
+  std::unique_ptr<sweep::FreeSpace> free;
+  if (spec.free_space) free = std::make_unique<sweep::FreeSpace>(scene, spec.margin_m);
+  std::vector<SweepTask> units;
+  for (int k = 0; k < cmd.goals; ++k) {
+    SweepTask task = sweep::draw_task(scene, spec, k, free.get(), &stats);
+    const sweep::TaskOverrides drawn = task.overrides;
+    task.overrides = shared_overrides(cmd);
+    task.overrides.start_W = drawn.start_W;
+    task.overrides.goal_W = drawn.goal_W;
+    for (Method m : methods(cmd, scene)) {
+      task.overrides.method = m;
+      units.push_back(task);
+    }
+  }
+  if (spec.free_space)
+    progress.note("drew " + std::to_string(cmd.goals) + " tasks in free space (" + std::to_string(stats.start_blocked) +
+                  " start footprints, " + std::to_string(stats.goal_blocked) + " goal footprints, " +
+                  std::to_string(stats.path_blocked) + " paths rejected)");
+  return units;
+}
+
+std::string run_folder(const std::string& out, const SweepRow& row, int tasks) {
+  const int width = static_cast<int>(std::to_string(std::max(tasks - 1, 0)).size());
+  std::string index = std::to_string(row.task);
+  index.insert(0, static_cast<size_t>(std::max(0, width - static_cast<int>(index.size()))), '0');
+  return out + "/runs/" + index + "-" + row.method;
+}
+
+/// Runs the units on `jobs` threads; rows come back in unit order whatever finishes first.
+std::vector<SweepRow> run_units(const SweepCommand& cmd, const SceneModel& scene, const std::vector<SweepTask>& units,
+                                Progress& progress) {
+  std::vector<SweepRow> rows(units.size());
+  std::atomic<size_t> next{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  const auto worker = [&] {
+    for (size_t u; (u = next++) < units.size();) {
+      try {
+        const sweep::TaskOutcome outcome = sweep::run_task(scene, units[u]);
+        if (cmd.keep_runs && outcome.plan) {
+          const std::string dir = run_folder(cmd.out, outcome.row, cmd.goals);
+          std::filesystem::create_directories(dir);
+          write_plan_outputs(*outcome.scene, *outcome.plan, dir);
+        }
+        rows[u] = outcome.row;
+        progress.finished(rows[u]);
+      } catch (...) {
+        std::lock_guard lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = units.size();
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min<int>(cmd.jobs, static_cast<int>(units.size())); ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  progress.end();
+  if (error) std::rethrow_exception(error);
+  return rows;
+}
+
+std::string options_json(const SweepCommand& cmd, const SceneModel& scene, const sweep::DrawSpec& spec,
+                         const sweep::DrawStats& stats) {
+  const auto region_json = [](const std::optional<sweep::PoseRegion>& r) {
+    if (!r) return nlohmann::ordered_json(nullptr);
+    return nlohmann::ordered_json{r->lo[0], r->hi[0], r->lo[1], r->hi[1], r->lo[2], r->hi[2]};
+  };
+  const auto or_scene = [](const std::string& s) { return s.empty() ? nlohmann::ordered_json("scene") : nlohmann::ordered_json(s); };
+  const nlohmann::ordered_json j = {
+      {"scene_file", cmd.scene},   {"scene", scene.name},
+      {"tasks", cmd.goals},        {"seed", cmd.seed},
+      {"goal_region", region_json(spec.goal_region)},
+      {"start_region", region_json(spec.start_region)},
+      {"method", or_scene(cmd.method)},
+      {"penalties", or_scene(cmd.penalties)},
+      {"gains", or_scene(cmd.gains)},
+      {"reading", or_scene(cmd.reading)},
+      {"free_space", spec.free_space},
+      {"margin_m", spec.margin_m},
+      {"path_check", spec.free_space ? nlohmann::ordered_json(cmd.path_check) : nlohmann::ordered_json(nullptr)},
+      {"max_attempts", spec.max_attempts},
+      {"rejected", {{"start_footprint", stats.start_blocked}, {"goal_footprint", stats.goal_blocked},
+                    {"path", stats.path_blocked}}}};
+  return j.dump();
+}
+
+void print_totals(const std::vector<SweepRow>& rows, const std::string& out) {
+  std::map<std::string, std::pair<int, int>> by_method;  // ok, runs
+  for (const SweepRow& r : rows) {
+    auto& [ok, n] = by_method[r.method];
+    ok += r.exit_code == 0;
+    ++n;
+  }
+  for (const auto& [m, counts] : by_method)
+    std::fprintf(stderr, "  %s: %d of %d runs succeeded (%.1f%%)\n", m.c_str(), counts.first, counts.second,
+                 100.0 * counts.first / counts.second);
+  std::fprintf(stderr, "  wrote %s/sweep.csv and %s/summary.json\n", out.c_str(), out.c_str());
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app, SweepCommand& cmd) {
+  CLI::App* sub = app.add_subcommand("sweep", "Plan a family of tasks drawn from one scene; write sweep.csv and summary.json");
+  sub->add_option("scene", cmd.scene, "Scene file (YAML): the robots, object, map and settings of every task")->required();
+  sub->add_option("--goals,--tasks", cmd.goals, "Number of tasks")->required()->check(CLI::Range(1, 1000000));
+  sub->add_option("--seed", cmd.seed, "Seed of the task draws (default 1)");
+  sub->add_option("--goal-region", cmd.goal_region, "Object goals drawn uniformly in \"x0 x1 y0 y1 phi0 phi1\" (m, rad; pi allowed)");
+  sub->add_option("--start-region", cmd.start_region, "Object starts drawn the same way (default: the scene's start); the robots keep the start formation");
+  sub->add_option("--method", cmd.method, "Generator(s): one row per task and method (default: the scene's)")
+      ->check(CLI::IsMember({"leader-follower", "centralized", "both"}));
+  sub->add_option("--jobs,-j", cmd.jobs, "Plans run at a time (threads); more than the cores slows each plan")
+      ->check(CLI::Range(1, 256));
+  sub->add_option("--out", cmd.out, "Output folder for sweep.csv, summary.json (and runs/)")->required();
+  CLI::Option* free = sub->add_flag("--free-space", cmd.free_space, "Reject tasks whose start or goal footprint or straight object path is not clear of the map and obstacles");
+  sub->add_option("--margin", cmd.margin_m, "With --free-space: clear means at least collision.delta_m + this (m, default 0)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->needs(free);
+  sub->add_option("--path-check", cmd.path_check, "With --free-space: carry the object (default) or the whole formation along the straight line, or none")
+      ->check(CLI::IsMember({"object", "formation", "none"}))
+      ->needs(free);
+  sub->add_option("--max-attempts", cmd.max_attempts, "With --free-space: draws per task before giving up (default 1000)")
+      ->check(CLI::Range(1, 100000000))
+      ->needs(free);
+  sub->add_option("--penalties", cmd.penalties, "Override collision.enabled")->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--gains", cmd.gains, "Override generator.gains.mode")->check(CLI::IsMember({"constant", "auto"}));
+  sub->add_option("--reading", cmd.reading, "Override generator.gains.reading")
+      ->check(CLI::IsMember({"literal", "time-scaling"}));
+  sub->add_flag("--keep-runs", cmd.keep_runs, "Keep every run's tandem plan outputs in DIR/runs/<task>-<method>/");
+  sub->add_flag("--quiet,-q", cmd.quiet, "No progress or summary on stderr");
+  sub->add_flag("--json", cmd.json, "Print summary.json to stdout");
+}
+
+int run_sweep(const SweepCommand& cmd) {
+  const SceneModel scene = load_scene(cmd.scene);
+  const sweep::DrawSpec spec = draw_spec(cmd);  // checks the regions before anything runs
+  // Meshes and maps stay loaded while a world holds them: one for the whole sweep.
+  const std::unique_ptr<CollisionWorld> keep_loaded = make_scene_world(scene);
+  std::error_code ec;
+  std::filesystem::create_directories(cmd.out, ec);
+  throw_unless(!ec, cmd.out + ": cannot create the output folder: " + ec.message());
+  sweep::DrawStats stats;
+  Progress progress(0, cmd.quiet);
+  const std::vector<SweepTask> units = draw_units(cmd, scene, stats, progress);
+  progress.start(static_cast<int>(units.size()));
+  const std::vector<SweepRow> rows = run_units(cmd, scene, units, progress);
+  const std::string summary = sweep::sweep_summary_json(rows, options_json(cmd, scene, spec, stats));
+  write_file_atomically(cmd.out + "/sweep.csv", sweep::sweep_csv(rows));
+  write_file_atomically(cmd.out + "/summary.json", summary);
+  if (!cmd.quiet) print_totals(rows, cmd.out);
+  if (cmd.json) std::cout << summary;
+  for (const SweepRow& r : rows)
+    if (r.exit_code != 0) return kExitPlanFailed;
+  return kExitOk;
+}
+
+}  // namespace tandem::cli

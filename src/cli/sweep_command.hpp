@@ -1,0 +1,32 @@
+#pragma once
+// `tandem sweep`: a family of tasks derived from one scene, planned in parallel (docs/cli.md).
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+
+namespace tandem::cli {
+
+struct SweepCommand {
+  std::string scene;
+  int goals = 0;
+  std::uint64_t seed = 1;
+  std::string goal_region, start_region;  // "" = the scene's goal / start
+  std::string method;                     // "" = as in the scene; leader-follower | centralized | both
+  int jobs = 1;
+  std::string out;
+  bool free_space = false;
+  double margin_m = 0.0;
+  std::string path_check = "object";
+  int max_attempts = 1000;
+  std::string penalties, gains, reading;  // "" = as in the scene
+  bool keep_runs = false;
+  bool quiet = false;
+  bool json = false;
+};
+
+void add_sweep_command(CLI::App& app, SweepCommand& cmd);
+/// @throws Error for a bad scene or option (the message names it and its value).
+int run_sweep(const SweepCommand& cmd);
+
+}  // namespace tandem::cli

@@ -1,0 +1,285 @@
+// `tandem sweep` end to end: the same rows whatever --jobs is, a row equal to what `tandem plan`
+// gives for the task (open field and a map), kept runs, progress, and bad options (exit 2, the
+// message names the option and the value, nothing written).
+
+#include <gtest/gtest.h>
+
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include <tandem/io/scene.hpp>
+#include <tandem/sweep/sweep.hpp>
+
+namespace tandem::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code;
+  std::string err;
+};
+
+CliRun run_cli(const std::string& args) {
+  const fs::path err = fs::temp_directory_path() / ("tandem_sweep_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(TANDEM_CLI_PATH) + " " + args + " 2>" + err.string() + " >/dev/null";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream s;
+  s << in.rdbuf();
+  return {WEXITSTATUS(status), s.str()};
+}
+
+std::string scene_path(const char* name) { return std::string(TANDEM_SOURCE_DIR) + "/scenes/" + name; }
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tandem_sweep_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+nlohmann::json read_json(const fs::path& file) { return nlohmann::json::parse(read(file)); }
+
+/// sweep.csv as rows of column -> text (RFC 4180 quotes undone).
+std::vector<std::map<std::string, std::string>> read_rows(const fs::path& file) {
+  const std::string text = read(file);
+  std::vector<std::vector<std::string>> records(1);
+  std::string cell;
+  bool quoted = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted && c == '"' && i + 1 < text.size() && text[i + 1] == '"') cell += text[++i];
+    else if (c == '"') quoted = !quoted;
+    else if (!quoted && c == ',') records.back().push_back(std::exchange(cell, ""));
+    else if (!quoted && c == '\n') {
+      records.back().push_back(std::exchange(cell, ""));
+      records.emplace_back();
+    } else cell += c;
+  }
+  records.pop_back();  // after the last line break
+  std::vector<std::map<std::string, std::string>> rows;
+  for (size_t r = 1; r < records.size(); ++r) {
+    EXPECT_EQ(records[r].size(), records[0].size()) << "row " << r;
+    std::map<std::string, std::string> row;
+    for (size_t c = 0; c < records[0].size() && c < records[r].size(); ++c) row[records[0][c]] = records[r][c];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double num(const std::string& text) { return std::stod(text); }
+
+std::string exact(double v) {
+  char b[64];
+  return std::string(b, std::to_chars(b, b + sizeof b, v).ptr);
+}
+
+/// A copy of scene `name` with each (from, to) replaced once, written to a temporary file;
+/// relative mesh and map paths made absolute so that the copy loads from anywhere.
+fs::path edited_scene(const char* name, const std::vector<std::pair<std::string, std::string>>& edits,
+                      const std::string& tag) {
+  std::string text = read(scene_path(name));
+  for (const auto& [from, to] : edits) {
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  for (size_t at; (at = text.find("../meshes/")) != std::string::npos;)
+    text.replace(at, 10, std::string(TANDEM_SOURCE_DIR) + "/meshes/");
+  const fs::path file = fs::temp_directory_path() / ("tandem_sweep_" + tag + "_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(file) << text;
+  return file;
+}
+
+/// summary.json without what may differ between two runs of one task: the compute time, and
+/// the scene's file name (or with `parameters` false, all echoed parameters: file paths).
+nlohmann::json comparable(nlohmann::json j, bool parameters = true) {
+  j.erase("compute_time_s");
+  if (parameters) j["parameters"].erase("source_file");
+  else j.erase("parameters");
+  return j;
+}
+
+void expect_row_is_the_plan(const std::map<std::string, std::string>& row, const fs::path& plan_dir, int plan_exit) {
+  const nlohmann::json s = read_json(plan_dir / "summary.json");
+  EXPECT_EQ(row.at("status"), s["status"].get<std::string>());
+  EXPECT_EQ(num(row.at("exit_code")), plan_exit);
+  // Exact: both are the same doubles, written in round-trip form.
+  EXPECT_EQ(num(row.at("final_time_s")), s["final_time_s"].get<double>());
+  EXPECT_EQ(num(row.at("max_torque_ratio")), s["max_torque_ratio"].get<double>());
+  EXPECT_EQ(num(row.at("joint_limit_use_max")), s["joint_limit_use_max"].get<double>());
+  EXPECT_EQ(num(row.at("cond_E_max")), s["cond_E_max"].get<double>());
+  EXPECT_EQ(num(row.at("steps")), s["steps"].get<double>());
+  EXPECT_EQ(row.at("method"), s["method"].get<std::string>());
+  if (fs::exists(plan_dir / "clearance.json")) {
+    const nlohmann::json c = read_json(plan_dir / "clearance.json");
+    EXPECT_EQ(num(row.at("min_clearance_m")), c["min_clearance_m"].get<double>());
+    EXPECT_EQ(num(row.at("clearance_violations")), c["violations"].get<double>());
+  } else {
+    EXPECT_EQ(row.at("min_clearance_m"), "");
+  }
+}
+
+const std::string kOpenField = "--goals 3 --seed 11 --goal-region \"1 5 -1 3 -pi 0\" --method both -q";
+
+TEST(SweepCli, TheSameRowsWhateverJobsIs) {
+  const fs::path one = fresh_dir("jobs1"), three = fresh_dir("jobs3");
+  const CliRun a = run_cli("sweep " + scene_path("paper-case1.yaml") + " " + kOpenField + " --jobs 1 --out " + one.string());
+  const CliRun b = run_cli("sweep " + scene_path("paper-case1.yaml") + " " + kOpenField + " --jobs 3 --out " + three.string());
+  ASSERT_LE(a.exit_code, 1) << a.err;
+  EXPECT_EQ(a.exit_code, b.exit_code) << b.err;
+  auto ra = read_rows(one / "sweep.csv"), rb = read_rows(three / "sweep.csv");
+  ASSERT_EQ(ra.size(), 6u);  // 3 tasks x 2 methods, in task order
+  ASSERT_EQ(rb.size(), 6u);
+  for (size_t i = 0; i < ra.size(); ++i) {
+    EXPECT_EQ(ra[i]["task"], std::to_string(i / 2));
+    EXPECT_EQ(ra[i]["method"], i % 2 ? "centralized" : "leader-follower");
+    EXPECT_FALSE(ra[i]["compute_time_s"].empty());
+    ra[i].erase("compute_time_s");  // wall clock: the one column that varies
+    rb[i].erase("compute_time_s");
+    EXPECT_EQ(ra[i], rb[i]) << "row " << i;
+  }
+  nlohmann::json sa = read_json(one / "summary.json"), sb = read_json(three / "summary.json");
+  for (auto* s : {&sa, &sb}) {
+    (*s)["all"].erase("compute_time_s");
+    for (auto& [m, g] : (*s)["methods"].items()) g.erase("compute_time_s");
+  }
+  EXPECT_EQ(sa, sb);
+  EXPECT_EQ(sa["all"]["runs"], 6);
+  EXPECT_EQ(sa["options"]["seed"], 11);
+  long counted = 0;
+  for (auto& [status, n] : sa["all"]["status"].items()) counted += n.get<long>();
+  EXPECT_EQ(counted, 6);
+  // Another seed draws other goals.
+  const fs::path other = fresh_dir("seed12");
+  std::string args = kOpenField;
+  args.replace(args.find("--seed 11"), 9, "--seed 12");
+  run_cli("sweep " + scene_path("paper-case1.yaml") + " " + args + " --out " + other.string());
+  const auto rc = read_rows(other / "sweep.csv");
+  ASSERT_EQ(rc.size(), 6u);
+  EXPECT_NE(rc[0].at("goal_x"), ra[0]["goal_x"]);
+}
+
+TEST(SweepCli, ARowIsWhatTandemPlanGivesForTheTask) {
+  const fs::path out = fresh_dir("rows");
+  const CliRun r = run_cli("sweep " + scene_path("paper-case1.yaml") + " --goals 2 --seed 3 --goal-region \"1 5 -1 3 -pi 0\" "
+                           "--start-region \"0 2 0 1 1 2\" --method both --keep-runs -q --out " + out.string());
+  ASSERT_LE(r.exit_code, 1) << r.err;
+  const auto rows = read_rows(out / "sweep.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  const SceneModel scene = load_scene(scene_path("paper-case1.yaml"));
+  for (const auto& row : rows) {
+    if (row.at("task") != "1") continue;
+    const Eigen::Vector3d start(num(row.at("start_x")), num(row.at("start_y")), num(row.at("start_phi")));
+    const SceneModel placed = place_formation(scene, start);
+    const auto& q1 = placed.robots[0].initial_q;
+    const auto& q2 = placed.robots[1].initial_q;
+    const fs::path file = edited_scene(
+        "paper-case1.yaml",
+        {{"x_m: 0\n      y_m: -1\n      theta_rad: 0",
+          "x_m: " + exact(q1[0]) + "\n      y_m: " + exact(q1[1]) + "\n      theta_rad: " + exact(q1[2])},
+         {"x_m: 0\n      y_m: 2\n      theta_rad: 0",
+          "x_m: " + exact(q2[0]) + "\n      y_m: " + exact(q2[1]) + "\n      theta_rad: " + exact(q2[2])},
+         {"start: [1.15, 0.5, pi/2]", "start: [" + row.at("start_x") + ", " + row.at("start_y") + ", " + row.at("start_phi") + "]"},
+         {"goal: [4.0, 2.0, -pi/2]", "goal: [" + row.at("goal_x") + ", " + row.at("goal_y") + ", " + row.at("goal_phi") + "]"}},
+        "case1");
+    const fs::path plan_dir = fresh_dir("plan_" + row.at("method"));
+    const CliRun p = run_cli("plan " + file.string() + " --method " + row.at("method") + " -q --out " + plan_dir.string());
+    ASSERT_LE(p.exit_code, 1) << p.err;
+    expect_row_is_the_plan(row, plan_dir, p.exit_code);
+    // The kept run holds tandem plan's files: the same summary and the same trajectory, byte for byte.
+    const fs::path kept = out / "runs" / ("1-" + row.at("method"));
+    EXPECT_EQ(comparable(read_json(kept / "summary.json")), comparable(read_json(plan_dir / "summary.json")));
+    EXPECT_EQ(read(kept / "trajectory.csv"), read(plan_dir / "trajectory.csv"));
+  }
+}
+
+TEST(SweepCli, AMapRowIsWhatTandemPlanGivesForTheTask) {
+  const fs::path out = fresh_dir("map");
+  const CliRun r = run_cli("sweep " + scene_path("geb079-corridor.yaml") + " --goals 1 --seed 2 --free-space "
+                           "--start-region \"22 24 0.4 0.9 2.9 3.4\" --goal-region \"24 26 0.4 0.9 2.9 3.4\" "
+                           "--keep-runs -q --out " + out.string());
+  ASSERT_LE(r.exit_code, 1) << r.err;
+  const auto rows = read_rows(out / "sweep.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  const auto& row = rows[0];
+  EXPECT_FALSE(row.at("min_clearance_m").empty());
+  const SceneModel scene = load_scene(scene_path("geb079-corridor.yaml"));
+  const Eigen::Vector3d start(num(row.at("start_x")), num(row.at("start_y")), num(row.at("start_phi")));
+  const SceneModel placed = place_formation(scene, start);
+  const auto& q1 = placed.robots[0].initial_q;
+  const auto& q2 = placed.robots[1].initial_q;
+  const auto xyt = [](const Eigen::VectorXd& q) {
+    return "x_m: " + exact(q[0]) + ", y_m: " + exact(q[1]) + ", theta_rad: " + exact(q[2]);
+  };
+  const fs::path file = edited_scene(
+      "geb079-corridor.yaml",
+      {{"x_m: 25.7986, y_m: 0.2964, theta_rad: pi", xyt(q1)},
+       {"x_m: 21.2014, y_m: 0.2964, theta_rad: 0", xyt(q2)},
+       {"start: [23.5, 0.65, pi]", "start: [" + row.at("start_x") + ", " + row.at("start_y") + ", " + row.at("start_phi") + "]"},
+       {"goal: [25.45, 0.65, pi]", "goal: [" + row.at("goal_x") + ", " + row.at("goal_y") + ", " + row.at("goal_phi") + "]"}},
+      "geb079");
+  const fs::path plan_dir = fresh_dir("plan_map");
+  const CliRun p = run_cli("plan " + file.string() + " -q --out " + plan_dir.string());
+  ASSERT_LE(p.exit_code, 1) << p.err;
+  expect_row_is_the_plan(row, plan_dir, p.exit_code);
+  const fs::path kept = out / "runs" / ("0-" + row.at("method"));
+  EXPECT_EQ(comparable(read_json(kept / "summary.json"), false), comparable(read_json(plan_dir / "summary.json"), false));
+  EXPECT_EQ(read(kept / "clearance.json"), read(plan_dir / "clearance.json"));
+  EXPECT_EQ(read(kept / "trajectory.csv"), read(plan_dir / "trajectory.csv"));
+}
+
+TEST(SweepCli, ProgressIsOneLinePerRunWithoutATerminalAndNothingWhenQuiet) {
+  const fs::path out = fresh_dir("progress");
+  const std::string args = "sweep " + scene_path("paper-case1.yaml") + " --goals 2 --goal-region \"3 4 1 2 -1 -1\" --out " + out.string();
+  const CliRun loud = run_cli(args);
+  EXPECT_NE(loud.err.find("run 1/2: task "), std::string::npos) << loud.err;
+  EXPECT_NE(loud.err.find("run 2/2: task "), std::string::npos) << loud.err;
+  EXPECT_NE(loud.err.find("wrote "), std::string::npos) << loud.err;
+  const CliRun quiet = run_cli(args + " --quiet");
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.exit_code, loud.exit_code);
+}
+
+TEST(SweepCli, BadOptionsNameTheOptionAndTheValue) {
+  const std::string scene = scene_path("paper-case1.yaml");
+  const struct {
+    std::string args, expected;
+  } cases[] = {
+      {"--goals 2 --goal-region \"1 2 3\"", "--goal-region '1 2 3'"},
+      {"--goals 2 --goal-region \"0 1 0 1 0 phi\"", "'phi'"},
+      {"--goals 2 --goal-region \"2 1 0 1 0 1\"", "x0 = 2 is above x1 = 1"},
+      {"--goals 0 --goal-region \"0 1 0 1 0 1\"", "--goals"},
+      {"--goals 2 --goal-region \"0 1 0 1 0 1\" --jobs 0", "--jobs"},
+      {"--goals 2 --goal-region \"0 1 0 1 0 1\" --method sideways", "sideways"},
+      {"--goals 2 --goal-region \"0 1 0 1 0 1\" --margin 0.1", "--margin"},
+      {"--goals 2", "--goal-region / --start-region"},
+      {"--goals 2 --goal-region \"0 1 0 1 0 1\" --free-space", "no free space to draw in"},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = fresh_dir("bad");
+    const CliRun r = run_cli("sweep " + scene + " " + c.args + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(out / "sweep.csv")) << c.args;
+    EXPECT_FALSE(fs::exists(out / "summary.json")) << c.args;
+  }
+  const CliRun missing = run_cli("sweep scenes/none.yaml --goals 1 --goal-region \"0 1 0 1 0 1\" --out " + fresh_dir("bad").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("scenes/none.yaml"), std::string::npos) << missing.err;
+}
+
+}  // namespace
+}  // namespace tandem::sweep
