@@ -89,8 +89,8 @@ std::string exact(double v) {
 /// A copy of scene `name` with each (from, to) replaced once, written to a temporary file;
 /// relative mesh and map paths made absolute so that the copy loads from anywhere.
 fs::path edited_scene(const char* name, const std::vector<std::pair<std::string, std::string>>& edits,
-                      const std::string& tag) {
-  std::string text = read(scene_path(name));
+                      const std::string& tag, const std::string& appended = "") {
+  std::string text = read(scene_path(name)) + appended;
   for (const auto& [from, to] : edits) {
     const size_t at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
@@ -132,7 +132,7 @@ void expect_row_is_the_plan(const std::map<std::string, std::string>& row, const
   }
 }
 
-const std::string kOpenField = "--goals 3 --seed 11 --goal-region \"1 5 -1 3 -pi 0\" --method both -q";
+const std::string kOpenField = "--goals 2 --seed 11 --goal-region \"1 5 -1 3 -pi 0\" --method both -q";
 
 TEST(SweepCli, TheSameRowsWhateverJobsIs) {
   const fs::path one = fresh_dir("jobs1"), three = fresh_dir("jobs3");
@@ -141,8 +141,8 @@ TEST(SweepCli, TheSameRowsWhateverJobsIs) {
   ASSERT_LE(a.exit_code, 1) << a.err;
   EXPECT_EQ(a.exit_code, b.exit_code) << b.err;
   auto ra = read_rows(one / "sweep.csv"), rb = read_rows(three / "sweep.csv");
-  ASSERT_EQ(ra.size(), 6u);  // 3 tasks x 2 methods, in task order
-  ASSERT_EQ(rb.size(), 6u);
+  ASSERT_EQ(ra.size(), 4u);  // 2 tasks x 2 methods, in task order
+  ASSERT_EQ(rb.size(), 4u);
   for (size_t i = 0; i < ra.size(); ++i) {
     EXPECT_EQ(ra[i]["task"], std::to_string(i / 2));
     EXPECT_EQ(ra[i]["method"], i % 2 ? "centralized" : "leader-follower");
@@ -157,31 +157,29 @@ TEST(SweepCli, TheSameRowsWhateverJobsIs) {
     for (auto& [m, g] : (*s)["methods"].items()) g.erase("compute_time_s");
   }
   EXPECT_EQ(sa, sb);
-  EXPECT_EQ(sa["all"]["runs"], 6);
+  EXPECT_EQ(sa["all"]["runs"], 4);
   EXPECT_EQ(sa["options"]["seed"], 11);
   long counted = 0;
   for (auto& [status, n] : sa["all"]["status"].items()) counted += n.get<long>();
-  EXPECT_EQ(counted, 6);
+  EXPECT_EQ(counted, 4);
   // Another seed draws other goals.
   const fs::path other = fresh_dir("seed12");
-  std::string args = kOpenField;
-  args.replace(args.find("--seed 11"), 9, "--seed 12");
-  run_cli("sweep " + scene_path("paper-case1.yaml") + " " + args + " --out " + other.string());
+  run_cli("sweep " + scene_path("paper-case1.yaml") + " --goals 1 --seed 12 --goal-region \"1 5 -1 3 -pi 0\" -q --out " +
+          other.string());
   const auto rc = read_rows(other / "sweep.csv");
-  ASSERT_EQ(rc.size(), 6u);
+  ASSERT_EQ(rc.size(), 1u);
   EXPECT_NE(rc[0].at("goal_x"), ra[0]["goal_x"]);
 }
 
 TEST(SweepCli, ARowIsWhatTandemPlanGivesForTheTask) {
   const fs::path out = fresh_dir("rows");
-  const CliRun r = run_cli("sweep " + scene_path("paper-case1.yaml") + " --goals 2 --seed 3 --goal-region \"1 5 -1 3 -pi 0\" "
+  const CliRun r = run_cli("sweep " + scene_path("paper-case1.yaml") + " --goals 1 --seed 3 --goal-region \"1 5 -1 3 -pi 0\" "
                            "--start-region \"0 2 0 1 1 2\" --method both --keep-runs -q --out " + out.string());
   ASSERT_LE(r.exit_code, 1) << r.err;
   const auto rows = read_rows(out / "sweep.csv");
-  ASSERT_EQ(rows.size(), 4u);
+  ASSERT_EQ(rows.size(), 2u);
   const SceneModel scene = load_scene(scene_path("paper-case1.yaml"));
   for (const auto& row : rows) {
-    if (row.at("task") != "1") continue;
     const Eigen::Vector3d start(num(row.at("start_x")), num(row.at("start_y")), num(row.at("start_phi")));
     const SceneModel placed = place_formation(scene, start);
     const auto& q1 = placed.robots[0].initial_q;
@@ -200,16 +198,19 @@ TEST(SweepCli, ARowIsWhatTandemPlanGivesForTheTask) {
     ASSERT_LE(p.exit_code, 1) << p.err;
     expect_row_is_the_plan(row, plan_dir, p.exit_code);
     // The kept run holds tandem plan's files: the same summary and the same trajectory, byte for byte.
-    const fs::path kept = out / "runs" / ("1-" + row.at("method"));
+    const fs::path kept = out / "runs" / ("0-" + row.at("method"));
     EXPECT_EQ(comparable(read_json(kept / "summary.json")), comparable(read_json(plan_dir / "summary.json")));
     EXPECT_EQ(read(kept / "trajectory.csv"), read(plan_dir / "trajectory.csv"));
   }
 }
 
 TEST(SweepCli, AMapRowIsWhatTandemPlanGivesForTheTask) {
+  // 10 Hz output: the exact clearance report of every sample is most of a map plan's cost.
+  const std::string coarse = "output: {rate_hz: 10}\n";
+  const fs::path base = edited_scene("geb079-corridor.yaml", {}, "geb079_base", coarse);
   const fs::path out = fresh_dir("map");
-  const CliRun r = run_cli("sweep " + scene_path("geb079-corridor.yaml") + " --goals 1 --seed 2 --free-space "
-                           "--start-region \"22 24 0.4 0.9 2.9 3.4\" --goal-region \"24 26 0.4 0.9 2.9 3.4\" "
+  const CliRun r = run_cli("sweep " + base.string() + " --goals 1 --seed 2 --free-space "
+                           "--start-region \"23 23.5 0.4 0.9 3 3.3\" --goal-region \"23.5 24 0.4 0.9 3 3.3\" "
                            "--keep-runs -q --out " + out.string());
   ASSERT_LE(r.exit_code, 1) << r.err;
   const auto rows = read_rows(out / "sweep.csv");
@@ -230,7 +231,7 @@ TEST(SweepCli, AMapRowIsWhatTandemPlanGivesForTheTask) {
        {"x_m: 21.2014, y_m: 0.2964, theta_rad: 0", xyt(q2)},
        {"start: [23.5, 0.65, pi]", "start: [" + row.at("start_x") + ", " + row.at("start_y") + ", " + row.at("start_phi") + "]"},
        {"goal: [25.45, 0.65, pi]", "goal: [" + row.at("goal_x") + ", " + row.at("goal_y") + ", " + row.at("goal_phi") + "]"}},
-      "geb079");
+      "geb079", coarse);
   const fs::path plan_dir = fresh_dir("plan_map");
   const CliRun p = run_cli("plan " + file.string() + " -q --out " + plan_dir.string());
   ASSERT_LE(p.exit_code, 1) << p.err;

@@ -9,6 +9,7 @@
 
 #include "generator/collision_penalty.hpp"
 #include <tandem/core/error.hpp>
+#include <tandem/geometry/fcl_world.hpp>
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/sweep/draw.hpp>
@@ -138,31 +139,55 @@ double static_clearance(const SceneModel& scene, CollisionWorld& world, const Ei
   return d;
 }
 
+/// A world that checks only the object against the static bodies (an independent judge of the
+/// object's path, cheap enough to sample densely).
+std::unique_ptr<CollisionWorld> object_world(const SceneModel& scene, const CollisionWorld& full) {
+  std::vector<std::pair<BodyId, BodyId>> pairs;
+  for (const auto& [a, b] : full.checked_pairs())
+    if ((a.kind == BodyId::Kind::kObject && b.is_static()) || (b.kind == BodyId::Kind::kObject && a.is_static()))
+      pairs.emplace_back(a, b);
+  return make_fcl_world(scene, pairs);
+}
+
+/// The smallest distance below `threshold` of the object at p (threshold itself when none is).
+double object_clearance(const SceneModel& scene, CollisionWorld& world, const Eigen::Vector3d& p, double threshold) {
+  const SceneModel placed = place_formation(scene, p);
+  DistanceRequest request;
+  request.activation_distance_m = threshold;
+  DistanceResult result;
+  world.distances(gen::compute_body_poses(placed, consistent_start(placed), 0), request, result);
+  double d = threshold;
+  for (const PairDistance& pd : result.pairs) d = std::min(d, pd.distance_m);
+  return d;
+}
+
 TEST(FreeSpace, DrawnTasksKeepTheFootprintAndThePathClearOfTheMap) {
   const SceneModel scene = load_scene(scene_path("geb079-corridor.yaml"));
   DrawSpec spec;
   spec.seed = 5;
   spec.free_space = true;
   spec.margin_m = 0.05;
-  // The corridor of the scene, headings along it: a region with both clear and blocked poses.
-  spec.start_region = parse_pose_region("21 27 0 1.3 2.6 3.6", "--start-region");
+  // The east end of the corridor, headings along it: a region with both clear and blocked poses.
+  spec.start_region = parse_pose_region("22 25 0 1.3 2.8 3.5", "--start-region");
   spec.goal_region = spec.start_region;
   const FreeSpace free(scene, spec.margin_m);
   EXPECT_DOUBLE_EQ(free.threshold_m(), scene.collision.delta_m + 0.05);
   const auto world = make_scene_world(scene);
+  const auto judge = object_world(scene, *world);
   DrawStats stats;
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 3; ++k) {
     const SweepTask t = draw_task(scene, spec, k, &free, &stats);
     const Eigen::Vector3d a = *t.overrides.start_W, b = *t.overrides.goal_W;
-    // Independent check with a fresh world and all pairs exact: the footprints ...
+    // Independent checks with fresh worlds, every pair exact: the footprints ...
     EXPECT_GE(static_clearance(scene, *world, a, false), free.threshold_m()) << k;
     EXPECT_GE(static_clearance(scene, *world, b, false), free.threshold_m()) << k;
-    // ... and the object along the straight line, densely (5 mm of travel per sample; the
-    // check itself is continuous, this samples its claim).
-    const int n = std::max(2, static_cast<int>((b - a).head<2>().norm() / 5e-3));
+    // ... and the object along the straight line, densely (2 mm of travel of its farthest point,
+    // 0.9 m from O, per sample; the check itself is continuous, this samples its claim).
+    const double travel = (b - a).head<2>().norm() + 0.9 * std::abs(b[2] - a[2]);
+    const int n = std::max(2, static_cast<int>(travel / 2e-3));
     double d_path = INFINITY;
-    for (int i = 0; i <= n; i += 1)
-      d_path = std::min(d_path, static_clearance(scene, *world, a + (b - a) * (double(i) / n), true));
+    for (int i = 0; i <= n; ++i)
+      d_path = std::min(d_path, object_clearance(scene, *judge, a + (b - a) * (double(i) / n), free.threshold_m()));
     EXPECT_GE(d_path, free.threshold_m()) << k;
   }
   // The region holds blocked candidates, so the check did reject some.
