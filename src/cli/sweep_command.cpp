@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -99,6 +100,11 @@ sweep::DrawSpec draw_spec(const SweepCommand& cmd) {
               : cmd.path_check == "formation" ? sweep::PathCheck::kFormation
                                               : sweep::PathCheck::kObject;
   spec.max_attempts = cmd.max_attempts;
+  spec.min_distance_m = cmd.min_distance_m;
+  spec.max_distance_m = cmd.max_distance_m;
+  char text[96];
+  std::snprintf(text, sizeof text, "--min-distance %g is above --max-distance %g", cmd.min_distance_m, cmd.max_distance_m);
+  throw_unless(spec.min_distance_m <= spec.max_distance_m, text);
   return spec;
 }
 
@@ -138,10 +144,11 @@ std::vector<SweepTask> draw_units(const SweepCommand& cmd, const SceneModel& sce
       units.push_back(task);
     }
   }
-  if (spec.free_space)
-    progress.note("drew " + std::to_string(cmd.goals) + " tasks in free space (" + std::to_string(stats.start_blocked) +
-                  " start footprints, " + std::to_string(stats.goal_blocked) + " goal footprints, " +
-                  std::to_string(stats.path_blocked) + " paths rejected)");
+  if (spec.free_space || stats.distance_rejected > 0)
+    progress.note("drew " + std::to_string(cmd.goals) + " tasks (rejected: " + std::to_string(stats.distance_rejected) +
+                  " start-goal distances, " + std::to_string(stats.start_blocked) + " start footprints, " +
+                  std::to_string(stats.goal_blocked) + " goal footprints, " + std::to_string(stats.path_blocked) +
+                  " paths)");
   return units;
 }
 
@@ -204,8 +211,11 @@ std::string options_json(const SweepCommand& cmd, const SceneModel& scene, const
       {"free_space", spec.free_space},
       {"margin_m", spec.margin_m},
       {"path_check", spec.free_space ? nlohmann::ordered_json(cmd.path_check) : nlohmann::ordered_json(nullptr)},
+      {"min_distance_m", spec.min_distance_m},
+      {"max_distance_m", std::isfinite(spec.max_distance_m) ? nlohmann::ordered_json(spec.max_distance_m)
+                                                            : nlohmann::ordered_json(nullptr)},
       {"max_attempts", spec.max_attempts},
-      {"rejected", {{"start_footprint", stats.start_blocked}, {"goal_footprint", stats.goal_blocked},
+      {"rejected", {{"distance", stats.distance_rejected}, {"start_footprint", stats.start_blocked}, {"goal_footprint", stats.goal_blocked},
                     {"path", stats.path_blocked}}}};
   return j.dump();
 }
@@ -222,6 +232,16 @@ void print_totals(const std::vector<SweepRow>& rows, const std::string& out) {
                  100.0 * counts.first / counts.second);
   std::fprintf(stderr, "  wrote %s/sweep.csv and %s/summary.json\n", out.c_str(), out.c_str());
 }
+
+/// A finite number > 0 (CLI11 names the option in front of the message).
+const CLI::Validator kPositive(
+    [](std::string& text) {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      const bool ok = end && *end == '\0' && std::isfinite(v) && v > 0;
+      return ok ? std::string() : "expected a positive number, got " + text;
+    },
+    "POSITIVE");
 
 }  // namespace
 
@@ -244,14 +264,18 @@ void add_sweep_command(CLI::App& app, SweepCommand& cmd) {
   sub->add_option("--path-check", cmd.path_check, "With --free-space: carry the object (default) or the whole formation along the straight line, or none")
       ->check(CLI::IsMember({"object", "formation", "none"}))
       ->needs(free);
-  sub->add_option("--max-attempts", cmd.max_attempts, "With --free-space: draws per task before giving up (default 1000)")
-      ->check(CLI::Range(1, 100000000))
-      ->needs(free);
+  sub->add_option("--min-distance", cmd.min_distance_m, "Redraw tasks whose object travels less than this in (x, y) (m)")
+      ->check(CLI::Range(0.0, 1e6));
+  sub->add_option("--max-distance", cmd.max_distance_m, "Redraw tasks whose object travels more than this in (x, y) (m)")
+      ->check(kPositive);
+  sub->add_option("--max-attempts", cmd.max_attempts, "Draws per task before giving up (default 1000)")
+      ->check(CLI::Range(1, 100000000));
   sub->add_option("--penalties", cmd.penalties, "Override collision.enabled")->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--gains", cmd.gains, "Override generator.gains.mode")->check(CLI::IsMember({"constant", "auto"}));
   sub->add_option("--reading", cmd.reading, "Override generator.gains.reading")
       ->check(CLI::IsMember({"literal", "time-scaling"}));
   sub->add_flag("--keep-runs", cmd.keep_runs, "Keep every run's tandem plan outputs in DIR/runs/<task>-<method>/");
+  sub->add_flag("--draw-only", cmd.draw_only, "Write DIR/tasks.csv (the drawn tasks) and stop: no plans");
   sub->add_flag("--quiet,-q", cmd.quiet, "No progress or summary on stderr");
   sub->add_flag("--json", cmd.json, "Print summary.json to stdout");
 }
@@ -267,6 +291,11 @@ int run_sweep(const SweepCommand& cmd) {
   sweep::DrawStats stats;
   Progress progress(0, cmd.quiet);
   const std::vector<SweepTask> units = draw_units(cmd, scene, stats, progress);
+  write_file_atomically(cmd.out + "/tasks.csv", sweep::tasks_csv(units));
+  if (cmd.draw_only) {
+    progress.note("  wrote " + cmd.out + "/tasks.csv (--draw-only: nothing planned)");
+    return kExitOk;
+  }
   progress.start(static_cast<int>(units.size()));
   const std::vector<SweepRow> rows = run_units(cmd, scene, units, progress);
   const std::string summary = sweep::sweep_summary_json(rows, options_json(cmd, scene, spec, stats));

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace tandem::cli {
@@ -19,8 +20,10 @@ struct SweepCommand {
   double margin_m = 0.0;
   std::string path_check = "object";
   int max_attempts = 1000;
+  double min_distance_m = 0.0, max_distance_m = std::numeric_limits<double>::infinity();
   std::string penalties, gains, reading;  // "" = as in the scene
   bool keep_runs = false;
+  bool draw_only = false;
   bool quiet = false;
   bool json = false;
 };

@@ -77,6 +77,34 @@ std::uint64_t task_seed(std::uint64_t seed, int k) {
   return z ^ (z >> 31);
 }
 
+/// Why the candidate (start, goal) is rejected (its counter incremented), or "" when it is kept.
+std::string rejection(const DrawSpec& spec, const FreeSpace* free, const Eigen::Vector3d& start,
+                      const Eigen::Vector3d& goal, DrawStats& stats) {
+  const double distance = (goal - start).head<2>().norm();
+  if (distance < spec.min_distance_m || distance > spec.max_distance_m) {
+    ++stats.distance_rejected;
+    std::ostringstream s;
+    s << "start-goal distance " << distance << " m";
+    return s.str();
+  }
+  if (!spec.free_space) return "";
+  if (spec.start_region)
+    if (auto b = free->footprint(start)) {
+      ++stats.start_blocked;
+      return "start footprint: " + b->what;
+    }
+  if (spec.goal_region)
+    if (auto b = free->footprint(goal)) {
+      ++stats.goal_blocked;
+      return "goal footprint: " + b->what;
+    }
+  if (auto b = free->path(start, goal, spec.path)) {
+    ++stats.path_blocked;
+    return b->what;
+  }
+  return "";
+}
+
 SweepTask draw_task(const SceneModel& scene, const DrawSpec& spec, int k, const FreeSpace* free, DrawStats* stats) {
   SweepTask task;
   task.index = k;
@@ -90,24 +118,13 @@ SweepTask draw_task(const SceneModel& scene, const DrawSpec& spec, int k, const 
   if (spec.free_space && !spec.start_region) require_clear(*free, scene_start, scene.source_file + ": the scene's start");
   if (spec.free_space && !spec.goal_region) require_clear(*free, scene_goal, scene.source_file + ": task.goal");
   DrawStats local;
-  std::string last;
   // Without a region every draw is the same candidate: one look decides.
   const int attempts = spec.start_region || spec.goal_region ? spec.max_attempts : 1;
-  for (int attempt = 1; attempt <= attempts; ++attempt) {
+  for (int attempt = 1;; ++attempt) {
     const Eigen::Vector3d start = spec.start_region ? draw_in(*spec.start_region, rng) : scene_start;
     const Eigen::Vector3d goal = spec.goal_region ? draw_in(*spec.goal_region, rng) : scene_goal;
-    std::optional<Blocker> blocked;
-    if (spec.free_space && spec.start_region && (blocked = free->footprint(start))) {
-      ++local.start_blocked;
-      last = "start footprint: " + blocked->what;
-    } else if (spec.free_space && spec.goal_region && (blocked = free->footprint(goal))) {
-      ++local.goal_blocked;
-      last = "goal footprint: " + blocked->what;
-    } else if (spec.free_space && (blocked = free->path(start, goal, spec.path))) {
-      ++local.path_blocked;
-      last = blocked->what;
-    }
-    if (!blocked) {
+    const std::string why = rejection(spec, free, start, goal, local);
+    if (why.empty()) {
       if (spec.start_region) task.overrides.start_W = start;
       if (spec.goal_region) task.overrides.goal_W = goal;
       task.attempts = attempt;
@@ -115,15 +132,17 @@ SweepTask draw_task(const SceneModel& scene, const DrawSpec& spec, int k, const 
     }
     if (attempt == attempts) {
       std::ostringstream s;
-      s << "no free task within --max-attempts " << attempts << " (task " << k << "; start "
+      s << "no task passed within --max-attempts " << attempts << " (task " << k << "; start "
         << (spec.start_region ? region_text(*spec.start_region) : "the scene's") << ", goal "
-        << (spec.goal_region ? region_text(*spec.goal_region) : "the scene's") << "): " << local.start_blocked
-        << " start footprints, " << local.goal_blocked << " goal footprints and " << local.path_blocked
-        << " straight paths blocked; the last: " << last;
+        << (spec.goal_region ? region_text(*spec.goal_region) : "the scene's") << "): " << local.distance_rejected
+        << " start-goal distances outside [" << spec.min_distance_m << ", " << spec.max_distance_m << "] m, "
+        << local.start_blocked << " start footprints, " << local.goal_blocked << " goal footprints and "
+        << local.path_blocked << " straight paths blocked; the last: " << why;
       throw Error(s.str());
     }
   }
   if (stats) {
+    stats->distance_rejected += local.distance_rejected;
     stats->start_blocked += local.start_blocked;
     stats->goal_blocked += local.goal_blocked;
     stats->path_blocked += local.path_blocked;

@@ -79,6 +79,23 @@ Json group(const std::vector<const SweepRow*>& rows) {
 
 }  // namespace
 
+std::string tasks_csv(const std::vector<SweepTask>& units) {
+  std::ostringstream out;
+  out << "task,method,seed,attempts,start_x,start_y,start_phi,goal_x,goal_y,goal_phi\n";
+  const auto pose = [&](const std::optional<Eigen::Vector3d>& p) {
+    for (int i = 0; i < 3; ++i) out << ',' << (p ? number((*p)[i]) : "");
+  };
+  for (const SweepTask& t : units) {
+    const auto& o = t.overrides;
+    out << t.index << ',' << (!o.method ? "" : *o.method == Method::kLeaderFollower ? "leader-follower" : "centralized")
+        << ',' << t.seed << ',' << t.attempts;
+    pose(o.start_W);
+    pose(o.goal_W);
+    out << '\n';
+  }
+  return out.str();
+}
+
 std::vector<std::string> row_columns() {
   return {"task", "method", "goal_x", "goal_y", "goal_phi", "status", "exit_code", "final_time_s",
           "compute_time_s", "min_clearance_m", "max_torque_ratio", "joint_limit_use_max", "start_x", "start_y",

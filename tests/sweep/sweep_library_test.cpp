@@ -216,7 +216,7 @@ TEST(FreeSpace, ARegionWithoutFreePoseIsAClearError) {
   spec.max_attempts = 50;
   spec.goal_region = parse_pose_region("23 24 0.5 0.8 1.4 1.7", "--goal-region");  // across the corridor
   const std::string m = error_of([&] { draw_task(scene, spec, 0, &free); });
-  EXPECT_NE(m.find("no free task within --max-attempts 50"), std::string::npos) << m;
+  EXPECT_NE(m.find("no task passed within --max-attempts 50"), std::string::npos) << m;
   EXPECT_NE(m.find("50 goal footprints"), std::string::npos) << m;
   EXPECT_NE(m.find("map:geb079"), std::string::npos) << m;
   const SceneModel open = load_scene(scene_path("paper-case1.yaml"));

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -47,6 +48,9 @@ struct DrawSpec {
   bool free_space = false;                 ///< reject poses and paths that are not clear
   double margin_m = 0.0;                   ///< clear means distance >= delta + margin
   PathCheck path = PathCheck::kObject;     ///< with free_space
+  /// Bounds of the object's travel |goal - start| in (x, y), m: candidates outside are redrawn.
+  double min_distance_m = 0.0;
+  double max_distance_m = std::numeric_limits<double>::infinity();
   int max_attempts = 1000;                 ///< draws per task before giving up
 };
 
@@ -88,11 +92,12 @@ class FreeSpace {
 
 /// Counts of rejected candidates, by reason.
 struct DrawStats {
-  long start_blocked = 0, goal_blocked = 0, path_blocked = 0;
+  long distance_rejected = 0, start_blocked = 0, goal_blocked = 0, path_blocked = 0;
 };
 
-/// Task k of a sweep: poses drawn from stream (seed, k), by rejection when spec.free_space
-/// (then `free` must be given). Method and the other overrides are left unset.
+/// Task k of a sweep: poses drawn from stream (seed, k), by rejection (the travel bounds, and with
+/// spec.free_space the footprints and the path: then `free` must be given). Method and the other
+/// overrides are left unset.
 /// @throws Error when no candidate passes within spec.max_attempts, naming the regions and the
 ///         reasons of the rejections.
 SweepTask draw_task(const SceneModel& scene, const DrawSpec& spec, int k, const FreeSpace* free,

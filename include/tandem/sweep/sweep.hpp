@@ -95,6 +95,11 @@ struct TaskOutcome {
 /// internal error one with exit code 3. Thread-safe (each call builds its own collision world).
 TaskOutcome run_task(const SceneModel& scene, const SweepTask& task);
 
+/// tasks.csv: the units of a sweep, one row each: `task, method, seed, attempts, start_x,
+/// start_y, start_phi, goal_x, goal_y, goal_phi` (a pose left empty: as in the scene; numbers
+/// as in sweep.csv, so the tasks are rebuilt exactly).
+std::string tasks_csv(const std::vector<SweepTask>& units);
+
 /// The columns of sweep.csv, in order.
 std::vector<std::string> row_columns();
 
