@@ -47,6 +47,7 @@ class Progress {
   void start(int total) {
     total_ = total;
     start_ = Clock::now();
+    if (!quiet_ && tty_) draw_bar();
   }
 
   void finished(const SweepRow& r) {
@@ -54,17 +55,9 @@ class Progress {
     ++done_;
     ok_ += r.exit_code == 0;
     if (quiet_) return;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    if (!tty_) {
-      std::fprintf(stderr, "run %d/%d: task %d %s: %s (exit %d, T = %.3f s, %.2f s compute)\n", done_, total_, r.task,
-                   r.method.c_str(), r.status.c_str(), r.exit_code, r.final_time_s, r.compute_time_s);
-      return;
-    }
-    const int width = 30, filled = width * done_ / total_;
-    const double left = elapsed / done_ * (total_ - done_);
-    std::fprintf(stderr, "\r[%.*s%*s] %d/%d runs, %d ok, %d failed, %s elapsed, ~%s left   ", filled,
-                 "##############################", width - filled, "", done_, total_, ok_, done_ - ok_,
-                 clock_text(elapsed).c_str(), clock_text(left).c_str());
+    if (tty_) return draw_bar();
+    std::fprintf(stderr, "run %d/%d: task %d %s: %s (exit %d, T = %.3f s, %.2f s compute)\n", done_, total_, r.task,
+                 r.method.c_str(), r.status.c_str(), r.exit_code, r.final_time_s, r.compute_time_s);
   }
 
   void note(const std::string& line) {
@@ -76,6 +69,15 @@ class Progress {
   }
 
  private:
+  void draw_bar() const {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const int width = 30, filled = total_ > 0 ? width * done_ / total_ : 0;
+    const std::string left = done_ > 0 ? "~" + clock_text(elapsed / done_ * (total_ - done_)) : "?";
+    std::fprintf(stderr, "\r[%.*s%*s] %d/%d runs, %d ok, %d failed, %s elapsed, %s left   ", filled,
+                 "##############################", width - filled, "", done_, total_, ok_, done_ - ok_,
+                 clock_text(elapsed).c_str(), left.c_str());
+  }
+
   std::mutex mutex_;
   int total_, done_ = 0, ok_ = 0;
   bool quiet_, tty_;

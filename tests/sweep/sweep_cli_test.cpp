@@ -242,6 +242,24 @@ TEST(SweepCli, AMapRowIsWhatTandemPlanGivesForTheTask) {
   EXPECT_EQ(read(kept / "trajectory.csv"), read(plan_dir / "trajectory.csv"));
 }
 
+TEST(SweepCli, DrawOnlyWritesTheTasksThatASweepPlans) {
+  const fs::path drawn = fresh_dir("drawn"), planned = fresh_dir("planned");
+  const std::string args = "sweep " + scene_path("paper-case1.yaml") + " --goals 2 --seed 4 --goal-region \"1 5 -1 3 -pi 0\" -q";
+  ASSERT_EQ(run_cli(args + " --draw-only --out " + drawn.string()).exit_code, 0);
+  EXPECT_FALSE(fs::exists(drawn / "sweep.csv"));
+  EXPECT_FALSE(fs::exists(drawn / "summary.json"));
+  const auto tasks = read_rows(drawn / "tasks.csv");
+  ASSERT_EQ(tasks.size(), 2u);
+  EXPECT_EQ(tasks[0].at("start_x"), "");  // the scene's start
+  run_cli(args + " --out " + planned.string());
+  EXPECT_EQ(read(drawn / "tasks.csv"), read(planned / "tasks.csv"));
+  const auto rows = read_rows(planned / "sweep.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (const char* c : {"task", "seed", "attempts", "goal_x", "goal_y", "goal_phi"})
+      EXPECT_EQ(tasks[i].at(c), rows[i].at(c)) << c;
+}
+
 TEST(SweepCli, ProgressIsOneLinePerRunWithoutATerminalAndNothingWhenQuiet) {
   const fs::path out = fresh_dir("progress");
   const std::string args = "sweep " + scene_path("paper-case1.yaml") + " --goals 2 --goal-region \"3 4 1 2 -1 -1\" --out " + out.string();
@@ -267,6 +285,9 @@ TEST(SweepCli, BadOptionsNameTheOptionAndTheValue) {
       {"--goals 2 --goal-region \"0 1 0 1 0 1\" --method sideways", "sideways"},
       {"--goals 2 --goal-region \"0 1 0 1 0 1\" --margin 0.1", "--margin"},
       {"--goals 2", "--goal-region / --start-region"},
+      {"--goals 2 --goal-region \"0 1 0 1 0 1\" --max-distance 0", "--max-distance: expected a positive number, got 0"},
+      {"--goals 2 --goal-region \"0 1 0 1 0 1\" --min-distance 3 --max-distance 2", "--min-distance 3 is above --max-distance 2"},
+      {"--goals 2 --goal-region \"0 1 0 1 0 1\" --min-distance 5 --max-attempts 7", "--max-attempts 7"},
       {"--goals 2 --goal-region \"0 1 0 1 0 1\" --free-space", "no free space to draw in"},
   };
   for (const auto& c : cases) {

@@ -89,6 +89,29 @@ TEST(Draw, GoalsCoverTheRegionUniformly) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(mean[i], centre[i], 4 * width[i] / std::sqrt(12.0 * n)) << i;
 }
 
+TEST(Draw, TravelBoundsRedrawTasksOutsideThem) {
+  const SceneModel scene = load_scene(scene_path("paper-case1.yaml"));
+  DrawSpec spec;
+  spec.start_region = parse_pose_region("0 10 0 10 0 0", "--start-region");
+  spec.goal_region = spec.start_region;
+  spec.min_distance_m = 2.0;
+  spec.max_distance_m = 3.0;
+  DrawStats stats;
+  for (int k = 0; k < 50; ++k) {
+    const SweepTask t = draw_task(scene, spec, k, nullptr, &stats);
+    const double d = (*t.overrides.goal_W - *t.overrides.start_W).head<2>().norm();
+    EXPECT_GE(d, 2.0) << k;
+    EXPECT_LE(d, 3.0) << k;
+    EXPECT_GE(t.attempts, 1);
+  }
+  EXPECT_GT(stats.distance_rejected, 0);
+  spec.min_distance_m = 20.0;  // beyond the region's diagonal: nothing passes
+  spec.max_distance_m = 30.0;
+  spec.max_attempts = 30;
+  const std::string m = error_of([&] { draw_task(scene, spec, 0, nullptr); });
+  EXPECT_NE(m.find("30 start-goal distances outside [20, 30] m"), std::string::npos) << m;
+}
+
 TEST(Formation, MovesRigidlyWithTheObject) {
   const SceneModel scene = load_scene(scene_path("paper-case1.yaml"));
   const Eigen::Vector3d p(3.25, -1.5, -2.0);
