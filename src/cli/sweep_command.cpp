@@ -98,9 +98,9 @@ sweep::DrawSpec draw_spec(const SweepCommand& cmd) {
                "--goal-region / --start-region: give at least one region to draw the tasks from");
   spec.free_space = cmd.free_space;
   spec.margin_m = cmd.margin_m;
-  spec.path = cmd.path_check == "none"        ? sweep::PathCheck::kNone
-              : cmd.path_check == "formation" ? sweep::PathCheck::kFormation
-                                              : sweep::PathCheck::kObject;
+  spec.path = cmd.path_check == "none"     ? sweep::PathCheck::kNone
+              : cmd.path_check == "object" ? sweep::PathCheck::kObject
+                                           : sweep::PathCheck::kFormation;
   spec.max_attempts = cmd.max_attempts;
   spec.min_distance_m = cmd.min_distance_m;
   spec.max_distance_m = cmd.max_distance_m;
@@ -259,11 +259,11 @@ void add_sweep_command(CLI::App& app, SweepCommand& cmd) {
   sub->add_option("--jobs,-j", cmd.jobs, "Plans run at a time (threads); more than the cores slows each plan")
       ->check(CLI::Range(1, 256));
   sub->add_option("--out", cmd.out, "Output folder for sweep.csv, summary.json (and runs/)")->required();
-  CLI::Option* free = sub->add_flag("--free-space", cmd.free_space, "Reject tasks whose start or goal footprint or straight object path is not clear of the map and obstacles");
+  CLI::Option* free = sub->add_flag("--free-space", cmd.free_space, "Reject tasks whose start or goal footprint or straight path is not clear of the map and obstacles");
   sub->add_option("--margin", cmd.margin_m, "With --free-space: clear means at least collision.delta_m + this (m, default 0)")
       ->check(CLI::Range(0.0, 100.0))
       ->needs(free);
-  sub->add_option("--path-check", cmd.path_check, "With --free-space: carry the object (default) or the whole formation along the straight line, or none")
+  sub->add_option("--path-check", cmd.path_check, "With --free-space: carry the whole start formation (default) or the object alone along the straight line, or none")
       ->check(CLI::IsMember({"object", "formation", "none"}))
       ->needs(free);
   sub->add_option("--min-distance", cmd.min_distance_m, "Redraw tasks whose object travels less than this in (x, y) (m)")

@@ -9,7 +9,6 @@
 
 #include "generator/collision_penalty.hpp"
 #include <tandem/core/error.hpp>
-#include <tandem/geometry/fcl_world.hpp>
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/sweep/draw.hpp>
@@ -162,59 +161,67 @@ double static_clearance(const SceneModel& scene, CollisionWorld& world, const Ei
   return d;
 }
 
-/// A world that checks only the object against the static bodies (an independent judge of the
-/// object's path, cheap enough to sample densely).
-std::unique_ptr<CollisionWorld> object_world(const SceneModel& scene, const CollisionWorld& full) {
-  std::vector<std::pair<BodyId, BodyId>> pairs;
-  for (const auto& [a, b] : full.checked_pairs())
-    if ((a.kind == BodyId::Kind::kObject && b.is_static()) || (b.kind == BodyId::Kind::kObject && a.is_static()))
-      pairs.emplace_back(a, b);
-  return make_fcl_world(scene, pairs);
-}
-
-/// The smallest distance below `threshold` of the object at p (threshold itself when none is).
-double object_clearance(const SceneModel& scene, CollisionWorld& world, const Eigen::Vector3d& p, double threshold) {
+/// The smallest distance below `threshold` between the static bodies and the start formation
+/// placed at p (of the object alone, or of every body); `threshold` itself when none is closer.
+double clearance_below(const SceneModel& scene, CollisionWorld& world, const Eigen::Vector3d& p, double threshold,
+                       bool object_only) {
   const SceneModel placed = place_formation(scene, p);
   DistanceRequest request;
   request.activation_distance_m = threshold;
   DistanceResult result;
   world.distances(gen::compute_body_poses(placed, consistent_start(placed), 0), request, result);
   double d = threshold;
-  for (const PairDistance& pd : result.pairs) d = std::min(d, pd.distance_m);
+  for (const PairDistance& pd : result.pairs) {
+    if (!(pd.a.is_static() || pd.b.is_static())) continue;
+    if (object_only && pd.a.kind != BodyId::Kind::kObject && pd.b.kind != BodyId::Kind::kObject) continue;
+    d = std::min(d, pd.distance_m);
+  }
   return d;
 }
 
-TEST(FreeSpace, DrawnTasksKeepTheFootprintAndThePathClearOfTheMap) {
+/// Draws tasks in the east end of geb079's corridor and checks them independently (a fresh
+/// world): both footprints with every pair exact, and the straight path densely, 2 mm of travel
+/// of the farthest carried point per sample (`reach_m` from O; the check itself is continuous,
+/// this samples its claim).
+void expect_drawn_tasks_clear(PathCheck path, double reach_m, int tasks) {
   const SceneModel scene = load_scene(scene_path("geb079-corridor.yaml"));
   DrawSpec spec;
   spec.seed = 5;
   spec.free_space = true;
   spec.margin_m = 0.05;
-  // The east end of the corridor, headings along it: a region with both clear and blocked poses.
-  spec.start_region = parse_pose_region("22 25 0 1.3 2.8 3.5", "--start-region");
+  spec.path = path;
+  // The east end of the corridor, any heading: most footprints are blocked, and so are the paths
+  // between clear poses of opposite headings (phi is not wrapped: the train would turn round).
+  spec.start_region = parse_pose_region("21 25 -1.3 1.15 -pi pi", "--start-region");
   spec.goal_region = spec.start_region;
+  spec.max_attempts = 100000;
   const FreeSpace free(scene, spec.margin_m);
   EXPECT_DOUBLE_EQ(free.threshold_m(), scene.collision.delta_m + 0.05);
   const auto world = make_scene_world(scene);
-  const auto judge = object_world(scene, *world);
   DrawStats stats;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < tasks; ++k) {
     const SweepTask t = draw_task(scene, spec, k, &free, &stats);
     const Eigen::Vector3d a = *t.overrides.start_W, b = *t.overrides.goal_W;
-    // Independent checks with fresh worlds, every pair exact: the footprints ...
     EXPECT_GE(static_clearance(scene, *world, a, false), free.threshold_m()) << k;
     EXPECT_GE(static_clearance(scene, *world, b, false), free.threshold_m()) << k;
-    // ... and the object along the straight line, densely (2 mm of travel of its farthest point,
-    // 0.9 m from O, per sample; the check itself is continuous, this samples its claim).
-    const double travel = (b - a).head<2>().norm() + 0.9 * std::abs(b[2] - a[2]);
+    const double travel = (b - a).head<2>().norm() + reach_m * std::abs(b[2] - a[2]);
     const int n = std::max(2, static_cast<int>(travel / 2e-3));
     double d_path = INFINITY;
     for (int i = 0; i <= n; ++i)
-      d_path = std::min(d_path, object_clearance(scene, *judge, a + (b - a) * (double(i) / n), free.threshold_m()));
+      d_path = std::min(d_path, clearance_below(scene, *world, a + (b - a) * (double(i) / n), free.threshold_m(),
+                                                path == PathCheck::kObject));
     EXPECT_GE(d_path, free.threshold_m()) << k;
   }
-  // The region holds blocked candidates, so the check did reject some.
-  EXPECT_GT(stats.start_blocked + stats.goal_blocked + stats.path_blocked, 0);
+  EXPECT_GT(stats.start_blocked, 0);
+  EXPECT_GT(stats.path_blocked, 0);
+}
+
+TEST(FreeSpace, DrawnTasksKeepTheFormationAndItsPathClearOfTheMap) {
+  expect_drawn_tasks_clear(PathCheck::kFormation, 2.7, 2);  // platforms up to ~2.7 m from O
+}
+
+TEST(FreeSpace, DrawnTasksKeepTheObjectPathClearOfTheMap) {
+  expect_drawn_tasks_clear(PathCheck::kObject, 0.9, 2);  // beam half-length 0.845 m
 }
 
 TEST(FreeSpace, BlockedCandidatesAreRejected) {

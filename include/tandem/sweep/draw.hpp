@@ -47,7 +47,7 @@ struct DrawSpec {
   std::optional<PoseRegion> goal_region;   ///< unset: the scene's goal
   bool free_space = false;                 ///< reject poses and paths that are not clear
   double margin_m = 0.0;                   ///< clear means distance >= delta + margin
-  PathCheck path = PathCheck::kObject;     ///< with free_space
+  PathCheck path = PathCheck::kFormation;  ///< with free_space
   /// Bounds of the object's travel |goal - start| in (x, y), m: candidates outside are redrawn.
   double min_distance_m = 0.0;
   double max_distance_m = std::numeric_limits<double>::infinity();
