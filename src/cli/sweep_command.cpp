@@ -21,6 +21,7 @@
 #include <tandem/core/error.hpp>
 #include <tandem/io/outputs.hpp>
 #include <tandem/io/scene.hpp>
+#include <tandem/model/names.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/sweep/draw.hpp>
 #include <tandem/sweep/sweep.hpp>
@@ -113,19 +114,20 @@ sweep::DrawSpec draw_spec(const SweepCommand& cmd) {
 /// The overrides every task shares (method is set per unit).
 sweep::TaskOverrides shared_overrides(const SweepCommand& cmd) {
   sweep::TaskOverrides o;
+  // The option values were checked against the same tables by CLI11.
   if (!cmd.penalties.empty()) o.penalties = cmd.penalties == "on";
-  if (cmd.gains == "constant") o.gains = GainMode::kConstant;
-  if (cmd.gains == "auto") o.gains = GainMode::kAutoScale;
-  if (cmd.reading == "literal") o.reading = GainReading::kLiteral;
-  if (cmd.reading == "time-scaling") o.reading = GainReading::kTimeScaling;
+  o.gains = value_named(kGainModeNames, cmd.gains);
+  o.reading = value_named(kGainReadingNames, cmd.reading);
   return o;
 }
 
 std::vector<Method> methods(const SweepCommand& cmd, const SceneModel& scene) {
-  if (cmd.method == "both") return {Method::kLeaderFollower, Method::kCentralized};
-  if (cmd.method == "leader-follower") return {Method::kLeaderFollower};
-  if (cmd.method == "centralized") return {Method::kCentralized};
-  return {scene.generator.method};
+  if (cmd.method == "both") {
+    std::vector<Method> all;
+    for (const auto& entry : kMethodNames) all.push_back(entry.value);
+    return all;
+  }
+  return {value_named(kMethodNames, cmd.method).value_or(scene.generator.method)};
 }
 
 /// Every unit of the sweep in row order: per task, per method.
@@ -254,8 +256,10 @@ void add_sweep_command(CLI::App& app, SweepCommand& cmd) {
   sub->add_option("--seed", cmd.seed, "Seed of the task draws (default 1)");
   sub->add_option("--goal-region", cmd.goal_region, "Object goals drawn uniformly in \"x0 x1 y0 y1 phi0 phi1\" (m, rad; pi allowed)");
   sub->add_option("--start-region", cmd.start_region, "Object starts drawn the same way (default: the scene's start); the robots keep the start formation");
+  std::vector<std::string> method_names = names_of(kMethodNames);
+  method_names.push_back("both");
   sub->add_option("--method", cmd.method, "Generator(s): one row per task and method (default: the scene's)")
-      ->check(CLI::IsMember({"leader-follower", "centralized", "both"}));
+      ->check(CLI::IsMember(method_names));
   sub->add_option("--jobs,-j", cmd.jobs, "Plans run at a time (threads); more than the cores slows each plan")
       ->check(CLI::Range(1, 256));
   sub->add_option("--out", cmd.out, "Output folder for sweep.csv, summary.json (and runs/)")->required();
@@ -273,9 +277,9 @@ void add_sweep_command(CLI::App& app, SweepCommand& cmd) {
   sub->add_option("--max-attempts", cmd.max_attempts, "Draws per task before giving up (default 1000)")
       ->check(CLI::Range(1, 100000000));
   sub->add_option("--penalties", cmd.penalties, "Override collision.enabled")->check(CLI::IsMember({"on", "off"}));
-  sub->add_option("--gains", cmd.gains, "Override generator.gains.mode")->check(CLI::IsMember({"constant", "auto"}));
+  sub->add_option("--gains", cmd.gains, "Override generator.gains.mode")->check(CLI::IsMember(names_of(kGainModeNames)));
   sub->add_option("--reading", cmd.reading, "Override generator.gains.reading")
-      ->check(CLI::IsMember({"literal", "time-scaling"}));
+      ->check(CLI::IsMember(names_of(kGainReadingNames)));
   sub->add_flag("--keep-runs", cmd.keep_runs, "Keep every run's tandem plan outputs in DIR/runs/<task>-<method>/");
   sub->add_flag("--draw-only", cmd.draw_only, "Write DIR/tasks.csv (the drawn tasks) and stop: no plans");
   sub->add_flag("--quiet,-q", cmd.quiet, "No progress or summary on stderr");

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <tandem/core/error.hpp>
+#include <tandem/model/names.hpp>
 
 namespace tandem::sweep {
 namespace {
@@ -87,7 +88,7 @@ std::string tasks_csv(const std::vector<SweepTask>& units) {
   };
   for (const SweepTask& t : units) {
     const auto& o = t.overrides;
-    out << t.index << ',' << (!o.method ? "" : *o.method == Method::kLeaderFollower ? "leader-follower" : "centralized")
+    out << t.index << ',' << (o.method ? method_name(*o.method) : "")
         << ',' << t.seed << ',' << t.attempts;
     pose(o.start_W);
     pose(o.goal_W);

@@ -9,11 +9,10 @@
 
 #include "kinematics/planar_kinematics.hpp"
 #include <tandem/core/error.hpp>
+#include <tandem/model/names.hpp>
 
 namespace tandem::sweep {
 namespace {
-
-const char* method_name(Method m) { return m == Method::kLeaderFollower ? "leader-follower" : "centralized"; }
 
 /// The row's measures from a plan (the numbers summary.json and clearance.json hold).
 void fill_row(const SceneModel& scene, const ScenePlan& plan, SweepRow& row) {
