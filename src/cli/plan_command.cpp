@@ -1,7 +1,10 @@
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <unistd.h>
 
 #include "cli/commands.hpp"
@@ -13,24 +16,79 @@
 #include <tandem/planning/plan.hpp>
 #include <tandem/planning/scene_plan.hpp>
 #include <tandem/report/report.hpp>
+#include <tandem/timing/plan_timing.hpp>
 
 namespace tandem::cli {
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::atomic<int> g_stop_signal{0};  // lock-free: set from the signal handler
+extern "C" void on_stop_signal(int signal) { g_stop_signal = signal; }
+
+/// While alive, SIGINT and SIGTERM ask the run to stop at its next step (the plan, the clearance
+/// report and the writing of outputs check it); a second signal ends the process at once.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    action.sa_flags = SA_RESETHAND;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_int_);
+    sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  static bool received() { return g_stop_signal != 0; }
+
+ private:
+  struct sigaction previous_int_ {}, previous_term_ {};
+};
+
+/// The exit code of a run stopped by a signal (128 + its number), with a note on stderr.
+int stopped_by_signal(const std::string& out) {
+  const int signal = g_stop_signal;
+  std::fprintf(stderr, "\ntandem: %s received: stopped; no outputs written (%s keeps its previous files)\n",
+               signal == SIGINT ? "SIGINT" : "SIGTERM", out.c_str());
+  return 128 + signal;
+}
+
+/// The end of the run's compute-time budget: the scene's wall_time_limit_s from `started` bounds
+/// the plan and every step after it (clearance, report).
+Clock::time_point deadline_of(const SceneModel& scene, Clock::time_point started) {
+  return started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(scene.generator.wall_time_limit_s));
+}
+
+ClearanceLimits clearance_limits(Clock::time_point deadline) { return {deadline, [] { return StopSignals::received(); }}; }
+
+void print_clearance_cut(const SceneModel& scene, const ClearanceReport& r, std::size_t samples) {
+  std::fprintf(stderr, "  clearance: stopped by the compute-time limit (generator.stop.wall_time_limit_s = %g s) after %zu of %zu "
+               "samples; no clearance report written\n", scene.generator.wall_time_limit_s, r.t.size(), samples);
+}
 
 void apply_overrides(const PlanCommand& cmd, SceneModel& scene) {
   // The option values were checked against the same tables by CLI11.
   if (auto method = value_named(kMethodNames, cmd.method)) scene.generator.method = *method;
   if (auto reading = value_named(kGainReadingNames, cmd.reading)) scene.generator.reading = *reading;
   if (auto gains = value_named(kGainModeNames, cmd.gains)) scene.generator.gain_mode = *gains;
+  if (auto timing = value_named(kTimingModeNames, cmd.timing)) scene.timing.mode = *timing;
+  if (auto split = value_named(kTorqueSplitNames, cmd.torque_split)) scene.timing.torque_split = *split;
 }
 
-/// Progress on stderr: a bar redrawn in place on a terminal, plain lines otherwise.
+/// Progress on stderr (unless quiet): a bar redrawn in place on a terminal, plain lines
+/// otherwise. Returns false (stop) once SIGINT or SIGTERM came.
 std::function<bool(double, double)> progress_printer(const SceneModel& scene, bool quiet) {
-  if (quiet) return {};
   const bool tty = isatty(fileno(stderr));
   auto last = std::make_shared<double>(-1.0);
-  return [tty, last, limit = scene.generator.time_limit_s](double t, double distance) {
-    if (t - *last < (tty ? 0.1 : 1.0)) return true;
+  return [quiet, tty, last, limit = scene.generator.time_limit_s](double t, double distance) {
+    if (StopSignals::received()) return false;
+    if (quiet || t - *last < (tty ? 0.1 : 1.0)) return true;
     *last = t;
     if (tty) {
       const int width = 30, filled = static_cast<int>(width * std::min(1.0, t / limit));
@@ -54,6 +112,10 @@ void print_summary(const SceneModel& scene, const PlanResult& r, const std::stri
   if (r.metrics.max_torque_ratio > 0)
     std::fprintf(stderr, "  lambda_L %.5g, peak |u|/u_max %.4f (%s)\n", r.lambda_L, r.metrics.max_torque_ratio,
                  r.limits_satisfied ? "within limits" : "LIMIT EXCEEDED");
+  if (r.timing)
+    std::fprintf(stderr, "  timing: optimal (%s split): T = %.3f s on the generator's path of %.3f s (%zu grid points, %.3f s compute), wrote %s/timing.json\n",
+                 r.timing->torque_split.c_str(), r.final_time_s, r.timing->path_time_s, r.timing->s.size(),
+                 r.timing->compute_time_s, out.c_str());
   std::fprintf(stderr, "  wrote %s/trajectory.csv and %s/summary.json\n", out.c_str(), out.c_str());
 }
 
@@ -79,6 +141,10 @@ void add_plan_command(CLI::App& app, PlanCommand& cmd) {
       ->check(CLI::IsMember(names_of(kGainReadingNames)));
   sub->add_option("--gains", cmd.gains, "constant: the scene's lambda_L; auto: the largest that keeps |u| <= u_max")
       ->check(CLI::IsMember(names_of(kGainModeNames)));
+  sub->add_option("--timing", cmd.timing, "paper: the generator's timing; optimal: TOPP-RA along its path (timing.json)")
+      ->check(CLI::IsMember(names_of(kTimingModeNames)));
+  sub->add_option("--torque-split", cmd.torque_split, "With --timing optimal: minimum-norm (eq. 14) or optimized")
+      ->check(CLI::IsMember(names_of(kTorqueSplitNames)));
   sub->add_option("--out", cmd.out, "Output folder (default: out/<scene name>)");
   sub->add_flag("--quiet,-q", cmd.quiet, "No progress or summary on stderr");
   sub->add_flag("--json", cmd.json, "Print summary.json to stdout");
@@ -86,20 +152,35 @@ void add_plan_command(CLI::App& app, PlanCommand& cmd) {
 }
 
 int run_plan(const PlanCommand& cmd) {
+  const Clock::time_point started = Clock::now();
   SceneModel scene = load_scene(cmd.scene);
   apply_overrides(cmd, scene);
   const std::string out = cmd.out.empty() ? "out/" + scene.name : cmd.out;
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  throw_unless(!ec, out + ": cannot create the output folder: " + ec.message());
-  const ScenePlan planned = plan_scene(scene, progress_printer(scene, cmd.quiet));
+  OutputFolder folder(out, plan_output_files());  // written as one unit at the end (commit)
+  const StopSignals stop_signals;
+  ScenePlanOptions options;
+  options.progress = progress_printer(scene, cmd.quiet);
+  options.clearance_limits = clearance_limits(deadline_of(scene, started));
+  const ScenePlan planned = plan_scene(scene, options);
   const PlanResult& result = planned.result;
-  write_plan_outputs(scene, planned, out);
-  if (!cmd.quiet) print_summary(scene, result, out);
-  if (planned.clearance && !cmd.quiet) print_clearance(scene, *planned.clearance, out);
-  if (cmd.report) {
-    write_report(out);
-    if (!cmd.quiet) std::fprintf(stderr, "  wrote %s/report.html\n", out.c_str());
+  const std::optional<ClearanceReport>& report = planned.clearance;
+  if (StopSignals::received() || (report && report->status == ClearanceStatus::kCancelled)) return stopped_by_signal(out);
+  folder.add("trajectory.csv", trajectory_csv(scene, result));
+  folder.add("summary.json", summary_json(scene, result));
+  if (result.timing) folder.add("timing.json", timing::timing_json(scene, *result.timing));
+  if (report && report->status == ClearanceStatus::kComplete) {
+    folder.add("clearance.json", clearance_json(scene, *report));
+    folder.add("clearance.csv", clearance_csv(*report));
+  }
+  const bool clearance_cut = report && report->status != ClearanceStatus::kComplete;
+  if (cmd.report && !clearance_cut) folder.add("report.html", report_html(folder.staging_dir()));
+  if (StopSignals::received()) return stopped_by_signal(out);
+  folder.commit();
+  if (!cmd.quiet) {
+    print_summary(scene, result, out);
+    if (clearance_cut) print_clearance_cut(scene, *report, result.samples.size());
+    else if (report) print_clearance(scene, *report, out);
+    if (cmd.report && !clearance_cut) std::fprintf(stderr, "  wrote %s/report.html\n", out.c_str());
   }
   if (cmd.json) std::cout << summary_json(scene, result);
   return planned.accepted ? kExitOk : kExitPlanFailed;
@@ -114,15 +195,22 @@ void add_clearance_command(CLI::App& app, ClearanceCommand& cmd) {
 }
 
 int run_clearance(const ClearanceCommand& cmd) {
+  const Clock::time_point started = Clock::now();
   const SceneModel scene = load_scene(cmd.scene);
   const std::vector<TrajectorySample> samples = read_trajectory_csv(scene, cmd.trajectory);
   const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
   throw_unless(world != nullptr, cmd.scene + ": no body has collision geometry: nothing to report");
-  std::error_code ec;
-  std::filesystem::create_directories(cmd.out, ec);
-  throw_unless(!ec, cmd.out + ": cannot create the output folder: " + ec.message());
-  const ClearanceReport report = compute_clearance(scene, *world, samples);
-  write_clearance(scene, report, cmd.out);
+  OutputFolder folder(cmd.out, {"clearance.json", "clearance.csv"});  // the folder's other files stay
+  const StopSignals stop_signals;
+  const ClearanceReport report = compute_clearance(scene, *world, samples, clearance_limits(deadline_of(scene, started)));
+  if (report.status == ClearanceStatus::kCancelled) return stopped_by_signal(cmd.out);
+  if (report.status == ClearanceStatus::kTimeLimit) {
+    print_clearance_cut(scene, report, samples.size());
+    return kExitPlanFailed;
+  }
+  folder.add("clearance.json", clearance_json(scene, report));
+  folder.add("clearance.csv", clearance_csv(report));
+  folder.commit();
   if (!cmd.quiet) print_clearance(scene, report, cmd.out);
   return report.violations() == 0 ? kExitOk : kExitPlanFailed;
 }

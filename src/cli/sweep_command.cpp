@@ -25,6 +25,7 @@
 #include <tandem/planning/clearance.hpp>
 #include <tandem/sweep/draw.hpp>
 #include <tandem/sweep/sweep.hpp>
+#include <tandem/timing/plan_timing.hpp>
 
 namespace tandem::cli {
 namespace {
@@ -163,6 +164,22 @@ std::string run_folder(const std::string& out, const SweepRow& row, int tasks) {
   return out + "/runs/" + index + "-" + row.method;
 }
 
+/// A kept run's files, as `tandem plan` writes them (one unit, OutputFolder): trajectory.csv,
+/// summary.json, timing.json with optimal timing, and clearance.json / clearance.csv when the
+/// report is complete.
+void write_run(const SceneModel& scene, const ScenePlan& run, const std::string& dir) {
+  std::filesystem::create_directories(std::filesystem::path(dir).parent_path());
+  OutputFolder folder(dir, plan_output_files());
+  folder.add("trajectory.csv", trajectory_csv(scene, run.result));
+  folder.add("summary.json", summary_json(scene, run.result));
+  if (run.result.timing) folder.add("timing.json", timing::timing_json(scene, *run.result.timing));
+  if (run.clearance && run.clearance->status == ClearanceStatus::kComplete) {
+    folder.add("clearance.json", clearance_json(scene, *run.clearance));
+    folder.add("clearance.csv", clearance_csv(*run.clearance));
+  }
+  folder.commit();
+}
+
 /// Runs the units on `jobs` threads; rows come back in unit order whatever finishes first.
 std::vector<SweepRow> run_units(const SweepCommand& cmd, const SceneModel& scene, const std::vector<SweepTask>& units,
                                 Progress& progress) {
@@ -175,9 +192,7 @@ std::vector<SweepRow> run_units(const SweepCommand& cmd, const SceneModel& scene
       try {
         const sweep::TaskOutcome outcome = sweep::run_task(scene, units[u]);
         if (cmd.keep_runs && outcome.plan) {
-          const std::string dir = run_folder(cmd.out, outcome.row, cmd.goals);
-          std::filesystem::create_directories(dir);
-          write_plan_outputs(*outcome.scene, *outcome.plan, dir);
+          write_run(*outcome.scene, *outcome.plan, run_folder(cmd.out, outcome.row, cmd.goals));
         }
         rows[u] = outcome.row;
         progress.finished(rows[u]);

@@ -5,12 +5,11 @@
 //
 // Body: {"scene": NAME} | {"scene_yaml": TEXT} | {"scene_json": OBJECT}, plus optional
 // "method" (leader-follower | centralized), "reading" (literal | time-scaling),
-// "gains" (constant | auto) and "task": {"goal": [x, y, phi], "start": [x, y, phi]}.
+// "gains" (constant | auto), "timing" (paper | optimal) and "task": {"goal": [x, y, phi], "start": [x, y, phi]}.
 
 #include <memory>
 #include <string>
 
-#include <tandem/collision/collision_world.hpp>
 #include <tandem/model/system_model.hpp>
 
 namespace tandem::service {
@@ -18,8 +17,9 @@ namespace tandem::service {
 class SceneRoot;
 
 struct PlanRequest {
+  /// The scene with the overrides applied. Its collision world is built by the worker process
+  /// (FCL never runs in the service process itself).
   std::shared_ptr<const SceneModel> scene;
-  std::unique_ptr<CollisionWorld> world;  ///< null when no pair can be checked
 };
 
 /// Parses and validates a request body (JSON text).

@@ -3,6 +3,7 @@
 #include <tandem/sweep/sweep.hpp>
 
 #include <Eigen/Geometry>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <utility>
@@ -32,6 +33,10 @@ void fill_row(const SceneModel& scene, const ScenePlan& plan, SweepRow& row) {
   row.closed_chain_residual_max_m = r.metrics.closed_chain_residual_max_m;
   row.message = r.message;
   if (!plan.clearance) return;
+  if (plan.clearance->status != ClearanceStatus::kComplete) {
+    row.message += " (clearance report stopped by generator.stop.wall_time_limit_s: no clearance)";
+    return;
+  }
   row.clearance_violations = plan.clearance->violations();
   const PairClearance* worst = nullptr;
   for (const PairClearance& p : plan.clearance->pairs)
@@ -76,6 +81,7 @@ SceneModel apply_overrides(const SceneModel& scene, const TaskOverrides& o) {
 }
 
 TaskOutcome run_task(const SceneModel& scene, const SweepTask& task) {
+  const auto started = std::chrono::steady_clock::now();
   TaskOutcome out;
   SweepRow& row = out.row;
   row.task = task.index;
@@ -86,7 +92,12 @@ TaskOutcome run_task(const SceneModel& scene, const SweepTask& task) {
   try {
     row.start_W = task.overrides.start_W ? *task.overrides.start_W : start_object_pose(scene);
     out.scene = apply_overrides(scene, task.overrides);
-    out.plan = plan_scene(*out.scene);
+    // As `tandem plan`: the scene's wall_time_limit_s bounds the plan and the clearance report.
+    ScenePlanOptions options;
+    options.clearance_limits.deadline =
+        started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(out.scene->generator.wall_time_limit_s));
+    out.plan = plan_scene(*out.scene, options);
     fill_row(*out.scene, *out.plan, row);
   } catch (const Error& e) {
     row.status = "invalid_input";
