@@ -10,10 +10,12 @@ namespace tandem::cli {
 
 struct SweepCommand {
   std::string scene;
-  int goals = 0;
+  int goals = 0;  // 0: not given (required unless tasks_file)
   std::uint64_t seed = 1;
   std::string goal_region, start_region;  // "" = the scene's goal / start
   std::string method;                     // "" = as in the scene; leader-follower | centralized | both
+  std::string timing;                     // "" = as in the scene; paper | optimal | both
+  std::string tasks_file;                 // "" = draw the tasks; else plan the units of this tasks.csv
   int jobs = 1;
   std::string out;
   bool free_space = false;

@@ -3,41 +3,31 @@
 #include <tandem/sweep/sweep.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "sweep/csv_text.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/model/names.hpp>
 
 namespace tandem::sweep {
 namespace {
 
-/// The shortest text that reads back as the same double; empty for NaN.
-std::string number(double v) {
-  if (std::isnan(v)) return "";
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, end);
-}
+using csv::field;
+using csv::number;
 
-/// RFC 4180: quoted when it holds a comma, a quote or a line break; quotes doubled.
-std::string field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
+const char* flag(bool v) { return v ? "true" : "false"; }
 
 std::vector<std::string> cells(const SweepRow& r) {
   return {std::to_string(r.task), r.method, number(r.goal_W[0]), number(r.goal_W[1]), number(r.goal_W[2]),
           r.status, std::to_string(r.exit_code), number(r.final_time_s), number(r.compute_time_s),
           number(r.min_clearance_m), number(r.max_torque_ratio), number(r.joint_limit_use_max),
-          number(r.start_W[0]), number(r.start_W[1]), number(r.start_W[2]), r.converged ? "true" : "false",
-          r.limits_satisfied ? "true" : "false", std::to_string(r.clearance_violations), field(r.closest_pair),
+          number(r.timed_final_time_s), r.clearance_ok ? flag(*r.clearance_ok) : "", r.timing,
+          number(r.start_W[0]), number(r.start_W[1]), number(r.start_W[2]), flag(r.converged),
+          flag(r.limits_satisfied), std::to_string(r.clearance_violations), field(r.closest_pair),
           number(r.closest_time_s), number(r.cond_E_max), number(r.closed_chain_residual_max_m), number(r.lambda_L),
           std::to_string(r.steps), std::to_string(r.rhs_evaluations), std::to_string(r.seed),
           std::to_string(r.attempts), field(r.message)};
@@ -58,48 +48,37 @@ Json spread(const std::vector<double>& values) {
 /// Counts, success rate and spreads of a group of rows.
 Json group(const std::vector<const SweepRow*>& rows) {
   std::map<std::string, long> status, exit_codes;
-  std::vector<double> times, compute;
-  long ok = 0;
+  std::vector<double> times, timed, compute;
+  long ok = 0, clear = 0, violated = 0;
   for (const SweepRow* r : rows) {
     ++status[r->status];
     ++exit_codes[std::to_string(r->exit_code)];
     if (r->exit_code == 0) {
       ++ok;
       times.push_back(r->final_time_s);
+      if (std::isfinite(r->timed_final_time_s)) timed.push_back(r->timed_final_time_s);
     }
+    if (r->clearance_ok) ++(*r->clearance_ok ? clear : violated);
     if (std::isfinite(r->compute_time_s)) compute.push_back(r->compute_time_s);
   }
+  const long unchecked = static_cast<long>(rows.size()) - clear - violated;
   return {{"runs", rows.size()},
           {"status", status},
           {"exit_codes", exit_codes},
           {"succeeded", ok},
           {"success_rate", rows.empty() ? Json(nullptr) : Json(double(ok) / rows.size())},
+          {"clearance", {{"ok", clear}, {"violated", violated}, {"unchecked", unchecked}}},
           {"final_time_s", spread(times)},
+          {"timed_final_time_s", spread(timed)},
           {"compute_time_s", spread(compute)}};
 }
 
 }  // namespace
 
-std::string tasks_csv(const std::vector<SweepTask>& units) {
-  std::ostringstream out;
-  out << "task,method,seed,attempts,start_x,start_y,start_phi,goal_x,goal_y,goal_phi\n";
-  const auto pose = [&](const std::optional<Eigen::Vector3d>& p) {
-    for (int i = 0; i < 3; ++i) out << ',' << (p ? number((*p)[i]) : "");
-  };
-  for (const SweepTask& t : units) {
-    const auto& o = t.overrides;
-    out << t.index << ',' << (o.method ? method_name(*o.method) : "")
-        << ',' << t.seed << ',' << t.attempts;
-    pose(o.start_W);
-    pose(o.goal_W);
-    out << '\n';
-  }
-  return out.str();
-}
-
 std::vector<std::string> row_columns() {
   return {"task", "method", "goal_x", "goal_y", "goal_phi", "status", "exit_code", "final_time_s",
-          "compute_time_s", "min_clearance_m", "max_torque_ratio", "joint_limit_use_max", "start_x", "start_y",
+          "compute_time_s", "min_clearance_m", "max_torque_ratio", "joint_limit_use_max", "timed_final_time_s",
+          "clearance_ok", "timing", "start_x", "start_y",
           "start_phi", "converged", "limits_satisfied", "clearance_violations", "closest_pair", "closest_time_s",
           "cond_E_max", "closed_chain_residual_max_m", "lambda_L", "steps", "rhs_evaluations", "seed",
           "attempts", "message"};
@@ -132,15 +111,20 @@ std::string sweep_summary_json(const std::vector<SweepRow>& rows, const std::str
   j["format"] = "tandem-sweep/1";
   j["options"] = Json::parse(options_json);
   std::vector<const SweepRow*> all;
-  std::map<std::string, std::vector<const SweepRow*>> by_method;
+  std::map<std::string, std::vector<const SweepRow*>> by_method, by_timing;
   for (const SweepRow& r : rows) {
     all.push_back(&r);
     by_method[r.method].push_back(&r);
+    by_timing[r.timing].push_back(&r);
   }
   j["all"] = group(all);
-  Json methods = Json::object();
-  for (const auto& [name, group_rows] : by_method) methods[name] = group(group_rows);
-  j["methods"] = methods;
+  const auto groups = [](const std::map<std::string, std::vector<const SweepRow*>>& by) {
+    Json out = Json::object();
+    for (const auto& [name, group_rows] : by) out[name] = group(group_rows);
+    return out;
+  };
+  j["methods"] = groups(by_method);
+  j["timings"] = groups(by_timing);
   return j.dump(2) + "\n";
 }
 

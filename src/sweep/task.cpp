@@ -11,6 +11,7 @@
 #include "kinematics/planar_kinematics.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/model/names.hpp>
+#include <tandem/timing/plan_timing.hpp>
 
 namespace tandem::sweep {
 namespace {
@@ -22,7 +23,9 @@ void fill_row(const SceneModel& scene, const ScenePlan& plan, SweepRow& row) {
   row.exit_code = plan.accepted ? 0 : 1;
   row.converged = r.converged;
   row.limits_satisfied = r.limits_satisfied;
-  row.final_time_s = r.final_time_s;
+  row.timing = timing_mode_name(scene.timing.mode);
+  row.final_time_s = r.timing ? r.timing->path_time_s : r.final_time_s;
+  if (r.timing) row.timed_final_time_s = r.final_time_s;
   row.compute_time_s = r.compute_time_s;
   row.steps = r.steps;
   row.rhs_evaluations = r.rhs_evaluations;
@@ -38,6 +41,7 @@ void fill_row(const SceneModel& scene, const ScenePlan& plan, SweepRow& row) {
     return;
   }
   row.clearance_violations = plan.clearance->violations();
+  row.clearance_ok = row.clearance_violations == 0;
   const PairClearance* worst = nullptr;
   for (const PairClearance& p : plan.clearance->pairs)
     if (!worst || p.min_distance_m < worst->min_distance_m) worst = &p;
@@ -77,6 +81,7 @@ SceneModel apply_overrides(const SceneModel& scene, const TaskOverrides& o) {
   if (o.penalties) out.collision.enabled = *o.penalties;
   if (o.gains) out.generator.gain_mode = *o.gains;
   if (o.reading) out.generator.reading = *o.reading;
+  if (o.timing) out.timing.mode = *o.timing;
   return out;
 }
 
@@ -88,6 +93,7 @@ TaskOutcome run_task(const SceneModel& scene, const SweepTask& task) {
   row.seed = task.seed;
   row.attempts = task.attempts;
   row.method = method_name(task.overrides.method.value_or(scene.generator.method));
+  row.timing = timing_mode_name(task.overrides.timing.value_or(scene.timing.mode));
   row.goal_W = task.overrides.goal_W.value_or(scene.task.goal);
   try {
     row.start_W = task.overrides.start_W ? *task.overrides.start_W : start_object_pose(scene);

@@ -30,6 +30,7 @@ struct TaskOverrides {
   std::optional<bool> penalties;             ///< collision.enabled
   std::optional<GainMode> gains;             ///< generator.gains.mode
   std::optional<GainReading> reading;        ///< generator.gains.reading
+  std::optional<TimingMode> timing;          ///< timing.mode
 };
 
 /// One unit of work: the task's place in its sweep and its overrides.
@@ -55,6 +56,7 @@ Eigen::Vector3d start_object_pose(const SceneModel& scene);
 struct SweepRow {
   int task = 0;
   std::string method;                   ///< "leader-follower" | "centralized"
+  std::string timing;                   ///< "paper" | "optimal" (timing.mode of the task's scene)
   std::uint64_t seed = 0;
   int attempts = 1;
   /// The task's object start and goal as given (exact: a task is rebuilt from its row), or as
@@ -67,13 +69,21 @@ struct SweepRow {
   int exit_code = 3;                    ///< as `tandem plan`: 0 accepted, 1 failed, 2, 3
   bool converged = false;
   bool limits_satisfied = false;
+  /// T of the generator's trajectory (with `timing: optimal`: of the path the stage re-timed,
+  /// timing.json's path_time_s).
   double final_time_s = NAN;
+  /// T after the timing stage (`timing: optimal`, summary.json's final_time_s); NaN with paper
+  /// timing or when the stage was not applied (the generator did not converge).
+  double timed_final_time_s = NAN;
   double compute_time_s = NAN;          ///< wall clock of the plan (the one column that varies)
   long steps = 0;
   long rhs_evaluations = 0;
   double lambda_L = NAN;
   double min_clearance_m = NAN;         ///< exact, over all checked pairs (NaN: nothing checked)
   long clearance_violations = 0;        ///< samples below delta, summed over pairs
+  /// Every checked pair at least delta apart at every sample (the complete clearance report);
+  /// unset: not checked (no collision geometry, or the report was cut by the wall-time limit).
+  std::optional<bool> clearance_ok;
   std::string closest_pair;             ///< "a - b" of min_clearance_m
   double closest_time_s = NAN;
   double max_torque_ratio = NAN;
@@ -95,10 +105,14 @@ struct TaskOutcome {
 /// internal error one with exit code 3. Thread-safe (each call builds its own collision world).
 TaskOutcome run_task(const SceneModel& scene, const SweepTask& task);
 
-/// tasks.csv: the units of a sweep, one row each: `task, method, seed, attempts, start_x,
-/// start_y, start_phi, goal_x, goal_y, goal_phi` (a pose left empty: as in the scene; numbers
-/// as in sweep.csv, so the tasks are rebuilt exactly).
+/// tasks.csv: the units of a sweep, one row each: `task, method, timing, penalties, gains,
+/// reading, seed, attempts, start_x, start_y, start_phi, goal_x, goal_y, goal_phi` (a field
+/// left empty: as in the scene; numbers as in sweep.csv, so the tasks are rebuilt exactly).
 std::string tasks_csv(const std::vector<SweepTask>& units);
+
+/// The units of a tasks.csv text (as tasks_csv() writes it: read_tasks_csv(tasks_csv(u)) == u).
+/// @throws Error naming `file`, the line, the column and the value of a malformed field.
+std::vector<SweepTask> read_tasks_csv(const std::string& text, const std::string& file);
 
 /// The columns of sweep.csv, in order.
 std::vector<std::string> row_columns();
@@ -111,10 +125,11 @@ std::string sweep_csv(const std::vector<SweepRow>& rows);
 /// default); NaN for none.
 double percentile(std::vector<double> values, double p);
 
-/// summary.json of a sweep: `options` (echoed as given), and for all rows and per method:
-/// runs, counts per status and per exit code, success rate (exit code 0), and percentiles
-/// (p5, p50, p95, max) of final_time_s over the successful runs and of compute_time_s over all
-/// runs that planned.
+/// summary.json of a sweep: `options` (echoed as given), and for all rows, per method and per
+/// timing: runs, counts per status and per exit code, success rate (exit code 0), clearance
+/// counts (ok, violated, unchecked), and percentiles (p5, p50, p95, max) of final_time_s and
+/// timed_final_time_s over the successful runs and of compute_time_s over all runs that
+/// planned.
 std::string sweep_summary_json(const std::vector<SweepRow>& rows, const std::string& options_json);
 
 }  // namespace tandem::sweep
