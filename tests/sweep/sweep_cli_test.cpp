@@ -116,8 +116,16 @@ void expect_row_is_the_plan(const std::map<std::string, std::string>& row, const
   const nlohmann::json s = read_json(plan_dir / "summary.json");
   EXPECT_EQ(row.at("status"), s["status"].get<std::string>());
   EXPECT_EQ(num(row.at("exit_code")), plan_exit);
-  // Exact: both are the same doubles, written in round-trip form.
-  EXPECT_EQ(num(row.at("final_time_s")), s["final_time_s"].get<double>());
+  // Exact: both are the same doubles, written in round-trip form. final_time_s is the
+  // generator's T; after the timing stage summary.json's final_time_s is the re-timed one.
+  if (row.at("timing") == "optimal") {
+    EXPECT_EQ(num(row.at("timed_final_time_s")), s["final_time_s"].get<double>());
+    EXPECT_EQ(num(row.at("final_time_s")), read_json(plan_dir / "timing.json")["path_time_s"].get<double>());
+  } else {
+    EXPECT_EQ(row.at("timing"), "paper");
+    EXPECT_EQ(row.at("timed_final_time_s"), "");
+    EXPECT_EQ(num(row.at("final_time_s")), s["final_time_s"].get<double>());
+  }
   EXPECT_EQ(num(row.at("max_torque_ratio")), s["max_torque_ratio"].get<double>());
   EXPECT_EQ(num(row.at("joint_limit_use_max")), s["joint_limit_use_max"].get<double>());
   EXPECT_EQ(num(row.at("cond_E_max")), s["cond_E_max"].get<double>());
@@ -127,8 +135,10 @@ void expect_row_is_the_plan(const std::map<std::string, std::string>& row, const
     const nlohmann::json c = read_json(plan_dir / "clearance.json");
     EXPECT_EQ(num(row.at("min_clearance_m")), c["min_clearance_m"].get<double>());
     EXPECT_EQ(num(row.at("clearance_violations")), c["violations"].get<double>());
+    EXPECT_EQ(row.at("clearance_ok"), c["violations"].get<long>() == 0 ? "true" : "false");
   } else {
     EXPECT_EQ(row.at("min_clearance_m"), "");
+    EXPECT_EQ(row.at("clearance_ok"), "");
   }
 }
 
@@ -154,19 +164,28 @@ TEST(SweepCli, TheSameRowsWhateverJobsIs) {
   nlohmann::json sa = read_json(one / "summary.json"), sb = read_json(three / "summary.json");
   for (auto* s : {&sa, &sb}) {
     (*s)["all"].erase("compute_time_s");
-    for (auto& [m, g] : (*s)["methods"].items()) g.erase("compute_time_s");
+    for (const char* by : {"methods", "timings"})
+      for (auto& [name, g] : (*s)[by].items()) g.erase("compute_time_s");
   }
   EXPECT_EQ(sa, sb);
   EXPECT_EQ(sa["all"]["runs"], 4);
   EXPECT_EQ(sa["options"]["seed"], 11);
-  long counted = 0;
+  EXPECT_EQ(sa["methods"]["centralized"]["runs"], 2);
+  EXPECT_EQ(sa["timings"]["paper"]["runs"], 4);  // the scene's timing
+  long counted = 0, succeeded = 0;
   for (auto& [status, n] : sa["all"]["status"].items()) counted += n.get<long>();
   EXPECT_EQ(counted, 4);
-  // Another seed draws other goals.
+  for (const auto& row : ra) succeeded += row.at("exit_code") == "0";
+  EXPECT_EQ(sa["all"]["succeeded"], succeeded);
+  EXPECT_EQ(sa["all"]["final_time_s"]["n"], succeeded);
+  EXPECT_EQ(sa["all"]["timed_final_time_s"]["n"], 0);  // paper timing: no re-timed T
+  // The beam and the robots have boxes: every run's clearance is checked (penalties off).
+  EXPECT_EQ(sa["all"]["clearance"]["ok"].get<long>() + sa["all"]["clearance"]["violated"].get<long>(), 4);
+  // Another seed draws other goals (drawing is enough to see it).
   const fs::path other = fresh_dir("seed12");
-  run_cli("sweep " + scene_path("paper-case1.yaml") + " --goals 1 --seed 12 --goal-region \"1 5 -1 3 -pi 0\" -q --out " +
+  run_cli("sweep " + scene_path("paper-case1.yaml") + " --goals 1 --seed 12 --goal-region \"1 5 -1 3 -pi 0\" -q --draw-only --out " +
           other.string());
-  const auto rc = read_rows(other / "sweep.csv");
+  const auto rc = read_rows(other / "tasks.csv");
   ASSERT_EQ(rc.size(), 1u);
   EXPECT_NE(rc[0].at("goal_x"), ra[0]["goal_x"]);
 }
@@ -198,7 +217,7 @@ TEST(SweepCli, ARowIsWhatTandemPlanGivesForTheTask) {
     ASSERT_LE(p.exit_code, 1) << p.err;
     expect_row_is_the_plan(row, plan_dir, p.exit_code);
     // The kept run holds tandem plan's files: the same summary and the same trajectory, byte for byte.
-    const fs::path kept = out / "runs" / ("0-" + row.at("method"));
+    const fs::path kept = out / "runs" / ("0-" + row.at("method") + "-paper");
     EXPECT_EQ(comparable(read_json(kept / "summary.json")), comparable(read_json(plan_dir / "summary.json")));
     EXPECT_EQ(read(kept / "trajectory.csv"), read(plan_dir / "trajectory.csv"));
   }
@@ -236,7 +255,7 @@ TEST(SweepCli, AMapRowIsWhatTandemPlanGivesForTheTask) {
   const CliRun p = run_cli("plan " + file.string() + " -q --out " + plan_dir.string());
   ASSERT_LE(p.exit_code, 1) << p.err;
   expect_row_is_the_plan(row, plan_dir, p.exit_code);
-  const fs::path kept = out / "runs" / ("0-" + row.at("method"));
+  const fs::path kept = out / "runs" / ("0-" + row.at("method") + "-paper");
   EXPECT_EQ(comparable(read_json(kept / "summary.json"), false), comparable(read_json(plan_dir / "summary.json"), false));
   EXPECT_EQ(read(kept / "clearance.json"), read(plan_dir / "clearance.json"));
   EXPECT_EQ(read(kept / "trajectory.csv"), read(plan_dir / "trajectory.csv"));
@@ -258,6 +277,60 @@ TEST(SweepCli, DrawOnlyWritesTheTasksThatASweepPlans) {
   for (size_t i = 0; i < rows.size(); ++i)
     for (const char* c : {"task", "seed", "attempts", "goal_x", "goal_y", "goal_phi"})
       EXPECT_EQ(tasks[i].at(c), rows[i].at(c)) << c;
+  // A batch engine's share: each line of tasks.csv planned on its own (--tasks-file) gives
+  // that unit's row of the whole sweep.
+  const std::string text = read(drawn / "tasks.csv");
+  const std::string header = text.substr(0, text.find('\n') + 1);
+  std::istringstream lines(text.substr(header.size()));
+  std::string line;
+  for (size_t i = 0; std::getline(lines, line); ++i) {
+    ASSERT_LT(i, rows.size());
+    const fs::path share = fresh_dir("share" + std::to_string(i));
+    fs::create_directories(share);
+    std::ofstream(share / "part.csv") << header << line << "\n";
+    const fs::path out = share / "out";
+    const CliRun r = run_cli("sweep " + scene_path("paper-case1.yaml") + " --tasks-file " + (share / "part.csv").string() +
+                             " -q --out " + out.string());
+    ASSERT_LE(r.exit_code, 1) << r.err;
+    EXPECT_EQ(read(out / "tasks.csv"), header + line + "\n");  // the units it planned, as given
+    auto one = read_rows(out / "sweep.csv");
+    ASSERT_EQ(one.size(), 1u);
+    auto whole = rows[i];
+    one[0].erase("compute_time_s");
+    whole.erase("compute_time_s");
+    EXPECT_EQ(one[0], whole) << "unit " << i;
+    EXPECT_EQ(read_json(out / "summary.json")["options"]["units"], 1);
+  }
+}
+
+TEST(SweepCli, BothTimingsGiveARowEachWithTheGeneratorsTAndTheRetimedT) {
+  const fs::path out = fresh_dir("timing");
+  const CliRun r = run_cli("sweep " + scene_path("paper-case2.yaml") + " --goals 1 --seed 3 --goal-region \"3 4 1 2 -2 -1\" "
+                           "--timing both --keep-runs -q --out " + out.string());
+  ASSERT_LE(r.exit_code, 1) << r.err;
+  const auto rows = read_rows(out / "sweep.csv");
+  ASSERT_EQ(rows.size(), 2u);  // per task and method: paper, then optimal
+  EXPECT_EQ(rows[0].at("timing"), "paper");
+  EXPECT_EQ(rows[1].at("timing"), "optimal");
+  EXPECT_EQ(rows[0].at("goal_x"), rows[1].at("goal_x"));
+  // The timing stage only re-times the generator's path: the same generator run, bit for bit.
+  EXPECT_EQ(rows[0].at("final_time_s"), rows[1].at("final_time_s"));
+  ASSERT_EQ(rows[1].at("status"), "converged") << rows[1].at("message");
+  // Paper case 2 is slowed by its constant gains (32.9 s in docs/paper-reproduction.md); the
+  // time-optimal timing of the same path takes a fraction of it (4.5-9.4 s there).
+  EXPECT_LT(num(rows[1].at("timed_final_time_s")), 0.5 * num(rows[1].at("final_time_s")));
+  EXPECT_LE(num(rows[1].at("max_torque_ratio")), 1.0 + 1e-9);  // the stage keeps every limit
+  for (const auto& row : rows) {
+    const fs::path kept = out / "runs" / ("0-leader-follower-" + row.at("timing"));
+    expect_row_is_the_plan(row, kept, std::stoi(row.at("exit_code")));
+    EXPECT_EQ(fs::exists(kept / "timing.json"), row.at("timing") == "optimal");
+  }
+  const nlohmann::json s = read_json(out / "summary.json");
+  EXPECT_EQ(s["options"]["timing"], "both");
+  EXPECT_EQ(s["timings"]["paper"]["runs"], 1);
+  EXPECT_EQ(s["timings"]["optimal"]["runs"], 1);
+  EXPECT_EQ(s["timings"]["paper"]["timed_final_time_s"]["n"], 0);
+  EXPECT_EQ(s["timings"]["optimal"]["timed_final_time_s"]["n"], rows[1].at("exit_code") == "0" ? 1 : 0);
 }
 
 TEST(SweepCli, ProgressIsOneLinePerRunWithoutATerminalAndNothingWhenQuiet) {
@@ -289,6 +362,12 @@ TEST(SweepCli, BadOptionsNameTheOptionAndTheValue) {
       {"--goals 2 --goal-region \"0 1 0 1 0 1\" --min-distance 3 --max-distance 2", "--min-distance 3 is above --max-distance 2"},
       {"--goals 2 --goal-region \"0 1 0 1 0 1\" --min-distance 5 --max-attempts 7", "--max-attempts 7"},
       {"--goals 2 --goal-region \"0 1 0 1 0 1\" --free-space", "no free space to draw in"},
+      {"--goals 2 --goal-region \"0 1 0 1 0 1\" --timing fast", "fast"},
+      // paper-case1 has no torque or velocity limit to time against.
+      {"--goals 2 --goal-region \"0 1 0 1 0 1\" --timing both", "--timing optimal: "},
+      {"--goal-region \"0 1 0 1 0 1\"", "--goals: the number of tasks is required (or --tasks-file)"},
+      {"--goals 2 --tasks-file tasks.csv", "--tasks-file"},
+      {"--tasks-file " + fresh_dir("missing").string() + ".csv", "cannot read the tasks file"},
   };
   for (const auto& c : cases) {
     const fs::path out = fresh_dir("bad");

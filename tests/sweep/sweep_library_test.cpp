@@ -136,10 +136,13 @@ TEST(Overrides, ChangeOnlyWhatTheyName) {
   o.goal_W = Eigen::Vector3d(24.0, 0.6, 3.0);
   o.method = Method::kCentralized;
   o.penalties = false;
+  o.timing = TimingMode::kOptimal;
   const SceneModel s = apply_overrides(scene, o);
   EXPECT_EQ(s.task.goal, *o.goal_W);
   EXPECT_EQ(s.generator.method, Method::kCentralized);
   EXPECT_FALSE(s.collision.enabled);
+  EXPECT_EQ(s.timing.mode, TimingMode::kOptimal);
+  EXPECT_EQ(s.timing.torque_split, scene.timing.torque_split);
   EXPECT_EQ(s.robots[0].initial_q, scene.robots[0].initial_q);
   EXPECT_EQ(s.generator.gain_mode, scene.generator.gain_mode);
 }
@@ -302,6 +305,80 @@ TEST(Rows, CsvQuotesAndKeepsNumbersExact) {
   EXPECT_NE(csv.find("2,centralized,0.1,-0.3333333333333333,3.141592653589793,singular,1,12.345678901234567,,"),
             std::string::npos) << csv;
   EXPECT_NE(csv.find("\"singular EE (cond 1e+13), near \"\"t\"\" = 4 s\"\n"), std::string::npos) << csv;
+  // After the columns issue 10 asks for: the re-timed T (issue 13), the clearance verdict, the timing.
+  EXPECT_NE(header.find(",joint_limit_use_max,timed_final_time_s,clearance_ok,timing,"), std::string::npos) << header;
+  r.timing = "optimal";
+  r.timed_final_time_s = 4.5;
+  r.clearance_ok = false;
+  EXPECT_NE(sweep_csv({r}).find(",4.5,false,optimal,"), std::string::npos);
+}
+
+/// Two units with every override set or left to the scene.
+std::vector<SweepTask> sample_units() {
+  std::vector<SweepTask> units(2);
+  units[0].index = 7;
+  units[0].seed = 18446744073709551615ull;  // the largest seed survives the text
+  units[0].attempts = 4098;
+  units[0].overrides.start_W = Eigen::Vector3d(0.1, -1.0 / 3.0, -std::numbers::pi);
+  units[0].overrides.goal_W = Eigen::Vector3d(1e-300, 2.5, std::nextafter(1.0, 2.0));
+  units[0].overrides.method = Method::kCentralized;
+  units[0].overrides.timing = TimingMode::kOptimal;
+  units[0].overrides.penalties = false;
+  units[0].overrides.gains = GainMode::kAutoScale;
+  units[0].overrides.reading = GainReading::kTimeScaling;
+  units[1].index = 8;
+  units[1].overrides.goal_W = Eigen::Vector3d(3, 1, 0);
+  units[1].overrides.penalties = true;
+  return units;
+}
+
+TEST(TasksFile, ReadsBackExactlyWhatItWrote) {
+  const std::vector<SweepTask> units = sample_units();
+  const std::string text = tasks_csv(units);
+  const std::vector<SweepTask> back = read_tasks_csv(text, "tasks.csv");
+  ASSERT_EQ(back.size(), units.size());
+  for (size_t i = 0; i < units.size(); ++i) {
+    const TaskOverrides &a = units[i].overrides, &b = back[i].overrides;
+    EXPECT_EQ(back[i].index, units[i].index);
+    EXPECT_EQ(back[i].seed, units[i].seed);
+    EXPECT_EQ(back[i].attempts, units[i].attempts);
+    EXPECT_EQ(b.start_W, a.start_W);  // bit for bit (round-trip numbers)
+    EXPECT_EQ(b.goal_W, a.goal_W);
+    EXPECT_EQ(b.method, a.method);
+    EXPECT_EQ(b.timing, a.timing);
+    EXPECT_EQ(b.penalties, a.penalties);
+    EXPECT_EQ(b.gains, a.gains);
+    EXPECT_EQ(b.reading, a.reading);
+  }
+  EXPECT_EQ(tasks_csv(back), text);
+  EXPECT_NE(text.find("\n8,,,on,,,0,1,,,,3,1,0\n"), std::string::npos) << text;  // empty: as in the scene
+}
+
+TEST(TasksFile, MalformedFieldsNameTheFileLineColumnAndValue) {
+  const std::string text = tasks_csv(sample_units());
+  const std::string header = text.substr(0, text.find('\n') + 1);
+  const struct {
+    std::string body, expected;
+  } cases[] = {
+      {"7,centralized,optimal,off,auto,time-scaling,1,1,0,0,0,1,2,3\n", ""},
+      {"x,,,,,,1,1,,,,1,2,3\n", "t.csv line 2, column task: 'x' is not an integer >= 0"},
+      {"1,sideways,,,,,1,1,,,,1,2,3\n", "column method: 'sideways' is not one of leader-follower, centralized"},
+      {"1,,fast,,,,1,1,,,,1,2,3\n", "column timing: 'fast' is not one of paper, optimal"},
+      {"1,,,maybe,,,1,1,,,,1,2,3\n", "column penalties: 'maybe' is not on, off"},
+      {"1,,,,,,1,0,,,,1,2,3\n", "column attempts: '0' is not an integer >= 1"},
+      {"1,,,,,,1,1,,,,1,inf,3\n", "column goal_y: 'inf' is not a finite number"},
+      {"1,,,,,,1,1,0,,,1,2,3\n", "column start_y: '' is not a finite number"},
+      {"1,,,,,,1,1,,,,1,2\n", "t.csv line 2: expected 14 fields, got 13"},
+      {"1,,,,,,1,1,,,,1,2,3\n1,,,,,,2,1,,,,1,2,3\n", "t.csv line 3: task 1 with method '' and timing '' is listed twice"},
+      {"", "t.csv: no task"},
+  };
+  for (const auto& c : cases) {
+    const std::string m = error_of([&] { read_tasks_csv(header + c.body, "t.csv"); });
+    if (c.expected.empty()) EXPECT_EQ(m, "") << c.body;
+    else EXPECT_NE(m.find(c.expected), std::string::npos) << c.body << "\n" << m;
+  }
+  const std::string m = error_of([&] { read_tasks_csv("task,method\n1,2\n", "t.csv"); });
+  EXPECT_NE(m.find("t.csv line 1: expected the header of tasks.csv"), std::string::npos) << m;
 }
 
 TEST(Rows, PercentilesAsNumpy) {
