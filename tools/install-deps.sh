@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libopencv-imgproc-dev
   python3 python3-matplotlib
-  chromium clang libclang-rt-14-dev
+  chromium libpng-dev clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

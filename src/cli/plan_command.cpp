@@ -12,9 +12,8 @@
 #include <tandem/io/outputs.hpp>
 #include <tandem/io/scene.hpp>
 #include <tandem/model/names.hpp>
-#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/checked_plan.hpp>
 #include <tandem/planning/plan.hpp>
-#include <tandem/planning/scene_plan.hpp>
 #include <tandem/report/report.hpp>
 #include <tandem/timing/plan_timing.hpp>
 
@@ -158,12 +157,12 @@ int run_plan(const PlanCommand& cmd) {
   const std::string out = cmd.out.empty() ? "out/" + scene.name : cmd.out;
   OutputFolder folder(out, plan_output_files());  // written as one unit at the end (commit)
   const StopSignals stop_signals;
-  ScenePlanOptions options;
+  CheckedPlanOptions options;
   options.progress = progress_printer(scene, cmd.quiet);
   options.clearance_limits = clearance_limits(deadline_of(scene, started));
-  const ScenePlan planned = plan_scene(scene, options);
-  const PlanResult& result = planned.result;
-  const std::optional<ClearanceReport>& report = planned.clearance;
+  const CheckedPlan checked = plan_checked(scene, options);
+  const PlanResult& result = checked.result;
+  const std::optional<ClearanceReport>& report = checked.clearance;
   if (StopSignals::received() || (report && report->status == ClearanceStatus::kCancelled)) return stopped_by_signal(out);
   folder.add("trajectory.csv", trajectory_csv(scene, result));
   folder.add("summary.json", summary_json(scene, result));
@@ -173,7 +172,7 @@ int run_plan(const PlanCommand& cmd) {
     folder.add("clearance.csv", clearance_csv(*report));
   }
   const bool clearance_cut = report && report->status != ClearanceStatus::kComplete;
-  if (cmd.report && !clearance_cut) folder.add("report.html", report_html(folder.staging_dir()));
+  if (cmd.report && !clearance_cut) folder.add("report.html", report_html(scene, result, report ? &*report : nullptr));
   if (StopSignals::received()) return stopped_by_signal(out);
   folder.commit();
   if (!cmd.quiet) {
@@ -183,7 +182,7 @@ int run_plan(const PlanCommand& cmd) {
     if (cmd.report && !clearance_cut) std::fprintf(stderr, "  wrote %s/report.html\n", out.c_str());
   }
   if (cmd.json) std::cout << summary_json(scene, result);
-  return planned.accepted ? kExitOk : kExitPlanFailed;
+  return plan_succeeded(result) && !clearance_cut ? kExitOk : kExitPlanFailed;
 }
 
 void add_clearance_command(CLI::App& app, ClearanceCommand& cmd) {

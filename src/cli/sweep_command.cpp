@@ -185,7 +185,7 @@ std::string run_folder(const std::string& out, const SweepRow& row, int last_tas
 /// A kept run's files, as `tandem plan` writes them (one unit, OutputFolder): trajectory.csv,
 /// summary.json, timing.json with optimal timing, and clearance.json / clearance.csv when the
 /// report is complete.
-void write_run(const SceneModel& scene, const ScenePlan& run, const std::string& dir) {
+void write_run(const SceneModel& scene, const CheckedPlan& run, const std::string& dir) {
   std::filesystem::create_directories(std::filesystem::path(dir).parent_path());
   OutputFolder folder(dir, plan_output_files());
   folder.add("trajectory.csv", trajectory_csv(scene, run.result));

@@ -195,6 +195,7 @@ void write_result(Writer& w, const PlanResult& p) {
     w.f64(ratio);
   }
   w.u64(p.limits_satisfied);
+  w.i64(p.clearance_ok ? (*p.clearance_ok ? 1 : 0) : -1);
   w.u64(p.timing != nullptr);
   if (p.timing) write_timing(w, *p.timing);
 }
@@ -218,6 +219,7 @@ PlanResult read_result(Reader& r) {
     ratio = r.f64();
   }
   p.limits_satisfied = r.u64() != 0;
+  if (const std::int64_t ok = r.i64(); ok >= 0) p.clearance_ok = ok == 1;
   if (r.u64() != 0) p.timing = read_timing(r);
   return p;
 }

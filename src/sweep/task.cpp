@@ -17,10 +17,12 @@ namespace tandem::sweep {
 namespace {
 
 /// The row's measures from a plan (the numbers summary.json and clearance.json hold).
-void fill_row(const SceneModel& scene, const ScenePlan& plan, SweepRow& row) {
+void fill_row(const SceneModel& scene, const CheckedPlan& plan, SweepRow& row) {
   const PlanResult& r = plan.result;
+  const bool clearance_cut = plan.clearance && plan.clearance->status != ClearanceStatus::kComplete;
   row.status = status_name(r.status);
-  row.exit_code = plan.accepted ? 0 : 1;
+  row.exit_code = plan_succeeded(r) && !clearance_cut ? 0 : 1;  // as tandem plan
+  row.clearance_ok = r.clearance_ok;
   row.converged = r.converged;
   row.limits_satisfied = r.limits_satisfied;
   row.timing = timing_mode_name(scene.timing.mode);
@@ -36,12 +38,11 @@ void fill_row(const SceneModel& scene, const ScenePlan& plan, SweepRow& row) {
   row.closed_chain_residual_max_m = r.metrics.closed_chain_residual_max_m;
   row.message = r.message;
   if (!plan.clearance) return;
-  if (plan.clearance->status != ClearanceStatus::kComplete) {
+  if (clearance_cut) {
     row.message += " (clearance report stopped by generator.stop.wall_time_limit_s: no clearance)";
     return;
   }
   row.clearance_violations = plan.clearance->violations();
-  row.clearance_ok = row.clearance_violations == 0;
   const PairClearance* worst = nullptr;
   for (const PairClearance& p : plan.clearance->pairs)
     if (!worst || p.min_distance_m < worst->min_distance_m) worst = &p;
@@ -99,11 +100,11 @@ TaskOutcome run_task(const SceneModel& scene, const SweepTask& task) {
     row.start_W = task.overrides.start_W ? *task.overrides.start_W : start_object_pose(scene);
     out.scene = apply_overrides(scene, task.overrides);
     // As `tandem plan`: the scene's wall_time_limit_s bounds the plan and the clearance report.
-    ScenePlanOptions options;
+    CheckedPlanOptions options;
     options.clearance_limits.deadline =
         started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                       std::chrono::duration<double>(out.scene->generator.wall_time_limit_s));
-    out.plan = plan_scene(*out.scene, options);
+    out.plan = plan_checked(*out.scene, options);
     fill_row(*out.scene, *out.plan, row);
   } catch (const Error& e) {
     row.status = "invalid_input";

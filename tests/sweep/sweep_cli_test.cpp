@@ -104,11 +104,11 @@ fs::path edited_scene(const char* name, const std::vector<std::pair<std::string,
 }
 
 /// summary.json without what may differ between two runs of one task: the compute time, and
-/// the scene's file name (or with `parameters` false, all echoed parameters: file paths).
+/// the scene's file name (and with `parameters` false, all echoed parameters: file paths).
 nlohmann::json comparable(nlohmann::json j, bool parameters = true) {
   j.erase("compute_time_s");
-  if (parameters) j["parameters"].erase("source_file");
-  else j.erase("parameters");
+  j["provenance"].erase("source_file");
+  if (!parameters) j.erase("parameters");
   return j;
 }
 

@@ -278,12 +278,12 @@ TEST(Unit, TheRowIsThePlanOfTheTaskScene) {
   task.overrides.start_W = Eigen::Vector3d(0.5, 0.0, 1.0);
   const TaskOutcome out = run_task(scene, task);
   ASSERT_TRUE(out.plan);
-  const ScenePlan again = plan_scene(apply_overrides(scene, task.overrides));
+  const CheckedPlan again = plan_checked(apply_overrides(scene, task.overrides));
   EXPECT_EQ(out.row.status, status_name(again.result.status));
   EXPECT_EQ(out.row.final_time_s, again.result.final_time_s);
   EXPECT_EQ(out.row.max_torque_ratio, again.result.metrics.max_torque_ratio);
   EXPECT_EQ(out.row.joint_limit_use_max, again.result.metrics.joint_limit_use_max);
-  EXPECT_EQ(out.row.exit_code, again.accepted ? 0 : 1);
+  EXPECT_EQ(out.row.exit_code, plan_succeeded(again.result) ? 0 : 1);
   EXPECT_EQ(out.row.start_W, *task.overrides.start_W);
   EXPECT_EQ(out.row.goal_W, *task.overrides.goal_W);
   EXPECT_TRUE(std::isnan(out.row.min_clearance_m) == !again.clearance);

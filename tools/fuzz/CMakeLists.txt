@@ -23,7 +23,7 @@ add_library(fuzz_parser STATIC
   ${root}/src/io/scene_loader.cpp ${root}/src/io/scene_geometry.cpp ${root}/src/io/scene_settings.cpp ${root}/src/io/scene_route.cpp
   ${root}/src/io/yaml_reader.cpp ${root}/src/io/yaml_document.cpp ${root}/src/io/number_expression.cpp
   ${root}/src/geometry/mesh_loader.cpp ${root}/src/geometry/voxel_map.cpp ${root}/src/geometry/convex_distance.cpp
-  ${root}/src/generator/limits.cpp)
+  ${root}/src/generator/limits.cpp ${root}/src/io/origin.cpp)
 target_include_directories(fuzz_parser PUBLIC ${root}/include ${root}/src ${OCTOMAP_INCLUDE_DIRS})
 target_compile_options(fuzz_parser PUBLIC ${flags})
 target_link_libraries(fuzz_parser PUBLIC Eigen3::Eigen yaml-cpp fcl ${OCTOMAP_LIBRARIES} assimp::assimp)

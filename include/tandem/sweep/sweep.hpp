@@ -4,7 +4,7 @@
 /// `tandem sweep`). The unit of work is explicit and pure: one SweepTask (overrides of the
 /// scene: start and goal pose of the object, method, penalties) in, one SweepRow out, by
 /// run_task(). A task's row equals what `tandem plan` gives for the scene with the same
-/// overrides (both call plan_scene()), whoever runs it: this process, a thread of it, or later a
+/// overrides (both call plan_checked()), whoever runs it: this process, a thread of it, or later a
 /// batch engine on another machine. Drawing the tasks (tandem/sweep/draw.hpp) is separate.
 ///
 /// Poses are object poses (x, y, phi) in the world frame W: m, m, rad.
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include <tandem/model/system_model.hpp>
-#include <tandem/planning/scene_plan.hpp>
+#include <tandem/planning/checked_plan.hpp>
 
 namespace tandem::sweep {
 
@@ -66,7 +66,7 @@ struct SweepRow {
   /// status_name() of the plan, or "invalid_input" (the task's scene was rejected: exit code
   /// 2) or "internal_error" (exit code 3).
   std::string status;
-  int exit_code = 3;                    ///< as `tandem plan`: 0 accepted, 1 failed, 2, 3
+  int exit_code = 3;                    ///< as `tandem plan`: 0 succeeded (plan_succeeded), 1 failed, 2, 3
   bool converged = false;
   bool limits_satisfied = false;
   /// T of the generator's trajectory (with `timing: optimal`: of the path the stage re-timed,
@@ -97,10 +97,11 @@ struct SweepRow {
 struct TaskOutcome {
   SweepRow row;
   std::optional<SceneModel> scene;      ///< unset when the task's scene was rejected
-  std::optional<ScenePlan> plan;        ///< unset when planning threw
+  std::optional<CheckedPlan> plan;      ///< unset when planning threw
 };
 
-/// The unit of work: applies the task's overrides to `scene` and plans it with plan_scene().
+/// The unit of work: applies the task's overrides to `scene` and plans it with plan_checked(),
+/// the clearance report bounded by the scene's wall_time_limit_s from the call (as `tandem plan`).
 /// Never throws for the task's own problems: an invalid task is a row with exit code 2, an
 /// internal error one with exit code 3. Thread-safe (each call builds its own collision world).
 TaskOutcome run_task(const SceneModel& scene, const SweepTask& task);
