@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "generator/collision_penalty.hpp"
 #include <tandem/core/error.hpp>
@@ -287,6 +291,36 @@ TEST(Unit, TheRowIsThePlanOfTheTaskScene) {
   EXPECT_EQ(out.row.start_W, *task.overrides.start_W);
   EXPECT_EQ(out.row.goal_W, *task.overrides.goal_W);
   EXPECT_TRUE(std::isnan(out.row.min_clearance_m) == !again.clearance);
+}
+
+TEST(Unit, APlanThroughAnObstacleIsAClearanceViolatedRow) {
+  // Paper case 1 (penalties off, as bundled) with a 0.2 m post on the beam's straight path at
+  // t ~ 2 s, as in tests/planning/checked_plan_test.cpp: the generator converges through it.
+  std::ifstream in(scene_path("paper-case1.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::size_t at = yaml.find("\ncollision:");
+  ASSERT_NE(at, std::string::npos);
+  yaml.insert(at, "\nobstacles:\n  - {name: post, cylinder: {radius_m: 0.1, length_m: 1.0}, origin: {xyz_m: [2.79, 1.36, 0.5]}}\n");
+  const SceneModel scene = parse_scene(yaml, "case1-post.yaml", std::string(TANDEM_SOURCE_DIR) + "/scenes");
+  SweepTask task;
+  task.overrides.method = Method::kLeaderFollower;
+  const TaskOutcome out = run_task(scene, task);
+  const SweepRow& r = out.row;
+  EXPECT_EQ(r.status, "clearance_violated") << r.message;
+  EXPECT_EQ(r.exit_code, 1);
+  ASSERT_TRUE(r.clearance_ok.has_value());
+  EXPECT_FALSE(*r.clearance_ok);
+  EXPECT_LT(r.min_clearance_m, scene.collision.delta_m);
+  EXPECT_GT(r.clearance_violations, 0);
+  EXPECT_NE(r.closest_pair.find("obstacle:post"), std::string::npos) << r.closest_pair;
+  EXPECT_NE(r.message.find("clearance violated"), std::string::npos) << r.message;
+  EXPECT_TRUE(std::isfinite(r.final_time_s));  // the generator's T of the converged run
+  const auto summary = nlohmann::json::parse(sweep_summary_json({r}, "{}"));
+  EXPECT_EQ(summary["all"]["status"]["clearance_violated"], 1);
+  EXPECT_EQ(summary["all"]["clearance"]["violated"], 1);
+  EXPECT_EQ(summary["all"]["success_rate"], 0.0);
 }
 
 TEST(Rows, CsvQuotesAndKeepsNumbersExact) {
