@@ -4,7 +4,6 @@
 #include "cli/sweep_command.hpp"
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -21,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "sweep/progress.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/io/outputs.hpp>
 #include <tandem/io/scene.hpp>
@@ -33,64 +33,9 @@
 namespace tandem::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using sweep::Progress;
 using sweep::SweepRow;
 using sweep::SweepTask;
-
-std::string clock_text(double s) {
-  char b[32];
-  const long t = static_cast<long>(s + 0.5);
-  std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
-  return b;
-}
-
-/// Progress on stderr: a bar redrawn in place on a terminal, one line per run otherwise.
-class Progress {
- public:
-  Progress(int total, bool quiet) : total_(total), quiet_(quiet), tty_(isatty(fileno(stderr))) {}
-
-  void start(int total) {
-    total_ = total;
-    start_ = Clock::now();
-    if (!quiet_ && tty_) draw_bar();
-  }
-
-  void finished(const SweepRow& r) {
-    std::lock_guard lock(mutex_);
-    ++done_;
-    ok_ += r.exit_code == 0;
-    if (quiet_) return;
-    if (tty_) return draw_bar();
-    char timed[48] = "";
-    if (std::isfinite(r.timed_final_time_s)) std::snprintf(timed, sizeof timed, ", re-timed T = %.3f s", r.timed_final_time_s);
-    std::fprintf(stderr, "run %d/%d: task %d %s, %s timing: %s (exit %d, T = %.3f s%s, %.2f s compute)\n", done_,
-                 total_, r.task, r.method.c_str(), r.timing.c_str(), r.status.c_str(), r.exit_code, r.final_time_s,
-                 timed, r.compute_time_s);
-  }
-
-  void note(const std::string& line) {
-    if (!quiet_) std::fprintf(stderr, "%s\n", line.c_str());
-  }
-
-  void end() {
-    if (!quiet_ && tty_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  void draw_bar() const {
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const int width = 30, filled = total_ > 0 ? width * done_ / total_ : 0;
-    const std::string left = done_ > 0 ? "~" + clock_text(elapsed / done_ * (total_ - done_)) : "?";
-    std::fprintf(stderr, "\r[%.*s%*s] %d/%d runs, %d ok, %d failed, %s elapsed, %s left   ", filled,
-                 "##############################", width - filled, "", done_, total_, ok_, done_ - ok_,
-                 clock_text(elapsed).c_str(), left.c_str());
-  }
-
-  std::mutex mutex_;
-  int total_, done_ = 0, ok_ = 0;
-  bool quiet_, tty_;
-  Clock::time_point start_ = Clock::now();
-};
 
 std::optional<sweep::PoseRegion> region(const std::string& text, const std::string& option) {
   if (text.empty()) return std::nullopt;
@@ -382,7 +327,7 @@ int run_sweep(const SweepCommand& cmd) {
   const std::unique_ptr<CollisionWorld> keep_loaded = make_scene_world(scene);
   std::optional<sweep::DrawSpec> spec;
   sweep::DrawStats stats;
-  Progress progress(0, cmd.quiet);
+  Progress progress(stderr, isatty(fileno(stderr)), cmd.quiet);
   const std::vector<SweepTask> units = sweep_units(cmd, scene, spec, stats, progress);
   check_timings(scene, units);
   std::error_code ec;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <set>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "generator/collision_penalty.hpp"
+#include "sweep/progress.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/clearance.hpp>
@@ -421,6 +423,62 @@ TEST(Rows, PercentilesAsNumpy) {
   EXPECT_EQ(percentile({4, 1, 3, 2}, 100), 4);
   EXPECT_DOUBLE_EQ(percentile({0, 10}, 95), 9.5);
   EXPECT_TRUE(std::isnan(percentile({}, 50)));
+}
+
+/// What `progress` wrote to its file after `steps`.
+std::string progress_text(bool tty, bool quiet, const std::function<void(Progress&)>& steps) {
+  std::FILE* file = std::tmpfile();
+  {
+    Progress progress(file, tty, quiet);
+    steps(progress);
+  }
+  std::fflush(file);
+  std::rewind(file);
+  std::string text;
+  for (int c; (c = std::fgetc(file)) != EOF;) text += static_cast<char>(c);
+  std::fclose(file);
+  return text;
+}
+
+void two_runs(Progress& p) {
+  SweepRow ok, failed;
+  ok.task = 0;
+  ok.method = "leader-follower";
+  ok.timing = "optimal";
+  ok.status = "converged";
+  ok.exit_code = 0;
+  ok.final_time_s = 32.9;
+  ok.timed_final_time_s = 4.54;
+  ok.compute_time_s = 1.25;
+  failed = ok;
+  failed.task = 1;
+  failed.status = "singular";
+  failed.exit_code = 1;
+  failed.timed_final_time_s = NAN;
+  p.start(2);
+  p.finished(ok);
+  p.finished(failed);
+  p.end();
+}
+
+TEST(Progress, ABarOnATerminalOneLinePerRunOtherwiseNothingWhenQuiet) {
+  const std::string bar = progress_text(true, false, two_runs);
+  EXPECT_EQ(bar.rfind("\r[", 0), 0u) << bar;
+  EXPECT_NE(bar.find("] 0/2 runs, 0 ok, 0 failed, 0:00 elapsed, ? left"), std::string::npos) << bar;
+  EXPECT_NE(bar.find("\r[###############               ] 1/2 runs, 1 ok, 0 failed, "), std::string::npos) << bar;
+  EXPECT_NE(bar.find("\r[##############################] 2/2 runs, 1 ok, 1 failed, "), std::string::npos) << bar;
+  EXPECT_NE(bar.find("~0:00 left"), std::string::npos) << bar;
+  EXPECT_EQ(bar.back(), '\n');
+  EXPECT_EQ(bar.find('\n'), bar.size() - 1);  // redrawn in place: one line
+  const std::string lines = progress_text(false, false, two_runs);
+  EXPECT_EQ(lines,
+            "run 1/2: task 0 leader-follower, optimal timing: converged (exit 0, T = 32.900 s, re-timed T = 4.540 s, "
+            "1.25 s compute)\n"
+            "run 2/2: task 1 leader-follower, optimal timing: singular (exit 1, T = 32.900 s, 1.25 s compute)\n");
+  EXPECT_EQ(progress_text(true, true, two_runs), "");
+  EXPECT_EQ(progress_text(false, true, two_runs), "");
+  EXPECT_EQ(clock_text(61.4), "1:01");
+  EXPECT_EQ(clock_text(3599.6), "60:00");
 }
 
 }  // namespace
