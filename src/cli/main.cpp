@@ -13,6 +13,7 @@
 #include "cli/serve_command.hpp"
 #include "cli/report_command.hpp"
 #include "cli/route_command.hpp"
+#include "cli/sweep_command.hpp"
 #include <tandem/core/error.hpp>
 
 namespace {
@@ -55,6 +56,8 @@ int main(int argc, char** argv) {
   tandem::cli::add_report_command(app, report);
   tandem::cli::RouteCommand route;
   tandem::cli::add_route_command(app, route);
+  tandem::cli::SweepCommand sweep;
+  tandem::cli::add_sweep_command(app, sweep);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -66,6 +69,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("serve")) return tandem::cli::run_serve(serve);
     if (app.got_subcommand("report")) return tandem::cli::run_report(report);
     if (app.got_subcommand("route")) return tandem::cli::run_route(route);
+    if (app.got_subcommand("sweep")) return tandem::cli::run_sweep(sweep);
   } catch (const tandem::Error& e) {
     std::cerr << "tandem: error: " << printable(e.what()) << "\n";
     return tandem::cli::kExitInvalidInput;
