@@ -3,6 +3,9 @@
 // Exit codes: 0 plan converged and within every limit; 1 plan ran but did not converge or broke a
 // limit; 2 invalid input (scene, files, options); 3 internal error.
 
+#include <cstring>
+
+#include "service/worker_process.hpp"
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -44,6 +47,8 @@ std::string printable(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Internal: the service's worker process for one plan (src/service/worker_process.hpp).
+  if (argc == 3 && std::strcmp(argv[1], "__worker") == 0) tandem::service::run_worker_program(argv[2]);
   CLI::App app{"tandem: trajectories for cooperating mobile manipulators carrying one object (Pajak 2018)"};
   app.require_subcommand(1);
   tandem::cli::PlanCommand plan;

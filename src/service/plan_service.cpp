@@ -32,6 +32,15 @@ namespace {
 /// step cannot stop (a world being built from huge meshes, a library stuck).
 constexpr std::chrono::seconds kWorkerGrace{2};
 
+/// The program workers run: the configured one, or this process's executable.
+std::string worker_program(const ServiceConfig& config) {
+  if (!config.worker_executable.empty()) return config.worker_executable;
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  throw_unless(!error, "cannot find the program to run plans in (/proc/self/exe): " + error.message());
+  return self.string();
+}
+
 std::string make_spool(const ServiceConfig& config) {
   const std::filesystem::path parent = config.spool_dir.empty() ? std::filesystem::temp_directory_path()
                                                                 : std::filesystem::path(config.spool_dir);
@@ -58,7 +67,8 @@ struct PlanService::Job {
 };
 
 PlanService::PlanService(const ServiceConfig& config)
-    : config_(config), spool_(make_spool(config)), id_generator_(std::random_device{}()) {
+    : config_(config), spool_(make_spool(config)), worker_executable_(worker_program(config)),
+      id_generator_(std::random_device{}()) {
   for (int i = 0; i < config_.workers; ++i) workers_.emplace_back([this] { worker_loop(); });
 }
 
@@ -118,6 +128,7 @@ void PlanService::run(Job& job) {
   task.deadline = job.started + limit;
   task.report_file = spool_ + "/" + job.id + ".report";
   task.abort_at_start = !config_.abort_worker_for_scene.empty() && task.scene->name == config_.abort_worker_for_scene;
+  task.worker_executable = worker_executable_;
   WorkerOutcome worker;
   std::unique_ptr<SharedWorkerPage> page;
   try {

@@ -90,6 +90,7 @@ class PlanService {
 
   const ServiceConfig config_;
   std::string spool_;  ///< private folder (mode 0700) of the workers' reports
+  std::string worker_executable_;  ///< the tandem program each plan runs in (ServiceConfig::worker_executable)
   mutable std::mutex mutex_;
   std::condition_variable work_available_;
   std::unordered_map<std::string, std::shared_ptr<Job>> jobs_;

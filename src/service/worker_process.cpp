@@ -8,14 +8,20 @@
 #include <poll.h>
 #include <sstream>
 #include <sys/mman.h>
+#include <sys/syscall.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <tandem/core/error.hpp>
+#include <tandem/io/scene.hpp>
 #include <tandem/planning/checked_plan.hpp>
 #include <tandem/planning/plan.hpp>
+
+#include "io/scene_json.hpp"
 
 namespace tandem::service {
 namespace {
@@ -24,6 +30,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::size_t kOutputTailBytes = 4096;  ///< of the worker's stdout/stderr, kept for crash messages
 constexpr int kPollMs = 20;
+constexpr int kPageFd = 3;  ///< the worker finds the shared page here
 
 // ---- in the worker process ---------------------------------------------------------------------
 
@@ -80,18 +87,30 @@ bool write_report_file(const std::string& file, const std::string& bytes) {
   return ::close(fd) == 0 && done == bytes.size() && ::rename(temp.c_str(), file.c_str()) == 0;
 }
 
-[[noreturn]] void worker_main(const WorkerTask& task, WorkerPage& page, int output_fd, pid_t service) {
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // the service gone (even by SIGKILL): the worker goes too
-  if (::getppid() != service) ::_exit(70);
-  ::dup2(output_fd, STDOUT_FILENO);
-  ::dup2(output_fd, STDERR_FILENO);
-  // Sockets of the service (listener, connections) and other workers' pipes: none stays open here.
-  ::close_range(3, ~0U, 0);
-  sigset_t all;
-  sigfillset(&all);
-  ::sigprocmask(SIG_UNBLOCK, &all, nullptr);  // tandem serve blocks SIGINT/SIGTERM in its threads
-  const bool written = write_report_file(task.report_file, encode_report(plan_in_worker(task, page)));
-  ::_exit(written ? 0 : 71);  // no atexit handlers, no static destructors of the service's objects
+std::string read_whole_file(const std::string& file);
+
+/// The task file: the scene's echo and what the worker needs besides (written by the service).
+std::string task_text(const WorkerTask& task, pid_t service) {
+  nlohmann::json t;
+  t["format"] = "tandem-worker-task/1";
+  t["service_pid"] = service;
+  t["source_file"] = task.scene->source_file;
+  t["scene"] = io::scene_to_json(*task.scene);
+  t["deadline_ns"] = std::chrono::duration_cast<std::chrono::nanoseconds>(task.deadline.time_since_epoch()).count();
+  t["report_file"] = task.report_file;
+  t["abort_at_start"] = task.abort_at_start;
+  return t.dump();
+}
+
+/// The task as the worker reads it back; the scene parsed from its echo.
+WorkerTask read_task(const nlohmann::json& t) {
+  WorkerTask task;
+  task.scene = std::make_shared<SceneModel>(parse_scene(t.at("scene").dump(), t.at("source_file").get<std::string>(), "/"));
+  task.deadline = Clock::time_point(std::chrono::duration_cast<Clock::duration>(
+      std::chrono::nanoseconds(t.at("deadline_ns").get<std::int64_t>())));
+  task.report_file = t.at("report_file").get<std::string>();
+  task.abort_at_start = t.at("abort_at_start").get<bool>();
+  return task;
 }
 
 // ---- in the service --------------------------------------------------------------------------
@@ -185,30 +204,87 @@ int supervise(Supervision& s, const WorkerTask& task, WorkerPage& page, const st
 
 }  // namespace
 
-SharedWorkerPage::SharedWorkerPage() {
-  void* memory = ::mmap(nullptr, sizeof(WorkerPage), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  throw_unless(memory != MAP_FAILED, std::string("cannot map a page for a worker process: ") + std::strerror(errno));
+SharedWorkerPage::SharedWorkerPage() : fd_(::memfd_create("tandem-worker-page", MFD_CLOEXEC)) {
+  throw_unless(fd_ >= 0, std::string("cannot make a page for a worker process (memfd): ") + std::strerror(errno));
+  void* memory = ::ftruncate(fd_, sizeof(WorkerPage)) == 0
+                     ? ::mmap(nullptr, sizeof(WorkerPage), PROT_READ | PROT_WRITE, MAP_SHARED, fd_, 0)
+                     : MAP_FAILED;
+  if (memory == MAP_FAILED) {
+    const int error = errno;
+    ::close(fd_);
+    throw Error(std::string("cannot map a page for a worker process: ") + std::strerror(error));
+  }
   page_ = new (memory) WorkerPage();
 }
 
 SharedWorkerPage::~SharedWorkerPage() {
   page_->~WorkerPage();
   ::munmap(page_, sizeof(WorkerPage));
+  ::close(fd_);
+}
+
+namespace {
+
+/// In the child between fork and exec: async-signal-safe calls only (no allocation, no locks).
+[[noreturn]] void exec_worker(char* const* argv, int output_fd, int page_fd) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // the service gone (even by SIGKILL): the worker goes too
+  ::dup2(output_fd, STDOUT_FILENO);
+  ::dup2(output_fd, STDERR_FILENO);
+  if (page_fd == kPageFd) ::fcntl(kPageFd, F_SETFD, 0);  // keep it across exec
+  else ::dup2(page_fd, kPageFd);                         // (dup2's copy is not close-on-exec)
+  // Sockets of the service (listener, connections) and other workers' pipes: none stays open.
+  ::close_range(kPageFd + 1, ~0U, 0);
+  sigset_t all;
+  sigfillset(&all);
+  ::sigprocmask(SIG_UNBLOCK, &all, nullptr);  // tandem serve blocks SIGINT/SIGTERM in its threads
+  ::execv(argv[0], argv);
+  ::_exit(127);
+}
+
+}  // namespace
+
+void run_worker_program(const char* task_file) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  try {
+    const nlohmann::json t = nlohmann::json::parse(read_whole_file(task_file));
+    if (::getppid() != t.at("service_pid").get<pid_t>()) ::_exit(70);  // the service ended before the exec
+    void* memory = ::mmap(nullptr, sizeof(WorkerPage), PROT_READ | PROT_WRITE, MAP_SHARED, kPageFd, 0);
+    if (memory == MAP_FAILED) ::_exit(72);
+    WorkerTask task;
+    WorkerReport report;
+    try {
+      task = read_task(t);
+    } catch (const std::exception& e) {  // the service parsed this scene: reading it back must not fail
+      report.error_code = "internal_error";
+      report.error_message = std::string("the worker cannot read its task back: ") + e.what();
+      task.report_file = t.at("report_file").get<std::string>();
+      ::_exit(write_report_file(task.report_file, encode_report(report)) ? 0 : 71);
+    }
+    report = plan_in_worker(task, *static_cast<WorkerPage*>(memory));
+    ::_exit(write_report_file(task.report_file, encode_report(report)) ? 0 : 71);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tandem __worker %s: %s\n", task_file, e.what());
+    ::_exit(73);
+  }
 }
 
 WorkerOutcome run_in_worker_process(const WorkerTask& task, SharedWorkerPage& page, const std::atomic<bool>& cancel_requested,
                                     Clock::duration grace) {
+  const pid_t service = ::getpid();
+  const std::string task_file = task.report_file + ".task";
+  throw_unless(write_report_file(task_file, task_text(task, service)),
+               "cannot write a worker's task file " + task_file + ": " + std::strerror(errno));
+  // Everything the child needs is made before the fork: it must not allocate.
+  std::string program = task.worker_executable, mode = "__worker", task_arg = task_file;
+  char* argv[] = {program.data(), mode.data(), task_arg.data(), nullptr};
   int output[2];
   throw_unless(::pipe2(output, O_CLOEXEC) == 0, std::string("cannot start a worker process (pipe): ") + std::strerror(errno));
-  const pid_t service = ::getpid();
   const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::close(output[0]);
-    worker_main(task, *page, output[1], service);
-  }
+  if (pid == 0) exec_worker(argv, output[1], page.fd());
   ::close(output[1]);
   if (pid < 0) {
     ::close(output[0]);
+    ::unlink(task_file.c_str());
     throw Error(std::string("cannot start a worker process (fork): ") + std::strerror(errno));
   }
   Supervision s{pid, output[0]};
@@ -219,6 +295,7 @@ WorkerOutcome run_in_worker_process(const WorkerTask& task, SharedWorkerPage& pa
   const std::string bytes = read_whole_file(task.report_file);
   ::unlink(task.report_file.c_str());
   ::unlink((task.report_file + ".tmp").c_str());
+  ::unlink(task_file.c_str());
   if (s.killed) {
     outcome.end = s.kill_reason;
     return outcome;

@@ -56,6 +56,24 @@ TEST(ServiceIsolation, AWorkerThatCrashesFailsItsPlanOnly) {
   EXPECT_GT(health["worker_peak_rss_kb"].get<long>(), 0);
 }
 
+TEST(ServiceIsolation, EachPlanRunsInAFreshProgram) {
+  // A child of the multithreaded service that went on planning after fork() could deadlock on a
+  // lock another thread held at the fork (CI: plans stuck at t = 0 until the plan time limit).
+  // The worker is a fresh exec of ServiceConfig::worker_executable: a program that cannot be
+  // started fails the plan with the exec's exit status 127, which a fork-only worker would not.
+  const SceneRootFolder folder("fresh");
+  ServiceConfig config;
+  config.scene_root = folder.root.string();
+  config.worker_executable = (folder.base / "no-such-tandem").string();
+  const RunningServer server(config);
+  const auto c = server.client();
+  const json failed = plan_and_wait(*c, R"({"scene": "paper-case1"})");
+  EXPECT_EQ(failed["state"], "failed") << failed.dump();
+  EXPECT_EQ(failed["error"]["code"], "worker_crashed");
+  const std::string message = failed["error"]["message"];
+  EXPECT_NE(message.find("status 127"), std::string::npos) << message;
+}
+
 TEST(ServiceIsolation, AHugeMeshScaleIsRefusedBeforeAnyWorkerRuns) {
   // D1: 202 and then an FCL assertion took the whole service down.
   const SceneRootFolder folder("huge_scale");

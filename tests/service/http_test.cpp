@@ -299,7 +299,10 @@ TEST(ServiceHttp, PlanTimeLimitStopsAPlan) {
   const json status = wait_until_finished(*c, r.parsed()["id"], 10.0);
   EXPECT_EQ(status["state"], "failed");
   EXPECT_EQ(status["error"]["code"], "plan_time_limit");
-  EXPECT_LT(status["running_s"].get<double>(), 2.0);
+  // The worker stops itself at the 0.3 s deadline and is killed 2 s (kWorkerGrace) after it at
+  // the latest; 3 s more for a loaded CI machine (ctest -j2 beside a sanitizer build), where
+  // 2.35 s was seen for a bound of 2 s. A plan without a limit takes 20 s or more here.
+  EXPECT_LT(status["running_s"].get<double>(), 0.3 + 2.0 + 3.0);
 }
 
 TEST(ServiceHttp, LeastRecentlyUsedResultsAreDropped) {

@@ -109,6 +109,8 @@ struct RunningServer {
 
   explicit RunningServer(ServiceConfig config) {
     config.port = 0;
+    // Plans run in the built tandem program (a test binary has no worker mode).
+    if (config.worker_executable.empty()) config.worker_executable = TANDEM_CLI_PATH;
     server = std::make_unique<PlanningServer>(config);
     port = server->start();
   }

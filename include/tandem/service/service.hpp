@@ -37,6 +37,10 @@ struct ServiceConfig {
   double header_timeout_s = 10.0;          ///< the request line and headers must arrive within this
   double request_timeout_s = 60.0;         ///< a whole request (headers and body) must arrive within this
   std::string spool_dir;                   ///< where the private spool folder is made (empty: the temp folder)
+  /// The tandem program each plan runs in (`tandem __worker TASK`, a fresh process per plan);
+  /// empty: this process's own executable, which is right for `tandem serve`. A program that
+  /// embeds PlanningServer names an installed `tandem` here.
+  std::string worker_executable;
   /// Test only (no flag): a worker whose scene has this name aborts (SIGABRT) at its start, a
   /// real crash of the worker process; empty: never.
   std::string abort_worker_for_scene;
