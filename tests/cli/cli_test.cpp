@@ -14,33 +14,17 @@
 #include <tandem/io/outputs.hpp>
 #include <tandem/io/scene.hpp>
 
+#include "support/cli_run.hpp"
+
 namespace tandem {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code;
-  std::string err;
-};
-
-CliRun run_cli(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / ("tandem_cli_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(TANDEM_CLI_PATH) + " " + args + " 2>" + err.string() + " >/dev/null";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::stringstream s;
-  s << in.rdbuf();
-  return {WEXITSTATUS(status), s.str()};
-}
-
-std::string scene_path(const char* name) { return std::string(TANDEM_SOURCE_DIR) + "/scenes/" + name; }
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tandem_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
+using test::CliRun;
+using test::fresh_dir;
+using test::run_cli;
+using test::scene_path;
 
 /// A copy of paper-case1.yaml with `from` replaced by `to` (first occurrence).
 fs::path edited_scene(const std::string& name, const std::string& from, const std::string& to) {

@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include <tandem/io/scene.hpp>
+
+#include "support/cli_run.hpp"
 #include <tandem/sweep/sweep.hpp>
 
 namespace tandem::sweep {
@@ -20,28 +22,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code;
-  std::string err;
-};
-
-CliRun run_cli(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / ("tandem_sweep_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(TANDEM_CLI_PATH) + " " + args + " 2>" + err.string() + " >/dev/null";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::stringstream s;
-  s << in.rdbuf();
-  return {WEXITSTATUS(status), s.str()};
-}
-
-std::string scene_path(const char* name) { return std::string(TANDEM_SOURCE_DIR) + "/scenes/" + name; }
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tandem_sweep_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
+using test::CliRun;
+using test::fresh_dir;
+using test::run_cli;
+using test::scene_path;
 
 std::string read(const fs::path& file) {
   std::ifstream in(file);
