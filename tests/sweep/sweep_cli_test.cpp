@@ -144,10 +144,18 @@ void expect_row_is_the_plan(const std::map<std::string, std::string>& row, const
 
 const std::string kOpenField = "--goals 2 --seed 11 --goal-region \"1 5 -1 3 -pi 0\" --method both -q";
 
+/// Paper case 1 stopped after 5 s of motion (the plans converge at ~13 s): rows with every
+/// measure of a plan at a third of the compute time, for tests of what a sweep does with rows
+/// rather than of how plans end.
+fs::path short_case1() {
+  return edited_scene("paper-case1.yaml", {{"time_limit_s: 120", "time_limit_s: 5"}}, "case1_short");
+}
+
 TEST(SweepCli, TheSameRowsWhateverJobsIs) {
   const fs::path one = fresh_dir("jobs1"), three = fresh_dir("jobs3");
-  const CliRun a = run_cli("sweep " + scene_path("paper-case1.yaml") + " " + kOpenField + " --jobs 1 --out " + one.string());
-  const CliRun b = run_cli("sweep " + scene_path("paper-case1.yaml") + " " + kOpenField + " --jobs 3 --out " + three.string());
+  const std::string scene = short_case1().string();
+  const CliRun a = run_cli("sweep " + scene + " " + kOpenField + " --jobs 1 --out " + one.string());
+  const CliRun b = run_cli("sweep " + scene + " " + kOpenField + " --jobs 3 --out " + three.string());
   ASSERT_LE(a.exit_code, 1) << a.err;
   EXPECT_EQ(a.exit_code, b.exit_code) << b.err;
   auto ra = read_rows(one / "sweep.csv"), rb = read_rows(three / "sweep.csv");
@@ -175,6 +183,8 @@ TEST(SweepCli, TheSameRowsWhateverJobsIs) {
   long counted = 0, succeeded = 0;
   for (auto& [status, n] : sa["all"]["status"].items()) counted += n.get<long>();
   EXPECT_EQ(counted, 4);
+  EXPECT_EQ(sa["all"]["status"]["not_converged"], 4);  // stopped at 5 s of motion
+  EXPECT_EQ(a.exit_code, 1);
   for (const auto& row : ra) succeeded += row.at("exit_code") == "0";
   EXPECT_EQ(sa["all"]["succeeded"], succeeded);
   EXPECT_EQ(sa["all"]["final_time_s"]["n"], succeeded);
@@ -183,8 +193,7 @@ TEST(SweepCli, TheSameRowsWhateverJobsIs) {
   EXPECT_EQ(sa["all"]["clearance"]["ok"].get<long>() + sa["all"]["clearance"]["violated"].get<long>(), 4);
   // Another seed draws other goals (drawing is enough to see it).
   const fs::path other = fresh_dir("seed12");
-  run_cli("sweep " + scene_path("paper-case1.yaml") + " --goals 1 --seed 12 --goal-region \"1 5 -1 3 -pi 0\" -q --draw-only --out " +
-          other.string());
+  run_cli("sweep " + scene + " --goals 1 --seed 12 --goal-region \"1 5 -1 3 -pi 0\" -q --draw-only --out " + other.string());
   const auto rc = read_rows(other / "tasks.csv");
   ASSERT_EQ(rc.size(), 1u);
   EXPECT_NE(rc[0].at("goal_x"), ra[0]["goal_x"]);
@@ -263,7 +272,8 @@ TEST(SweepCli, AMapRowIsWhatTandemPlanGivesForTheTask) {
 
 TEST(SweepCli, DrawOnlyWritesTheTasksThatASweepPlans) {
   const fs::path drawn = fresh_dir("drawn"), planned = fresh_dir("planned");
-  const std::string args = "sweep " + scene_path("paper-case1.yaml") + " --goals 2 --seed 4 --goal-region \"1 5 -1 3 -pi 0\" -q";
+  const std::string scene = short_case1().string();
+  const std::string args = "sweep " + scene + " --goals 2 --seed 4 --goal-region \"1 5 -1 3 -pi 0\" -q";
   ASSERT_EQ(run_cli(args + " --draw-only --out " + drawn.string()).exit_code, 0);
   EXPECT_FALSE(fs::exists(drawn / "sweep.csv"));
   EXPECT_FALSE(fs::exists(drawn / "summary.json"));
@@ -289,7 +299,7 @@ TEST(SweepCli, DrawOnlyWritesTheTasksThatASweepPlans) {
     fs::create_directories(share);
     std::ofstream(share / "part.csv") << header << line << "\n";
     const fs::path out = share / "out";
-    const CliRun r = run_cli("sweep " + scene_path("paper-case1.yaml") + " --tasks-file " + (share / "part.csv").string() +
+    const CliRun r = run_cli("sweep " + scene + " --tasks-file " + (share / "part.csv").string() +
                              " -q --out " + out.string());
     ASSERT_LE(r.exit_code, 1) << r.err;
     EXPECT_EQ(read(out / "tasks.csv"), header + line + "\n");  // the units it planned, as given
