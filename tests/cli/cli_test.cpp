@@ -111,6 +111,15 @@ TEST(Cli, APlanThroughAnObstacleExitsWithOneClearanceViolated) {
   const fs::path scene = edited_scene("post", "\ncollision:",
                                       "\nobstacles:\n  - {name: post, cylinder: {radius_m: 0.1, length_m: 1.0}, "
                                       "origin: {xyz_m: [2.79, 1.36, 0.5]}}\n\ncollision:");
+  {  // the scene's 60 s wall-time limit also bounds the clearance report: a loaded machine under
+     // the sanitizers took 16 s for the plan and 45 s for the report (10 s of CPU in all)
+    std::ifstream in(scene);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string edited = text.str();
+    edited.replace(edited.find("wall_time_limit_s: 60"), std::string("wall_time_limit_s: 60").size(), "wall_time_limit_s: 600");
+    std::ofstream(scene) << edited;
+  }
   const fs::path out = fresh_dir("post");
   const CliRun r = run_cli("plan " + scene.string() + " --out " + out.string());
   EXPECT_EQ(r.exit_code, 1) << r.err;
