@@ -111,6 +111,9 @@ struct RunningServer {
     config.port = 0;
     // Plans run in the built tandem program (a test binary has no worker mode).
     if (config.worker_executable.empty()) config.worker_executable = TANDEM_CLI_PATH;
+    // Sanitizer plans on a loaded 2-core machine ran 70 s, past the service's 60 s default limit;
+    // tests that test the limit set their own.
+    if (config.max_plan_time_s == ServiceConfig{}.max_plan_time_s) config.max_plan_time_s = 240.0;
     server = std::make_unique<PlanningServer>(config);
     port = server->start();
   }
