@@ -274,6 +274,10 @@ components:
             compute_time_s: {type: number}
             min_clearance_m: {type: number, nullable: true}
             clearance_violations: {type: integer}
+            clearance_warnings:
+              description: "doubts about the distances, e.g. a mesh that surrounds another body of a checked pair (FCL measures a mesh by its surface)"
+              type: array
+              items: {type: string}
         error:
           description: Present when state is failed
           type: object

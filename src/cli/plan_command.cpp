@@ -126,6 +126,7 @@ void print_clearance(const SceneModel& scene, const ClearanceReport& r, const st
     std::fprintf(stderr, "  clearance: min %.4f m (%s - %s at t = %.2f s), delta %.3f m, %ld samples below delta\n",
                  worst->min_distance_m, body_name(scene, worst->a).c_str(), body_name(scene, worst->b).c_str(),
                  worst->t_min_s, r.delta_m, r.violations());
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "  clearance warning: %s\n", w.c_str());
   std::fprintf(stderr, "  wrote %s/clearance.json and %s/clearance.csv\n", out.c_str(), out.c_str());
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include <tandem/collision/collision_world.hpp>
 #include <tandem/geometry/mesh.hpp>
 #include <tandem/model/geometry_spec.hpp>
 
@@ -25,6 +26,10 @@ struct BodyGeometry {
   SweptPrimitive proxy_G;   ///< convex set containing the geometry, in frame G
   bool proxy_is_exact = false;  ///< proxy_G is the geometry itself (sphere, capsule, box)
 };
+
+/// The geometry spec of a non-map body of the scene (the spec of an obstacle places it in W).
+/// @throws Error for an unknown body, a map or an obstacle that is a map.
+const GeometrySpec& spec_of(const SceneModel& scene, const BodyId& b);
 
 /// Builds the geometry of `spec`; `owner` names the body in error messages.
 /// Meshes are loaded and their BVH built once per (file, scale) and process.

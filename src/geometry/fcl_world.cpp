@@ -22,6 +22,7 @@ using geometry_detail::SweptPrimitive;
 using geometry_detail::VoxelMap;
 using geometry_detail::VoxelQueryCache;
 using geometry_detail::Witness;
+using geometry_detail::spec_of;
 
 // Body names as body_name() gives them, but safe for the unknown bodies error messages name.
 std::string describe(const SceneModel& scene, const BodyId& b) {
@@ -44,8 +45,9 @@ std::string describe(const SceneModel& scene, const BodyId& b) {
   return "?";
 }
 
-// The geometry spec of a non-map body, or throws.
-const GeometrySpec& spec_of(const SceneModel& scene, const BodyId& b) {
+}  // namespace
+
+const GeometrySpec& geometry_detail::spec_of(const SceneModel& scene, const BodyId& b) {
   const std::string name = describe(scene, b);
   const bool robot_ok = b.robot >= 0 && b.robot < scene.robot_count();
   const bool obstacle_ok = b.index >= 0 && b.index < static_cast<int>(scene.obstacles.size());
@@ -67,6 +69,8 @@ const GeometrySpec& spec_of(const SceneModel& scene, const BodyId& b) {
   }
   throw Error("checked pair: " + name + " is not a geometry body");
 }
+
+namespace {
 
 struct Body {
   BodyId id;

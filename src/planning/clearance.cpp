@@ -1,5 +1,6 @@
 #include <tandem/planning/clearance.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -7,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "generator/collision_penalty.hpp"
+#include "geometry/enclosure.hpp"
 #include <tandem/geometry/fcl_world.hpp>
 #include <tandem/io/outputs.hpp>
 
@@ -33,6 +35,45 @@ PairClearance* find_pair(std::vector<PairClearance>& pairs, const PairDistance& 
     }
   }
   return nullptr;
+}
+
+/// The scene key of a body's geometry (an obstacle is its own geometry).
+std::string geometry_key(const BodyId& b) {
+  switch (b.kind) {
+    case BodyId::Kind::kPlatform: return "robots[" + std::to_string(b.robot) + "].platform.geometry";
+    case BodyId::Kind::kLink:
+      return "robots[" + std::to_string(b.robot) + "].arm.links[" + std::to_string(b.index) + "].geometry";
+    case BodyId::Kind::kObject: return "object.geometry";
+    case BodyId::Kind::kObstacle:
+    case BodyId::Kind::kMap: return "obstacles[" + std::to_string(b.index) + "]";
+  }
+  return "?";
+}
+
+std::string enclosure_warning(const SceneModel& scene, const geometry_detail::Enclosure& e, double t_s) {
+  std::ostringstream text;
+  text << "the mesh of " << body_name(scene, e.outer) << " surrounds the centre of " << body_name(scene, e.inner)
+       << " at t = " << t_s << " s: FCL measures a mesh by its surface, so the distances of this pair say nothing "
+       << "about a body inside it; unless that is meant, check " << geometry_key(e.outer) << ".mesh.scale";
+  return text.str();
+}
+
+/// Warnings of the meshes that surround another body of a checked pair at the first and at
+/// the last sample (once per pair).
+std::vector<std::string> enclosure_warnings(const SceneModel& scene, const CollisionWorld& world,
+                                            const std::vector<TrajectorySample>& samples) {
+  std::vector<std::string> warnings;
+  std::vector<std::pair<BodyId, BodyId>> seen;
+  for (size_t k : {size_t{0}, samples.size() - 1}) {
+    if (k >= samples.size()) break;
+    const BodyPoses poses = gen::compute_body_poses(scene, samples[k].q, 0);
+    for (const auto& e : geometry_detail::find_enclosures(scene, world.checked_pairs(), poses)) {
+      if (std::find(seen.begin(), seen.end(), std::pair{e.outer, e.inner}) != seen.end()) continue;
+      seen.emplace_back(e.outer, e.inner);
+      warnings.push_back(enclosure_warning(scene, e, samples[k].t));
+    }
+  }
+  return warnings;
 }
 
 nlohmann::json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
@@ -75,6 +116,7 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
   report.delta_m = scene.collision.delta_m;
   report.epsilon_m = scene.collision.epsilon_m;
   for (const auto& [a, b] : world.checked_pairs()) report.pairs.push_back({a, b});
+  report.warnings = enclosure_warnings(scene, world, samples);
   DistanceRequest request;
   request.all_pairs = true;
   DistanceResult result;
@@ -130,7 +172,8 @@ std::string clearance_json(const SceneModel& scene, const ClearanceReport& r) {
                             {"min_clearance_m", finite_or_null(r.min_clearance_m)},
                             {"violations", r.violations()},
                             {"samples", r.t.size()},
-                            {"pairs", pairs}};
+                            {"pairs", pairs},
+                            {"warnings", r.warnings}};
   return j.dump(2) + "\n";
 }
 

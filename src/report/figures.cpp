@@ -64,6 +64,7 @@ std::string summary_rows(const ReportData& d) {
     row("min clearance [m]", fmt(c->min_clearance_m), c->violations() > 0 ? "bad" : "");
     row("safety margin delta [m]", fmt(c->delta_m));
     row("samples below delta", std::to_string(c->violations()));
+    for (const std::string& w : c->warnings) row("clearance warning", w, "bad");
   } else {
     row("min clearance [m]", "- (no clearance data)");
   }

@@ -83,6 +83,8 @@ ClearanceReport read_clearance(const SceneModel& scene, const std::string& file)
   report.delta_m = c.at("delta_m", "a number").number();
   report.epsilon_m = c.at("epsilon_m", "a number").number();
   report.min_clearance_m = c.at("min_clearance_m", "a number or null").number_or(kInfinity);
+  if (c.has("warnings"))
+    for (const JsonAt& w : c.at("warnings", "a list of texts").list()) report.warnings.push_back(w.string());
   for (const JsonAt& p : c.at("pairs", "a list of pairs").list()) {
     PairClearance pair;
     for (auto [key, id] : {std::pair{"a", &pair.a}, std::pair{"b", &pair.b}}) {

@@ -16,7 +16,7 @@ namespace {
 static_assert(sizeof(PlanResult) == 280, "PlanResult changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(PlanMetrics) == 120, "PlanMetrics changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(TrajectorySample) == 120, "TrajectorySample changed: update encode/decode in outcome_spool.cpp");
-static_assert(sizeof(ClearanceReport) == 104, "ClearanceReport changed: update encode/decode in outcome_spool.cpp");
+static_assert(sizeof(ClearanceReport) == 128, "ClearanceReport changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(PairClearance) == 104, "PairClearance changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(timing::TimingReport) == 248, "TimingReport changed: update encode/decode in outcome_spool.cpp");
 
@@ -258,6 +258,7 @@ void write_clearance(Writer& w, const ClearanceReport& c) {
   for (double t : c.t) w.f64(t);
   w.u64(c.class_min.size());
   for (const auto& row : c.class_min) w.raw(row.data(), sizeof(double) * row.size());
+  w.texts(c.warnings);
 }
 
 ClearanceReport read_clearance(Reader& r) {
@@ -281,6 +282,7 @@ ClearanceReport read_clearance(Reader& r) {
   for (double& t : c.t) t = r.f64();
   c.class_min.resize(r.count(5 * 8));
   for (auto& row : c.class_min) r.raw(row.data(), sizeof(double) * row.size());
+  c.warnings = r.texts();
   return c;
 }
 

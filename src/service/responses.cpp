@@ -25,6 +25,7 @@ json plan_json(const JobOutcome& outcome) {
   if (outcome.clearance) {
     plan["min_clearance_m"] = number_or_null(outcome.clearance->min_clearance_m);
     plan["clearance_violations"] = outcome.clearance->violations();
+    plan["clearance_warnings"] = outcome.clearance->warnings;
   }
   return plan;
 }

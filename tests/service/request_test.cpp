@@ -175,6 +175,7 @@ TEST(ServiceSpool, AWorkerReportComesBackBitForBit) {
   report.end = service::WorkerReport::End::kDone;
   report.result = plan(scene, options);
   report.clearance = compute_clearance(scene, *world, report.result.samples);
+  report.clearance->warnings = {"the mesh of a surrounds the centre of b", "a second warning"};  // carried too
   const std::string bytes = service::encode_report(report);
   const service::WorkerReport back = service::decode_report(bytes);
   ASSERT_EQ(back.end, service::WorkerReport::End::kDone);
@@ -182,6 +183,7 @@ TEST(ServiceSpool, AWorkerReportComesBackBitForBit) {
   EXPECT_EQ(summary_json(scene, back.result), summary_json(scene, report.result));
   ASSERT_TRUE(back.clearance);
   EXPECT_EQ(clearance_json(scene, *back.clearance), clearance_json(scene, *report.clearance));
+  EXPECT_EQ(back.clearance->warnings, report.clearance->warnings);
   EXPECT_EQ(clearance_csv(*back.clearance), clearance_csv(*report.clearance));
   ASSERT_EQ(back.result.samples.size(), report.result.samples.size());
   for (std::size_t k = 0; k < report.result.samples.size(); ++k) {

@@ -6,7 +6,8 @@
 /// `clearance.json`: `delta_m`, `epsilon_m`, `min_clearance_m` (over all pairs and samples), and
 /// `pairs`: one entry per checked pair with `a`, `b`, `class`, `min_distance_m`, `t_min_s`,
 /// `witness_a` and `witness_b` (world frame, m, at the minimum), `time_below_activation_s`
-/// (time with d < delta + epsilon) and `violations` (samples with d < delta).
+/// (time with d < delta + epsilon) and `violations` (samples with d < delta); `warnings`: a list
+/// of texts (ClearanceReport::warnings).
 /// `clearance.csv`: `t`, then the minimum distance per pair class (`robot-robot`, `robot-object`,
 /// `robot-map`, `object-map`, `robot-self`) at each sample; empty where a class has no pair.
 
@@ -48,6 +49,10 @@ struct ClearanceReport {
   std::vector<PairClearance> pairs;
   std::vector<double> t;                      ///< sample times
   std::vector<std::array<double, 5>> class_min;  ///< per sample, per PairClass (inf: no pair)
+  /// Doubts about the distances, e.g. a mesh that surrounds another body of a checked pair at
+  /// the first or last sample (FCL measures a mesh by its surface, so the body inside looks
+  /// clear; a platform mesh scaled by mistake does this). Each names both bodies and the key.
+  std::vector<std::string> warnings;
   long violations() const;
 };
 
