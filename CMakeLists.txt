@@ -12,8 +12,17 @@ option(TANDEM_BUILD_TESTS "Build the test suite" ON)
 option(TANDEM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TANDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# UBSan checks left out of TANDEM_SANITIZE builds (comma list; empty: every check). tools/test-all.sh
+# leaves out alignment, null and pointer-overflow: they instrument every pointer use in Eigen's
+# inlined code and double the compile time of the numeric sources (error_measure.cpp: 33 s
+# against 15.7 s of CPU at -O1), while null dereferences still stop under ASan (SEGV with a
+# stack) and x86-64 forgives misaligned loads.
+set(TANDEM_SANITIZE_SKIP "" CACHE STRING "UBSan checks not instrumented in TANDEM_SANITIZE builds (e.g. alignment,null)")
 if(TANDEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  if(TANDEM_SANITIZE_SKIP)
+    add_compile_options(-fno-sanitize=${TANDEM_SANITIZE_SKIP})
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 

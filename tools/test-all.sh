@@ -24,9 +24,12 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 
 stage "sanitizer build (ASan + UBSan) and tests"
 # -O1 with line tables: a third less compile time than RelWithDebInfo, stack traces keep their
-# lines. Benchmarks and examples are release-only (the release stage builds and runs them).
+# lines. UBSan without its alignment, null and pointer-overflow checks, which double the compile
+# time of the numeric sources (CMakeLists.txt, TANDEM_SANITIZE_SKIP); ASan still stops null
+# dereferences and every out-of-bounds access. Benchmarks and examples are release-only (the
+# release stage builds and runs them).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1" -DTANDEM_SANITIZE=ON \
-  -DTANDEM_BUILD_BENCHMARKS=OFF -DTANDEM_BUILD_EXAMPLES=OFF
+  -DTANDEM_SANITIZE_SKIP=alignment,null,pointer-overflow -DTANDEM_BUILD_BENCHMARKS=OFF -DTANDEM_BUILD_EXAMPLES=OFF
 cmake --build build-asan -j"$jobs"
 # Left to the release stage: the long numeric runs (whole bundled plans with penalties, dense
 # random-pose sweeps of mesh pairs, gain searches, the optimal timing of case 2), the service's
