@@ -3,6 +3,7 @@
 
 #include <tandem/timing/plan_timing.hpp>
 
+#include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <chrono>
 #include <cmath>
@@ -86,9 +87,61 @@ HermitePath generator_path(const PlanResult& generated) {
   return HermitePath(std::move(knots));
 }
 
+/// The velocity constraints at q, stacked as dyn::ReducedDynamics::constraints: A_i(q_i) per
+/// robot (3 rows each), then J_1 q_1' - J_i q_i' = 0 for i > 1 (the closed chain, 3 rows each).
+void constraint_rows(const SceneModel& scene, const Eigen::VectorXd& q, Eigen::MatrixXd& C) {
+  const int robots = scene.robot_count();
+  C.setZero(kPlatformConstraints * robots + kTaskDimension * (robots - 1), scene.coordinate_count());
+  std::array<std::array<double, kin::kMaxCoordinates>, 3> A;
+  std::array<std::array<double, 3>, kin::kMaxCoordinates> J;
+  for (int i = 0; i < robots; ++i) {
+    const RobotModel& robot = scene.robots[i];
+    const int offset = scene.coordinate_offset(i), n = robot.coordinate_count();
+    kin::pfaffian(robot, q.data() + offset, A);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < n; ++c) C(kPlatformConstraints * i + r, offset + c) = A[r][c];
+    kin::end_effector_jacobian(robot, q.data() + offset, J);
+    for (int pair = 1; pair < robots; ++pair) {
+      const int row = kPlatformConstraints * robots + kTaskDimension * (pair - 1);
+      if (i != 0 && i != pair) continue;
+      const double sign = i == 0 ? 1.0 : -1.0;
+      for (int r = 0; r < kTaskDimension; ++r)
+        for (int c = 0; c < n; ++c) C(row + r, offset + c) = sign * J[c][r];
+    }
+  }
+}
+
+/// The generator's path with q'(s) projected onto the admissible velocities at q(s). The
+/// Hermite interpolant's q' keeps A(q) q' = 0 and the closed chain's J q' = 0 only up to the
+/// generator's residual at the knots and the interpolation error between them, both of which
+/// the re-timing multiplies by s_dot (up to ~30 on the paper's case 2); the projection
+/// q' - C^T (C C^T)^-1 C q' makes them hold to rounding at every s. It moves q' by the size of
+/// those residuals (1e-9 relative), far below what the torques can show. q and q'' are the
+/// interpolant's.
+class AdmissiblePath final : public Path {
+ public:
+  AdmissiblePath(const SceneModel& scene, HermitePath path) : scene_(scene), path_(std::move(path)) {}
+  double s_begin() const override { return path_.s_begin(); }
+  double s_end() const override { return path_.s_end(); }
+  int dimension() const override { return path_.dimension(); }
+  std::vector<double> breakpoints() const override { return path_.breakpoints(); }
+  void evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const override {
+    path_.evaluate(s, q, dq, ddq);
+    constraint_rows(scene_, q, C_);
+    gram_.compute(C_ * C_.transpose());
+    dq -= C_.transpose() * gram_.solve(C_ * dq);
+  }
+
+ private:
+  const SceneModel& scene_;
+  HermitePath path_;
+  mutable Eigen::MatrixXd C_;
+  mutable Eigen::LLT<Eigen::MatrixXd> gram_;
+};
+
 struct Sampler {
   const SceneModel& scene;
-  const HermitePath& path;
+  const Path& path;
   const ToppResult& profile;
   const ActuatorLimits& limits;
   bool split;
@@ -175,7 +228,7 @@ PlanResult retime_plan(const SceneModel& scene, const PlanResult& generated) {
     return r;
   }
   const auto start = std::chrono::steady_clock::now();
-  const HermitePath path = generator_path(generated);
+  const AdmissiblePath path(scene, generator_path(generated));
   const SceneDynamics dynamics(scene);
   const ActuatorLimits limits = stacked_limits(scene);
   ToppSettings settings;
@@ -215,7 +268,7 @@ PlanResult retime_plan(const SceneModel& scene, const PlanResult& generated) {
 
 std::vector<TrajectorySample> resample_retimed(const SceneModel& scene, const PlanResult& generated,
                                                const TimingReport& report, double rate_hz) {
-  const HermitePath path = generator_path(generated);
+  const AdmissiblePath path(scene, generator_path(generated));
   const ToppResult profile = profile_of(report);
   const ActuatorLimits limits = stacked_limits(scene);
   Sampler sampler{scene, path, profile, limits, report.torque_split == "optimized"};

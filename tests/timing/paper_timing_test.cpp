@@ -61,11 +61,16 @@ TEST_P(PaperCase2Optimal, FastWithinLimitsOnTheSamePath) {
   const std::vector<TrajectorySample> fine = timing::resample_retimed(scene, generated, *r.timing, 1000.0);
   EXPECT_GT(fine.size(), 10 * r.samples.size() - 20);
   EXPECT_LE(peak_ratio(scene, fine), 1.0);
-  // Re-timing moves along the same q(s): the closed chain holds as well as the generator's
-  // samples (the Hermite path between them adds < 1e-9 m, measured 1e-11), and A(q) qdot = 0
-  // scales with s_dot (at most ~30 here, against 1 in the generator's time).
-  EXPECT_LT(r.metrics.closed_chain_residual_max_m, std::max(2 * generated.metrics.closed_chain_residual_max_m, 1e-9));
-  EXPECT_LT(r.metrics.nonholonomic_residual_max, 1e-6);
+  // Re-timing moves along the same q(s): the closed chain holds as well as at the generator's
+  // samples (the quintic Hermite path between them is O(h^6) off: measured below 1e-11 m, and
+  // the re-timed samples' residual below the generator's), and A(q) qdot = 0 holds to rounding
+  // (the stage projects q' onto the admissible velocities: measured 3e-15, against the
+  // generator's 5e-10; without the projection s_dot up to ~30 scaled it to 5e-8).
+  EXPECT_LE(r.metrics.closed_chain_residual_max_m, generated.metrics.closed_chain_residual_max_m + 1e-11);
+  EXPECT_LE(r.metrics.closed_chain_orientation_residual_max_rad,
+            generated.metrics.closed_chain_orientation_residual_max_rad + 1e-11);
+  EXPECT_LE(r.metrics.nonholonomic_residual_max, generated.metrics.nonholonomic_residual_max);
+  EXPECT_LT(r.metrics.nonholonomic_residual_max, 1e-12);
   // The path of case 1: the same joint ranges (the time-scaling reading does not change it; its
   // stop criterion ends the path a little earlier in the tail, where the joints barely move).
   const PlanResult case1 = plan(scene_file("paper-case1.yaml", method));
