@@ -44,19 +44,32 @@ HermitePath::HermitePath(std::vector<PathKnot> knots) {
   knots_ = drop_close_knots(std::move(knots));
 }
 
-std::vector<double> HermitePath::breakpoints() const {
-  std::vector<double> s;
-  for (const PathKnot& k : knots_) s.push_back(k.s);
-  return s;
-}
-
-void HermitePath::evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const {
+size_t HermitePath::piece(double& s, double& r) const {
   s = std::clamp(s, s_begin(), s_end());
   const auto it = std::upper_bound(knots_.begin(), knots_.end(), s, [](double v, const PathKnot& k) { return v < k.s; });
   const size_t k = std::min<size_t>(std::max<std::ptrdiff_t>(it - knots_.begin(), 1) - 1, knots_.size() - 2);
+  r = (s - knots_[k].s) / (knots_[k + 1].s - knots_[k].s);
+  return k;
+}
+
+Eigen::VectorXd HermitePath::position(double s) const {
+  double r = 0.0;
+  const size_t k = piece(s, r);
   const PathKnot& p0 = knots_[k];
   const PathKnot& p1 = knots_[k + 1];
-  const double h = p1.s - p0.s, r = (s - p0.s) / h;
+  const double h = p1.s - p0.s;
+  const double r2 = r * r, r3 = r2 * r, r4 = r3 * r, r5 = r4 * r;
+  return (1 - 10 * r3 + 15 * r4 - 6 * r5) * p0.q + (r - 6 * r3 + 8 * r4 - 3 * r5) * h * p0.dq +
+         (0.5 * r2 - 1.5 * r3 + 1.5 * r4 - 0.5 * r5) * h * h * p0.ddq + (0.5 * r3 - r4 + 0.5 * r5) * h * h * p1.ddq +
+         (-4 * r3 + 7 * r4 - 3 * r5) * h * p1.dq + (10 * r3 - 15 * r4 + 6 * r5) * p1.q;
+}
+
+void HermitePath::evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const {
+  double r = 0.0;
+  const size_t k = piece(s, r);
+  const PathKnot& p0 = knots_[k];
+  const PathKnot& p1 = knots_[k + 1];
+  const double h = p1.s - p0.s;
   const double r2 = r * r, r3 = r2 * r, r4 = r3 * r, r5 = r4 * r;
   // Basis for p0, h p0', h^2 p0'', h^2 p1'', h p1', p1 and its first two derivatives in r.
   const double H[6] = {1 - 10 * r3 + 15 * r4 - 6 * r5, r - 6 * r3 + 8 * r4 - 3 * r5,

@@ -125,17 +125,21 @@ class AdmissiblePath final : public Path {
   double s_end() const override { return path_.s_end(); }
   int dimension() const override { return path_.dimension(); }
   std::vector<double> breakpoints() const override { return path_.breakpoints(); }
+  Eigen::VectorXd position(double s) const override { return path_.position(s); }
   void evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const override {
     path_.evaluate(s, q, dq, ddq);
     constraint_rows(scene_, q, C_);
-    gram_.compute(C_ * C_.transpose());
-    dq -= C_.transpose() * gram_.solve(C_ * dq);
+    gram_matrix_.noalias() = C_ * C_.transpose();
+    gram_.compute(gram_matrix_);
+    residual_.noalias() = C_ * dq;
+    dq.noalias() -= C_.transpose() * gram_.solve(residual_);
   }
 
  private:
   const SceneModel& scene_;
   HermitePath path_;
-  mutable Eigen::MatrixXd C_;
+  mutable Eigen::MatrixXd C_, gram_matrix_;
+  mutable Eigen::VectorXd residual_;
   mutable Eigen::LLT<Eigen::MatrixXd> gram_;
 };
 

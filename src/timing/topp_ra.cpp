@@ -65,6 +65,7 @@ class Solver {
     path_.evaluate(s, q, dq, ddq);
     PathCoefficients c;
     dynamics_.coefficients(q, dq, ddq, split(), c);
+    ++evaluations_;
     throw_unless(c.a.size() == actuators() && c.b.size() == actuators() && c.rate.size() == actuators(),
                  "timing: the dynamics returned coefficients of the wrong size");
     Point p;
@@ -86,26 +87,27 @@ class Solver {
   std::vector<double> curvature_grid() const {
     const double s0 = path_.s_begin(), s1 = path_.s_end();
     const int n0 = std::max(1, settings_.initial_intervals);
-    Eigen::VectorXd q, dq, ddq;
-    const auto at = [&](double s) {
-      path_.evaluate(s, q, dq, ddq);
-      return Eigen::VectorXd(q);
+    struct Span {
+      double a, b;
+      Eigen::VectorXd qa, qb;  // q at both ends: each test evaluates the midpoint only
     };
     std::vector<double> grid = {s0};
     for (int k = 0; k < n0; ++k) {
       // Depth-first from the left, so that the grid comes out sorted.
-      std::vector<std::pair<double, double>> todo = {{s0 + (s1 - s0) * k / n0, s0 + (s1 - s0) * (k + 1) / n0}};
+      const double a0 = s0 + (s1 - s0) * k / n0, b0 = s0 + (s1 - s0) * (k + 1) / n0;
+      std::vector<Span> todo = {{a0, b0, path_.position(a0), path_.position(b0)}};
       while (!todo.empty()) {
-        const auto [a, b] = todo.back();
+        Span span = std::move(todo.back());
         todo.pop_back();
-        const double m = 0.5 * (a + b);
-        const double deviation = (at(m) - 0.5 * (at(a) + at(b))).cwiseAbs().maxCoeff();
+        const double m = 0.5 * (span.a + span.b);
+        Eigen::VectorXd qm = path_.position(m);
+        const double deviation = (qm - 0.5 * (span.qa + span.qb)).cwiseAbs().maxCoeff();
         const bool room = static_cast<int>(grid.size() + todo.size()) < settings_.max_grid_points / 2;
-        if (deviation > settings_.grid_tolerance && room && b - a > 1e-9 * (s1 - s0)) {
-          todo.emplace_back(m, b);
-          todo.emplace_back(a, m);
+        if (deviation > settings_.grid_tolerance && room && span.b - span.a > 1e-9 * (s1 - s0)) {
+          todo.push_back({m, span.b, qm, std::move(span.qb)});
+          todo.push_back({span.a, m, std::move(span.qa), std::move(qm)});
         } else {
-          grid.push_back(b);
+          grid.push_back(span.b);
         }
       }
     }
@@ -251,6 +253,7 @@ class Solver {
       out.t.push_back(out.t.back() + 2 * (out.s[i + 1] - out.s[i]) / speed);
     }
     record_loads(out);
+    out.dynamics_evaluations = evaluations_;
     out.status = ToppStatus::kOk;
     return out;
   }
@@ -313,6 +316,7 @@ class Solver {
   std::vector<std::vector<Point>> inner_;  // per interval: the points its interior is checked at
   detail::SplitLp lp_;
   int refinements_ = 0;
+  mutable long evaluations_ = 0;
 };
 
 }  // namespace

@@ -49,7 +49,10 @@ TEST(HermitePath, ReproducesQuinticsExactly) {
     EXPECT_LT((q - q_ref).norm(), 1e-13) << s;
     EXPECT_LT((dq - dq_ref).norm(), 1e-12) << s;
     EXPECT_LT((ddq - ddq_ref).norm(), 1e-10) << s;
+    // position() is evaluate()'s q (the same basis, summed in the same order up to rounding).
+    EXPECT_LT((path.position(s) - q).norm(), 1e-14) << s;
   }
+  EXPECT_TRUE(path.breakpoints().empty());  // C2: q'' is continuous at the knots
 }
 
 TEST(HermitePath, ConvergesAtSixthOrderOnASine) {

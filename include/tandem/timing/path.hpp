@@ -18,8 +18,14 @@ class Path {
   virtual int dimension() const = 0;
   /// Evaluates the path at s (clamped to [s_begin, s_end]).
   virtual void evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const = 0;
-  /// Where the path is less smooth than elsewhere (the knots of a piecewise path), increasing;
-  /// the timing checks its limits there too. Default: none.
+  /// q(s) alone (the grid's curvature test needs no derivatives). Default: from evaluate().
+  virtual Eigen::VectorXd position(double s) const {
+    Eigen::VectorXd q, dq, ddq;
+    evaluate(s, q, dq, ddq);
+    return q;
+  }
+  /// Where q'' jumps (the joins of a piecewise path that is only C1), increasing: the torques
+  /// jump there, and the timing checks its limits there too. Default: none (a C2 path).
   virtual std::vector<double> breakpoints() const { return {}; }
 };
 
@@ -34,6 +40,8 @@ struct PathKnot {
 /// quintic exactly; the error is O(h^6) in q, O(h^5) in q', O(h^4) in q'' for knot spacing h.
 /// Knots closer than 1e-6 of the median spacing to the next one are dropped (the last knot is
 /// kept): the second derivative of a very short interval amplifies rounding by 1/h^2.
+/// It has no breakpoints(): q'' is continuous at the knots, only q''' jumps there, by the
+/// interpolation error O(h^3), so the torques along it (functions of q, q', q'') only bend.
 class HermitePath final : public Path {
  public:
   /// @throws Error unless there are at least 2 knots of the same dimension with increasing s.
@@ -42,11 +50,12 @@ class HermitePath final : public Path {
   double s_end() const override { return knots_.back().s; }
   int dimension() const override { return static_cast<int>(knots_.front().q.size()); }
   void evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const override;
+  Eigen::VectorXd position(double s) const override;
   const std::vector<PathKnot>& knots() const { return knots_; }
-  /// The knots' s (q''' jumps there).
-  std::vector<double> breakpoints() const override;
 
  private:
+  /// The piece that holds s (clamped): its first knot, and r = (s - s_k) / h in [0, 1].
+  size_t piece(double& s, double& r) const;
   std::vector<PathKnot> knots_;
 };
 

@@ -84,6 +84,7 @@ struct ToppResult {
                                         ///< |rate_j s_dot| / v_max,j (binding = actuators + j); -1: none
   int refinements = 0;                  ///< rounds of interior refinement taken
   double max_interior_load = 0.0;       ///< largest load found at the interior checks of the final grid
+  long dynamics_evaluations = 0;        ///< PathDynamics::coefficients calls (the stage's main cost)
   double duration_s() const { return t.empty() ? 0.0 : t.back(); }
 };
 
