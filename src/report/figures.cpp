@@ -16,11 +16,15 @@ const char* kPanelDash[] = {"", "7 4", "2 3"};
 
 std::string section(const std::string& id, const std::string& title, const std::string& caption,
                     const std::string& body) {
-  std::ostringstream o;
-  o << "<section class=\"figure\" id=\"" << id << "\">\n<h2>" << esc(title) << "</h2>\n<p class=\"caption\">"
-    << caption << "</p>\n"
-    << body << "</section>\n";
-  return o.str();
+  return figure_section(id, title, caption, body);
+}
+
+/// "q3" for ("q", 3). (Built by appending: GCC 12 at -O3 warns falsely (-Wrestrict) about
+/// "literal" + std::to_string(...) in these figures.)
+std::string numbered(const char* prefix, int k) {
+  std::string s(prefix);
+  s += std::to_string(k);
+  return s;
 }
 
 std::string control_label(int k) {
@@ -43,6 +47,7 @@ std::string summary_rows(const ReportData& d) {
   row("scene", d.scene->name);
   row("method", method_name(d.scene->generator.method));
   row("final time T [s]", fmt(r.final_time_s));
+  if (r.timing) row("timing", timing_summary(r));
   row("converged", yes_no(r.converged));
   row("limits satisfied", yes_no(r.limits_satisfied));
   row("lambda_L", fmt(r.lambda_L));
@@ -120,11 +125,11 @@ std::string joints_figure(const ReportData& d) {
     p.y_label = "q [rad]";
     for (int k = 0; k < r.joint_count(); ++k) {
       const std::string colour = palette(k);
-      p.series.push_back({"q" + std::to_string(k + 1), colour, "", &d.t, &r.q[k]});
+      p.series.push_back({numbered("q", k + 1), colour, "", &d.t, &r.q[k]});
       const std::string dash = k == 0 ? "7 4" : "2 3";  // the paper: dashed for joint 1, dotted for 2 and 3
       const LinkModel& link = r.model->arm.links[k];
       for (double limit : {link.lower_limit_rad, link.upper_limit_rad})
-        p.hlines.push_back({limit, "q" + std::to_string(k + 1) + " limits", colour, dash, "limit joint-limit"});
+        p.hlines.push_back({limit, numbered("q", k + 1) + " limits", colour, dash, "limit joint-limit"});
     }
     body << line_plot(p);
   }
@@ -155,7 +160,7 @@ std::string torques_figure(const ReportData& d) {
         any_limit = true;
         const std::string dash = k < 2 ? "7 4" : "2 3";
         for (double sign : {1.0, -1.0})
-          p.hlines.push_back({sign * u_max[k], "u" + std::to_string(k + 1) + " limit", colour, dash,
+          p.hlines.push_back({sign * u_max[k], numbered("u", k + 1) + " limit", colour, dash,
                               "limit torque-limit"});
       }
     }

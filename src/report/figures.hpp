@@ -14,5 +14,11 @@ std::string torques_figure(const ReportData& data);         ///< id fig-torques
 std::string manipulability_figure(const ReportData& data);  ///< id fig-manipulability
 std::string clearance_figure(const ReportData& data);       ///< id fig-clearance
 std::string playback_figure(const ReportData& data);        ///< id fig-playback
+/// id fig-timing (timing_figure.cpp): s_dot(s) of the re-timing and the binding actuator along
+/// the path; "" for a plan without one (timing: paper).
+std::string timing_figure(const ReportData& data);
+/// The summary table's "timing" entry of a re-timed plan (result.timing set).
+std::string timing_summary(const PlanResult& result);
+
 
 }  // namespace tandem::report

@@ -1,5 +1,5 @@
 // `tandem report DIR`: a plan folder read back into the model (the scene echo of summary.json,
-// trajectory.csv, clearance.json and clearance.csv), nothing more.
+// trajectory.csv, clearance.json and clearance.csv, timing.json), nothing more.
 
 #include <charconv>
 #include <cmath>
@@ -10,6 +10,7 @@
 
 #include <tandem/io/outputs.hpp>
 #include <tandem/report/report.hpp>
+#include <tandem/timing/plan_timing.hpp>
 
 #include "io/json_access.hpp"
 
@@ -120,6 +121,9 @@ PlanFolder read_plan_folder(const std::string& dir) {
     plan.clearance = read_clearance(plan.scene, json.string());
     read_class_minima(csv.string(), *plan.clearance);
   }
+  const fs::path timing = folder / "timing.json";
+  if (fs::exists(timing, ec))
+    plan.result.timing = std::make_shared<timing::TimingReport>(timing::read_timing_json(timing.string()));
   return plan;
 }
 

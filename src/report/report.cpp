@@ -50,7 +50,8 @@ std::string report_html(const SceneModel& scene, const PlanResult& result, const
     << (scene.source_file.empty() ? std::string() : "; scene " + report::esc(scene.source_file))
     << ". Trajectory generation for cooperating mobile manipulators (Pajak 2018).</p>\n";
   o << report::summary_section(data) << report::motion_figure(data) << report::joints_figure(data)
-    << report::torques_figure(data) << report::manipulability_figure(data) << report::clearance_figure(data)
+    << report::torques_figure(data) << report::timing_figure(data) << report::manipulability_figure(data)
+    << report::clearance_figure(data)
     << report::playback_figure(data);
   o << "</body>\n</html>\n";
   return o.str();

@@ -99,6 +99,15 @@ std::string fmt(double v, int digits) {
   return buffer;
 }
 
+std::string figure_section(const std::string& id, const std::string& title, const std::string& caption,
+                           const std::string& body) {
+  std::ostringstream o;
+  o << "<section class=\"figure\" id=\"" << id << "\">\n<h2>" << esc(title) << "</h2>\n<p class=\"caption\">"
+    << caption << "</p>\n"
+    << body << "</section>\n";
+  return o.str();
+}
+
 const std::string& palette(int k) {
   static const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                                    "#9467bd", "#8c564b", "#e377c2", "#17becf"};

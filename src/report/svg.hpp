@@ -13,6 +13,11 @@ std::string esc(const std::string& text);
 /// `v` with `digits` significant digits ("-" for NaN, "inf" for infinity).
 std::string fmt(double v, int digits = 4);
 
+/// A figure of the report: `<section class="figure" id="id">` with its title (escaped), its
+/// caption (HTML) and its body.
+std::string figure_section(const std::string& id, const std::string& title, const std::string& caption,
+                           const std::string& body);
+
 /// Colours of the report's series, cycled.
 const std::string& palette(int k);
 

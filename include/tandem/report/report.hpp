@@ -35,8 +35,8 @@ struct PlanFolder {
 };
 
 /// Reads `dir`/summary.json, `dir`/trajectory.csv and, when present, `dir`/clearance.json and
-/// `dir`/clearance.csv. @throws Error naming the file (and the key path, row or column) when one
-/// is missing or malformed.
+/// `dir`/clearance.csv, and `dir`/timing.json (into result.timing). @throws Error naming the
+/// file (and the key path, row or column) when one is missing or malformed.
 PlanFolder read_plan_folder(const std::string& dir);
 
 /// Writes `out_dir/report.html` for the plan in `out_dir` (read_plan_folder, then report_html;

@@ -55,5 +55,8 @@ std::vector<TrajectorySample> resample_retimed(const SceneModel& scene, const Pl
 std::string timing_json(const SceneModel& scene, const TimingReport& report);
 /// @throws Error when the file cannot be written.
 void write_timing_json(const SceneModel& scene, const TimingReport& report, const std::string& file);
+/// timing.json read back (tandem report DIR). @throws Error naming the file and the key path
+/// when it is missing or malformed, or the grid's lists differ in length.
+TimingReport read_timing_json(const std::string& file);
 
 }  // namespace tandem::timing
