@@ -259,7 +259,10 @@ PlanResult retime_plan(const SceneModel& scene, const PlanResult& generated) {
   r.final_time_s = T;
   auto report = make_report(scene, profile, generated);
   report->max_velocity_ratio = sampler.max_velocity_ratio;
-  r.limits_satisfied = r.metrics.max_torque_ratio <= 1.0 + 1e-9 && sampler.max_velocity_ratio <= 1.0 + 1e-9;
+  // The interior checks too: after ToppSettings::max_refinements rounds an interval may still
+  // break a limit between the output samples.
+  r.limits_satisfied = r.metrics.max_torque_ratio <= 1.0 + 1e-9 && sampler.max_velocity_ratio <= 1.0 + 1e-9 &&
+                       profile.max_interior_load <= 1.0 + 1e-9;
   std::ostringstream note;
   note << "; re-timed by TOPP-RA (timing: optimal, " << report->torque_split << " split): T = " << T
        << " s on the generator's path of " << generated.final_time_s << " s, " << profile.s.size() << " grid points";

@@ -32,10 +32,10 @@ struct Point {
 class Solver {
  public:
   Solver(const Path& path, const PathDynamics& dynamics, const ActuatorLimits& limits, const ToppSettings& settings)
-      : path_(path), dynamics_(dynamics), limits_(limits), settings_(settings), breakpoints_(path.breakpoints()) {}
+      : path_(path), dynamics_(dynamics), limits_(limits), settings_(settings) {}
 
   ToppResult run() {
-    std::vector<double> grid = curvature_grid();
+    const std::vector<double> grid = with_breakpoints(curvature_grid());
     for (double s : grid) points_.push_back(evaluate(s));
     for (size_t i = 0; i + 1 < points_.size(); ++i) inner_.push_back(interior_points(points_[i].s, points_[i + 1].s));
     ToppResult out;
@@ -114,8 +114,21 @@ class Solver {
     return grid;
   }
 
-  /// The points checked inside (s0, s1): the fractions k / (checks + 1) and the path's
-  /// breakpoints, sorted; points of `known` inside the interval are reused.
+  /// The grid with the path's breakpoints added (where q'' and the torques jump, no interior
+  /// check converges: the jump stays inside some interval); those within 1e-9 of the path's
+  /// length of a grid point are that point.
+  std::vector<double> with_breakpoints(std::vector<double> grid) const {
+    const double tolerance = 1e-9 * (path_.s_end() - path_.s_begin());
+    for (double b : path_.breakpoints()) {
+      const auto next = std::lower_bound(grid.begin(), grid.end(), b);
+      const bool near = (next != grid.end() && *next - b <= tolerance) || (next != grid.begin() && b - *(next - 1) <= tolerance);
+      if (!near && next != grid.begin() && next != grid.end()) grid.insert(next, b);
+    }
+    return grid;
+  }
+
+  /// The points checked inside (s0, s1): the fractions k / (checks + 1), sorted; points of
+  /// `known` inside the interval are reused.
   std::vector<Point> interior_points(double s0, double s1, const std::vector<Point>& known = {}) const {
     std::vector<Point> inner;
     for (const Point& p : known)
@@ -125,10 +138,6 @@ class Solver {
       const double s = s0 + (s1 - s0) * k / (checks + 1);
       const bool have = std::any_of(inner.begin(), inner.end(), [&](const Point& p) { return p.s == s; });
       if (!have) inner.push_back(evaluate(s));
-    }
-    if (known.empty()) {
-      const auto first = std::upper_bound(breakpoints_.begin(), breakpoints_.end(), s0);
-      for (auto it = first; it != breakpoints_.end() && *it < s1; ++it) inner.push_back(evaluate(*it));
     }
     std::sort(inner.begin(), inner.end(), [](const Point& a, const Point& b) { return a.s < b.s; });
     return inner;
@@ -312,7 +321,6 @@ class Solver {
   const ActuatorLimits& limits_;
   const ToppSettings& settings_;
   std::vector<Point> points_;
-  std::vector<double> breakpoints_;
   std::vector<std::vector<Point>> inner_;  // per interval: the points its interior is checked at
   detail::SplitLp lp_;
   int refinements_ = 0;

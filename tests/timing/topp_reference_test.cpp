@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 #include <tandem/timing/topp.hpp>
@@ -171,6 +172,63 @@ TEST(ToppReference, PathStateFollowsTheProfile) {
   const PathState mid = path_state(r, 0.25 * T);
   EXPECT_NEAR(mid.s, 0.5 * (U / m) * std::pow(0.25 * T, 2), 1e-5);
   EXPECT_NEAR(mid.s_dot, (U / m) * 0.25 * T, 1e-5);
+}
+
+/// q(s) = s on [0, L] except that q'' = c on [s1, s1 + w) (0 elsewhere): a C1 path whose q''
+/// jumps at its breakpoints s1 and s1 + w, reported by breakpoints() when `report` is set.
+class WindowPath final : public Path {
+ public:
+  WindowPath(double length, double s1, double w, double c, bool report)
+      : length_(length), s1_(s1), w_(w), c_(c), report_(report) {}
+  double s_begin() const override { return 0.0; }
+  double s_end() const override { return length_; }
+  int dimension() const override { return 1; }
+  void evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const override {
+    const double in = std::clamp(s - s1_, 0.0, w_);  // how far into the window
+    q = Eigen::VectorXd::Constant(1, s + c_ * (0.5 * in * in + w_ * std::max(s - s1_ - w_, 0.0)));
+    dq = Eigen::VectorXd::Constant(1, 1.0 + c_ * in);
+    ddq = Eigen::VectorXd::Constant(1, s >= s1_ && s < s1_ + w_ ? c_ : 0.0);
+  }
+  std::vector<double> breakpoints() const override {
+    return report_ ? std::vector<double>{s1_, s1_ + w_} : std::vector<double>{};
+  }
+
+ private:
+  double length_, s1_, w_, c_;
+  bool report_;
+};
+
+/// |u| / U at s of the profile r on `path` (x and s_ddot of the interval that holds s).
+double load_at(const ToppResult& r, const Path& path, double m, double U, double s) {
+  const size_t i = std::upper_bound(r.s.begin(), r.s.end(), s) - r.s.begin() - 1;
+  const double x = r.x[i] + 2 * (s - r.s[i]) * r.s_ddot[i];
+  Eigen::VectorXd q, dq, ddq;
+  path.evaluate(s, q, dq, ddq);
+  return std::abs(m * (dq[0] * r.s_ddot[i] + ddq[0] * x)) / U;
+}
+
+TEST(ToppReference, BreakpointsAreGridPoints) {
+  // The window [0.7, 0.704) lies between the interval midpoints of the 32-interval grid (h =
+  // 0.0625: 0.6875 and 0.75 are grid points, 0.71875 the midpoint), and it bends the path by
+  // c w h / 4 ~ 1e-4, below the grid tolerance set here: only grid points at the breakpoints
+  // see its torque m c s_dot^2 (3.8 U when the plain line accelerates through it); interior
+  // checks alone would halve the interval around s1 forever, with the jump always inside one.
+  const double L = 2.0, m = 3.0, U = 1.5, s1 = 0.7, w = 0.004, c = 2.0;
+  ToppSettings settings = fine_margin();
+  settings.grid_tolerance = 1e-2;
+  const PointMass mass(m, 0.0, Eigen::VectorXd::Ones(1));
+  const WindowPath checked(L, s1, w, c, true), unchecked(L, s1, w, c, false);
+  const ToppResult with = solve_topp(checked, mass, limits({U}), settings);
+  const ToppResult without = solve_topp(unchecked, mass, limits({U}), settings);
+  ASSERT_EQ(with.status, ToppStatus::kOk) << with.message;
+  ASSERT_EQ(without.status, ToppStatus::kOk) << without.message;
+  EXPECT_GT(load_at(without, checked, m, U, s1), 2.0);  // missed: the test can fail
+  EXPECT_NE(std::find(with.s.begin(), with.s.end(), s1), with.s.end());
+  EXPECT_NE(std::find(with.s.begin(), with.s.end(), s1 + w), with.s.end());
+  for (double s : {s1, s1 + 0.5 * w}) EXPECT_LE(load_at(with, checked, m, U, s), 1.0) << s;
+  EXPECT_LE(with.max_interior_load, 1.0);
+  EXPECT_GT(with.duration_s(), without.duration_s());
+  EXPECT_GT(with.dynamics_evaluations, without.dynamics_evaluations);
 }
 
 TEST(ToppReference, InfeasibleWithoutLimitsAtAStartAtRest) {

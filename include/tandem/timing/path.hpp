@@ -25,7 +25,9 @@ class Path {
     return q;
   }
   /// Where q'' jumps (the joins of a piecewise path that is only C1), increasing: the torques
-  /// jump there, and the timing checks its limits there too. Default: none (a C2 path).
+  /// jump there, and the timing puts grid points there (evaluated as evaluate() does at that s,
+  /// i.e. from the side it chooses; the other side is checked inside its interval). Default:
+  /// none (a C2 path).
   virtual std::vector<double> breakpoints() const { return {}; }
 };
 

@@ -42,7 +42,8 @@ void check_timing_input(const SceneModel& scene);
 /// A result that did not converge, or one without samples, is returned unchanged with a note
 /// in its message. The re-timed result has the new samples, final_time_s, the torque,
 /// closed-chain, nonholonomic and joint-limit measures of the new samples, limits_satisfied
-/// over torques and velocities, compute_time_s including the stage, and `timing` set.
+/// over torques and velocities at the samples and at the interior checks of the final grid,
+/// compute_time_s including the stage, and `timing` set.
 /// @throws Error as check_timing_input.
 PlanResult retime_plan(const SceneModel& scene, const PlanResult& generated);
 

@@ -57,13 +57,14 @@ struct ToppSettings {
   Split split = Split::kMinimumNorm;
   /// Grid from the path's curvature: intervals are halved until the path deviates from the
   /// chord of each interval by at most this (max over coordinates, path units; ~ h^2 |q''| / 8).
+  /// The path's breakpoints() are grid points as well.
   double grid_tolerance = 1e-4;
   int initial_intervals = 32;     ///< uniform start of the curvature refinement
   int max_grid_points = 20000;
   int max_refinements = 12;       ///< rounds of refinement where an interval's interior breaks a limit
-  /// Interior points checked per interval after each solve: fractions k/(n+1) of the interval,
-  /// and the path's breakpoints inside it. Their dynamics are evaluated once and kept; on a
-  /// split the midpoint becomes a grid point and the others go to the halves.
+  /// Interior points checked per interval after each solve: fractions k/(n+1) of the interval.
+  /// Their dynamics are evaluated once and kept; on a split the midpoint becomes a grid point
+  /// and the others go to the halves.
   int interior_checks = 1;
   /// The LPs use the limits shrunk by this fraction, and an interior check above 1 - margin/2
   /// refines: the torques between the checked points stay inside the true limits (excursions of
