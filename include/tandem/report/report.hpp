@@ -9,8 +9,9 @@
 /// Figs. 4 and 8), `fig-joints` (joint trajectories with their limits, Figs. 5 and 9),
 /// `fig-torques` (torques with their limits, Figs. 6, 7, 10 and 11), `fig-manipulability` (w per
 /// robot and w_total, Figs. 18 and 19), `fig-clearance` (minimum distance per pair class, with
-/// delta), `fig-playback` (animated top view with play/pause and a time slider); the summary
-/// numbers are in `summary-table`. docs/report.md describes the figures.
+/// delta), `fig-playback` (animated top view with play/pause and a time slider), and for a plan
+/// re-timed with `timing: optimal` `fig-timing` (s_dot(s) and the binding actuator along the
+/// path); the summary numbers are in `summary-table`. docs/report.md describes the figures.
 
 #include <optional>
 #include <string>
