@@ -32,10 +32,10 @@ struct Point {
 class Solver {
  public:
   Solver(const Path& path, const PathDynamics& dynamics, const ActuatorLimits& limits, const ToppSettings& settings)
-      : path_(path), dynamics_(dynamics), limits_(limits), settings_(settings), breakpoints_(path.breakpoints()) {}
+      : path_(path), dynamics_(dynamics), limits_(limits), settings_(settings) {}
 
   ToppResult run() {
-    std::vector<double> grid = curvature_grid();
+    const std::vector<double> grid = with_breakpoints(curvature_grid());
     for (double s : grid) points_.push_back(evaluate(s));
     for (size_t i = 0; i + 1 < points_.size(); ++i) inner_.push_back(interior_points(points_[i].s, points_[i + 1].s));
     ToppResult out;
@@ -65,6 +65,7 @@ class Solver {
     path_.evaluate(s, q, dq, ddq);
     PathCoefficients c;
     dynamics_.coefficients(q, dq, ddq, split(), c);
+    ++evaluations_;
     throw_unless(c.a.size() == actuators() && c.b.size() == actuators() && c.rate.size() == actuators(),
                  "timing: the dynamics returned coefficients of the wrong size");
     Point p;
@@ -86,34 +87,48 @@ class Solver {
   std::vector<double> curvature_grid() const {
     const double s0 = path_.s_begin(), s1 = path_.s_end();
     const int n0 = std::max(1, settings_.initial_intervals);
-    Eigen::VectorXd q, dq, ddq;
-    const auto at = [&](double s) {
-      path_.evaluate(s, q, dq, ddq);
-      return Eigen::VectorXd(q);
+    struct Span {
+      double a, b;
+      Eigen::VectorXd qa, qb;  // q at both ends: each test evaluates the midpoint only
     };
     std::vector<double> grid = {s0};
     for (int k = 0; k < n0; ++k) {
       // Depth-first from the left, so that the grid comes out sorted.
-      std::vector<std::pair<double, double>> todo = {{s0 + (s1 - s0) * k / n0, s0 + (s1 - s0) * (k + 1) / n0}};
+      const double a0 = s0 + (s1 - s0) * k / n0, b0 = s0 + (s1 - s0) * (k + 1) / n0;
+      std::vector<Span> todo = {{a0, b0, path_.position(a0), path_.position(b0)}};
       while (!todo.empty()) {
-        const auto [a, b] = todo.back();
+        Span span = std::move(todo.back());
         todo.pop_back();
-        const double m = 0.5 * (a + b);
-        const double deviation = (at(m) - 0.5 * (at(a) + at(b))).cwiseAbs().maxCoeff();
+        const double m = 0.5 * (span.a + span.b);
+        Eigen::VectorXd qm = path_.position(m);
+        const double deviation = (qm - 0.5 * (span.qa + span.qb)).cwiseAbs().maxCoeff();
         const bool room = static_cast<int>(grid.size() + todo.size()) < settings_.max_grid_points / 2;
-        if (deviation > settings_.grid_tolerance && room && b - a > 1e-9 * (s1 - s0)) {
-          todo.emplace_back(m, b);
-          todo.emplace_back(a, m);
+        if (deviation > settings_.grid_tolerance && room && span.b - span.a > 1e-9 * (s1 - s0)) {
+          todo.push_back({m, span.b, qm, std::move(span.qb)});
+          todo.push_back({span.a, m, std::move(span.qa), std::move(qm)});
         } else {
-          grid.push_back(b);
+          grid.push_back(span.b);
         }
       }
     }
     return grid;
   }
 
-  /// The points checked inside (s0, s1): the fractions k / (checks + 1) and the path's
-  /// breakpoints, sorted; points of `known` inside the interval are reused.
+  /// The grid with the path's breakpoints added (where q'' and the torques jump, no interior
+  /// check converges: the jump stays inside some interval); those within 1e-9 of the path's
+  /// length of a grid point are that point.
+  std::vector<double> with_breakpoints(std::vector<double> grid) const {
+    const double tolerance = 1e-9 * (path_.s_end() - path_.s_begin());
+    for (double b : path_.breakpoints()) {
+      const auto next = std::lower_bound(grid.begin(), grid.end(), b);
+      const bool near = (next != grid.end() && *next - b <= tolerance) || (next != grid.begin() && b - *(next - 1) <= tolerance);
+      if (!near && next != grid.begin() && next != grid.end()) grid.insert(next, b);
+    }
+    return grid;
+  }
+
+  /// The points checked inside (s0, s1): the fractions k / (checks + 1), sorted; points of
+  /// `known` inside the interval are reused.
   std::vector<Point> interior_points(double s0, double s1, const std::vector<Point>& known = {}) const {
     std::vector<Point> inner;
     for (const Point& p : known)
@@ -123,10 +138,6 @@ class Solver {
       const double s = s0 + (s1 - s0) * k / (checks + 1);
       const bool have = std::any_of(inner.begin(), inner.end(), [&](const Point& p) { return p.s == s; });
       if (!have) inner.push_back(evaluate(s));
-    }
-    if (known.empty()) {
-      const auto first = std::upper_bound(breakpoints_.begin(), breakpoints_.end(), s0);
-      for (auto it = first; it != breakpoints_.end() && *it < s1; ++it) inner.push_back(evaluate(*it));
     }
     std::sort(inner.begin(), inner.end(), [](const Point& a, const Point& b) { return a.s < b.s; });
     return inner;
@@ -251,6 +262,7 @@ class Solver {
       out.t.push_back(out.t.back() + 2 * (out.s[i + 1] - out.s[i]) / speed);
     }
     record_loads(out);
+    out.dynamics_evaluations = evaluations_;
     out.status = ToppStatus::kOk;
     return out;
   }
@@ -309,10 +321,10 @@ class Solver {
   const ActuatorLimits& limits_;
   const ToppSettings& settings_;
   std::vector<Point> points_;
-  std::vector<double> breakpoints_;
   std::vector<std::vector<Point>> inner_;  // per interval: the points its interior is checked at
   detail::SplitLp lp_;
   int refinements_ = 0;
+  mutable long evaluations_ = 0;
 };
 
 }  // namespace

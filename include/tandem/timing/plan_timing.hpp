@@ -42,7 +42,8 @@ void check_timing_input(const SceneModel& scene);
 /// A result that did not converge, or one without samples, is returned unchanged with a note
 /// in its message. The re-timed result has the new samples, final_time_s, the torque,
 /// closed-chain, nonholonomic and joint-limit measures of the new samples, limits_satisfied
-/// over torques and velocities, compute_time_s including the stage, and `timing` set.
+/// over torques and velocities at the samples and at the interior checks of the final grid,
+/// compute_time_s including the stage, and `timing` set.
 /// @throws Error as check_timing_input.
 PlanResult retime_plan(const SceneModel& scene, const PlanResult& generated);
 
@@ -55,5 +56,8 @@ std::vector<TrajectorySample> resample_retimed(const SceneModel& scene, const Pl
 std::string timing_json(const SceneModel& scene, const TimingReport& report);
 /// @throws Error when the file cannot be written.
 void write_timing_json(const SceneModel& scene, const TimingReport& report, const std::string& file);
+/// timing.json read back (tandem report DIR). @throws Error naming the file and the key path
+/// when it is missing or malformed, or the grid's lists differ in length.
+TimingReport read_timing_json(const std::string& file);
 
 }  // namespace tandem::timing
