@@ -18,6 +18,7 @@ struct PlanCommand {
   std::string gains;     // "" | constant | auto
   std::string timing;    // "" | paper | optimal
   std::string torque_split;  // "" | minimum-norm | optimized
+  std::string route;     // "" | straight | auto | waypoints
   std::string out;
   bool quiet = false;
   bool json = false;

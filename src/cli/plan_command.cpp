@@ -15,6 +15,8 @@
 #include <tandem/planning/checked_plan.hpp>
 #include <tandem/planning/plan.hpp>
 #include <tandem/report/report.hpp>
+#include <tandem/route/route.hpp>
+#include <tandem/route/route_json.hpp>
 #include <tandem/timing/plan_timing.hpp>
 
 namespace tandem::cli {
@@ -78,6 +80,7 @@ void apply_overrides(const PlanCommand& cmd, SceneModel& scene) {
   if (auto gains = value_named(kGainModeNames, cmd.gains)) scene.generator.gain_mode = *gains;
   if (auto timing = value_named(kTimingModeNames, cmd.timing)) scene.timing.mode = *timing;
   if (auto split = value_named(kTorqueSplitNames, cmd.torque_split)) scene.timing.torque_split = *split;
+  if (auto route = value_named(kRouteModeNames, cmd.route)) set_route_mode(scene, *route);
 }
 
 /// Progress on stderr (unless quiet): a bar redrawn in place on a terminal, plain lines
@@ -100,6 +103,18 @@ std::function<bool(double, double)> progress_printer(const SceneModel& scene, bo
   };
 }
 
+void print_route(const RouteResult& route, const std::string& out) {
+  const RouteStatistics& s = route.stats;
+  if (route.status != RouteStatus::kFound) {
+    std::fprintf(stderr, "  route (%s): %s; wrote %s/route.json\n", route_mode_name(route.mode), route_status_name(route.status),
+                 out.c_str());
+    return;
+  }
+  std::fprintf(stderr, "  route (%s): %zu waypoints, %.3f m, off the straight line by up to %.3f m, footprint clearance >= %.4g m, "
+               "reference %.2f s, planned in %.3f s; wrote %s/route.json\n", route_mode_name(route.mode), route.waypoints.size(),
+               s.path_length_m, s.max_deviation_m, s.min_clearance_m, s.reference_duration_s, s.planning_time_s, out.c_str());
+}
+
 void print_summary(const SceneModel& scene, const PlanResult& r, const std::string& out) {
   std::fprintf(stderr, "%s%s: %s, %s after %.3f s of motion (%ld steps, %ld evaluations, %.3f s compute)\n",
                isatty(fileno(stderr)) ? "\r\n" : "", scene.name.c_str(), method_name(scene.generator.method),
@@ -115,6 +130,7 @@ void print_summary(const SceneModel& scene, const PlanResult& r, const std::stri
     std::fprintf(stderr, "  timing: optimal (%s split): T = %.3f s on the generator's path of %.3f s (%zu grid points, %.3f s compute), wrote %s/timing.json\n",
                  r.timing->torque_split.c_str(), r.final_time_s, r.timing->path_time_s, r.timing->s.size(),
                  r.timing->compute_time_s, out.c_str());
+  if (r.route) print_route(*r.route, out);
   std::fprintf(stderr, "  wrote %s/trajectory.csv and %s/summary.json\n", out.c_str(), out.c_str());
 }
 
@@ -144,6 +160,9 @@ void add_plan_command(CLI::App& app, PlanCommand& cmd) {
       ->check(CLI::IsMember(names_of(kTimingModeNames)));
   sub->add_option("--torque-split", cmd.torque_split, "With --timing optimal: minimum-norm (eq. 14) or optimized")
       ->check(CLI::IsMember(names_of(kTorqueSplitNames)));
+  sub->add_option("--route", cmd.route, "Override task.route.mode: straight (the paper's line), auto (a planned route) "
+                 "or waypoints (the scene's); a route writes route.json")
+      ->check(CLI::IsMember(names_of(kRouteModeNames)));
   sub->add_option("--out", cmd.out, "Output folder (default: out/<scene name>)");
   sub->add_flag("--quiet,-q", cmd.quiet, "No progress or summary on stderr");
   sub->add_flag("--json", cmd.json, "Print summary.json to stdout");
@@ -167,6 +186,7 @@ int run_plan(const PlanCommand& cmd) {
   folder.add("trajectory.csv", trajectory_csv(scene, result));
   folder.add("summary.json", summary_json(scene, result));
   if (result.timing) folder.add("timing.json", timing::timing_json(scene, *result.timing));
+  if (result.route) folder.add("route.json", route_json(scene, result.route->footprint, *result.route));
   if (report && report->status == ClearanceStatus::kComplete) {
     folder.add("clearance.json", clearance_json(scene, *report));
     folder.add("clearance.csv", clearance_csv(*report));

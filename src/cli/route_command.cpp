@@ -8,6 +8,7 @@
 #include "cli/commands.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
+#include <tandem/model/names.hpp>
 #include <tandem/route/footprint_field.hpp>
 #include <tandem/route/route.hpp>
 #include <tandem/route/route_json.hpp>
@@ -43,7 +44,7 @@ void print_route(const SceneModel& scene, const RouteResult& r, const std::strin
 void add_route_command(CLI::App& app, RouteCommand& cmd) {
   CLI::App* sub = app.add_subcommand("route", "Plan the object's route alone (task.route) and write route.json");
   sub->add_option("scene", cmd.scene, "Scene file (YAML)")->required();
-  sub->add_option("--route", cmd.route, "Override task.route.mode")->check(CLI::IsMember({"straight", "auto", "waypoints"}));
+  sub->add_option("--route", cmd.route, "Override task.route.mode")->check(CLI::IsMember(names_of(kRouteModeNames)));
   sub->add_option("--seed", cmd.seed, "Override task.route.planner.seed")->check(CLI::Range(0L, 4294967295L));
   sub->add_option("--out", cmd.out, "Output folder (default: out/<scene name>)");
   sub->add_flag("--quiet,-q", cmd.quiet, "No summary on stderr");
@@ -52,14 +53,8 @@ void add_route_command(CLI::App& app, RouteCommand& cmd) {
 
 int run_route(const RouteCommand& cmd) {
   SceneModel scene = load_scene(cmd.scene);
-  RouteSettings& route = scene.task.route;
-  if (cmd.route == "straight") route.mode = RouteSettings::Mode::kStraight;
-  if (cmd.route == "auto") route.mode = RouteSettings::Mode::kAuto;
-  if (cmd.route == "waypoints") {
-    throw_unless(!route.waypoints.empty(), cmd.scene + ": --route waypoints: task.route.waypoints is empty");
-    route.mode = RouteSettings::Mode::kWaypoints;
-  }
-  if (cmd.seed >= 0) route.seed = static_cast<unsigned>(cmd.seed);
+  if (auto mode = value_named(kRouteModeNames, cmd.route)) set_route_mode(scene, *mode);
+  if (cmd.seed >= 0) scene.task.route.seed = static_cast<unsigned>(cmd.seed);
   const std::string out = cmd.out.empty() ? "out/" + scene.name : cmd.out;
   std::error_code ec;
   std::filesystem::create_directories(out, ec);

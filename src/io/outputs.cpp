@@ -18,6 +18,8 @@
 #include "io/scene_json.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/model/names.hpp>
+#include <tandem/route/route.hpp>
+#include <tandem/route/route_json.hpp>
 #include <tandem/version.hpp>
 
 namespace tandem {
@@ -88,6 +90,8 @@ nlohmann::ordered_json per_robot(const SceneModel& scene, const std::vector<Eige
 
 }  // namespace
 
+bool has_reference_columns(const SceneModel& scene) { return scene.task.route.mode != RouteSettings::Mode::kStraight; }
+
 std::vector<std::string> trajectory_columns(const SceneModel& scene) {
   std::vector<std::string> cols = {"t"};
   for (int i = 0; i < scene.robot_count(); ++i) {
@@ -99,6 +103,8 @@ std::vector<std::string> trajectory_columns(const SceneModel& scene) {
     cols.push_back("r" + std::to_string(i + 1) + ".w");
   }
   for (const char* c : {"w_total", "obj.x", "obj.y", "obj.phi"}) cols.push_back(c);
+  if (has_reference_columns(scene))
+    for (const char* c : {"ref.x", "ref.y", "ref.phi"}) cols.push_back(c);
   return cols;
 }
 
@@ -116,6 +122,8 @@ std::vector<double> trajectory_row(const SceneModel& scene, const TrajectorySamp
     offset_u += nu;
   }
   for (double v : {s.w_total, s.object_pose[0], s.object_pose[1], s.object_pose[2]}) row.push_back(v);
+  if (has_reference_columns(scene))
+    for (int k = 0; k < 3; ++k) row.push_back(s.reference_pose[k]);
   return row;
 }
 
@@ -189,6 +197,8 @@ std::string summary_json(const SceneModel& scene, const PlanResult& r) {
   for (const auto& [lambda, ratio] : r.gain_search)
     search.push_back({{"lambda_L", lambda}, {"max_torque_ratio", finite_or_null(ratio)}});
   j["gain_search"] = search;
+  j["route"] = r.route ? nlohmann::ordered_json::parse(route_summary_json(*r.route))
+                       : nlohmann::ordered_json{{"mode", route_mode_name(scene.task.route.mode)}};
   j["provenance"] = {{"source_file", scene.source_file}, {"tandem_version", kVersion}};
   j["parameters"] = io::scene_to_json(scene);
   return j.dump(2) + "\n";
@@ -261,7 +271,7 @@ void replace_by_two_renames(const fs::path& dir, const fs::path& staging, const 
 }  // namespace
 
 std::vector<std::string> plan_output_files() {
-  return {"trajectory.csv", "summary.json", "timing.json", "clearance.json", "clearance.csv", "report.html"};
+  return {"trajectory.csv", "summary.json", "timing.json", "route.json", "clearance.json", "clearance.csv", "report.html"};
 }
 
 OutputFolder::OutputFolder(std::string dir, std::vector<std::string> owned_names)

@@ -53,7 +53,7 @@ std::vector<TrajectorySample> read_trajectory_csv(const SceneModel& scene, const
   const int n = scene.coordinate_count();
   std::vector<int> q_cols, qd_cols, qdd_cols;
   for (const std::string& name : all) {
-    if (name == "t" || name.find(".u") != std::string::npos || name.find(".w") != std::string::npos || name.rfind("obj.", 0) == 0 || name == "w_total") continue;
+    if (name == "t" || name.find(".u") != std::string::npos || name.find(".w") != std::string::npos || name.rfind("obj.", 0) == 0 || name.rfind("ref.", 0) == 0 || name == "w_total") continue;
     const bool ddot = name.size() > 5 && name.compare(name.size() - 5, 5, "_ddot") == 0;
     const bool dot = !ddot && name.size() > 4 && name.compare(name.size() - 4, 4, "_dot") == 0;
     (ddot ? qdd_cols : dot ? qd_cols : q_cols).push_back(column(name, !ddot));
@@ -68,10 +68,13 @@ std::vector<TrajectorySample> read_trajectory_csv(const SceneModel& scene, const
     w_cols.push_back(column(p + "w", false));
   }
   for (const char* name : {"w_total", "obj.x", "obj.y", "obj.phi"}) tail_cols.push_back(column(name, false));
+  std::vector<int> reference_cols;
+  for (const char* name : {"ref.x", "ref.y", "ref.phi"}) reference_cols.push_back(column(name, false));
   const auto all_present = [](const std::vector<int>& cols) {
     return std::all_of(cols.begin(), cols.end(), [](int c) { return c >= 0; });
   };
   const bool has_u = all_present(u_cols), has_w = all_present(w_cols), has_tail = all_present(tail_cols);
+  const bool has_reference = all_present(reference_cols);
   const auto read_into = [&](Eigen::VectorXd& v, const std::vector<int>& cols, const std::vector<std::string>& cells, int row) {
     v.resize(static_cast<Eigen::Index>(cols.size()));
     for (size_t k = 0; k < cols.size(); ++k) v[k] = parse_cell(file, row, header[cols[k]], cells[cols[k]]);
@@ -102,6 +105,11 @@ std::vector<TrajectorySample> read_trajectory_csv(const SceneModel& scene, const
       read_into(tail, tail_cols, cells, row);
       s.w_total = tail[0];
       s.object_pose = tail.tail<3>();
+    }
+    if (has_reference) {
+      Eigen::VectorXd reference;
+      read_into(reference, reference_cols, cells, row);
+      s.reference_pose = reference;
     }
     throw_unless(samples.empty() || s.t > samples.back().t,
                  file + ": row " + std::to_string(row) + ": time must increase, got t = " + cells[t_col]);

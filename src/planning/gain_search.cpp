@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "planning/plan_stages.hpp"
 #include <tandem/planning/plan.hpp>
 #include <tandem/timing/plan_timing.hpp>
 
@@ -81,10 +82,16 @@ static PlanResult plan_generator(const SceneModel& scene, const PlanOptions& opt
   return best;
 }
 
-PlanResult plan(const SceneModel& scene, const PlanOptions& options) {
+PlanResult planning::plan_without_route(const SceneModel& scene, const PlanOptions& options) {
   if (scene.timing.mode == TimingMode::kPaper) return plan_generator(scene, options);
   timing::check_timing_input(scene);  // before the generator runs
   return timing::retime_plan(scene, plan_generator(scene, options));
+}
+
+PlanResult plan(const SceneModel& scene, const PlanOptions& options) {
+  if (options.reference || scene.task.route.mode == RouteSettings::Mode::kStraight)
+    return planning::plan_without_route(scene, options);
+  return planning::plan_along_route(scene, options);
 }
 
 }  // namespace tandem

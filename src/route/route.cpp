@@ -9,6 +9,7 @@
 
 #include "kinematics/planar_kinematics.hpp"
 #include "route/route_parts.hpp"
+#include <tandem/core/error.hpp>
 
 namespace tandem {
 namespace {
@@ -175,6 +176,13 @@ Eigen::Vector3d route_start_pose(const SceneModel& scene) {
   return kin::object_pose(scene.robots.front(), scene.robots.front().initial_q.data());
 }
 
+void set_route_mode(SceneModel& scene, RouteSettings::Mode mode) {
+  throw_unless(mode != RouteSettings::Mode::kWaypoints || !scene.task.route.waypoints.empty(),
+               scene.source_file + ": route mode waypoints: task.route.waypoints is empty (give the object's waypoints "
+                                   "in the scene, or use route auto)");
+  scene.task.route.mode = mode;
+}
+
 RouteResult plan_route(const SceneModel& scene) {
   const auto t0 = std::chrono::steady_clock::now();
   const FootprintField field(scene, formation_footprint(scene));
@@ -189,6 +197,7 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field) {
   const RouteSettings& s = scene.task.route;
   RouteResult r;
   r.mode = s.mode;
+  r.footprint = field.footprint();
   r.start = route_start_pose(scene);
   r.goal = scene.task.goal;
   const StateChecker curve_checker{field, s.min_clearance_m};
@@ -234,6 +243,7 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field) {
   r.goal = r.waypoints.back();
   r.turn = r.goal.z() > r.start.z() + 1e-12 ? 1 : (r.goal.z() < r.start.z() - 1e-12 ? -1 : 0);
   r.reference = RouteReference(smooth.curve, limits_of(s));
+  r.stats.reference_duration_s = r.reference->duration_s();
   measure_curve(smooth.curve, r.start, r.goal, r.stats);
   r.stats.smoothing_time_s = seconds_since(t1);
   std::ostringstream m;

@@ -43,7 +43,15 @@ json statistics_json(const RouteStatistics& s) {
           {"direct", s.direct},                   {"time_budget_hit", s.time_budget_hit},
           {"smoothing_rounds", s.smoothing_rounds}, {"path_length_m", s.path_length_m},
           {"rotation_rad", s.rotation_rad},       {"footprint_clearance_m", s.min_clearance_m},
-          {"max_deviation_m", s.max_deviation_m}};
+          {"max_deviation_m", s.max_deviation_m}, {"reference_duration_s", s.reference_duration_s}};
+}
+
+const char* turn_name(int turn) { return turn > 0 ? "counter-clockwise" : (turn < 0 ? "clockwise" : "none"); }
+
+json waypoints_json(const RouteResult& route) {
+  json waypoints = json::array();
+  for (const Eigen::Vector3d& w : route.waypoints) waypoints.push_back(pose(w));
+  return waypoints;
 }
 
 json reference_json(const SceneModel& scene, const RouteReference& ref, double rate_hz) {
@@ -91,14 +99,24 @@ std::string route_json(const SceneModel& scene, const Footprint& footprint, cons
   j["start"] = pose(route.start);
   j["goal"] = pose(route.goal);
   j["goal_requested"] = pose(scene.task.goal);
-  j["turn"] = route.turn > 0 ? "counter-clockwise" : (route.turn < 0 ? "clockwise" : "none");
-  json waypoints = json::array();
-  for (const Eigen::Vector3d& w : route.waypoints) waypoints.push_back(pose(w));
-  j["waypoints"] = waypoints;
+  j["turn"] = turn_name(route.turn);
+  j["waypoints"] = waypoints_json(route);
   j["footprint"] = footprint_json(footprint);
   j["statistics"] = statistics_json(route.stats);
   j["reference"] = route.reference ? reference_json(scene, *route.reference, rate_hz) : json(nullptr);
   return j.dump(2) + "\n";
+}
+
+std::string route_summary_json(const RouteResult& route) {
+  json j;
+  j["mode"] = mode_name(route.mode);
+  j["status"] = route_status_name(route.status);
+  j["message"] = route.message;
+  j["goal"] = pose(route.goal);
+  j["turn"] = turn_name(route.turn);
+  j["waypoints"] = waypoints_json(route);
+  j["statistics"] = statistics_json(route.stats);
+  return j.dump();
 }
 
 void write_route_json(const SceneModel& scene, const Footprint& footprint, const RouteResult& route,

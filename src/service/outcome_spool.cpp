@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include <tandem/route/route.hpp>
 #include <tandem/timing/plan_timing.hpp>
 
 namespace tandem::service {
@@ -13,14 +14,15 @@ namespace {
 
 // A field added to one of these structs must be written and read below, or the service would
 // silently drop it; the sizes (x86-64) make the compiler point here when one changes.
-static_assert(sizeof(PlanResult) == 280, "PlanResult changed: update encode/decode in outcome_spool.cpp");
+static_assert(sizeof(PlanResult) == 296, "PlanResult changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(PlanMetrics) == 120, "PlanMetrics changed: update encode/decode in outcome_spool.cpp");
-static_assert(sizeof(TrajectorySample) == 120, "TrajectorySample changed: update encode/decode in outcome_spool.cpp");
+static_assert(sizeof(TrajectorySample) == 144, "TrajectorySample changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(ClearanceReport) == 104, "ClearanceReport changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(PairClearance) == 104, "PairClearance changed: update encode/decode in outcome_spool.cpp");
+static_assert(sizeof(RouteStatistics) == 112, "RouteStatistics changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(timing::TimingReport) == 248, "TimingReport changed: update encode/decode in outcome_spool.cpp");
 
-constexpr char kMagic[8] = {'T', 'N', 'D', 'M', 'W', 'R', '0', '1'};
+constexpr char kMagic[8] = {'T', 'N', 'D', 'M', 'W', 'R', '0', '2'};
 
 class Writer {
  public:
@@ -120,6 +122,7 @@ void write_sample(Writer& w, const TrajectorySample& s) {
   for (const Eigen::VectorXd* v : {&s.q, &s.qd, &s.qdd, &s.u, &s.w}) w.vector(*v);
   w.f64(s.w_total);
   w.point(s.object_pose);
+  w.point(s.reference_pose);
 }
 
 TrajectorySample read_sample(Reader& r) {
@@ -128,6 +131,7 @@ TrajectorySample read_sample(Reader& r) {
   for (Eigen::VectorXd* v : {&s.q, &s.qd, &s.qdd, &s.u, &s.w}) *v = r.vector();
   s.w_total = r.f64();
   s.object_pose = r.point();
+  s.reference_pose = r.point();
   return s;
 }
 
@@ -177,6 +181,46 @@ std::shared_ptr<const timing::TimingReport> read_timing(Reader& r) {
   return t;
 }
 
+// The route without its reference and footprint (summary.json does not show them).
+void write_route(Writer& w, const RouteResult& route) {
+  for (std::int64_t v : {static_cast<std::int64_t>(route.status), static_cast<std::int64_t>(route.mode),
+                         static_cast<std::int64_t>(route.turn)})
+    w.i64(v);
+  w.text(route.message);
+  w.point(route.start);
+  w.point(route.goal);
+  w.u64(route.waypoints.size());
+  for (const Eigen::Vector3d& p : route.waypoints) w.point(p);
+  const RouteStatistics& s = route.stats;
+  for (double v : {s.planning_time_s, s.field_time_s, s.search_time_s, s.simplify_time_s, s.smoothing_time_s,
+                   s.path_length_m, s.rotation_rad, s.min_clearance_m, s.max_deviation_m, s.reference_duration_s})
+    w.f64(v);
+  for (std::int64_t v : {std::int64_t{s.states_checked}, std::int64_t{s.iterations}, std::int64_t{s.tree_states},
+                         std::int64_t{s.direct}, std::int64_t{s.time_budget_hit}, std::int64_t{s.smoothing_rounds}})
+    w.i64(v);
+}
+
+std::shared_ptr<const RouteResult> read_route(Reader& r) {
+  auto route = std::make_shared<RouteResult>();
+  route->status = static_cast<RouteStatus>(r.i64());
+  route->mode = static_cast<RouteSettings::Mode>(r.i64());
+  route->turn = static_cast<int>(r.i64());
+  route->message = r.text();
+  route->start = r.point();
+  route->goal = r.point();
+  route->waypoints.resize(r.count(3 * 8));
+  for (Eigen::Vector3d& p : route->waypoints) p = r.point();
+  RouteStatistics& s = route->stats;
+  for (double* v : {&s.planning_time_s, &s.field_time_s, &s.search_time_s, &s.simplify_time_s, &s.smoothing_time_s,
+                    &s.path_length_m, &s.rotation_rad, &s.min_clearance_m, &s.max_deviation_m, &s.reference_duration_s})
+    *v = r.f64();
+  for (long* v : {&s.states_checked, &s.iterations, &s.tree_states}) *v = static_cast<long>(r.i64());
+  s.direct = r.i64() != 0;
+  s.time_budget_hit = r.i64() != 0;
+  s.smoothing_rounds = static_cast<int>(r.i64());
+  return route;
+}
+
 void write_result(Writer& w, const PlanResult& p) {
   w.i64(static_cast<std::int64_t>(p.status));
   w.text(p.message);
@@ -198,6 +242,8 @@ void write_result(Writer& w, const PlanResult& p) {
   w.i64(p.clearance_ok ? (*p.clearance_ok ? 1 : 0) : -1);
   w.u64(p.timing != nullptr);
   if (p.timing) write_timing(w, *p.timing);
+  w.u64(p.route != nullptr);
+  if (p.route) write_route(w, *p.route);
 }
 
 PlanResult read_result(Reader& r) {
@@ -221,6 +267,7 @@ PlanResult read_result(Reader& r) {
   p.limits_satisfied = r.u64() != 0;
   if (const std::int64_t ok = r.i64(); ok >= 0) p.clearance_ok = ok == 1;
   if (r.u64() != 0) p.timing = read_timing(r);
+  if (r.u64() != 0) p.route = read_route(r);
   return p;
 }
 

@@ -4,7 +4,8 @@
 /// - `trajectory.csv`: header row, then one row per sample: `t`; per robot i = 1, 2, ...:
 ///   `r{i}.x r{i}.y r{i}.theta r{i}.phi1 r{i}.phi2 r{i}.q1 .. r{i}.qK`, the same with `_dot` and
 ///   `_ddot`, torques `r{i}.u1 .. r{i}.u{2+K}` (wheels first), manipulability `r{i}.w`; then
-///   `w_total` (eq. 55) and `obj.x obj.y obj.phi`. SI units, radians.
+///   `w_total` (eq. 55) and `obj.x obj.y obj.phi`; with a route (task.route.mode not straight)
+///   the reference the object tracked, `ref.x ref.y ref.phi` (p_d). SI units, radians.
 /// - `summary.json`: status, constraint measures, `provenance` (`source_file`, `tandem_version`)
 ///   and `parameters`: the scene as a complete `tandem-scene/1` document (docs/scene-format.md,
 ///   "The scene echo"), which parse_scene reads back to the same SceneModel.
@@ -18,6 +19,10 @@
 #include <tandem/planning/plan.hpp>
 
 namespace tandem {
+
+/// Whether trajectory.csv has the `ref.*` columns: a route mode other than straight (a plan that
+/// found no route has no rows).
+bool has_reference_columns(const SceneModel& scene);
 
 /// Column names of trajectory.csv for the scene's robots.
 std::vector<std::string> trajectory_columns(const SceneModel& scene);
@@ -81,7 +86,8 @@ std::vector<std::string> plan_output_files();
 
 /// Reads a trajectory.csv (from tandem or another planner) back into samples: t, q and qd; qdd
 /// (zero when its columns are absent); u, w, w_total and the object pose when all their columns
-/// are there (else u and w stay empty, w_total and the pose zero).
+/// are there (else u and w stay empty, w_total and the pose zero); the reference pose when the
+/// three `ref.*` columns are there.
 /// @throws Error naming the file, row and column on malformed input.
 std::vector<TrajectorySample> read_trajectory_csv(const SceneModel& scene, const std::string& file);
 

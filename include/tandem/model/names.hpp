@@ -35,6 +35,10 @@ inline constexpr std::array<EnumName<TimingMode>, 2> kTimingModeNames{
     {{TimingMode::kPaper, "paper"}, {TimingMode::kOptimal, "optimal"}}};
 inline constexpr std::array<EnumName<TorqueSplit>, 2> kTorqueSplitNames{
     {{TorqueSplit::kMinimumNorm, "minimum-norm"}, {TorqueSplit::kOptimized, "optimized"}}};
+inline constexpr std::array<EnumName<RouteSettings::Mode>, 3> kRouteModeNames{
+    {{RouteSettings::Mode::kStraight, "straight"},
+     {RouteSettings::Mode::kAuto, "auto"},
+     {RouteSettings::Mode::kWaypoints, "waypoints"}}};
 
 /// The name of `value` in `table` ("?" for a value the table lacks, which a test rules out).
 template <class Enum, std::size_t N>
@@ -75,5 +79,6 @@ inline const char* manipulability_name(ManipulabilityMeasure m) { return name_of
 inline const char* penalty_shape_name(CollisionSettings::Shape s) { return name_of(kPenaltyShapeNames, s); }
 inline const char* timing_mode_name(TimingMode m) { return name_of(kTimingModeNames, m); }
 inline const char* torque_split_name(TorqueSplit s) { return name_of(kTorqueSplitNames, s); }
+inline const char* route_mode_name(RouteSettings::Mode m) { return name_of(kRouteModeNames, m); }
 
 }  // namespace tandem

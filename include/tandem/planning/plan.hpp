@@ -20,6 +20,7 @@ namespace tandem {
 namespace timing {
 struct TimingReport;
 }
+struct RouteResult;  // tandem/route/route.hpp
 
 /// One output sample (stacked over robots: q = [q_1; q_2; ...], u = [u_1; u_2; ...]).
 struct TrajectorySample {
@@ -29,6 +30,9 @@ struct TrajectorySample {
   Eigen::VectorXd w;                  ///< manipulability w_i per robot (eq. 22)
   double w_total = 0.0;               ///< cooperative manipulability (eq. 55)
   Eigen::Vector3d object_pose = Eigen::Vector3d::Zero();  ///< f_1(q_1)
+  /// p_d of the route's reference the sample tracked (at the generator's time of the sample's
+  /// point on the path: the same as t unless `timing: optimal` re-timed it); zero without a route.
+  Eigen::Vector3d reference_pose = Eigen::Vector3d::Zero();
 };
 
 /// Constraint measures over the samples.
@@ -64,6 +68,10 @@ struct PlanResult {
   std::optional<bool> clearance_ok;
   /// Set by `timing: optimal` (tandem/timing/plan_timing.hpp): the re-timing's grid profile.
   std::shared_ptr<const timing::TimingReport> timing;
+  /// Set when task.route.mode is not straight: the route the reference followed, or (status
+  /// kNoRoute) why there is none. Its `reference` and `footprint` are there in the planning
+  /// process only (the service's worker reports carry the rest).
+  std::shared_ptr<const RouteResult> route;
 };
 
 struct PlanOptions {
@@ -80,8 +88,11 @@ struct PlanOptions {
 /// @throws Error for invalid input (start outside limits, inconsistent start, singular start).
 PlanResult plan_once(const SceneModel& scene, const PlanOptions& options = {});
 
-/// Runs the plan the scene asks for: constant gains, or (GainMode::kAutoScale) the largest
-/// lambda_L <= the scene's for which every torque stays within its limit (search over full runs).
+/// Runs the plan the scene asks for: the route of task.route (a mode other than straight: the
+/// route is planned once, its timed reference tracked by every run; no route ends kNoRoute before
+/// any integration), then constant gains, or (GainMode::kAutoScale) the largest lambda_L <= the
+/// scene's for which every torque stays within its limit (search over full runs), then the
+/// timing stage. A reference given in `options` replaces the route.
 PlanResult plan(const SceneModel& scene, const PlanOptions& options = {});
 
 /// The scene's start configuration (stacked), with robots 2.. projected onto the closed chain

@@ -23,11 +23,13 @@ enum class PlanStatus {
   kCancelled,         ///< the caller cancelled the plan (PlanOptions::progress returned false)
   kClearanceViolated, ///< converged, but the exact clearance report found a pair below delta
   kDiverged,          ///< the state ran away (a rate beyond any robot's) before it became non-finite
+  kNoRoute,           ///< task.route found no route (start or goal footprint in collision, none
+                      ///< within the planner's budget, a blocked waypoint segment): nothing was integrated
   kIntegratorFailure  ///< step size collapsed or the state became non-finite (stays last: the name
                       ///< table test counts the values up to it)
 };
 
-inline constexpr std::array<EnumName<PlanStatus>, 10> kPlanStatusNames{{
+inline constexpr std::array<EnumName<PlanStatus>, 11> kPlanStatusNames{{
     {PlanStatus::kConverged, "converged"},
     {PlanStatus::kSingular, "singular"},
     {PlanStatus::kJointLimitReached, "joint_limit_reached"},
@@ -37,6 +39,7 @@ inline constexpr std::array<EnumName<PlanStatus>, 10> kPlanStatusNames{{
     {PlanStatus::kCancelled, "cancelled"},
     {PlanStatus::kClearanceViolated, "clearance_violated"},
     {PlanStatus::kDiverged, "diverged"},
+    {PlanStatus::kNoRoute, "no_route"},
     {PlanStatus::kIntegratorFailure, "integrator_failure"},
 }};
 

@@ -49,6 +49,7 @@ struct RouteStatistics {
   double rotation_rad = 0.0;       ///< total |dphi| along the curve
   double min_clearance_m = 0.0;    ///< footprint clearance along the curve (a lower bound; +inf without obstacles)
   double max_deviation_m = 0.0;    ///< largest (x, y) distance of the curve from the start-goal line
+  double reference_duration_s = 0.0;  ///< T of the timed reference (kFound)
 };
 
 struct RouteResult {
@@ -63,6 +64,7 @@ struct RouteResult {
   std::vector<Eigen::Vector3d> waypoints;  ///< the simplified polyline start .. goal, phi unwrapped
   std::optional<RouteReference> reference;  ///< kFound
   RouteStatistics stats;
+  Footprint footprint;             ///< the formation's footprint the route was planned with
 };
 
 /// Plans the route of `scene.task.route` from the object's start pose (robot 0's start
@@ -76,5 +78,10 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field);
 
 /// The object's start pose (x, y, phi) of `scene`: f_1 of robot 0's start configuration.
 Eigen::Vector3d route_start_pose(const SceneModel& scene);
+
+/// Sets task.route.mode (the `--route` option of tandem plan, sweep and route, the service's
+/// `route` field).
+/// @throws Error naming the scene file when `mode` is waypoints and task.route.waypoints is empty.
+void set_route_mode(SceneModel& scene, RouteSettings::Mode mode);
 
 }  // namespace tandem

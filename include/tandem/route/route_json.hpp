@@ -17,6 +17,10 @@ inline constexpr double kRouteJsonRate_hz = 20.0;
 std::string route_json(const SceneModel& scene, const Footprint& footprint, const RouteResult& route,
                        double rate_hz = kRouteJsonRate_hz);
 
+/// The route's part of a plan's summary.json (docs/cli.md): mode, status, message, goal, turn,
+/// waypoints and the statistics, as one JSON object text.
+std::string route_summary_json(const RouteResult& route);
+
 /// Writes route_json(...) to `file` whole or not at all.
 /// @throws Error when the file cannot be written.
 void write_route_json(const SceneModel& scene, const Footprint& footprint, const RouteResult& route,

@@ -1,0 +1,79 @@
+// The route stage of plan(): task.route planned once (tandem/route), its timed reference tracked
+// by every run of the generator, and each output sample's p_d recorded for trajectory.csv.
+
+#include <algorithm>
+#include <memory>
+
+#include "planning/plan_stages.hpp"
+#include <tandem/model/names.hpp>
+#include <tandem/route/route.hpp>
+#include <tandem/timing/plan_timing.hpp>
+
+namespace tandem::planning {
+namespace {
+
+/// The route's timed reference as the generators see it.
+class RouteTracking final : public ObjectReference {
+ public:
+  explicit RouteTracking(const RouteReference& reference) : reference_(reference) {}
+  ReferenceSample at(double t_s) const override {
+    const ReferenceState s = reference_.at(t_s);
+    return {s.p, s.v, s.a};
+  }
+  double arrival_time_s() const override { return reference_.duration_s(); }
+
+ private:
+  const RouteReference& reference_;
+};
+
+PlanResult no_route(const SceneModel& scene, std::shared_ptr<const RouteResult> route) {
+  PlanResult r;
+  r.status = PlanStatus::kNoRoute;
+  r.message = std::string("no route (task.route.mode ") + route_mode_name(scene.task.route.mode) + "): " + route->message;
+  r.limits_satisfied = true;  // nothing moved
+  r.lambda_L = scene.generator.lambda_L;
+  r.compute_time_s = route->stats.planning_time_s;
+  r.route = std::move(route);
+  return r;
+}
+
+/// The path parameter s (the generator's time) of the re-timed instant t: TOPP-RA keeps s_ddot
+/// constant over each grid interval, so s is exactly quadratic in t there.
+double path_time(const timing::TimingReport& timing, double t) {
+  const std::vector<double>& ts = timing.t_s;
+  if (ts.empty()) return t;
+  const auto after = std::upper_bound(ts.begin(), ts.end(), t);
+  if (after == ts.begin()) return timing.s.front();
+  const size_t i = static_cast<size_t>(after - ts.begin()) - 1;
+  if (i + 1 >= ts.size()) return timing.s.back();
+  const double dt = t - ts[i];
+  return std::min(timing.s[i] + timing.s_dot[i] * dt + 0.5 * timing.s_ddot[i] * dt * dt, timing.s[i + 1]);
+}
+
+/// p_d at every sample: at its own time, or at its path parameter when the timing stage re-timed it.
+void record_reference(const RouteReference& reference, PlanResult& r) {
+  for (TrajectorySample& s : r.samples) s.reference_pose = reference.at(r.timing ? path_time(*r.timing, s.t) : s.t).p;
+}
+
+}  // namespace
+
+PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options) {
+  if (scene.timing.mode != TimingMode::kPaper) timing::check_timing_input(scene);  // before the route's cost
+  auto route = std::make_shared<const RouteResult>(plan_route(scene));
+  if (route->status != RouteStatus::kFound) return no_route(scene, std::move(route));
+  const RouteTracking tracking(*route->reference);
+  // The generator stops at the route's end: the goal with phi unwrapped along the route (the
+  // turning direction the route chose). The motion time limit counts from the reference's arrival.
+  SceneModel tracked = scene;
+  tracked.task.goal = route->goal;
+  tracked.generator.time_limit_s += route->reference->duration_s();
+  PlanOptions along = options;
+  along.reference = &tracking;
+  PlanResult r = plan_without_route(tracked, along);
+  record_reference(*route->reference, r);
+  r.compute_time_s += route->stats.planning_time_s;
+  r.route = std::move(route);
+  return r;
+}
+
+}  // namespace tandem::planning
