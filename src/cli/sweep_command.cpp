@@ -26,6 +26,8 @@
 #include <tandem/io/scene.hpp>
 #include <tandem/model/names.hpp>
 #include <tandem/planning/clearance.hpp>
+#include <tandem/route/route.hpp>
+#include <tandem/route/route_json.hpp>
 #include <tandem/sweep/draw.hpp>
 #include <tandem/sweep/sweep.hpp>
 #include <tandem/timing/plan_timing.hpp>
@@ -136,6 +138,7 @@ void write_run(const SceneModel& scene, const CheckedPlan& run, const std::strin
   folder.add("trajectory.csv", trajectory_csv(scene, run.result));
   folder.add("summary.json", summary_json(scene, run.result));
   if (run.result.timing) folder.add("timing.json", timing::timing_json(scene, *run.result.timing));
+  if (run.result.route) folder.add("route.json", route_json(scene, run.result.route->footprint, *run.result.route));
   if (run.clearance && run.clearance->status == ClearanceStatus::kComplete) {
     folder.add("clearance.json", clearance_json(scene, *run.clearance));
     folder.add("clearance.csv", clearance_csv(*run.clearance));
@@ -184,7 +187,7 @@ OrderedJson or_scene(const std::string& s) { return s.empty() ? OrderedJson("sce
 /// rejection counts of the draws.
 std::string options_json(const SweepCommand& cmd, const SceneModel& scene, const sweep::DrawSpec* spec,
                          const sweep::DrawStats& stats, std::size_t units) {
-  OrderedJson j = {{"scene_file", cmd.scene}, {"scene", scene.name}};
+  OrderedJson j = {{"scene_file", cmd.scene}, {"scene", scene.name}, {"route", route_mode_name(scene.task.route.mode)}};
   if (!spec) {
     j["tasks_file"] = cmd.tasks_file;
     j["units"] = units;
@@ -296,6 +299,9 @@ void add_sweep_command(CLI::App& app, SweepCommand& cmd) {
   draw.push_back(sub->add_option("--gains", cmd.gains, "Override generator.gains.mode")->check(CLI::IsMember(names_of(kGainModeNames))));
   draw.push_back(sub->add_option("--reading", cmd.reading, "Override generator.gains.reading")
                      ->check(CLI::IsMember(names_of(kGainReadingNames))));
+  sub->add_option("--route", cmd.route, "Override task.route.mode for every task: straight, auto (a planned route for "
+                 "each task) or waypoints")
+      ->check(CLI::IsMember(names_of(kRouteModeNames)));
   draw.push_back(sub->add_flag("--draw-only", cmd.draw_only, "Write DIR/tasks.csv (the drawn tasks) and stop: no plans"));
   CLI::Option* tasks = sub->add_option("--tasks-file", cmd.tasks_file,
                                        "Plan the units of this tasks.csv (from --draw-only or a sweep's DIR) instead of drawing tasks");
@@ -320,8 +326,14 @@ std::vector<SweepTask> sweep_units(const SweepCommand& cmd, const SceneModel& sc
   return draw_units(cmd, scene, stats, progress);
 }
 
+SceneModel sweep_scene(const SweepCommand& cmd) {
+  SceneModel scene = load_scene(cmd.scene);
+  if (auto route = value_named(kRouteModeNames, cmd.route)) set_route_mode(scene, *route);
+  return scene;
+}
+
 int run_sweep(const SweepCommand& cmd) {
-  const SceneModel scene = load_scene(cmd.scene);
+  const SceneModel scene = sweep_scene(cmd);
   if (cmd.tasks_file.empty()) draw_spec(cmd);  // checks the regions before anything is made or drawn
   // Meshes and maps stay loaded while a world holds them: one for the whole sweep.
   const std::unique_ptr<CollisionWorld> keep_loaded = make_scene_world(scene);

@@ -24,6 +24,7 @@ struct SweepCommand {
   int max_attempts = 1000;
   double min_distance_m = 0.0, max_distance_m = std::numeric_limits<double>::infinity();
   std::string penalties, gains, reading;  // "" = as in the scene
+  std::string route;                      // "" = as in the scene; straight | auto | waypoints (every task)
   bool keep_runs = false;
   bool draw_only = false;
   bool quiet = false;

@@ -13,6 +13,7 @@
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/plan.hpp>
 #include <tandem/model/names.hpp>
+#include <tandem/route/route.hpp>
 #include <tandem/timing/plan_timing.hpp>
 
 namespace tandem::service {
@@ -42,11 +43,11 @@ json parse_body(const std::string& body) {
     throw RequestError(400, "invalid_json", std::string("request body: not valid JSON: ") + e.what());
   }
   if (!request.is_object()) throw bad_request("request body: expected a JSON object, got " + std::string(request.type_name()));
-  static const std::set<std::string> kKeys = {"scene", kInlineYamlName, kInlineJsonName, "method", "reading", "gains", "timing", "task"};
+  static const std::set<std::string> kKeys = {"scene", kInlineYamlName, kInlineJsonName, "method", "reading", "gains", "timing", "route", "task"};
   for (const auto& [key, value] : request.items())
     if (!kKeys.count(key))
       throw bad_request("request body: unknown key '" + key +
-                        "' (expected scene, scene_yaml, scene_json, method, reading, gains, timing, task)");
+                        "' (expected scene, scene_yaml, scene_json, method, reading, gains, timing, route, task)");
   return request;
 }
 
@@ -122,12 +123,18 @@ void apply_task_override(const json& task, SceneModel& scene) {
   if (task.contains("start")) scene.task.expected_start = pose(task, "start");
 }
 
-/// The same overrides as `tandem plan --method --reading --gains --timing`.
+/// The same overrides as `tandem plan --method --reading --gains --timing --route`.
 void apply_overrides(const json& request, SceneModel& scene) {
   if (request.contains("method")) scene.generator.method = choice(request, "method", kMethodNames);
   if (request.contains("reading")) scene.generator.reading = choice(request, "reading", kGainReadingNames);
   if (request.contains("gains")) scene.generator.gain_mode = choice(request, "gains", kGainModeNames);
   if (request.contains("timing")) scene.timing.mode = choice(request, "timing", kTimingModeNames);
+  if (request.contains("route")) {
+    const RouteSettings::Mode mode = choice(request, "route", kRouteModeNames);
+    if (mode == RouteSettings::Mode::kWaypoints && scene.task.route.waypoints.empty())
+      throw RequestError(400, "invalid_override", "route: waypoints needs the scene's task.route.waypoints, which is empty");
+    set_route_mode(scene, mode);
+  }
   if (request.contains("task")) apply_task_override(request["task"], scene);
 }
 

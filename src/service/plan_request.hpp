@@ -5,7 +5,8 @@
 //
 // Body: {"scene": NAME} | {"scene_yaml": TEXT} | {"scene_json": OBJECT}, plus optional
 // "method" (leader-follower | centralized), "reading" (literal | time-scaling),
-// "gains" (constant | auto), "timing" (paper | optimal) and "task": {"goal": [x, y, phi], "start": [x, y, phi]}.
+// "gains" (constant | auto), "timing" (paper | optimal), "route" (straight | auto | waypoints) and
+// "task": {"goal": [x, y, phi], "start": [x, y, phi]}.
 
 #include <memory>
 #include <string>
