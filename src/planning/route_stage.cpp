@@ -12,6 +12,9 @@
 namespace tandem::planning {
 namespace {
 
+/// Routes plan() tries at most for one task (plan_route's variants 0, 1, 2).
+constexpr int kRouteVariants = 3;
+
 /// The route's timed reference as the generators see it.
 class RouteTracking final : public ObjectReference {
  public:
@@ -55,12 +58,22 @@ void record_reference(const RouteReference& reference, PlanResult& r) {
   for (TrajectorySample& s : r.samples) s.reference_pose = reference.at(r.timing ? path_time(*r.timing, s.t) : s.t).p;
 }
 
-}  // namespace
+/// Failures of the generator on one route that another route may avoid (an arm pinned at its
+/// limits, a singular or runaway formation, a contact, no arrival in time).
+bool worth_another_route(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSingular:
+    case PlanStatus::kJointLimitReached:
+    case PlanStatus::kContact:
+    case PlanStatus::kNotConverged:
+    case PlanStatus::kDiverged:
+    case PlanStatus::kIntegratorFailure: return true;
+    default: return false;
+  }
+}
 
-PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options) {
-  if (scene.timing.mode != TimingMode::kPaper) timing::check_timing_input(scene);  // before the route's cost
-  auto route = std::make_shared<const RouteResult>(plan_route(scene));
-  if (route->status != RouteStatus::kFound) return no_route(scene, std::move(route));
+/// The generator's plan along `route` (found).
+PlanResult track(const SceneModel& scene, const PlanOptions& options, std::shared_ptr<const RouteResult> route) {
   const RouteTracking tracking(*route->reference);
   // The generator stops at the route's end: the goal with phi unwrapped along the route (the
   // turning direction the route chose). The motion time limit counts from the reference's arrival.
@@ -74,6 +87,37 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
   r.compute_time_s += route->stats.planning_time_s;
   r.route = std::move(route);
   return r;
+}
+
+}  // namespace
+
+PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options) {
+  if (scene.timing.mode != TimingMode::kPaper) timing::check_timing_input(scene);  // before the route's cost
+  PlanResult first;
+  std::string tried;
+  double compute_s = 0.0;
+  for (int variant = 0; variant < kRouteVariants; ++variant) {
+    auto route = std::make_shared<const RouteResult>(plan_route(scene, variant));
+    compute_s += route->stats.planning_time_s;
+    if (route->status != RouteStatus::kFound) {
+      if (variant == 0) return no_route(scene, std::move(route));
+      break;  // no further alternative
+    }
+    PlanResult r = track(scene, options, std::move(route));
+    compute_s += r.compute_time_s - r.route->stats.planning_time_s;
+    if (variant == 0 && !worth_another_route(r.status)) return r;
+    if (variant > 0 && r.status == PlanStatus::kConverged) {
+      r.message += "; route variant " + std::to_string(variant) + " (" + tried + ")";
+      r.compute_time_s = compute_s;
+      return r;
+    }
+    tried += std::string(tried.empty() ? "" : ", ") + "variant " + std::to_string(variant) + ": " + status_name(r.status);
+    if (variant == 0) first = std::move(r);
+    else if (!worth_another_route(r.status)) break;
+  }
+  first.message += "; no other route helped (" + tried + ")";
+  first.compute_time_s = compute_s;
+  return first;
 }
 
 }  // namespace tandem::planning

@@ -22,6 +22,8 @@ constexpr double kSmoothingAllowance_m = 0.02;
 /// Without a map, the object's positions are drawn this far around the start, goal and obstacles
 /// (beyond the footprint's reach).
 constexpr double kOpenFieldMargin_m = 2.0;
+/// Seed offset of each further search variant (plan_route's `variant`).
+constexpr unsigned kVariantSeedStep = 1000;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -63,22 +65,28 @@ bool inside(const Eigen::Vector4d& box, const Eigen::Vector3d& p) {
 /// else searched. Empty when there is none (the reason in `message`).
 std::vector<Eigen::Vector3d> auto_polyline(const SceneModel& scene, const StateChecker& checker,
                                            const StateChecker& tight_checker, const Eigen::Vector4d& bounds,
-                                           RouteResult& r) {
+                                           int variant, RouteResult& r) {
   const RouteSettings& s = scene.task.route;
   const Eigen::Vector3d shorter = route_detail::nearest_turn(r.start, scene.task.goal);
   Eigen::Vector3d longer = shorter;
   longer.z() += shorter.z() > r.start.z() ? -2.0 * M_PI : 2.0 * M_PI;
+  // Variant 0: the first clear of the shorter and the longer turn; variant 1: the other one.
+  int clear_seen = 0;
   for (const Eigen::Vector3d& goal : {shorter, longer})
-    if (route_detail::motion_clear(checker, r.start, goal)) {
+    if (route_detail::motion_clear(checker, r.start, goal) && clear_seen++ == variant) {
       r.stats.direct = true;
       return {r.start, goal};
     }
+  if (clear_seen > 0) {
+    r.message = "no further variant: the straight motion is clear " + std::to_string(clear_seen) + " way(s) round";
+    return {};
+  }
   route_detail::SearchRequest q;
   q.start = r.start;
   q.goal = scene.task.goal;
   q.bounds_m = bounds;
   q.preferred_clearance_m = s.preferred_clearance_m;
-  q.seed = s.seed;
+  q.seed = s.seed + static_cast<unsigned>(variant) * kVariantSeedStep;
   q.max_iterations = s.max_iterations;
   q.time_budget_s = s.time_budget_s;
   route_detail::SearchResult found = route_detail::search_route(checker, q);
@@ -183,20 +191,21 @@ void set_route_mode(SceneModel& scene, RouteSettings::Mode mode) {
   scene.task.route.mode = mode;
 }
 
-RouteResult plan_route(const SceneModel& scene) {
+RouteResult plan_route(const SceneModel& scene, int variant) {
   const auto t0 = std::chrono::steady_clock::now();
   const FootprintField field(scene, formation_footprint(scene));
-  RouteResult r = plan_route(scene, field);
+  RouteResult r = plan_route(scene, field, variant);
   r.stats.field_time_s = field.build_time_s();
   r.stats.planning_time_s = seconds_since(t0);
   return r;
 }
 
-RouteResult plan_route(const SceneModel& scene, const FootprintField& field) {
+RouteResult plan_route(const SceneModel& scene, const FootprintField& field, int variant) {
   const auto t0 = std::chrono::steady_clock::now();
   const RouteSettings& s = scene.task.route;
   RouteResult r;
   r.mode = s.mode;
+  r.variant = variant;
   r.footprint = field.footprint();
   r.start = route_start_pose(scene);
   r.goal = scene.task.goal;
@@ -227,7 +236,11 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field) {
   }
   const Eigen::Vector4d bounds = state_bounds(scene, field, r.start, scene.task.goal);
   if (!ends_clear(scene, curve_checker, bounds, r)) return finish(RouteStatus::kNoRoute);
-  r.waypoints = s.mode == RouteSettings::Mode::kAuto ? auto_polyline(scene, search_checker, curve_checker, bounds, r)
+  if (s.mode == RouteSettings::Mode::kWaypoints && variant > 0) {
+    r.message = "no further variant: a waypoint route is the scene's own";
+    return finish(RouteStatus::kNoRoute);
+  }
+  r.waypoints = s.mode == RouteSettings::Mode::kAuto ? auto_polyline(scene, search_checker, curve_checker, bounds, variant, r)
                                                       : waypoint_polyline(scene, curve_checker, r);
   if (r.waypoints.empty()) return finish(RouteStatus::kNoRoute);
 

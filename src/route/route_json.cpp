@@ -100,6 +100,7 @@ std::string route_json(const SceneModel& scene, const Footprint& footprint, cons
   j["goal"] = pose(route.goal);
   j["goal_requested"] = pose(scene.task.goal);
   j["turn"] = turn_name(route.turn);
+  j["variant"] = route.variant;
   j["waypoints"] = waypoints_json(route);
   j["footprint"] = footprint_json(footprint);
   j["statistics"] = statistics_json(route.stats);
@@ -114,6 +115,7 @@ std::string route_summary_json(const RouteResult& route) {
   j["message"] = route.message;
   j["goal"] = pose(route.goal);
   j["turn"] = turn_name(route.turn);
+  j["variant"] = route.variant;
   j["waypoints"] = waypoints_json(route);
   j["statistics"] = statistics_json(route.stats);
   return j.dump();

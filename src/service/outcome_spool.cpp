@@ -184,7 +184,7 @@ std::shared_ptr<const timing::TimingReport> read_timing(Reader& r) {
 // The route without its reference and footprint (summary.json does not show them).
 void write_route(Writer& w, const RouteResult& route) {
   for (std::int64_t v : {static_cast<std::int64_t>(route.status), static_cast<std::int64_t>(route.mode),
-                         static_cast<std::int64_t>(route.turn)})
+                         static_cast<std::int64_t>(route.turn), static_cast<std::int64_t>(route.variant)})
     w.i64(v);
   w.text(route.message);
   w.point(route.start);
@@ -205,6 +205,7 @@ std::shared_ptr<const RouteResult> read_route(Reader& r) {
   route->status = static_cast<RouteStatus>(r.i64());
   route->mode = static_cast<RouteSettings::Mode>(r.i64());
   route->turn = static_cast<int>(r.i64());
+  route->variant = static_cast<int>(r.i64());
   route->message = r.text();
   route->start = r.point();
   route->goal = r.point();

@@ -64,17 +64,22 @@ struct RouteResult {
   std::vector<Eigen::Vector3d> waypoints;  ///< the simplified polyline start .. goal, phi unwrapped
   std::optional<RouteReference> reference;  ///< kFound
   RouteStatistics stats;
+  int variant = 0;                 ///< plan_route's `variant` that gave this route
   Footprint footprint;             ///< the formation's footprint the route was planned with
 };
 
 /// Plans the route of `scene.task.route` from the object's start pose (robot 0's start
 /// configuration) to task.goal. Builds the footprint field (or takes its layers from the cache).
+/// `variant` > 0 asks an auto route for an alternative (plan() tries them when the generator
+/// cannot track the first): variant 1 of a clear straight motion turns the other way round
+/// (kNoRoute when only one way is clear, or for variant 2 and on); variant k of a searched route
+/// searches with the seed task.route.planner.seed + 1000 k. A waypoint route has no variants.
 /// @throws Error for invalid input (unreadable maps or meshes, bad limits); expected outcomes
 ///         (no route) are a status.
-RouteResult plan_route(const SceneModel& scene);
+RouteResult plan_route(const SceneModel& scene, int variant = 0);
 
 /// The same with a field built by the caller for this scene (a sweep builds it once).
-RouteResult plan_route(const SceneModel& scene, const FootprintField& field);
+RouteResult plan_route(const SceneModel& scene, const FootprintField& field, int variant = 0);
 
 /// The object's start pose (x, y, phi) of `scene`: f_1 of robot 0's start configuration.
 Eigen::Vector3d route_start_pose(const SceneModel& scene);
