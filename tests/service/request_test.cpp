@@ -103,6 +103,8 @@ TEST(ServiceRequest, BadRequestsNameTheProblem) {
       {R"({"scene": "paper-case1", "task": {"goal": [1, 2]}})", "invalid_override", "task.goal"},
       {R"({"scene": "paper-case1", "task": {"goal": [1, 2, "pi"]}})", "invalid_override", "task.goal[2]"},
       {R"({"scene": "paper-case1", "task": {"speed": 1}})", "invalid_override", "'speed'"},
+      {R"({"scene": "paper-case1", "route": "sideways"})", "invalid_override", "'sideways'"},
+      {R"({"scene": "paper-case1", "route": "waypoints"})", "invalid_override", "task.route.waypoints"},
       {R"({"scene": "bad-value"})", "invalid_scene", "generator.gains.lambda_L"},
       {inline_yaml("format: tandem-scene/1\nrobots: [\n"), "invalid_scene", "scene_yaml"},
       {inline_yaml(edited(case1_text(), "name: paper-case1", "name: paper-case1\ncolour: red")), "invalid_scene", "colour"},
@@ -124,9 +126,10 @@ TEST(ServiceRequest, OverridesAreTheCliOnes) {
   const service::SceneRoot root(folder.root.string());
   const service::PlanRequest r = service::parse_plan_request(
       R"({"scene": "paper-case1", "method": "centralized", "reading": "time-scaling", "gains": "auto",
-          "task": {"goal": [4.0, 2.5, -1.5]}})",
+          "route": "auto", "task": {"goal": [4.0, 2.5, -1.5]}})",
       root);
   EXPECT_EQ(r.scene->generator.method, Method::kCentralized);
+  EXPECT_EQ(r.scene->task.route.mode, RouteSettings::Mode::kAuto);
   EXPECT_EQ(r.scene->generator.reading, GainReading::kTimeScaling);
   EXPECT_EQ(r.scene->generator.gain_mode, GainMode::kAutoScale);
   EXPECT_EQ(r.scene->task.goal, Eigen::Vector3d(4.0, 2.5, -1.5));
