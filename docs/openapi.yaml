@@ -237,6 +237,7 @@ components:
         method: {type: string, enum: [leader-follower, centralized]}
         reading: {type: string, enum: [literal, time-scaling]}
         gains: {type: string, enum: [constant, auto]}
+        route: {type: string, enum: [straight, auto, waypoints], description: "task.route.mode (tandem plan --route); waypoints needs task.route.waypoints"}
         task:
           type: object
           additionalProperties: false
@@ -264,7 +265,7 @@ components:
           type: object
           description: Present when state is done
           properties:
-            status: {type: string, enum: [converged, singular, joint_limit_reached, contact, not_converged, compute_time_limit, cancelled, clearance_violated, diverged, integrator_failure]}
+            status: {type: string, enum: [converged, singular, joint_limit_reached, contact, not_converged, compute_time_limit, cancelled, clearance_violated, diverged, no_route, integrator_failure]}
             message: {type: string}
             converged: {type: boolean}
             limits_satisfied: {type: boolean}
