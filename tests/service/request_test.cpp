@@ -204,5 +204,20 @@ TEST(ServiceSpool, AWorkerReportComesBackBitForBit) {
   EXPECT_EQ(error_back.error_message, error.error_message);
 }
 
+// A plan along a route keeps its ref.* columns and the summary's route section through the spool.
+TEST(ServiceSpool, ARoutePlanComesBackWithItsRoute) {
+  SceneModel scene = parse_scene(case1_text(), "c.yaml", std::string(TANDEM_SOURCE_DIR) + "/scenes");
+  scene.task.route.mode = RouteSettings::Mode::kAuto;
+  service::WorkerReport report;
+  report.end = service::WorkerReport::End::kDone;
+  report.result = plan(scene);
+  ASSERT_TRUE(report.result.route);
+  const service::WorkerReport back = service::decode_report(service::encode_report(report));
+  ASSERT_TRUE(back.result.route);
+  EXPECT_EQ(trajectory_csv(scene, back.result), trajectory_csv(scene, report.result));
+  EXPECT_NE(trajectory_csv(scene, back.result).find("ref.phi"), std::string::npos);
+  EXPECT_EQ(summary_json(scene, back.result), summary_json(scene, report.result));
+}
+
 }  // namespace
 }  // namespace tandem::service_test
