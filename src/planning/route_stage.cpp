@@ -72,14 +72,17 @@ bool worth_another_route(PlanStatus status) {
   }
 }
 
-/// The generator's plan along `route` (found).
-PlanResult track(const SceneModel& scene, const PlanOptions& options, std::shared_ptr<const RouteResult> route) {
+/// The generator's plan along `route` (found), with what is left of the compute-time limit after
+/// `spent_s` (the routes planned and tracked before).
+PlanResult track(const SceneModel& scene, const PlanOptions& options, std::shared_ptr<const RouteResult> route,
+                 double spent_s) {
   const RouteTracking tracking(*route->reference);
   // The generator stops at the route's end: the goal with phi unwrapped along the route (the
   // turning direction the route chose). The motion time limit counts from the reference's arrival.
   SceneModel tracked = scene;
   tracked.task.goal = route->goal;
   tracked.generator.time_limit_s += route->reference->duration_s();
+  tracked.generator.wall_time_limit_s -= spent_s;
   PlanOptions along = options;
   along.reference = &tracking;
   PlanResult r = plan_without_route(tracked, along);
@@ -97,13 +100,14 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
   std::string tried;
   double compute_s = 0.0;
   for (int variant = 0; variant < kRouteVariants; ++variant) {
+    if (variant > 0 && compute_s >= scene.generator.wall_time_limit_s) break;  // the limit bounds them all
     auto route = std::make_shared<const RouteResult>(plan_route(scene, variant));
     compute_s += route->stats.planning_time_s;
     if (route->status != RouteStatus::kFound) {
       if (variant == 0) return no_route(scene, std::move(route));
       break;  // no further alternative
     }
-    PlanResult r = track(scene, options, std::move(route));
+    PlanResult r = track(scene, options, std::move(route), compute_s);
     compute_s += r.compute_time_s - r.route->stats.planning_time_s;
     if (variant == 0 && !worth_another_route(r.status)) return r;
     if (variant > 0 && r.status == PlanStatus::kConverged) {
