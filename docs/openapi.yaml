@@ -237,6 +237,7 @@ components:
         method: {type: string, enum: [leader-follower, centralized]}
         reading: {type: string, enum: [literal, time-scaling]}
         gains: {type: string, enum: [constant, auto]}
+        timing: {type: string, enum: [paper, optimal], description: "timing.mode (tandem plan --timing): optimal re-times the generator's path under the torque limits"}
         route: {type: string, enum: [straight, auto, waypoints], description: "task.route.mode (tandem plan --route); waypoints needs task.route.waypoints"}
         task:
           type: object
