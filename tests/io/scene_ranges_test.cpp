@@ -14,18 +14,15 @@
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
 
+#include "support/text_file.hpp"
+
 namespace tandem {
 namespace {
 
 namespace fs = std::filesystem;
 const std::string kSourceDir = TANDEM_SOURCE_DIR;
 
-std::string read_text(const std::string& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
 /// `text` with the first `from` replaced by `to` (the test fails if `from` is absent).
 std::string edited(std::string text, const std::string& from, const std::string& to) {

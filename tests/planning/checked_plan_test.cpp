@@ -11,17 +11,14 @@
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/checked_plan.hpp>
 
+#include "support/text_file.hpp"
+
 namespace tandem {
 namespace {
 
 const std::string kSource = TANDEM_SOURCE_DIR;
 
-std::string read_text(const std::string& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
 /// Paper case 1 (penalties off, as bundled) with a 0.2 m post where the beam passes at t ~ 2 s
 /// (the object's straight path runs from (1.15, 0.50) to (4.00, 2.00); at t = 2 s it is at

@@ -10,17 +10,14 @@
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/clearance.hpp>
 
+#include "support/text_file.hpp"
+
 namespace tandem {
 namespace {
 
 const std::string kSource = TANDEM_SOURCE_DIR;
 
-std::string read_text(const std::string& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
 /// scenes/paper-meshes.yaml with the leader's platform mesh scaled by `scale` (the first
 /// platform mesh of the file is the leader's).
