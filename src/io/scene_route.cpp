@@ -2,6 +2,9 @@
 
 #include <string>
 
+#include <tandem/core/error.hpp>
+#include <tandem/io/scene.hpp>
+
 #include "io/scene_parts.hpp"
 
 namespace tandem::io_detail {
@@ -104,3 +107,14 @@ RouteSettings read_route(YamlReader& task, const SceneModel& scene) {
 }
 
 }  // namespace tandem::io_detail
+
+namespace tandem {
+
+void set_route_mode(SceneModel& scene, RouteSettings::Mode mode) {
+  throw_unless(mode != RouteSettings::Mode::kWaypoints || !scene.task.route.waypoints.empty(),
+               scene.source_file + ": route mode waypoints: task.route.waypoints is empty (give the object's waypoints "
+                                   "in the scene, or use route auto)");
+  scene.task.route.mode = mode;
+}
+
+}  // namespace tandem

@@ -184,13 +184,6 @@ Eigen::Vector3d route_start_pose(const SceneModel& scene) {
   return kin::object_pose(scene.robots.front(), scene.robots.front().initial_q.data());
 }
 
-void set_route_mode(SceneModel& scene, RouteSettings::Mode mode) {
-  throw_unless(mode != RouteSettings::Mode::kWaypoints || !scene.task.route.waypoints.empty(),
-               scene.source_file + ": route mode waypoints: task.route.waypoints is empty (give the object's waypoints "
-                                   "in the scene, or use route auto)");
-  scene.task.route.mode = mode;
-}
-
 RouteResult plan_route(const SceneModel& scene, int variant) {
   const auto t0 = std::chrono::steady_clock::now();
   const FootprintField field(scene, formation_footprint(scene));

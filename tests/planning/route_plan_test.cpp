@@ -8,6 +8,7 @@
 
 #include <tandem/core/error.hpp>
 #include <tandem/io/outputs.hpp>
+#include <tandem/io/scene.hpp>
 #include <tandem/planning/checked_plan.hpp>
 #include <tandem/planning/plan.hpp>
 #include <tandem/route/route.hpp>

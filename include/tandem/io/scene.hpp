@@ -28,4 +28,9 @@ SceneModel load_scene(const std::string& file);
 /// @throws tandem::Error when the scene is invalid.
 SceneModel parse_scene(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir);
 
+/// Sets task.route.mode (the `--route` option of tandem plan, sweep and route, the service's
+/// `route` field).
+/// @throws Error naming the scene file when `mode` is waypoints and task.route.waypoints is empty.
+void set_route_mode(SceneModel& scene, RouteSettings::Mode mode);
+
 }  // namespace tandem

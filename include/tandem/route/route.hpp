@@ -84,9 +84,4 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field, int
 /// The object's start pose (x, y, phi) of `scene`: f_1 of robot 0's start configuration.
 Eigen::Vector3d route_start_pose(const SceneModel& scene);
 
-/// Sets task.route.mode (the `--route` option of tandem plan, sweep and route, the service's
-/// `route` field).
-/// @throws Error naming the scene file when `mode` is waypoints and task.route.waypoints is empty.
-void set_route_mode(SceneModel& scene, RouteSettings::Mode mode);
-
 }  // namespace tandem
