@@ -84,6 +84,29 @@ TEST_P(PaperCase2Optimal, FastWithinLimitsOnTheSamePath) {
   EXPECT_NEAR(r.timing->s.back(), generated.final_time_s, 1e-12);
 }
 
+// Issue 13, item 5: a route's plan is re-timed like any other path. Case 2 with route auto
+// (the open field's route is the straight motion, tracked as a timed reference): the re-timed
+// samples stay within u_max, keep the reference the generator tracked at their path point, and
+// the object still ends where the reference does.
+TEST(RetimedRoute, ARoutePlanIsRetimedWithItsReference) {
+  SceneModel scene = scene_file("paper-case2.yaml", Method::kLeaderFollower);
+  set_route_mode(scene, RouteSettings::Mode::kAuto);
+  scene.timing.mode = TimingMode::kOptimal;
+  const PlanResult r = plan(scene);
+  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.timing);
+  ASSERT_TRUE(r.route);
+  EXPECT_TRUE(r.limits_satisfied);
+  EXPECT_LE(r.metrics.max_torque_ratio, 1.0);
+  EXPECT_LE(r.final_time_s, 4.97);  // the straight path's bound above: the route is that path
+  // The reference rides along the path parameter: it starts at the object's start and ends at
+  // the goal, where the object is (eq. 78's position tolerance e_p = 0.01 m bounds the gap).
+  const TrajectorySample &first = r.samples.front(), &last = r.samples.back();
+  EXPECT_LT((first.reference_pose - first.object_pose).head<2>().norm(), 1e-9);
+  EXPECT_LT((last.reference_pose - last.object_pose).head<2>().norm(), 1e-2);
+  EXPECT_GT(r.timing->path_time_s, 2.0 * r.final_time_s);  // re-timed: several times faster
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, PaperCase2Optimal, testing::Values(Method::kLeaderFollower, Method::kCentralized),
                          [](const auto& info) { return info.param == Method::kLeaderFollower ? "LeaderFollower" : "Centralized"; });
 
