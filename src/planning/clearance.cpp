@@ -59,13 +59,25 @@ std::string enclosure_warning(const SceneModel& scene, const geometry_detail::En
 }
 
 /// Warnings of the meshes that surround another body of a checked pair at the first and at
-/// the last sample (once per pair).
+/// the last sample (once per pair). Each sample is taken only within `limits`, as the distances
+/// are; a limit that stops it sets `status`.
 std::vector<std::string> enclosure_warnings(const SceneModel& scene, const CollisionWorld& world,
-                                            const std::vector<TrajectorySample>& samples) {
+                                            const std::vector<TrajectorySample>& samples, const ClearanceLimits& limits,
+                                            ClearanceStatus& status) {
   std::vector<std::string> warnings;
   std::vector<std::pair<BodyId, BodyId>> seen;
-  for (size_t k : {size_t{0}, samples.size() - 1}) {
-    if (k >= samples.size()) break;
+  std::vector<size_t> checked;
+  if (!samples.empty()) checked.push_back(0);
+  if (samples.size() > 1) checked.push_back(samples.size() - 1);
+  for (size_t k : checked) {
+    if (limits.cancelled && limits.cancelled()) {
+      status = ClearanceStatus::kCancelled;
+      break;
+    }
+    if (std::chrono::steady_clock::now() > limits.deadline) {
+      status = ClearanceStatus::kTimeLimit;
+      break;
+    }
     const BodyPoses poses = gen::compute_body_poses(scene, samples[k].q, 0);
     for (const auto& e : geometry_detail::find_enclosures(scene, world.checked_pairs(), poses)) {
       if (std::find(seen.begin(), seen.end(), std::pair{e.outer, e.inner}) != seen.end()) continue;
@@ -116,7 +128,6 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
   report.delta_m = scene.collision.delta_m;
   report.epsilon_m = scene.collision.epsilon_m;
   for (const auto& [a, b] : world.checked_pairs()) report.pairs.push_back({a, b});
-  report.warnings = enclosure_warnings(scene, world, samples);
   DistanceRequest request;
   request.all_pairs = true;
   DistanceResult result;
@@ -152,6 +163,8 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
     report.t.push_back(s.t);
     report.class_min.push_back(class_min);
   }
+  if (report.status == ClearanceStatus::kComplete)
+    report.warnings = enclosure_warnings(scene, world, samples, limits, report.status);
   return report;
 }
 
