@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The whole test suite, as CI runs it: the release build and its tests, the same tests under
-# AddressSanitizer + UndefinedBehaviorSanitizer, and libFuzzer runs of the scene parser and of
-# the service's request parsing (TANDEM_FUZZ_SECONDS in all, default 60; 0 skips them).
+# The whole test suite, as CI runs it: the release build and its tests, the same test programs
+# linked against an AddressSanitizer + UndefinedBehaviorSanitizer build of the library, and
+# libFuzzer runs of the scene parser and of the service's request parsing (TANDEM_FUZZ_SECONDS in
+# all, default 60; 0 skips them).
 # Idempotent: build folders are reused.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,28 +18,29 @@ stage() {
   return 0
 }
 
+# One build folder for both stages: the test programs' objects compile once and link twice,
+# against the library and against its sanitized twin (CMakeLists.txt, TANDEM_SANITIZED_TESTS).
+# The sanitized library is UBSan without its alignment, null and pointer-overflow checks, which
+# double the compile time of the numeric sources (TANDEM_SANITIZE_SKIP); ASan still stops null
+# dereferences and every out-of-bounds access.
 stage "release build and tests"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTANDEM_SANITIZED_TESTS=ON \
+  -DTANDEM_SANITIZE_SKIP=alignment,null,pointer-overflow
 cmake --build build -j"$jobs"
-ctest --test-dir build --output-on-failure -j"$jobs"
+# The sanitized programs are built in the next stage; until then ctest lists a placeholder
+# `test_<module>_sanitized_NOT_BUILT` for each, which this stage leaves out.
+ctest --test-dir build --output-on-failure -j"$jobs" -LE sanitized -E '_sanitized_NOT_BUILT$'
 
 stage "sanitizer build (ASan + UBSan) and tests"
-# -O1 with line tables: a third less compile time than RelWithDebInfo, stack traces keep their
-# lines. UBSan without its alignment, null and pointer-overflow checks, which double the compile
-# time of the numeric sources (CMakeLists.txt, TANDEM_SANITIZE_SKIP); ASan still stops null
-# dereferences and every out-of-bounds access. Benchmarks and examples are release-only (the
-# release stage builds and runs them).
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1" -DTANDEM_SANITIZE=ON \
-  -DTANDEM_SANITIZE_SKIP=alignment,null,pointer-overflow -DTANDEM_BUILD_BENCHMARKS=OFF -DTANDEM_BUILD_EXAMPLES=OFF
-cmake --build build-asan -j"$jobs"
+cmake --build build -j"$jobs" --target sanitized
 # Left to the release stage: the long numeric runs (whole bundled plans with penalties, dense
 # random-pose sweeps of mesh pairs, gain searches, the optimal timing of case 2), the service's
 # load test and the headless-browser report tests. Under the sanitizers each takes minutes and
 # runs only code that the shorter tests of the same modules also run here.
 sanitizer_skip='BundledScene\.PenaltiesKeep|MapWitness\.ConsistentOverRandomPoses|MeshProxyIsConservative'
-sanitizer_skip+='|GainSearch\.|PaperCase2Optimal|ServiceLoad\.|ChromiumRender\.|install\.consumer'
+sanitizer_skip+='|GainSearch\.|PaperCase2Optimal|ServiceLoad\.|ChromiumRender\.'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$jobs" -E "$sanitizer_skip"
+  ctest --test-dir build --output-on-failure -j"$jobs" -L sanitized -E "$sanitizer_skip"
 
 # The fuzzers, one after the other: the scene parser (seeds: tools/fuzz/corpus, among them the
 # inputs of the bugs it found, and the bundled scenes) and the service's request parsing (seeds:

@@ -21,6 +21,7 @@
 #include <tandem/route/route.hpp>
 #include <tandem/route/route_json.hpp>
 #include <tandem/version.hpp>
+#include "io/json_write.hpp"
 
 namespace tandem {
 namespace {
@@ -74,15 +75,12 @@ std::vector<std::string> coordinate_names(const RobotModel& robot, int index) {
   return names;
 }
 
-nlohmann::ordered_json finite_or_null(double value) {
-  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
-}
 
 nlohmann::ordered_json per_robot(const SceneModel& scene, const std::vector<Eigen::VectorXd>& values) {
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
   for (size_t i = 0; i < values.size(); ++i) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (int k = 0; k < values[i].size(); ++k) list.push_back(finite_or_null(values[i][k]));
+    for (int k = 0; k < values[i].size(); ++k) list.push_back(io_detail::finite_or_null<nlohmann::ordered_json>(values[i][k]));
     out[scene.robots[i].name] = list;
   }
   return out;
@@ -188,14 +186,14 @@ std::string summary_json(const SceneModel& scene, const PlanResult& r) {
   j["joint_limit_use_max"] = r.metrics.joint_limit_use_max;
   j["cond_E_max"] = r.metrics.cond_E_max;
   j["cond_JR_max"] = r.metrics.cond_JR_max;
-  j["min_distance_m"] = finite_or_null(r.metrics.min_distance_m);
+  j["min_distance_m"] = io_detail::finite_or_null<nlohmann::ordered_json>(r.metrics.min_distance_m);
   j["steps"] = r.steps;
   j["rhs_evaluations"] = r.rhs_evaluations;
   j["compute_time_s"] = r.compute_time_s;
   j["samples"] = r.samples.size();
   nlohmann::ordered_json search = nlohmann::ordered_json::array();
   for (const auto& [lambda, ratio] : r.gain_search)
-    search.push_back({{"lambda_L", lambda}, {"max_torque_ratio", finite_or_null(ratio)}});
+    search.push_back({{"lambda_L", lambda}, {"max_torque_ratio", io_detail::finite_or_null<nlohmann::ordered_json>(ratio)}});
   j["gain_search"] = search;
   j["route"] = r.route ? nlohmann::ordered_json::parse(route_summary_json(*r.route))
                        : nlohmann::ordered_json{{"mode", route_mode_name(scene.task.route.mode)}};

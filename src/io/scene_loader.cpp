@@ -4,7 +4,6 @@
 #include <tandem/io/scene.hpp>
 
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -27,12 +26,6 @@ constexpr size_t kMaxLinks = 8;
 /// coordinates, (5 + K) a robot: 16 robots of 8 links are 208 coordinates; the collision pairs
 /// grow with the square of the bodies (9 a robot). The paper has 2.
 constexpr size_t kMaxRobots = 16;
-
-std::string format_number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
-  return text;
-}
 
 /// A list of exactly `size` numbers, with `what` saying what they are in the message.
 std::vector<double> numbers_of_size(const YamlReader& list, size_t size, const NumberRule& rule, const std::string& what) {

@@ -1,7 +1,6 @@
 // Scene loader, part 3: collision, generator and output settings.
 
 #include <algorithm>
-#include <cstdio>
 #include <set>
 
 #include "io/scene_parts.hpp"
@@ -23,12 +22,6 @@ constexpr double kMaxTrajectorySamples = 200000;
 /// Grid points of timing: optimal: each holds a few vectors over the actuators (16 robots of 8
 /// links: 160), about 4 kB, so this bounds the grid to about 400 MB at worst.
 constexpr long long kMaxGridPoints = 100000;
-
-std::string format_number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
-  return text;
-}
 
 /// The planner samples at rate_hz up to the step that passes time_limit_s, which ends at most
 /// max_step_s later: at most rate_hz (time_limit_s + max_step_s) + 2 samples.

@@ -7,12 +7,12 @@
 #include <tandem/io/scene.hpp>
 
 #include "io/json_access.hpp"
+#include "core/numbers.hpp"
 
 namespace tandem {
 namespace {
 
 using io_detail::JsonAt;
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 PlanStatus status_of(const JsonAt& value) {

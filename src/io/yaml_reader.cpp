@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <utility>
 
@@ -99,6 +100,12 @@ std::string describe(const YAML::Node& node) {
 
 std::string describe_with_size(const YAML::Node& node) {
   return node.IsSequence() ? describe(node) + " (" + entries(node.size()) + ")" : describe(node);
+}
+
+std::string format_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
 }
 
 YamlReader::YamlReader(YAML::Node node, std::string source)

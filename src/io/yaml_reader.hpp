@@ -105,6 +105,8 @@ class YamlReader {
 std::string describe(const YAML::Node& node);
 /// describe(node), and for a sequence its size: `[0] (1 entry)`.
 std::string describe_with_size(const YAML::Node& node);
+/// A number as messages show it: six significant digits (`%.6g`).
+std::string format_number(double value);
 
 template <typename Enum>
 Enum YamlReader::as_choice(std::initializer_list<std::pair<const char*, Enum>> choices) const {

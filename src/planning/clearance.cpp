@@ -11,6 +11,7 @@
 #include "geometry/enclosure.hpp"
 #include <tandem/geometry/fcl_world.hpp>
 #include <tandem/io/outputs.hpp>
+#include "io/json_write.hpp"
 
 namespace tandem {
 namespace {
@@ -90,7 +91,6 @@ std::vector<std::string> enclosure_warnings(const SceneModel& scene, const Colli
 
 nlohmann::json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 }  // namespace
 
@@ -174,7 +174,7 @@ std::string clearance_json(const SceneModel& scene, const ClearanceReport& r) {
     pairs.push_back({{"a", body_name(scene, p.a)},
                      {"b", body_name(scene, p.b)},
                      {"class", pair_class_name(classify_pair(p.a, p.b))},
-                     {"min_distance_m", finite_or_null(p.min_distance_m)},
+                     {"min_distance_m", io_detail::finite_or_null<nlohmann::json>(p.min_distance_m)},
                      {"t_min_s", p.t_min_s},
                      {"witness_a", point(p.witness_a)},
                      {"witness_b", point(p.witness_b)},
@@ -182,7 +182,7 @@ std::string clearance_json(const SceneModel& scene, const ClearanceReport& r) {
                      {"violations", p.violations}});
   const nlohmann::json j = {{"delta_m", r.delta_m},
                             {"epsilon_m", r.epsilon_m},
-                            {"min_clearance_m", finite_or_null(r.min_clearance_m)},
+                            {"min_clearance_m", io_detail::finite_or_null<nlohmann::json>(r.min_clearance_m)},
                             {"violations", r.violations()},
                             {"samples", r.t.size()},
                             {"pairs", pairs},

@@ -13,13 +13,13 @@
 #include <tandem/timing/plan_timing.hpp>
 
 #include "io/json_access.hpp"
+#include "core/numbers.hpp"
 
 namespace tandem {
 namespace {
 
 namespace fs = std::filesystem;
 using io_detail::JsonAt;
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr std::size_t kClasses = std::tuple_size_v<decltype(ClearanceReport::class_min)::value_type>;
 
 std::vector<std::string> split(const std::string& line) {

@@ -8,11 +8,11 @@
 #include <limits>
 
 #include "route/layer_grid.hpp"
+#include "core/numbers.hpp"
 
 namespace tandem {
 namespace {
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// Height ranges of the elements, overlapping ones merged (a merged layer holds every obstacle
 /// of both ranges: conservative for both).

@@ -12,6 +12,7 @@
 #include "sweep/csv_text.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/model/names.hpp>
+#include "io/json_write.hpp"
 
 namespace tandem::sweep {
 namespace {
@@ -35,14 +36,13 @@ std::vector<std::string> cells(const SweepRow& r) {
 
 using Json = nlohmann::ordered_json;  // summary.json keeps the order written here
 
-Json finite_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 Json spread(const std::vector<double>& values) {
   return {{"n", values.size()},
-          {"p5", finite_or_null(percentile(values, 5))},
-          {"p50", finite_or_null(percentile(values, 50))},
-          {"p95", finite_or_null(percentile(values, 95))},
-          {"max", finite_or_null(percentile(values, 100))}};
+          {"p5", io_detail::finite_or_null<Json>(percentile(values, 5))},
+          {"p50", io_detail::finite_or_null<Json>(percentile(values, 50))},
+          {"p95", io_detail::finite_or_null<Json>(percentile(values, 95))},
+          {"max", io_detail::finite_or_null<Json>(percentile(values, 100))}};
 }
 
 /// Counts, success rate and spreads of a group of rows.

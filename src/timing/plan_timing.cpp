@@ -16,11 +16,11 @@
 #include "generator/index_terms.hpp"
 #include "kinematics/planar_kinematics.hpp"
 #include "planning/sampling.hpp"
+#include "core/numbers.hpp"
 
 namespace tandem::timing {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Orthonormal basis of null(X) (columns); X has full row rank or less.
 Eigen::MatrixXd null_space(const Eigen::MatrixXd& X) {
@@ -63,8 +63,8 @@ ActuatorLimits stacked_limits(const SceneModel& scene) {
   std::vector<double> torque, velocity;
   for (const RobotModel& r : scene.robots)
     for (int k = 0; k < r.control_count(); ++k) {
-      torque.push_back(r.torque_limits.size() ? r.torque_limits[k] : kInf);
-      velocity.push_back(r.velocity_limits.size() ? r.velocity_limits[k] : kInf);
+      torque.push_back(r.torque_limits.size() ? r.torque_limits[k] : kInfinity);
+      velocity.push_back(r.velocity_limits.size() ? r.velocity_limits[k] : kInfinity);
     }
   ActuatorLimits l;
   l.torque = Eigen::Map<Eigen::VectorXd>(torque.data(), static_cast<Eigen::Index>(torque.size()));

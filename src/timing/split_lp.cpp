@@ -6,11 +6,11 @@
 #include <vector>
 
 #include <tandem/core/error.hpp>
+#include "core/numbers.hpp"
 
 namespace tandem::timing::detail {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// A column-major dense matrix handed to Clp as a sparse one.
 void load(ClpSimplex& lp, const Eigen::MatrixXd& A, const std::vector<double>& col_lo, const std::vector<double>& col_hi,
@@ -77,7 +77,7 @@ double SplitLp::solve(int column, double direction) {
   for (int c = 0; c < lp_->numberColumns(); ++c) lp_->setObjectiveCoefficient(c, c == column ? direction : 0.0);
   lp_->primal();
   if (lp_->isProvenPrimalInfeasible()) return std::numeric_limits<double>::quiet_NaN();
-  if (lp_->isProvenDualInfeasible()) return direction > 0 ? -kInf : kInf;
+  if (lp_->isProvenDualInfeasible()) return direction > 0 ? -kInfinity : kInfinity;
   if (!solved(*lp_)) {
     lp_->dual();  // a second method before giving up on the LP
     if (!solved(*lp_)) return std::numeric_limits<double>::quiet_NaN();
@@ -88,9 +88,9 @@ double SplitLp::solve(int column, double direction) {
 Range SplitLp::x_range() {
   Range r;
   r.lo = solve(1, 1.0);
-  if (std::isnan(r.lo)) return Range{kInf, -kInf};
+  if (std::isnan(r.lo)) return Range{kInfinity, -kInfinity};
   r.hi = solve(1, -1.0);
-  if (std::isnan(r.hi)) return Range{kInf, -kInf};
+  if (std::isnan(r.hi)) return Range{kInfinity, -kInfinity};
   return r;
 }
 

@@ -11,13 +11,13 @@
 
 #include "timing/split_lp.hpp"
 #include "timing/two_variable_lp.hpp"
+#include "core/numbers.hpp"
 
 namespace tandem::timing {
 namespace {
 
 using detail::HalfPlane;
 using detail::Range;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Two bounds of a controllable set that cross by less than this (relative) are rounding.
 constexpr double kCrossingTolerance = 1e-9;
 
@@ -25,7 +25,7 @@ struct Point {
   double s = 0.0;
   Eigen::VectorXd a, b, rate;
   Eigen::MatrixXd N;
-  double x_velocity = kInf;  // s_dot^2 allowed by the velocity limits (with the margin)
+  double x_velocity = kInfinity;  // s_dot^2 allowed by the velocity limits (with the margin)
   double tangent = 0.0;      // max |q'|
 };
 
@@ -234,7 +234,7 @@ class Solver {
     const bool free_start = points_.front().tangent <= 1e-12 * tangent_scale;
     const bool free_end = points_.back().tangent <= 1e-12 * tangent_scale;
     std::vector<Range> K(n + 1);
-    K[n] = free_end ? controllable(points_[n], points_[n], 0.0, Range{0.0, kInf}) : Range{0.0, 0.0};
+    K[n] = free_end ? controllable(points_[n], points_[n], 0.0, Range{0.0, kInfinity}) : Range{0.0, 0.0};
     if (!repair(K[n])) return fail(out, "the end of the path cannot be reached at rest");
     for (int i = n - 1; i >= 0; --i) {
       K[i] = controllable(points_[i], points_[i + 1], 2 * (points_[i + 1].s - points_[i].s), K[i + 1]);

@@ -17,6 +17,7 @@
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
+#include "support/cli_path.hpp"
 
 namespace tandem {
 namespace {
@@ -60,7 +61,7 @@ struct CliResult {
 
 /// `tandem ARGS`, its exit code and stderr.
 CliResult run_cli(const std::string& args, const fs::path& err_file) {
-  const std::string command = std::string(TANDEM_CLI_PATH) + " " + args + " 2>" + err_file.string() + " >/dev/null";
+  const std::string command = std::string(tandem::test::cli_path()) + " " + args + " 2>" + err_file.string() + " >/dev/null";
   const int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), read_text(err_file)};
 }
@@ -69,12 +70,12 @@ CliResult run_cli(const std::string& args, const fs::path& err_file) {
 pid_t start_cli(const std::vector<std::string>& args) {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    std::vector<char*> argv = {const_cast<char*>(TANDEM_CLI_PATH)};
+    std::vector<char*> argv = {const_cast<char*>(tandem::test::cli_path())};
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     const int null = ::open("/dev/null", O_WRONLY);
     ::dup2(null, 2);
-    ::execv(TANDEM_CLI_PATH, argv.data());
+    ::execv(tandem::test::cli_path(), argv.data());
     ::_exit(127);
   }
   return pid;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/cli_path.hpp"
 #include "generator/limits.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
@@ -74,7 +75,7 @@ TEST(GeneratorLimits, TheCliRefusesAnOverrideBeyondTheLimitWithExitTwo) {
   const fs::path file = fs::temp_directory_path() / ("tandem_limits_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(file) << scene_with_robots(5, "leader-follower");
   const fs::path err = file.string() + ".err";
-  const std::string cmd = std::string(TANDEM_CLI_PATH) + " plan " + file.string() + " --method centralized --quiet --out " +
+  const std::string cmd = std::string(tandem::test::cli_path()) + " plan " + file.string() + " --method centralized --quiet --out " +
                           (fs::temp_directory_path() / "tandem_limits_out").string() + " 2>" + err.string();
   const int status = std::system(cmd.c_str());
   EXPECT_EQ(WEXITSTATUS(status), 2);

@@ -6,11 +6,12 @@
 
 #include "support/paper_system.hpp"
 #include <tandem/io/scene.hpp>
+#include "support/source_dir.hpp"
 
 namespace tandem {
 namespace {
 
-const std::string kSourceDir = TANDEM_SOURCE_DIR;
+using test::kSourceDir;
 constexpr double kExact = 1e-15;
 
 void expect_box(const GeometrySpec& g, const Eigen::Vector3d& size_m, const Eigen::Vector3d& p_BG) {

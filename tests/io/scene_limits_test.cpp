@@ -16,9 +16,12 @@
 #include <tandem/io/scene.hpp>
 
 #include "io/yaml_document.hpp"
+#include "io/scene_messages.hpp"
 
 namespace tandem {
 namespace {
+
+using test::expect_refusal;
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -51,16 +54,6 @@ std::string outcome_within_deadline(const std::string& text) {
   }
   parser.join();
   return message.get();
-}
-
-/// `message` is `x.yaml: <path>: expected <expected>..., got ...<got>...`.
-void expect_refusal(const std::string& message, const std::string& path, const std::string& expected,
-                    const std::string& got) {
-  const std::string head = "x.yaml: " + path + ": expected " + expected;
-  EXPECT_EQ(message.rfind(head, 0), 0u) << "message: " << message << "\nwanted prefix: " << head;
-  const size_t got_at = message.find(", got ");
-  ASSERT_NE(got_at, std::string::npos) << message;
-  EXPECT_NE(message.find(got, got_at), std::string::npos) << "message: " << message << "\nwanted got: " << got;
 }
 
 std::string platform(bool with_geometry) {

@@ -11,9 +11,12 @@
 
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
+#include "io/scene_messages.hpp"
 
 namespace tandem {
 namespace {
+
+using test::expect_message;
 
 const std::string kScenes = std::string(TANDEM_SOURCE_DIR) + "/scenes";
 
@@ -31,7 +34,7 @@ SceneModel parse(const YAML::Node& scene) {
 }
 
 /// The message of the tandem::Error that parsing `scene` throws.
-std::string error_of(const YAML::Node& scene) {
+std::string map_scene_error(const YAML::Node& scene) {
   try {
     parse(scene);
   } catch (const Error& e) {
@@ -39,13 +42,6 @@ std::string error_of(const YAML::Node& scene) {
   }
   ADD_FAILURE() << "no tandem::Error";
   return "";
-}
-
-void expect_message(const std::string& message, const std::string& path, const std::string& expected,
-                    const std::string& got) {
-  EXPECT_EQ(message.rfind("x.yaml: " + path + ": expected ", 0), 0u) << message;
-  EXPECT_NE(message.find(expected), std::string::npos) << message << "\nwanted: " << expected;
-  EXPECT_NE(message.find(", got " + got), std::string::npos) << message << "\nwanted got: " << got;
 }
 
 TEST(SceneMapOptions, TheCorridorSceneReadsBandAndProxy) {
@@ -60,20 +56,20 @@ TEST(SceneMapOptions, TheCorridorSceneReadsBandAndProxy) {
 TEST(SceneMapOptions, BadBandsAreRejected) {
   YAML::Node s = corridor_scene();
   s["obstacles"][0]["octomap"]["z_range_m"] = YAML::Load("[1.0, 0.5]");
-  expect_message(error_of(s), "obstacles[0].octomap.z_range_m", "lo <= hi", "[1.0, 0.5]");
+  expect_message(map_scene_error(s), "obstacles[0].octomap.z_range_m", "lo <= hi", "[1.0, 0.5]");
   s["obstacles"][0]["octomap"]["z_range_m"] = YAML::Load("[0.5]");
-  expect_message(error_of(s), "obstacles[0].octomap.z_range_m", "2", "[0.5]");
+  expect_message(map_scene_error(s), "obstacles[0].octomap.z_range_m", "2", "[0.5]");
   s["obstacles"][0]["octomap"]["z_range_m"] = YAML::Load("[0, .nan]");
-  expect_message(error_of(s), "obstacles[0].octomap.z_range_m[1]", "finite", ".nan");
+  expect_message(map_scene_error(s), "obstacles[0].octomap.z_range_m[1]", "finite", ".nan");
 }
 
 TEST(SceneMapOptions, BadProxiesAreRejected) {
   YAML::Node s = corridor_scene();
   s["robots"][0]["platform"]["geometry"]["proxy"] = "cube";
-  expect_message(error_of(s), "robots[0].platform.geometry.proxy", "box", "cube");
+  expect_message(map_scene_error(s), "robots[0].platform.geometry.proxy", "box", "cube");
   s = corridor_scene();
   s["robots"][1]["arm"]["links"][0]["geometry"]["proxy"] = "sphere";  // a capsule
-  expect_message(error_of(s), "robots[1].arm.links[0].geometry.proxy", "only a mesh or a cylinder",
+  expect_message(map_scene_error(s), "robots[1].arm.links[0].geometry.proxy", "only a mesh or a cylinder",
                  "sphere");
 }
 

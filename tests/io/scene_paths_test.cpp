@@ -11,12 +11,13 @@
 
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
+#include "support/source_dir.hpp"
 
 namespace tandem {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kSourceDir = TANDEM_SOURCE_DIR;
+using test::kSourceDir;
 
 /// A valid one-robot scene whose object geometry and obstacles are `object_geometry` and
 /// `obstacles` (YAML flow text).

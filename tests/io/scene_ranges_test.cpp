@@ -15,12 +15,15 @@
 #include <tandem/io/scene.hpp>
 
 #include "support/text_file.hpp"
+#include "support/source_dir.hpp"
+#include "io/scene_messages.hpp"
 
 namespace tandem {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kSourceDir = TANDEM_SOURCE_DIR;
+using test::expect_refusal;
+using test::kSourceDir;
 
 using test::read_text;
 
@@ -40,14 +43,6 @@ std::string error_of(const std::string& text) {
     return e.what();
   }
   return "(accepted)";
-}
-
-/// `message` starts with `x.yaml: <path>: expected <expected>` and contains `got`.
-void expect_refusal(const std::string& message, const std::string& path, const std::string& expected,
-                    const std::string& got) {
-  const std::string head = "x.yaml: " + path + ": expected " + expected;
-  EXPECT_EQ(message.rfind(head, 0), 0u) << "message: " << message << "\nwanted prefix: " << head;
-  EXPECT_NE(message.find(got), std::string::npos) << "message: " << message << "\nwanted: " << got;
 }
 
 const std::string kMeshes = read_text(kSourceDir + "/scenes/paper-meshes.yaml");
@@ -127,8 +122,8 @@ TEST(SceneRanges, MapContentErrorsNameTheSceneFileAndTheKey) {
 TEST(SceneRanges, AStartOutsideTheJointLimitsNamesTheKeyOfTheFile) {
   // D10: reported as robots[leader].initial.q[1] before, a key no scene file has.
   expect_refusal(error_of(edited(kCase1, "joints_rad: [0, pi/4, pi/4]", "joints_rad: [0, 1.2, pi/4]")),
-                 "robots[0].initial.joints_rad[1]", "an angle strictly inside the joint limits (-1.0472, 1.0472)",
-                 "of arm.links[1].limits_rad, got 1.2");
+                 "robots[0].initial.joints_rad[1]",
+                 "an angle strictly inside the joint limits (-1.0472, 1.0472) of arm.links[1].limits_rad", "1.2");
 }
 
 }  // namespace

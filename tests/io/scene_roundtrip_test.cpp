@@ -28,12 +28,13 @@
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
+#include "support/source_dir.hpp"
 
 namespace tandem {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kSourceDir = TANDEM_SOURCE_DIR;
+using test::kSourceDir;
 
 std::string read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -6,11 +6,14 @@
 
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
+#include "support/source_dir.hpp"
+#include "io/scene_messages.hpp"
 
 namespace tandem {
 namespace {
 
-const std::string kSourceDir = TANDEM_SOURCE_DIR;
+using test::expect_message;
+using test::kSourceDir;
 
 constexpr const char* kValidScene = R"(
 format: tandem-scene/1
@@ -73,17 +76,6 @@ std::string error_of_text(const std::string& text) {
 }
 
 std::string error_of(const YAML::Node& scene) { return error_of_text(emit(scene)); }
-
-/// `x.yaml: <path>: expected ...<expected>..., got ...<got>...`
-void expect_message(const std::string& message, const std::string& path, const std::string& expected,
-                    const std::string& got) {
-  const std::string head = "x.yaml: " + path + ": expected ";
-  EXPECT_EQ(message.rfind(head, 0), 0u) << "message: " << message << "\nwanted prefix: " << head;
-  const size_t got_at = message.find(", got ");
-  ASSERT_NE(got_at, std::string::npos) << message;
-  EXPECT_NE(message.substr(0, got_at).find(expected), std::string::npos) << message << "\nwanted: " << expected;
-  EXPECT_NE(message.substr(got_at).find(got), std::string::npos) << message << "\nwanted got: " << got;
-}
 
 TEST(SceneValidation, TheBaseSceneIsValid) {
   const SceneModel s = parse_scene(kValidScene, "x.yaml", "");

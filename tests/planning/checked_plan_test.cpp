@@ -12,11 +12,12 @@
 #include <tandem/planning/checked_plan.hpp>
 
 #include "support/text_file.hpp"
+#include "support/source_dir.hpp"
 
 namespace tandem {
 namespace {
 
-const std::string kSource = TANDEM_SOURCE_DIR;
+using test::kSourceDir;
 
 using test::read_text;
 
@@ -24,13 +25,13 @@ using test::read_text;
 /// (the object's straight path runs from (1.15, 0.50) to (4.00, 2.00); at t = 2 s it is at
 /// (2.79, 1.36)).
 SceneModel case1_with_post_on_the_path() {
-  std::string text = read_text(kSource + "/scenes/paper-case1.yaml");
+  std::string text = read_text(kSourceDir + "/scenes/paper-case1.yaml");
   const std::string post =
       "obstacles:\n  - {name: post, cylinder: {radius_m: 0.1, length_m: 1.0}, origin: {xyz_m: [2.79, 1.36, 0.5]}}\n\ncollision:";
   const std::size_t at = text.find("\ncollision:");
   EXPECT_NE(at, std::string::npos);
   text.replace(at, std::string("\ncollision:").size(), "\n" + post);
-  return parse_scene(text, "case1-post.yaml", kSource + "/scenes");
+  return parse_scene(text, "case1-post.yaml", kSourceDir + "/scenes");
 }
 
 TEST(CheckedPlan, APlanThroughAnObstacleWithPenaltiesOffIsClearanceViolated) {
@@ -55,7 +56,7 @@ TEST(CheckedPlan, APlanThroughAnObstacleWithPenaltiesOffIsClearanceViolated) {
 }
 
 TEST(CheckedPlan, APaperPlanIsCheckedAndClear) {
-  const SceneModel scene = load_scene(kSource + "/scenes/paper-case1.yaml");
+  const SceneModel scene = load_scene(kSourceDir + "/scenes/paper-case1.yaml");
   const CheckedPlan checked = plan_checked(scene);
   ASSERT_TRUE(checked.clearance.has_value());  // platforms, links and beam have geometry
   EXPECT_EQ(checked.result.status, PlanStatus::kConverged);

@@ -11,23 +11,24 @@
 #include <tandem/planning/clearance.hpp>
 
 #include "support/text_file.hpp"
+#include "support/source_dir.hpp"
 
 namespace tandem {
 namespace {
 
-const std::string kSource = TANDEM_SOURCE_DIR;
+using test::kSourceDir;
 
 using test::read_text;
 
 /// scenes/paper-meshes.yaml with the leader's platform mesh scaled by `scale` (the first
 /// platform mesh of the file is the leader's).
 SceneModel paper_meshes_with_leader_scale(const std::string& scale) {
-  std::string text = read_text(kSource + "/scenes/paper-meshes.yaml");
+  std::string text = read_text(kSourceDir + "/scenes/paper-meshes.yaml");
   const std::string mesh = "mesh: {file: ../meshes/pmb2/base_collision.stl}";
   const std::size_t at = text.find(mesh);
   EXPECT_NE(at, std::string::npos);
   text.replace(at, mesh.size(), "mesh: {file: ../meshes/pmb2/base_collision.stl, scale: " + scale + "}");
-  return parse_scene(text, "paper-meshes-scaled.yaml", kSource + "/scenes");
+  return parse_scene(text, "paper-meshes-scaled.yaml", kSourceDir + "/scenes");
 }
 
 /// The clearance report of the scene's start alone.
@@ -56,9 +57,9 @@ TEST(EnclosureWarning, AnEngulfingPlatformMeshIsNamedWithItsKey) {
 }
 
 TEST(EnclosureWarning, TheBundledMeshSceneHasNone) {
-  const ClearanceReport r = start_clearance(load_scene(kSource + "/scenes/paper-meshes.yaml"));
+  const ClearanceReport r = start_clearance(load_scene(kSourceDir + "/scenes/paper-meshes.yaml"));
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
-  EXPECT_NE(clearance_json(load_scene(kSource + "/scenes/paper-meshes.yaml"), r).find("\"warnings\": []"),
+  EXPECT_NE(clearance_json(load_scene(kSourceDir + "/scenes/paper-meshes.yaml"), r).find("\"warnings\": []"),
             std::string::npos);
 }
 

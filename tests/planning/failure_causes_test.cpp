@@ -12,22 +12,23 @@
 #include <tandem/planning/plan.hpp>
 
 #include "planning/divergence.hpp"
+#include "support/source_dir.hpp"
 
 namespace tandem {
 namespace {
 
-const std::string kSource = TANDEM_SOURCE_DIR;
+using test::kSourceDir;
 
 /// Paper case 1 with `from` replaced by `to` in its text.
 SceneModel edited_case1(const std::string& from, const std::string& to) {
-  std::ifstream in(kSource + "/scenes/paper-case1.yaml");
+  std::ifstream in(kSourceDir + "/scenes/paper-case1.yaml");
   std::ostringstream s;
   s << in.rdbuf();
   std::string text = s.str();
   const std::size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   if (at != std::string::npos) text.replace(at, from.size(), to);
-  return parse_scene(text, "edited-case1.yaml", kSource + "/scenes");
+  return parse_scene(text, "edited-case1.yaml", kSourceDir + "/scenes");
 }
 
 TEST(FailureCauses, AnArmPinnedAtItsLimitsIsJointLimitReached) {

@@ -65,7 +65,7 @@ INSTANTIATE_TEST_SUITE_P(BothMethods, RoutePlan, ::testing::Values(Method::kLead
                          [](const auto& info) { return info.param == Method::kLeaderFollower ? "LeaderFollower" : "Centralized"; });
 
 TEST(RoutePlan, StraightModeHasNoReferenceColumns) {
-  SceneModel scene = test::paper_scene();
+  SceneModel scene = test::paper_scene_file();
   const auto has_ref = [](const std::vector<std::string>& columns) {
     return std::find(columns.begin(), columns.end(), "ref.x") != columns.end();
   };
@@ -99,7 +99,7 @@ TEST(RoutePlan, UnreachableGoalIsNoRoute) {
 }
 
 TEST(RoutePlan, WaypointsWithoutAnyAreAnError) {
-  SceneModel scene = test::paper_scene();
+  SceneModel scene = test::paper_scene_file();
   EXPECT_THROW(set_route_mode(scene, RouteSettings::Mode::kWaypoints), Error);
   EXPECT_EQ(scene.task.route.mode, RouteSettings::Mode::kStraight);
 }

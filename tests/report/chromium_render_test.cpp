@@ -30,6 +30,7 @@
 #include <tandem/planning/plan.hpp>
 #include <tandem/report/report.hpp>
 
+#include "support/cli_path.hpp"
 #include "kinematics/planar_kinematics.hpp"
 #include "report/report_fixture.hpp"
 
@@ -137,7 +138,7 @@ TEST(ChromiumRender, PaperCase1ReportRendersWithEveryFigure) {
   fs::create_directories(root);
   const fs::path out = root / "plan", profile = root / "chromium-profile", png = root / "report.png",
                  dom = root / "dom.html";
-  const std::string cli = TANDEM_CLI_PATH;
+  const std::string cli = tandem::test::cli_path();
   const std::string scene = std::string(TANDEM_SOURCE_DIR) + "/scenes/paper-case1.yaml";
 
   ASSERT_EQ(run(quote(cli) + " plan " + quote(scene) + " --out " + quote(out.string()) + " --quiet"), 0)

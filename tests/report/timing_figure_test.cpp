@@ -37,7 +37,7 @@ std::shared_ptr<timing::TimingReport> fixture_timing() {
   return r;
 }
 
-struct Fixture {
+struct TimingFixture {
   SceneModel scene = fixture_scene();
   PlanResult result = fixture_result(scene);
 };
@@ -54,7 +54,7 @@ std::vector<std::array<std::string, 4>> binding_rects(const std::string& html) {
 }
 
 TEST(TimingFigure, AnOptimalTimingReportShowsSdotAndTheBindingActuators) {
-  Fixture f;
+  TimingFixture f;
   f.result.timing = fixture_timing();
   const std::string html = report_html(f.scene, f.result);
   EXPECT_EQ(count(html, "id=\"fig-timing\""), 1u);
@@ -84,7 +84,7 @@ TEST(TimingFigure, AnOptimalTimingReportShowsSdotAndTheBindingActuators) {
 }
 
 TEST(TimingFigure, APaperTimingReportHasNone) {
-  const Fixture f;
+  const TimingFixture f;
   const std::string html = report_html(f.scene, f.result);
   for (const char* absent : {"fig-timing", "plot-timing", "class=\"binding\"", "timing-binding", "<th>timing</th>"})
     EXPECT_EQ(html.find(absent), std::string::npos) << absent;
@@ -92,7 +92,7 @@ TEST(TimingFigure, APaperTimingReportHasNone) {
 }
 
 TEST(TimingFigure, TandemReportReadsTimingJsonBack) {
-  Fixture f;
+  TimingFixture f;
   f.result.timing = fixture_timing();
   TempDir dir("timing");
   write_trajectory_csv(f.scene, f.result, dir.file("trajectory.csv"));
@@ -115,7 +115,7 @@ TEST(TimingFigure, TandemReportReadsTimingJsonBack) {
 }
 
 TEST(TimingFigure, AMalformedTimingJsonNamesFileAndKey) {
-  Fixture f;
+  TimingFixture f;
   f.result.timing = fixture_timing();
   TempDir dir("timing_bad");
   write_trajectory_csv(f.scene, f.result, dir.file("trajectory.csv"));

@@ -21,7 +21,7 @@ TEST(FootprintField, LayerLowerBoundAgainstExactBoxes) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.0, 10.0), size(0.05, 1.5), yaw(-M_PI, M_PI);
   for (int scene_index = 0; scene_index < 10; ++scene_index) {
-    SceneModel scene = test::paper_scene();
+    SceneModel scene = test::paper_scene_file();
     for (int k = 0; k < 6; ++k)
       scene.obstacles.push_back(test::box_obstacle("b" + std::to_string(k), u(rng), u(rng), size(rng), size(rng), 1.0, yaw(rng)));
     route_detail::LayerRequest request;
@@ -46,7 +46,7 @@ TEST(FootprintField, LayerLowerBoundAgainstExactBoxes) {
 // A low box (a pallet, 0.15 m) blocks the platforms' layer but not the beam's (0.46..0.54 m): the
 // beam may pass over it, the platforms may not.
 TEST(FootprintField, HeightsAreKeptApart) {
-  SceneModel scene = test::paper_scene();
+  SceneModel scene = test::paper_scene_file();
   scene.obstacles.push_back(test::box_obstacle("pallet", 5.0, 0.0, 1.0, 1.0, 0.15));
   const FootprintField field(scene, formation_footprint(scene));
   ASSERT_EQ(field.layer_count(), 2);  // platforms 0..0.3; links and beam 0.46..0.54 merged
@@ -61,7 +61,7 @@ TEST(FootprintField, HeightsAreKeptApart) {
 // box (computed here by sampling the capsules' boundaries densely, 2 mm); and not more than 3
 // cells plus the sample spacing along a segment below it. 300 seeded poses around the box.
 TEST(FootprintField, ClearanceIsConservative) {
-  SceneModel scene = test::paper_scene();
+  SceneModel scene = test::paper_scene_file();
   scene.obstacles.push_back(test::box_obstacle("crate", 3.0, 1.0, 0.8, 0.4, 1.0, 0.3));
   const FootprintField field(scene, formation_footprint(scene));
   const Footprint& fp = field.footprint();
@@ -113,7 +113,7 @@ TEST(FootprintField, UnknownSpaceOnTheRealMap) {
 }
 
 TEST(FootprintField, NoObstaclesNoLimit) {
-  const SceneModel scene = test::paper_scene();
+  const SceneModel scene = test::paper_scene_file();
   const FootprintField field(scene, formation_footprint(scene));
   EXPECT_EQ(field.layer_count(), 0);
   EXPECT_TRUE(field.clear(Eigen::Vector3d(100, -50, 2), 10.0));

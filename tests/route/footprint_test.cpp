@@ -25,7 +25,7 @@ const FootprintElement& element(const Footprint& fp, const std::string& body) {
 // = (1.15355, 0.49856) with phi = pi/2, so a world offset (dx, dy) from O is (dy, -dx) in O.
 // Tolerance 1e-9 m: the same arithmetic in another order.
 TEST(Footprint, PaperFormationByHand) {
-  SceneModel scene = test::paper_scene();
+  SceneModel scene = test::paper_scene_file();
   scene.task.route.platform_slack_m = 0.15;
   scene.task.route.arm_slack_m = 0.05;
   const Footprint fp = formation_footprint(scene);
@@ -67,7 +67,7 @@ TEST(Footprint, PaperFormationByHand) {
 }
 
 TEST(Footprint, BodiesWithoutGeometryHaveNoElement) {
-  SceneModel scene = test::paper_scene();
+  SceneModel scene = test::paper_scene_file();
   scene.object.geometry.type = GeometrySpec::Type::kNone;
   for (RobotModel& r : scene.robots) r.arm.links[1].geometry.type = GeometrySpec::Type::kNone;
   EXPECT_EQ(formation_footprint(scene).elements.size(), 6u);
@@ -77,7 +77,7 @@ TEST(Footprint, BodiesWithoutGeometryHaveNoElement) {
 // the points between, pushed out by the radius) farther than footprint_displacement(a, b).
 // 2000 seeded random pose pairs; rounding tolerance 1e-12 m.
 TEST(Footprint, DisplacementBoundsEveryPoint) {
-  const Footprint fp = formation_footprint(test::paper_scene());
+  const Footprint fp = formation_footprint(test::paper_scene_file());
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   for (int trial = 0; trial < 2000; ++trial) {

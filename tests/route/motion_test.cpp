@@ -14,7 +14,7 @@ namespace {
 // A 2 cm wall across the way: both ends are clear, a check at the ends (or at a coarse
 // resolution) passes, the continuous check does not.
 TEST(MotionCheck, ThinWallIsNotJumped) {
-  SceneModel scene = test::paper_scene();
+  SceneModel scene = test::paper_scene_file();
   scene.obstacles.push_back(test::box_obstacle("wall", 5.0, 0.0, 0.02, 20.0, 2.0));
   const FootprintField field(scene, formation_footprint(scene));
   const route_detail::StateChecker checker{field, 0.05};
@@ -33,7 +33,7 @@ TEST(MotionCheck, ThinWallIsNotJumped) {
 // the clearance; a failing check has at least one pose below it (or within the floor step of
 // one: the check steps by the smallest feature where nothing is to spare).
 TEST(MotionCheck, AgreesWithDenseSampling) {
-  SceneModel scene = test::paper_scene();
+  SceneModel scene = test::paper_scene_file();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 12.0), size(0.1, 1.0), yaw(-M_PI, M_PI);
   for (int k = 0; k < 8; ++k)

@@ -42,7 +42,7 @@ TEST(FreeRegions, PenClosedAndOpen) {
 }
 
 TEST(FreeRegions, TooManyStatesIsAnError) {
-  const SceneModel scene = test::paper_scene();
+  const SceneModel scene = test::paper_scene_file();
   const FootprintField field(scene, formation_footprint(scene));
   FreeRegionOptions options;
   options.cell_m = 0.001;

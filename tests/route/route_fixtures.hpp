@@ -10,11 +10,12 @@
 #include <tandem/model/system_model.hpp>
 #include <tandem/route/route.hpp>
 
+#include "support/source_dir.hpp"
+
 namespace tandem::test {
 
-inline const std::string kSourceDir = TANDEM_SOURCE_DIR;
-
-inline SceneModel paper_scene() { return load_scene(kSourceDir + "/scenes/paper-case1.yaml"); }
+/// scenes/paper-case1.yaml as loaded (support/paper_system.hpp has the same formation built in code).
+inline SceneModel paper_scene_file() { return load_scene(kSourceDir + "/scenes/paper-case1.yaml"); }
 
 /// A box obstacle standing on the ground: centre (x, y) in W, full extents, turned by yaw.
 inline ObstacleSpec box_obstacle(const std::string& name, double x, double y, double size_x, double size_y,
@@ -39,7 +40,7 @@ inline double rectangle_distance(const ObstacleSpec& box, const Eigen::Vector2d&
 /// The paper formation of case 1 with its start and goal moved: the object at `start` in W.
 /// Every robot's start configuration is moved rigidly with the object.
 inline SceneModel paper_scene_at(const Eigen::Vector3d& start, const Eigen::Vector3d& goal) {
-  SceneModel s = paper_scene();
+  SceneModel s = paper_scene_file();
   const Eigen::Vector3d p0 = route_start_pose(s);
   const double turn = start.z() - p0.z(), c = std::cos(turn), sn = std::sin(turn);
   for (RobotModel& r : s.robots) {

@@ -40,7 +40,7 @@ std::string error_of(const std::string& route) {
 }
 
 TEST(SceneRoute, DefaultIsStraight) {
-  const SceneModel scene = test::paper_scene();
+  const SceneModel scene = test::paper_scene_file();
   EXPECT_EQ(scene.task.route.mode, RouteSettings::Mode::kStraight);
   EXPECT_EQ(scene.task.route.min_clearance_m, scene.collision.delta_m);
 }

@@ -5,6 +5,7 @@
 // reset, every malformed request gets a 4xx naming the problem, every plan equals the CLI's and
 // the server stays up. Then the limits: queue length (429), cancellation, plan time, results kept.
 
+#include "support/cli_path.hpp"
 #include "service_fixture.hpp"
 
 #include <atomic>
@@ -29,7 +30,7 @@ struct Expected {
 
 /// `tandem plan FILE ARGS --out DIR` (exit 0), and DIR/NAME read back.
 std::string cli_output(const fs::path& file, const std::string& args, const fs::path& out, const std::string& name) {
-  const std::string command = std::string(TANDEM_CLI_PATH) + " plan " + file.string() + " " + args + " --out " + out.string() + " --quiet";
+  const std::string command = std::string(tandem::test::cli_path()) + " plan " + file.string() + " " + args + " --out " + out.string() + " --quiet";
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
   return read_file(out / name);
 }
@@ -232,7 +233,7 @@ TEST(ServiceLoad, ThreeHundredRequestsFromSixteenClients) {
 TEST(ServiceHttp, PlanEqualsTheCliPlan) {
   const SceneRootFolder folder("cli");
   const fs::path out = folder.base / "cli-out";
-  const std::string command = std::string(TANDEM_CLI_PATH) + " plan " + (folder.root / "paper-case1.yaml").string() +
+  const std::string command = std::string(tandem::test::cli_path()) + " plan " + (folder.root / "paper-case1.yaml").string() +
                               " --out " + out.string() + " --quiet";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   ServiceConfig config;

@@ -15,6 +15,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include "support/cli_path.hpp"
 #include "io/number_expression.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/io/outputs.hpp>
@@ -110,7 +111,7 @@ struct RunningServer {
   explicit RunningServer(ServiceConfig config) {
     config.port = 0;
     // Plans run in the built tandem program (a test binary has no worker mode).
-    if (config.worker_executable.empty()) config.worker_executable = TANDEM_CLI_PATH;
+    if (config.worker_executable.empty()) config.worker_executable = tandem::test::cli_path();
     // Sanitizer plans on a loaded 2-core machine ran 70 s, past the service's 60 s default limit;
     // tests that test the limit set their own.
     if (config.max_plan_time_s == ServiceConfig{}.max_plan_time_s) config.max_plan_time_s = 240.0;

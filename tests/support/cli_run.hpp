@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/cli_path.hpp"
+
 namespace tandem::test {
 
 struct CliRun {
@@ -23,7 +25,7 @@ struct CliRun {
 inline CliRun run_cli(const std::string& args) {
   namespace fs = std::filesystem;
   const fs::path err = fs::temp_directory_path() / ("tandem_cli_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(TANDEM_CLI_PATH) + " " + args + " 2>" + err.string() + " >/dev/null";
+  const std::string cmd = std::string(tandem::test::cli_path()) + " " + args + " 2>" + err.string() + " >/dev/null";
   const int status = std::system(cmd.c_str());
   std::ifstream in(err);
   std::stringstream s;

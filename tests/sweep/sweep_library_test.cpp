@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "generator/collision_penalty.hpp"
+#include "support/cli_run.hpp"
 #include "sweep/progress.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
@@ -23,7 +24,7 @@
 namespace tandem::sweep {
 namespace {
 
-std::string scene_path(const char* name) { return std::string(TANDEM_SOURCE_DIR) + "/scenes/" + name; }
+using test::scene_path;
 
 std::string error_of(const std::function<void()>& f) {
   try {
