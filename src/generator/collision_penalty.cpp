@@ -1,6 +1,9 @@
 #include "generator/collision_penalty.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "kinematics/planar_kinematics.hpp"
 #include <tandem/planning/plan_status.hpp>
@@ -34,13 +37,54 @@ double body_height(const SceneModel& scene, const BodyId& body) {
   }
 }
 
-/// Penalty kappa(psi) on any scalar type (zero above epsilon).
-template <class S>
-S penalty(const CollisionSettings& c, const S& psi) {
-  if (value_of(psi) > c.epsilon_m) return S(0.0);
-  const S gap = psi - c.epsilon_m;
-  if (c.shape == CollisionSettings::Shape::kQuadratic) return c.rho_c * gap * gap;
-  return (-c.rho_c / c.epsilon_m) * gap * gap * gap;
+}  // namespace
+
+PenaltyDerivatives penalty_derivatives(const CollisionSettings& c, double psi) {
+  PenaltyDerivatives k;
+  const double eps = c.epsilon_m, rho = c.rho_c;
+  if (psi > eps) return k;
+  switch (c.shape) {
+    case CollisionSettings::Shape::kQuadratic:
+      k = {rho * (psi - eps) * (psi - eps), 2.0 * rho * (psi - eps), 2.0 * rho, 0.0};
+      break;
+    case CollisionSettings::Shape::kCubic: {
+      const double u = eps - psi;
+      k = {rho * u * u * u / eps, -3.0 * rho * u * u / eps, 6.0 * rho * u / eps, -6.0 * rho / eps};
+      break;
+    }
+    case CollisionSettings::Shape::kBarrier: {
+      // rho (eps - psi)^3 / psi; below psi_c its C2 continuation (the second-order Taylor
+      // polynomial at psi_c) keeps it finite for the integrator's trial stages.
+      const double psi_c = kBarrierContinuation * eps, p = std::max(psi, psi_c), e3 = eps * eps * eps;
+      const double u = eps - p;
+      k = {rho * u * u * u / p, rho * (3.0 * eps - 2.0 * p - e3 / (p * p)), 2.0 * rho * (e3 / (p * p * p) - 1.0),
+           -6.0 * rho * e3 / (p * p * p * p)};
+      if (psi < psi_c) {
+        const double h = psi - psi_c;
+        k = {k.value + k.d1 * h + 0.5 * k.d2 * h * h, k.d1 + k.d2 * h, k.d2, 0.0};
+      }
+      break;
+    }
+  }
+  return k;
+}
+
+namespace {
+
+/// Adds kappa(d(q) - delta) to `out` from the jet of d (chain rule); under Gauss-Newton tracking
+/// the kappa' terms (kappa' grad d in the constraint curvature, kappa' Hess d) are marked untracked.
+void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const Eigen::VectorXd& qd, IndexJet& out) {
+  const PenaltyDerivatives k = penalty_derivatives(c, d.value);
+  const double g_qd = d.grad.dot(qd);
+  const Eigen::VectorXd H_qd = d.hess * qd;
+  out.value += k.value;
+  out.grad += k.d1 * d.grad;
+  out.hess += k.d2 * d.grad * d.grad.transpose() + k.d1 * d.hess;
+  out.third += (k.d3 * g_qd * g_qd + k.d2 * qd.dot(H_qd)) * d.grad + 2.0 * k.d2 * g_qd * H_qd + k.d1 * d.third;
+  if (c.tracking != CollisionSettings::Tracking::kGaussNewton) return;
+  out.begin_untracked();
+  out.grad_untracked += k.d1 * d.grad;
+  out.hess_untracked += k.d1 * d.hess;
 }
 
 }  // namespace
@@ -68,6 +112,13 @@ void CollisionPenalty::update(const Eigen::VectorXd& q_all) {
   DistanceRequest request;
   request.activation_distance_m = settings_.delta_m + settings_.epsilon_m;
   world_->distances(compute_body_poses(scene_, q_all, 0), request, result_);
+  if (static FILE* dbg = std::getenv("TANDEM_PAIR_LOG") ? std::fopen(std::getenv("TANDEM_PAIR_LOG"), "w") : nullptr; dbg) {
+    extern double g_debug_t;
+    for (const auto& p : result_.pairs)
+      std::fprintf(dbg, "%.6f %s %s %.5f n %.3f %.3f %.3f pA %.4f %.4f %.4f pB %.4f %.4f %.4f\n", g_debug_t, body_name(scene_, p.a).c_str(),
+                   body_name(scene_, p.b).c_str(), p.distance_m, p.nhat_AB_W.x(), p.nhat_AB_W.y(), p.nhat_AB_W.z(),
+                   p.p_WA.x(), p.p_WA.y(), p.p_WA.z(), p.p_WB.x(), p.p_WB.y(), p.p_WB.z());
+  }
   for (const auto& p : result_.pairs)
     if (!(p.distance_m > 0.0))
       throw PlanStop(PlanStatus::kContact, body_name(scene_, p.a) + " touched " + body_name(scene_, p.b));
@@ -87,9 +138,12 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
   for (const PairDistance& pair : result_.pairs) {
     if (!moves(pair.a) && !moves(pair.b)) continue;
     if (pair.distance_m - settings_.delta_m > settings_.epsilon_m) continue;
-    // Witness points in their body frames (fixed during this evaluation).
+    // Witness points in their body frames (fixed during this evaluation); on a rounded body its
+    // core point under the witness, so that turning a sphere about its centre leaves d unchanged.
     const BodyId bodies[2] = {pair.a, pair.b};
-    const Eigen::Vector3d points_W[2] = {pair.p_WA, pair.p_WB};
+    const Eigen::Vector3d points_W[2] = {pair.p_WA - pair.round_a_m * pair.nhat_AB_W,
+                                         pair.p_WB + pair.round_b_m * pair.nhat_AB_W};
+    const double rounding = pair.round_a_m + pair.round_b_m;
     Eigen::Vector3d local[2];
     for (int s = 0; s < 2; ++s)
       local[s] = bodies[s].is_static() ? points_W[s] : Eigen::Vector3d(poses.pose(bodies[s]).inverse() * points_W[s]);
@@ -121,9 +175,12 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
         const auto p = body_frame(scene_, bodies[s], frames).transform(local[s].x(), local[s].y());
         d += sign * (nhat.x() * p.x + nhat.y() * p.y + nhat.z() * (body_height(scene_, bodies[s]) + local[s].z()));
       }
-      return penalty(settings_, d - settings_.delta_m);
+      return d - (rounding + settings_.delta_m);  // d = nhat . (core_B - core_A) - r_a - r_b
     };
-    accumulate_jet(vars, q_block, qd_block, term, out);
+    IndexJet psi;
+    psi.reset(static_cast<int>(q_block.size()));
+    accumulate_jet(vars, q_block, qd_block, term, psi);
+    add_composed_penalty(settings_, psi, qd_block, out);
   }
 }
 

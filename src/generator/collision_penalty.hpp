@@ -1,8 +1,9 @@
 #pragma once
 // Collision penalties (docs/design.md, "Collision penalties"): for each checked pair within the activation distance,
-// psi = d - delta and kappa(psi) = rho_c (psi - eps)^2 (paper) or rho_c (eps - psi)^3 / eps (C2)
-// for psi <= eps. Derivatives by the witness-point model: the witness points are fixed in their
-// bodies at the query, and d(q) ~ nhat . (p_B(q) - p_A(q)) (surface curvature neglected).
+// psi = d - delta and, for psi <= eps, kappa(psi) = rho_c (psi - eps)^2 (paper), rho_c (eps - psi)^3 / eps
+// (C2) or rho_c (eps - psi)^3 / psi (C2 barrier). Derivatives by the witness-point model: the
+// witness points are fixed in their bodies at the query, and d(q) ~ nhat . (p_B(q) - p_A(q))
+// (surface curvature neglected); kappa(d(q)) by the chain rule on the jet of d.
 
 #include <Eigen/Core>
 #include <vector>
@@ -12,6 +13,14 @@
 #include <tandem/model/system_model.hpp>
 
 namespace tandem::gen {
+
+/// kappa and its first three derivatives in psi (all zero above epsilon).
+struct PenaltyDerivatives {
+  double value = 0.0, d1 = 0.0, d2 = 0.0, d3 = 0.0;
+};
+/// The barrier follows its second-order Taylor polynomial below psi = kBarrierContinuation * epsilon.
+inline constexpr double kBarrierContinuation = 0.01;
+PenaltyDerivatives penalty_derivatives(const CollisionSettings& settings, double psi);
 
 /// World poses of all moving bodies; the object is placed by robot `object_robot`'s kinematics.
 BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot = 0);

@@ -21,12 +21,27 @@ struct IndexJet {
   Eigen::VectorXd grad;   // I_q
   Eigen::MatrixXd hess;   // I_qq
   Eigen::VectorXd third;  // D^3 I[qdot, qdot, .]
+  // The parts of grad and hess that the Jacobian of the transversality rows leaves out (the
+  // penalties' kappa' terms under Tracking::kGaussNewton, docs/design.md): T_q is evaluated as if
+  // the Hessian were hess - hess_untracked and grad_untracked did not bend the constraints.
+  // T and its rate keep the whole index. Only read when has_untracked.
+  bool has_untracked = false;
+  Eigen::VectorXd grad_untracked;
+  Eigen::MatrixXd hess_untracked;
 
   void reset(int n) {
     value = 0.0;
     grad.setZero(n);
     hess.setZero(n, n);
     third.setZero(n);
+    has_untracked = false;
+  }
+  /// Sizes and zeroes the untracked parts on first use in an evaluation.
+  void begin_untracked() {
+    if (has_untracked) return;
+    has_untracked = true;
+    grad_untracked.setZero(grad.size());
+    hess_untracked.setZero(grad.size(), grad.size());
   }
 };
 

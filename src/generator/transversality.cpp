@@ -14,6 +14,8 @@ void gradient_taylor(const IndexJet& index, const Eigen::VectorXd& qdot, const s
     g.s1(a, 0) = Hqdot[i];
     g.s2(a, 0) = 0.5 * index.third[i];
     for (int j = 0; j < n; ++j) g.e(j)(a, 0) = index.hess(i, j);
+    if (index.has_untracked)
+      for (int j = 0; j < n; ++j) g.e(j)(a, 0) -= index.hess_untracked(i, j);
   }
 }
 
@@ -41,6 +43,12 @@ void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, cons
   const Eigen::VectorXd XtgR = X.E.transpose() * gR.v;  // (n - r) * n, block j = X.e(j)^T gR.v
   out.T_q = gF.E - Eigen::Map<const Eigen::MatrixXd>(XtgR.data(), free, n);
   out.T_q.noalias() -= X.v.transpose() * gR.E;
+  if (index.has_untracked) {  // leave the untracked gradient's share of the constraint curvature out
+    Eigen::VectorXd g_untracked(split.related.size());
+    for (int a = 0; a < static_cast<int>(split.related.size()); ++a) g_untracked[a] = index.grad_untracked[split.related[a]];
+    const Eigen::VectorXd Xtg = X.E.transpose() * g_untracked;
+    out.T_q += Eigen::Map<const Eigen::MatrixXd>(Xtg.data(), free, n);
+  }
 }
 
 }  // namespace tandem::gen

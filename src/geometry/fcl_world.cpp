@@ -193,8 +193,17 @@ void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
                                    ? map_pair(a, b, pair, seed, request.all_pairs, result)
                                    : geometry_pair(a, b, pair, seed, request.all_pairs, result);
     if (!w) continue;
-    if (pair.flipped) std::swap(w->p_FA, w->p_FB);
     PairDistance out;
+    if (pair.map_pair) {
+      if (options_.map_query != FclWorldOptions::MapQuery::kExactOctree) out.round_a_m = a.proxy_W.radius;
+    } else if (a.geometry.proxy_is_exact && b.geometry.proxy_is_exact) {
+      out.round_a_m = a.proxy_W.radius;
+      out.round_b_m = b.proxy_W.radius;
+    }
+    if (pair.flipped) {
+      std::swap(w->p_FA, w->p_FB);
+      std::swap(out.round_a_m, out.round_b_m);
+    }
     out.a = pairs_[k].first;
     out.b = pairs_[k].second;
     out.distance_m = w->distance;

@@ -139,6 +139,7 @@ json collision(const CollisionSettings& c) {
           {"epsilon_m", c.epsilon_m},
           {"rho_c", c.rho_c},
           {"penalty", penalty_shape_name(c.shape)},
+          {"tracking", penalty_tracking_name(c.tracking)},
           {"extra_pairs", pairs(c.extra_pairs)},
           {"skip_pairs", pairs(c.skip_pairs)}};
 }

@@ -152,6 +152,9 @@ CollisionSettings read_collision(YamlReader& root, const SceneModel& scene) {
   if (std::optional<YamlReader> penalty = collision->optional("penalty")) {
     c.shape = penalty->as_choice(kPenaltyShapeNames);
   }
+  if (std::optional<YamlReader> tracking = collision->optional("tracking")) {
+    c.tracking = tracking->as_choice(kPenaltyTrackingNames);
+  }
   const std::set<std::string> names = body_pair_names(scene);
   c.extra_pairs = read_pairs(*collision, "extra_pairs", names);
   c.skip_pairs = read_pairs(*collision, "skip_pairs", names);

@@ -56,6 +56,11 @@ struct PairDistance {
   Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();  ///< nearest point on a
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  ///< nearest point on b
   Eigen::Vector3d nhat_AB_W = Eigen::Vector3d::Zero();  ///< (p_WB - p_WA)/distance_m, unit
+  /// When the witness lies on a rounded body (a sphere or capsule, or a proxy inflated by a
+  /// radius), that radius: the witness is then its core point (p_WA - round_a_m nhat_AB_W) pushed
+  /// out along the normal (p_WB + round_b_m nhat_AB_W on b). 0 for a witness on a mesh, box or voxel.
+  double round_a_m = 0.0;
+  double round_b_m = 0.0;
 };
 
 struct DistanceRequest {

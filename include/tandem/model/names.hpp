@@ -29,8 +29,12 @@ inline constexpr std::array<EnumName<GainMode>, 2> kGainModeNames{
     {{GainMode::kConstant, "constant"}, {GainMode::kAutoScale, "auto"}}};
 inline constexpr std::array<EnumName<ManipulabilityMeasure>, 2> kManipulabilityNames{
     {{ManipulabilityMeasure::kFull, "full"}, {ManipulabilityMeasure::kArmOnly, "arm"}}};
-inline constexpr std::array<EnumName<CollisionSettings::Shape>, 2> kPenaltyShapeNames{
-    {{CollisionSettings::Shape::kQuadratic, "quadratic"}, {CollisionSettings::Shape::kCubic, "cubic"}}};
+inline constexpr std::array<EnumName<CollisionSettings::Shape>, 3> kPenaltyShapeNames{
+    {{CollisionSettings::Shape::kQuadratic, "quadratic"},
+     {CollisionSettings::Shape::kCubic, "cubic"},
+     {CollisionSettings::Shape::kBarrier, "barrier"}}};
+inline constexpr std::array<EnumName<CollisionSettings::Tracking>, 2> kPenaltyTrackingNames{
+    {{CollisionSettings::Tracking::kGaussNewton, "gauss-newton"}, {CollisionSettings::Tracking::kExact, "exact"}}};
 inline constexpr std::array<EnumName<TimingMode>, 2> kTimingModeNames{
     {{TimingMode::kPaper, "paper"}, {TimingMode::kOptimal, "optimal"}}};
 inline constexpr std::array<EnumName<TorqueSplit>, 2> kTorqueSplitNames{
@@ -77,6 +81,7 @@ inline const char* gain_reading_name(GainReading r) { return name_of(kGainReadin
 inline const char* gain_mode_name(GainMode g) { return name_of(kGainModeNames, g); }
 inline const char* manipulability_name(ManipulabilityMeasure m) { return name_of(kManipulabilityNames, m); }
 inline const char* penalty_shape_name(CollisionSettings::Shape s) { return name_of(kPenaltyShapeNames, s); }
+inline const char* penalty_tracking_name(CollisionSettings::Tracking t) { return name_of(kPenaltyTrackingNames, t); }
 inline const char* timing_mode_name(TimingMode m) { return name_of(kTimingModeNames, m); }
 inline const char* torque_split_name(TorqueSplit s) { return name_of(kTorqueSplitNames, s); }
 inline const char* route_mode_name(RouteSettings::Mode m) { return name_of(kRouteModeNames, m); }

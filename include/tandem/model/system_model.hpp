@@ -102,10 +102,17 @@ struct CollisionSettings {
   double delta_m = 0.05;                 ///< safety margin delta
   double epsilon_m = 0.10;               ///< activation threshold epsilon on psi = d - delta
   double rho_c = 100.0;                  ///< penalty strength rho_c
-  enum class Shape { kQuadratic, kCubic };
-  Shape shape = Shape::kQuadratic;       ///< paper's rho_c (psi-eps)^2 (C1) or rho_c (eps-psi)^3/eps (C2)
+  /// paper's rho_c (psi-eps)^2 (C1), rho_c (eps-psi)^3/eps (C2, bounded slope) or the C2 barrier
+  /// rho_c (eps-psi)^3/psi (unbounded as psi -> 0; docs/design.md, "Collision penalties").
+  enum class Shape { kQuadratic, kCubic, kBarrier };
+  Shape shape = Shape::kQuadratic;
   std::vector<BodyPairSpec> extra_pairs; ///< checked in addition to the defaults
   std::vector<BodyPairSpec> skip_pairs;  ///< removed from the checked set
+  /// How the penalties enter the Jacobian of the transversality rows (their value and rate are
+  /// exact either way): kGaussNewton keeps only kappa'' grad d grad d^T, kExact the whole
+  /// second derivative (docs/design.md, "Why penalties folded the generator").
+  enum class Tracking { kGaussNewton, kExact };
+  Tracking tracking = Tracking::kGaussNewton;
 };
 
 /// `task.route` (docs/scene-format.md): how the object travels from its start pose to the goal.
