@@ -6,12 +6,8 @@
 #include "generator/index_terms.hpp"
 #include "generator/singularity.hpp"
 #include "kinematics/planar_kinematics.hpp"
-#include <cstdio>
-#include <cstdlib>
-#include <Eigen/Eigenvalues>
 
 namespace tandem::gen {
-double g_debug_t = 0.0;
 namespace {
 
 /// Fills E^II = A qd, its qd-Jacobian A and Adot qd for a robot placed at (row, col) of the block.
@@ -84,23 +80,6 @@ void GeneratorBlock::evaluate(const Eigen::VectorXd& q_all, const Eigen::VectorX
   fill_constraint_matrix();
   evaluate_index(q_all, q, qd, penalty);
   evaluate_transversality(JJ_, index_, qd, split_, tr_);
-  if (static FILE* dbg = std::getenv("TANDEM_HR_LOG") ? std::fopen(std::getenv("TANDEM_HR_LOG"), "w") : nullptr; dbg) {
-    const int f = static_cast<int>(split_.free.size());
-    Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n_, f);
-    for (int i = 0; i < static_cast<int>(split_.related.size()); ++i) Z.row(split_.related[i]) = -tr_.X.v.row(i);
-    for (int c = 0; c < f; ++c) Z(split_.free[c], c) = 1.0;
-    Transversality t0;
-    evaluate_transversality(JJ_, index_nopen_, qd, split_, t0);
-    const Eigen::MatrixXd Hr = tr_.T_q * Z, Hr0 = t0.T_q * Z;
-    const Eigen::MatrixXd Hp = Z.transpose() * (index_.hess - index_nopen_.hess) * Z;
-    const Eigen::MatrixXd Hm = Z.transpose() * index_nopen_.hess * Z;
-    const Eigen::MatrixXd Cp = (Hr - Hr0) - Hp, Cm = Hr0 - Hm;
-    auto mineig = [](const Eigen::MatrixXd& M) { Eigen::EigenSolver<Eigen::MatrixXd> es(M); return es.eigenvalues().real().minCoeff(); };
-    auto minsym = [](const Eigen::MatrixXd& M) { Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5*(M+M.transpose())); return es.eigenvalues().minCoeff(); };
-    auto sv = [](const Eigen::MatrixXd& M) { Eigen::JacobiSVD<Eigen::MatrixXd> s(M); return s.singularValues()(s.singularValues().size()-1); };
-    std::fprintf(dbg, "%.6f %d hr_eig %.4g hr_sv %.4g hr0_eig %.4g hm %.4g cm %.4g hp %.4g cp %.4g T %.4g\n", g_debug_t, spec_.first_robot,
-                 mineig(Hr), sv(Hr), mineig(Hr0), minsym(Hm), minsym(Cm), minsym(Hp), minsym(Cp), tr_.T.norm());
-  }
   fill_task_rows(qd, target);
   assemble(qd);
   if (!solver_.factorize(e_, scene_.generator.singular_condition)) {
@@ -138,7 +117,6 @@ void GeneratorBlock::evaluate_index(const Eigen::VectorXd& q_all, const Eigen::V
   for (int k = 0; k < spec_.robot_count; ++k)
     add_joint_limit_penalties(scene_.robots[spec_.first_robot + k], robot_offset_[k], q, qd, scene_.generator.rho_m,
                               index_);
-  index_nopen_ = index_;
   if (penalty.enabled()) penalty.add_to_index(layout, spec_.first_robot, q, qd, q_all, index_);
 }
 

@@ -92,7 +92,6 @@ class GeneratorBlock {
   std::vector<RobotTaylor> robot_taylor_;
   TaylorMatrix JJ_;
   IndexJet index_;
-  IndexJet index_nopen_;
   Transversality tr_;
   TaskRows task_;
   ErrorMeasure e_;

@@ -5,7 +5,6 @@
 #include "generator/generator.hpp"
 
 namespace tandem::gen {
-extern double g_debug_t;
 namespace {
 
 BlockSpec centralized_block(const SceneModel& scene) {
@@ -29,7 +28,6 @@ class Centralized final : public Generator {
 
   void acceleration(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd,
                     GeneratorDiagnostics* diag) override {
-    g_debug_t = t;
     evaluate(t, q, qd);
     qdd = block_.acceleration();
     if (diag) *diag = block_diagnostics(blocks(), penalty_);

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "kinematics/planar_kinematics.hpp"
 #include <tandem/planning/plan_status.hpp>
@@ -112,13 +110,6 @@ void CollisionPenalty::update(const Eigen::VectorXd& q_all) {
   DistanceRequest request;
   request.activation_distance_m = settings_.delta_m + settings_.epsilon_m;
   world_->distances(compute_body_poses(scene_, q_all, 0), request, result_);
-  if (static FILE* dbg = std::getenv("TANDEM_PAIR_LOG") ? std::fopen(std::getenv("TANDEM_PAIR_LOG"), "w") : nullptr; dbg) {
-    extern double g_debug_t;
-    for (const auto& p : result_.pairs)
-      std::fprintf(dbg, "%.6f %s %s %.5f n %.3f %.3f %.3f pA %.4f %.4f %.4f pB %.4f %.4f %.4f\n", g_debug_t, body_name(scene_, p.a).c_str(),
-                   body_name(scene_, p.b).c_str(), p.distance_m, p.nhat_AB_W.x(), p.nhat_AB_W.y(), p.nhat_AB_W.z(),
-                   p.p_WA.x(), p.p_WA.y(), p.p_WA.z(), p.p_WB.x(), p.p_WB.y(), p.p_WB.z());
-  }
   for (const auto& p : result_.pairs)
     if (!(p.distance_m > 0.0))
       throw PlanStop(PlanStatus::kContact, body_name(scene_, p.a) + " touched " + body_name(scene_, p.b));

@@ -7,7 +7,6 @@
 #include "generator/generator.hpp"
 
 namespace tandem::gen {
-extern double g_debug_t;
 namespace {
 
 class LeaderFollower final : public Generator {
@@ -29,7 +28,6 @@ class LeaderFollower final : public Generator {
 
   void acceleration(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd,
                     GeneratorDiagnostics* diag) override {
-    g_debug_t = t;
     if (penalty_.enabled()) penalty_.update(q);
     qdd.resize(n_);
     TaskTarget target = leader_target(scene_, reference_, t);
