@@ -51,6 +51,8 @@ void SphereCollisionWorld::distances(const BodyPoses& poses, const DistanceReque
         best.p_WA = ca + sa.radii_m[i] * n;
         best.p_WB = cb - sb.radii_m[j] * n;
         best.nhat_AB_W = d > 0.0 ? n : Eigen::Vector3d::Zero();
+        best.round_a_m = sa.radii_m[i];
+        best.round_b_m = sb.radii_m[j];
       }
     ++result.narrow_phase_queries;
     if (request.all_pairs || best.distance_m < request.activation_distance_m) result.pairs.push_back(best);

@@ -9,6 +9,7 @@
 #include "support/paper_system.hpp"
 #include "generator/collision_penalty.hpp"
 #include <tandem/collision/sphere_world.hpp>
+#include <tandem/model/names.hpp>
 #include <tandem/planning/plan.hpp>
 
 namespace tandem {
@@ -114,6 +115,164 @@ TEST(CollisionPenalty, PenaltiesKeepTheArmAwayFromAnObstacle) {
   std::printf("leader link2 - pillar: %.4f m without penalties, %.4f m with\n", without, with);
   EXPECT_LT(without, s.collision.delta_m);
   EXPECT_GE(with, s.collision.delta_m);
+}
+
+using Shape = CollisionSettings::Shape;
+
+CollisionSettings penalty_settings(Shape shape) {
+  CollisionSettings c;
+  c.epsilon_m = 0.2;
+  c.rho_c = 5.0;
+  c.shape = shape;
+  return c;
+}
+
+TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
+  // kappa', kappa'', kappa''' against central differences of the next lower derivative
+  // (h = 1e-6: truncation ~h^2 kappa'''' <= 1e-12 * 24 rho eps^3 / psi^5 ~ 3e-4 absolute at
+  // psi = 0.002 for the barrier against kappa''' ~ 4e7 there; rounding ~1e-16 kappa / h;
+  // tolerance 1e-6 relative). psi from below the barrier's continuation (0.002) to epsilon;
+  // above epsilon all is zero.
+  for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier}) {
+    const CollisionSettings c = penalty_settings(shape);
+    for (double psi : {0.001, 0.0015, 0.02, 0.05, 0.1, 0.15, 0.199}) {
+      const double h = 1e-6;
+      const gen::PenaltyDerivatives k = gen::penalty_derivatives(c, psi), up = gen::penalty_derivatives(c, psi + h),
+                                    down = gen::penalty_derivatives(c, psi - h);
+      const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-6 * (1.0 + std::abs(b)); };
+      EXPECT_TRUE(near(k.d1, (up.value - down.value) / (2 * h))) << penalty_shape_name(shape) << " psi " << psi;
+      EXPECT_TRUE(near(k.d2, (up.d1 - down.d1) / (2 * h))) << penalty_shape_name(shape) << " psi " << psi;
+      EXPECT_TRUE(near(k.d3, (up.d2 - down.d2) / (2 * h))) << penalty_shape_name(shape) << " psi " << psi;
+      EXPECT_LT(k.d1, 0.0);
+      EXPECT_GT(k.d2, 0.0) << "a convex penalty";
+    }
+    const gen::PenaltyDerivatives off = gen::penalty_derivatives(c, 0.2 + 1e-9);
+    EXPECT_EQ(off.value, 0.0);
+    EXPECT_EQ(off.d1, 0.0);
+    // At epsilon: the quadratic is C1 (kappa'' jumps to 2 rho), the cubic and the barrier C2.
+    const gen::PenaltyDerivatives on = gen::penalty_derivatives(c, 0.2 - 1e-9);
+    EXPECT_NEAR(on.value, 0.0, 1e-12);
+    EXPECT_NEAR(on.d1, 0.0, 1e-7);
+    EXPECT_NEAR(on.d2, shape == Shape::kQuadratic ? 2.0 * c.rho_c : 0.0, 1e-6);
+  }
+  // The barrier's slope grows without bound towards contact (up to its continuation at
+  // 0.01 epsilon); the cubic's stays below 3 rho epsilon.
+  const CollisionSettings b = penalty_settings(Shape::kBarrier), cubic = penalty_settings(Shape::kCubic);
+  EXPECT_GT(-gen::penalty_derivatives(b, 0.005).d1, 100.0 * -gen::penalty_derivatives(cubic, 0.005).d1);
+}
+
+/// A world that reports the pairs of one query of `inner` whatever the poses: the penalty then
+/// evaluates its witness-point model d(q) (the witness fixed in the bodies) at any q.
+class FrozenWorld : public CollisionWorld {
+ public:
+  FrozenWorld(CollisionWorld& inner, const BodyPoses& poses) : inner_(inner) {
+    DistanceRequest r;
+    r.all_pairs = true;
+    inner.distances(poses, r, frozen_);
+  }
+  const std::vector<std::pair<BodyId, BodyId>>& checked_pairs() const override { return inner_.checked_pairs(); }
+  void distances(const BodyPoses&, const DistanceRequest&, DistanceResult& out) override { out = frozen_; }
+
+ private:
+  CollisionWorld& inner_;
+  DistanceResult frozen_;
+};
+
+TEST(CollisionPenalty, ModelHessianAndThirdDerivativeMatchFiniteDifferences) {
+  // The index jet of the penalty composed by the chain rule (value, gradient, Hessian,
+  // D^3[qd, qd, .]) against central differences of the model's own lower derivatives (the
+  // witness fixed in its bodies: FrozenWorld; h = 1e-5, truncation ~1e-10, tolerance 1e-6
+  // relative to the largest entry), for the three shapes, with the pillar beside the follower's
+  // platform (a round body turning: its core point) and beside the leader's second link. Under
+  // Gauss-Newton tracking the untracked parts are kappa' grad d and kappa' Hess d, so what the
+  // Jacobian keeps, hess - hess_untracked = kappa'' grad d grad d^T = (kappa''/kappa'^2) g g^T,
+  // is positive semi-definite of rank one.
+  SceneModel s = scene_with_pillar();
+  s.collision.delta_m = 0.04;
+  s.collision.epsilon_m = 0.2;
+  s.collision.rho_c = 5.0;
+  Eigen::VectorXd q(16);
+  q << s.robots[0].initial_q, s.robots[1].initial_q;
+  const Eigen::Vector3d pillars[2] = {{1.224, -1.07, 0.5}, {0.6, 2.0, 0.5}};
+  Eigen::VectorXd qd(8);
+  qd << 0.1, -0.05, 0.3, 0.2, -0.1, 0.4, -0.3, 0.2;
+  for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier}) {
+    s.collision.shape = shape;
+    for (int robot = 0; robot < 2; ++robot) {
+      SphereCollisionWorld spheres = make_world(pillars[robot]);
+      FrozenWorld world(spheres, gen::compute_body_poses(s, q, robot));
+      gen::CollisionPenalty penalty(s, &world);
+      penalty.update(q);
+      gen::BlockLayout layout = {-1, -1};
+      layout[robot] = 0;
+      const Eigen::VectorXd qi = q.segment(8 * robot, 8);
+      auto jet_at = [&](const Eigen::VectorXd& x) {
+        gen::IndexJet jet;
+        jet.reset(8);
+        penalty.add_to_index(layout, robot, x, qd, q, jet);
+        return jet;
+      };
+      const gen::IndexJet jet = jet_at(qi);
+      ASSERT_GT(jet.value, 0.0) << "the pair is within the activation band";
+      const double h = 1e-5;
+      const auto near = [](double a, double b, double scale) { return std::abs(a - b) <= 1e-6 * (1.0 + scale); };
+      const double hess_scale = jet.hess.cwiseAbs().maxCoeff();
+      for (int j = 0; j < 8; ++j) {
+        Eigen::VectorXd dq = Eigen::VectorXd::Zero(8);
+        dq[j] = h;
+        const gen::IndexJet up = jet_at(qi + dq), down = jet_at(qi - dq);
+        EXPECT_TRUE(near(jet.grad[j], (up.value - down.value) / (2 * h), jet.grad.cwiseAbs().maxCoeff()))
+            << penalty_shape_name(shape) << " robot " << robot << " coordinate " << j;
+        for (int i = 0; i < 8; ++i)
+          EXPECT_TRUE(near(jet.hess(i, j), (up.grad[i] - down.grad[i]) / (2 * h), hess_scale))
+              << penalty_shape_name(shape) << " robot " << robot << " H(" << i << ", " << j << ")";
+      }
+      const gen::IndexJet ahead = jet_at(qi + h * qd), behind = jet_at(qi - h * qd);
+      const Eigen::VectorXd third_fd = (ahead.hess - behind.hess) * qd / (2 * h);
+      for (int k = 0; k < 8; ++k)
+        EXPECT_TRUE(near(jet.third[k], third_fd[k], third_fd.cwiseAbs().maxCoeff()))
+            << penalty_shape_name(shape) << " robot " << robot << " third " << k;
+      // Gauss-Newton tracking (the default): the whole penalty gradient is untracked, and what
+      // the Jacobian keeps of the Hessian is the rank-one kappa'' grad d grad d^T.
+      ASSERT_TRUE(jet.has_untracked);
+      EXPECT_LT((jet.grad_untracked - jet.grad).norm(), 1e-12 * (1.0 + jet.grad.norm()));
+      const Eigen::MatrixXd kept = jet.hess - jet.hess_untracked;
+      double closest = std::numeric_limits<double>::infinity();  // the one pair within the band
+      for (const PairDistance& p : penalty.active_pairs()) closest = std::min(closest, p.distance_m);
+      const gen::PenaltyDerivatives k = gen::penalty_derivatives(s.collision, closest - s.collision.delta_m);
+      const Eigen::MatrixXd rank_one = (k.d2 / (k.d1 * k.d1)) * jet.grad * jet.grad.transpose();
+      EXPECT_LT((kept - rank_one).norm(), 1e-9 * (1.0 + kept.norm())) << penalty_shape_name(shape) << " robot " << robot;
+    }
+  }
+  // Turning the follower's round platform about its centre does not change d (its core point is
+  // the sphere's centre on the heading axis): the heading entries of the model's gradient and
+  // Hessian vanish. With the witness on the sphere's surface instead, d'' = +r in the heading
+  // (docs/design.md, "Why penalties folded the generator").
+  s.collision.shape = Shape::kCubic;
+  SphereCollisionWorld spheres = make_world(pillars[1]);
+  gen::CollisionPenalty penalty(s, &spheres);
+  penalty.update(q);
+  gen::IndexJet jet;
+  jet.reset(8);
+  penalty.add_to_index({-1, 0}, 1, q.segment(8, 8), qd, q, jet);
+  ASSERT_GT(jet.value, 0.0);
+  EXPECT_NEAR(jet.grad[2], 0.0, 1e-12);
+  EXPECT_NEAR(jet.hess(2, 2), 0.0, 1e-12);
+}
+
+TEST(CollisionPenalty, ExactTrackingLeavesNothingUntracked) {
+  SceneModel s = scene_with_pillar();
+  s.collision.tracking = CollisionSettings::Tracking::kExact;
+  Eigen::VectorXd q(16);
+  q << s.robots[0].initial_q, s.robots[1].initial_q;
+  SphereCollisionWorld world = make_world({0.6, 2.0, 0.5});
+  gen::CollisionPenalty penalty(s, &world);
+  penalty.update(q);
+  gen::IndexJet jet;
+  jet.reset(8);
+  penalty.add_to_index({-1, 0}, 1, q.segment(8, 8), Eigen::VectorXd::Zero(8), q, jet);
+  EXPECT_GT(jet.value, 0.0);
+  EXPECT_FALSE(jet.has_untracked);
 }
 
 }  // namespace

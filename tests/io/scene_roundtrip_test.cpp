@@ -144,6 +144,7 @@ TEST(SceneEcho, EveryKindOfGeometryMapAndSettingSurvivesTheRoundTrip) {
   scene.collision.extra_pairs = {{"leader/link3", "follower/link3"}};
   scene.collision.skip_pairs = {{"leader", "obstacle:crate"}, {"robots", "map:lab"}};
   scene.collision.shape = CollisionSettings::Shape::kCubic;
+  scene.collision.tracking = CollisionSettings::Tracking::kExact;
   scene.task.expected_start.reset();
   scene.task.route.mode = RouteSettings::Mode::kWaypoints;
   scene.task.route.waypoints = {{2.0, 1.0, M_PI / 3}, {3.0, 1.5, -0.1}};

@@ -152,6 +152,7 @@ class SceneComparison {
     field("collision.epsilon_m", ca.epsilon_m, cb.epsilon_m);
     field("collision.rho_c", ca.rho_c, cb.rho_c);
     field("collision.shape", static_cast<int>(ca.shape), static_cast<int>(cb.shape));
+    field("collision.tracking", static_cast<int>(ca.tracking), static_cast<int>(cb.tracking));
     pairs("collision.extra_pairs", ca.extra_pairs, cb.extra_pairs);
     pairs("collision.skip_pairs", ca.skip_pairs, cb.skip_pairs);
     eigen("task.goal", a.task.goal, b.task.goal);
