@@ -8,7 +8,7 @@
 #
 # What it shows: the direct route is blocked. Without penalties the leader's platform drives into
 # the end wall (distance 0, 723 of the 100 Hz samples below delta); with them it stops short of the
-# wall and its arm stretches to carry the beam to the goal (clearance 0.137 m). The beam's own
+# wall and its arm stretches to carry the beam to the goal (clearance 0.115 m). The beam's own
 # path is the task's straight line either way. Measured numbers and commands: docs/scenes.md.
 #
 # Map handling: z_range_m drops the mapped floor (voxel centres below z = 0 in the map frame;

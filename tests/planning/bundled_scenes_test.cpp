@@ -7,7 +7,7 @@
 // Tolerances: none beyond the acceptance conditions themselves. The penalties are soft, so the
 // check is the measured minimum over all pairs and all output samples (100 Hz) against delta;
 // measured margins (docs/scenes.md) are, with penalties / without: paper-meshes 2.7 cm above
-// delta / 3.7 cm below it, geb079-corridor 9.7 cm above / 4 cm below (contact), close-pass
+// delta / 3.7 cm below it, geb079-corridor 7.5 cm above / 4 cm below (contact), close-pass
 // 7.6 cm above / 2.4 cm below, far larger than
 // the distance engine's error (closed forms ~1e-12 m, GJK pairs with the cylinder <= 5e-5 m,
 // mesh-capsule pairs <= 5e-5 m, map pairs exact for their proxy; include/tandem/geometry/
