@@ -37,34 +37,48 @@ double body_height(const SceneModel& scene, const BodyId& body) {
 
 }  // namespace
 
-PenaltyDerivatives penalty_derivatives(const CollisionSettings& c, double psi) {
-  PenaltyDerivatives k;
-  const double eps = c.epsilon_m, rho = c.rho_c;
-  if (psi > eps) return k;
-  switch (c.shape) {
-    case CollisionSettings::Shape::kQuadratic:
-      k = {rho * (psi - eps) * (psi - eps), 2.0 * rho * (psi - eps), 2.0 * rho, 0.0};
-      break;
-    case CollisionSettings::Shape::kCubic: {
-      const double u = eps - psi;
-      k = {rho * u * u * u / eps, -3.0 * rho * u * u / eps, 6.0 * rho * u / eps, -6.0 * rho / eps};
-      break;
-    }
-    case CollisionSettings::Shape::kBarrier: {
-      // rho (eps - psi)^3 / psi; below psi_c its C2 continuation (the second-order Taylor
-      // polynomial at psi_c) keeps it finite for the integrator's trial stages.
-      const double psi_c = kBarrierContinuation * eps, p = std::max(psi, psi_c), e3 = eps * eps * eps;
-      const double u = eps - p;
-      k = {rho * u * u * u / p, rho * (3.0 * eps - 2.0 * p - e3 / (p * p)), 2.0 * rho * (e3 / (p * p * p) - 1.0),
-           -6.0 * rho * e3 / (p * p * p * p)};
-      if (psi < psi_c) {
-        const double h = psi - psi_c;
-        k = {k.value + k.d1 * h + 0.5 * k.d2 * h * h, k.d1 + k.d2 * h, k.d2, 0.0};
-      }
-      break;
-    }
+namespace {
+
+PenaltyDerivatives cubic_penalty(double rho, double eps, double psi) {
+  const double u = eps - psi;
+  return {rho * u * u * u / eps, -3.0 * rho * u * u / eps, 6.0 * rho * u / eps, -6.0 * rho / eps};
+}
+
+/// rho (eps - psi)^3 / psi; below psi_c its C2 continuation (the second-order Taylor polynomial
+/// at psi_c) keeps it finite for the integrator's trial stages.
+PenaltyDerivatives barrier_penalty(double rho, double eps, double psi) {
+  const double psi_c = kBarrierContinuation * eps, p = std::max(psi, psi_c), e3 = eps * eps * eps;
+  const double u = eps - p;
+  PenaltyDerivatives k{rho * u * u * u / p, rho * (3.0 * eps - 2.0 * p - e3 / (p * p)),
+                       2.0 * rho * (e3 / (p * p * p) - 1.0), -6.0 * rho * e3 / (p * p * p * p)};
+  if (psi < psi_c) {
+    const double h = psi - psi_c;
+    k = {k.value + k.d1 * h + 0.5 * k.d2 * h * h, k.d1 + k.d2 * h, k.d2, 0.0};
   }
   return k;
+}
+
+}  // namespace
+
+PenaltyDerivatives penalty_derivatives(const CollisionSettings& c, double psi) {
+  const double eps = c.epsilon_m, rho = c.rho_c;
+  if (psi > eps) return {};
+  switch (c.shape) {
+    case CollisionSettings::Shape::kQuadratic:
+      return {rho * (psi - eps) * (psi - eps), 2.0 * rho * (psi - eps), 2.0 * rho, 0.0};
+    case CollisionSettings::Shape::kCubic: return cubic_penalty(rho, eps, psi);
+    case CollisionSettings::Shape::kBarrier: return barrier_penalty(rho, eps, psi);
+    case CollisionSettings::Shape::kCubicBarrier: {
+      PenaltyDerivatives k = cubic_penalty(rho, eps, psi);
+      const double tail = kBarrierTail * eps;
+      if (psi <= tail) {
+        const PenaltyDerivatives b = barrier_penalty(rho, tail, psi);
+        k = {k.value + b.value, k.d1 + b.d1, k.d2 + b.d2, k.d3 + b.d3};
+      }
+      return k;
+    }
+  }
+  return {};
 }
 
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
 // Collision penalties (docs/design.md, "Collision penalties"): for each checked pair within the activation distance,
 // psi = d - delta and, for psi <= eps, kappa(psi) = rho_c (psi - eps)^2 (paper), rho_c (eps - psi)^3 / eps
-// (C2) or rho_c (eps - psi)^3 / psi (C2 barrier). Derivatives by the witness-point model: the
+// (C2), rho_c (eps - psi)^3 / psi (C2 barrier) or the cubic plus that barrier over psi <= eps / 4. Derivatives by the witness-point model: the
 // witness points are fixed in their bodies at the query, and d(q) ~ nhat . (p_B(q) - p_A(q))
 // (surface curvature neglected); kappa(d(q)) by the chain rule on the jet of d.
 
@@ -20,6 +20,8 @@ struct PenaltyDerivatives {
 };
 /// The barrier follows its second-order Taylor polynomial below psi = kBarrierContinuation * epsilon.
 inline constexpr double kBarrierContinuation = 0.01;
+/// cubic-barrier: the cubic plus the barrier over the inner kBarrierTail of the band.
+inline constexpr double kBarrierTail = 0.25;
 PenaltyDerivatives penalty_derivatives(const CollisionSettings& settings, double psi);
 
 /// World poses of all moving bodies; the object is placed by robot `object_robot`'s kinematics.

@@ -133,9 +133,10 @@ TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
   // psi = 0.002 for the barrier against kappa''' ~ 4e7 there; rounding ~1e-16 kappa / h;
   // tolerance 1e-6 relative). psi from below the barrier's continuation (0.002) to epsilon;
   // above epsilon all is zero.
-  for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier}) {
+  for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier, Shape::kCubicBarrier}) {
     const CollisionSettings c = penalty_settings(shape);
-    for (double psi : {0.001, 0.0015, 0.02, 0.05, 0.1, 0.15, 0.199}) {
+    // (cubic-barrier: 0.049 and 0.051 on either side of its tail's start at eps / 4.)
+    for (double psi : {0.001, 0.0015, 0.02, 0.049, 0.051, 0.1, 0.15, 0.199}) {
       const double h = 1e-6;
       const gen::PenaltyDerivatives k = gen::penalty_derivatives(c, psi), up = gen::penalty_derivatives(c, psi + h),
                                     down = gen::penalty_derivatives(c, psi - h);
@@ -157,8 +158,18 @@ TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
   }
   // The barrier's slope grows without bound towards contact (up to its continuation at
   // 0.01 epsilon); the cubic's stays below 3 rho epsilon.
-  const CollisionSettings b = penalty_settings(Shape::kBarrier), cubic = penalty_settings(Shape::kCubic);
+  const CollisionSettings b = penalty_settings(Shape::kBarrier), cubic = penalty_settings(Shape::kCubic),
+                          tail = penalty_settings(Shape::kCubicBarrier);
   EXPECT_GT(-gen::penalty_derivatives(b, 0.005).d1, 100.0 * -gen::penalty_derivatives(cubic, 0.005).d1);
+  EXPECT_GT(-gen::penalty_derivatives(tail, 0.001).d1, 30.0 * -gen::penalty_derivatives(cubic, 0.001).d1);
+  // cubic-barrier: the cubic itself down to eps / 4, and C2 where the tail starts.
+  const gen::PenaltyDerivatives above = gen::penalty_derivatives(tail, 0.05 + 1e-9),
+                                below = gen::penalty_derivatives(tail, 0.05 - 1e-9),
+                                plain = gen::penalty_derivatives(cubic, 0.05 + 1e-9);
+  EXPECT_EQ(above.value, plain.value);
+  EXPECT_NEAR(below.value, above.value, 1e-12);
+  EXPECT_NEAR(below.d1, above.d1, 1e-7);
+  EXPECT_NEAR(below.d2, above.d2, 1e-6);
 }
 
 /// A world that reports the pairs of one query of `inner` whatever the poses: the penalty then
@@ -196,7 +207,7 @@ TEST(CollisionPenalty, ModelHessianAndThirdDerivativeMatchFiniteDifferences) {
   const Eigen::Vector3d pillars[2] = {{1.224, -1.07, 0.5}, {0.6, 2.0, 0.5}};
   Eigen::VectorXd qd(8);
   qd << 0.1, -0.05, 0.3, 0.2, -0.1, 0.4, -0.3, 0.2;
-  for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier}) {
+  for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier, Shape::kCubicBarrier}) {
     s.collision.shape = shape;
     for (int robot = 0; robot < 2; ++robot) {
       SphereCollisionWorld spheres = make_world(pillars[robot]);

@@ -318,7 +318,7 @@ TEST(SceneValidation, EnumStringsListTheAllowedOnes) {
   };
   const Case cases[] = {{"generator", "method", "one of leader-follower, centralized"},
                         {"generator", "manipulability", "one of full, arm"},
-                        {"collision", "penalty", "one of quadratic, cubic, barrier"},
+                        {"collision", "penalty", "one of quadratic, cubic, barrier, cubic-barrier"},
                         {"collision", "tracking", "one of gauss-newton, exact"}};
   for (const Case& c : cases) {
     YAML::Node s = valid_scene();

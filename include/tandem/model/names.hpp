@@ -29,10 +29,11 @@ inline constexpr std::array<EnumName<GainMode>, 2> kGainModeNames{
     {{GainMode::kConstant, "constant"}, {GainMode::kAutoScale, "auto"}}};
 inline constexpr std::array<EnumName<ManipulabilityMeasure>, 2> kManipulabilityNames{
     {{ManipulabilityMeasure::kFull, "full"}, {ManipulabilityMeasure::kArmOnly, "arm"}}};
-inline constexpr std::array<EnumName<CollisionSettings::Shape>, 3> kPenaltyShapeNames{
+inline constexpr std::array<EnumName<CollisionSettings::Shape>, 4> kPenaltyShapeNames{
     {{CollisionSettings::Shape::kQuadratic, "quadratic"},
      {CollisionSettings::Shape::kCubic, "cubic"},
-     {CollisionSettings::Shape::kBarrier, "barrier"}}};
+     {CollisionSettings::Shape::kBarrier, "barrier"},
+     {CollisionSettings::Shape::kCubicBarrier, "cubic-barrier"}}};
 inline constexpr std::array<EnumName<CollisionSettings::Tracking>, 2> kPenaltyTrackingNames{
     {{CollisionSettings::Tracking::kGaussNewton, "gauss-newton"}, {CollisionSettings::Tracking::kExact, "exact"}}};
 inline constexpr std::array<EnumName<TimingMode>, 2> kTimingModeNames{

@@ -102,9 +102,10 @@ struct CollisionSettings {
   double delta_m = 0.05;                 ///< safety margin delta
   double epsilon_m = 0.10;               ///< activation threshold epsilon on psi = d - delta
   double rho_c = 100.0;                  ///< penalty strength rho_c
-  /// paper's rho_c (psi-eps)^2 (C1), rho_c (eps-psi)^3/eps (C2, bounded slope) or the C2 barrier
-  /// rho_c (eps-psi)^3/psi (unbounded as psi -> 0; docs/design.md, "Collision penalties").
-  enum class Shape { kQuadratic, kCubic, kBarrier };
+  /// paper's rho_c (psi-eps)^2 (C1), rho_c (eps-psi)^3/eps (C2, bounded slope), the C2 barrier
+  /// rho_c (eps-psi)^3/psi (unbounded as psi -> 0), or the cubic plus the barrier of the band
+  /// eps/4 (docs/design.md, "Why penalties folded the generator").
+  enum class Shape { kQuadratic, kCubic, kBarrier, kCubicBarrier };
   Shape shape = Shape::kQuadratic;
   std::vector<BodyPairSpec> extra_pairs; ///< checked in addition to the defaults
   std::vector<BodyPairSpec> skip_pairs;  ///< removed from the checked set
