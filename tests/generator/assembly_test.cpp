@@ -46,15 +46,17 @@ class FrozenWitnessWorld final : public CollisionWorld {
   void distances(const BodyPoses& poses, const DistanceRequest& request, DistanceResult& result) override {
     if (frozen_.empty()) {
       inner_.distances(poses, request, result);
+      // The core points under the witnesses (a sphere's centre) are what the penalty fixes.
       for (const PairDistance& p : result.pairs)
-        frozen_.push_back({p, local(poses, p.a, p.p_WA), local(poses, p.b, p.p_WB)});
+        frozen_.push_back({p, local(poses, p.a, p.p_WA - p.round_a_m * p.nhat_AB_W),
+                           local(poses, p.b, p.p_WB + p.round_b_m * p.nhat_AB_W)});
       return;
     }
     result.pairs.clear();
     for (const Frozen& f : frozen_) {
       PairDistance p = f.pair;
-      p.p_WA = world(poses, p.a, f.p_A);
-      p.p_WB = world(poses, p.b, f.p_B);
+      p.p_WA = world(poses, p.a, f.p_A) + p.round_a_m * p.nhat_AB_W;
+      p.p_WB = world(poses, p.b, f.p_B) - p.round_b_m * p.nhat_AB_W;
       p.distance_m = p.nhat_AB_W.dot(p.p_WB - p.p_WA);
       result.pairs.push_back(p);
     }
@@ -163,6 +165,10 @@ TEST_P(Assembly, AccelerationSatisfiesEveryRowAndBiasesMatchSecondDifferences) {
   FrozenWitnessWorld world(spheres);
   if (c.sphere_world) {
     scene.collision = {true, 0.05, 0.3, 10.0, CollisionSettings::Shape::kCubic, {}, {}};
+    // Every row of E^I holds exactly with the penalties' whole second derivative in EE; the
+    // default Gauss-Newton tracking perturbs the transversality rows on purpose (docs/design.md,
+    // "Why penalties folded the generator").
+    scene.collision.tracking = CollisionSettings::Tracking::kExact;
     scene.obstacles.resize(2);
     scene.obstacles[0].name = "pillar_a";
     scene.obstacles[1].name = "pillar_b";

@@ -129,15 +129,14 @@ CollisionSettings penalty_settings(Shape shape) {
 
 TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
   // kappa', kappa'', kappa''' against central differences of the next lower derivative
-  // (h = 1e-6: truncation ~h^2 kappa'''' <= 1e-12 * 24 rho eps^3 / psi^5 ~ 3e-4 absolute at
-  // psi = 0.002 for the barrier against kappa''' ~ 4e7 there; rounding ~1e-16 kappa / h;
-  // tolerance 1e-6 relative). psi from below the barrier's continuation (0.002) to epsilon;
-  // above epsilon all is zero.
+  // (h = 1e-4 psi: truncation ~(h / psi)^2 = 1e-8 relative for the barrier's powers of 1/psi,
+  // rounding ~1e-16 kappa / h; tolerance 1e-6 relative). psi from below the barrier's
+  // continuation (0.002) to epsilon; above epsilon all is zero.
   for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier, Shape::kCubicBarrier}) {
     const CollisionSettings c = penalty_settings(shape);
     // (cubic-barrier: 0.049 and 0.051 on either side of its tail's start at eps / 4.)
     for (double psi : {0.001, 0.0015, 0.02, 0.049, 0.051, 0.1, 0.15, 0.199}) {
-      const double h = 1e-6;
+      const double h = 1e-4 * psi;  // relative: the barrier's derivatives scale with powers of 1/psi
       const gen::PenaltyDerivatives k = gen::penalty_derivatives(c, psi), up = gen::penalty_derivatives(c, psi + h),
                                     down = gen::penalty_derivatives(c, psi - h);
       const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-6 * (1.0 + std::abs(b)); };
@@ -166,10 +165,12 @@ TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
   const gen::PenaltyDerivatives above = gen::penalty_derivatives(tail, 0.05 + 1e-9),
                                 below = gen::penalty_derivatives(tail, 0.05 - 1e-9),
                                 plain = gen::penalty_derivatives(cubic, 0.05 + 1e-9);
+  // (2e-9 apart: each difference is ~2e-9 times the next derivative: |kappa'| 1.7, kappa'' 23,
+  // |kappa'''| <= 750 there.)
   EXPECT_EQ(above.value, plain.value);
-  EXPECT_NEAR(below.value, above.value, 1e-12);
+  EXPECT_NEAR(below.value, above.value, 1e-8);
   EXPECT_NEAR(below.d1, above.d1, 1e-7);
-  EXPECT_NEAR(below.d2, above.d2, 1e-6);
+  EXPECT_NEAR(below.d2, above.d2, 1e-5);
 }
 
 /// A world that reports the pairs of one query of `inner` whatever the poses: the penalty then
