@@ -21,13 +21,13 @@ static_assert(sizeof(GraspModel) == 24, "GraspModel changed: compare the new fie
 static_assert(sizeof(RobotModel) == 480, "RobotModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(ObjectModel) == 320, "ObjectModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(CollisionSettings) == 88, "CollisionSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(CollisionSettings) == 96, "CollisionSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(RouteSettings) == 224, "RouteSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(GeneratorSettings) == 168, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(SceneModel) == 1024, "SceneModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(SceneModel) == 1040, "SceneModel changed: compare the new field in scene_compare.hpp");
 
 class SceneComparison {
  public:
