@@ -35,10 +35,6 @@ double body_height(const SceneModel& scene, const BodyId& body) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 PenaltyDerivatives cubic_penalty(double rho, double eps, double psi) {
   const double u = eps - psi;
   return {rho * u * u * u / eps, -3.0 * rho * u * u / eps, 6.0 * rho * u / eps, -6.0 * rho / eps};
