@@ -34,11 +34,14 @@ ctest --test-dir build --output-on-failure -j"$jobs" -LE sanitized -E '_sanitize
 stage "sanitizer build (ASan + UBSan) and tests"
 cmake --build build -j"$jobs" --target sanitized
 # Left to the release stage: the long numeric runs (whole bundled plans with penalties, dense
-# random-pose sweeps of mesh pairs, gain searches, the optimal timing of case 2), the service's
-# load test and the headless-browser report tests. Under the sanitizers each takes minutes and
-# runs only code that the shorter tests of the same modules also run here.
+# random-pose sweeps of mesh pairs, gain searches, the optimal timing of case 2, the sweeps that
+# compare their rows with separate plans), the service's load test and the headless-browser
+# report tests. Under the sanitizers each takes minutes or tens of seconds and runs only code
+# that the shorter tests of the same modules also run here (the sweep's command line: its
+# progress and draw-only tests).
 sanitizer_skip='BundledScene\.PenaltiesKeep|MapWitness\.ConsistentOverRandomPoses|MeshProxyIsConservative'
 sanitizer_skip+='|GainSearch\.|PaperCase2Optimal|ServiceLoad\.|ChromiumRender\.'
+sanitizer_skip+='|SweepCli\.(ARowIsWhat|AMapRowIsWhat|BothTimingsGiveARow|TheSameRowsWhateverJobsIs)'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build --output-on-failure -j"$jobs" -L sanitized -E "$sanitizer_skip"
 

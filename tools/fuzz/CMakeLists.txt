@@ -19,7 +19,7 @@ set(root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 # Unity sources, as the main build (its CMakeLists.txt, TANDEM_UNITY_BUILD).
 set(CMAKE_UNITY_BUILD ON)
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
-set(flags -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+set(flags -O1 -gline-tables-only -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
 
 # The scene parser and the loader's mesh and map checks, shared by both fuzzers.
 add_library(fuzz_parser STATIC
