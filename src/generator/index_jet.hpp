@@ -45,6 +45,16 @@ struct IndexJet {
   }
 };
 
+/// The stacked jet array of accumulate_jet_fixed<N>, one per thread, grown on first use. Between
+/// calls every entry is a constant (all derivative coefficients zero), so that a call only
+/// writes the values and seeds its variables, instead of constructing kMaxBlockCoordinates jets.
+template <int N>
+ad::Jet3<N>* jet_workspace(int n) {
+  thread_local std::vector<ad::Jet3<N>> workspace;
+  if (static_cast<int>(workspace.size()) < n) workspace.resize(n);
+  return workspace.data();
+}
+
 /// Adds h(q) to `out`, where h depends only on the coordinates `vars` (indices into q). `h` is a
 /// generic callable receiving a pointer to all block coordinates as Jet3<N> numbers (the
 /// coordinates not in `vars` are constants) and returning the term as a Jet3<N>.
@@ -54,11 +64,18 @@ void accumulate_jet_fixed(const std::vector<int>& vars, const Eigen::VectorXd& q
   using J = ad::Jet3<N>;
   TANDEM_CHECK(q.size() <= kMaxBlockCoordinates, "a generator block of " + std::to_string(q.size()) +
                                                      " coordinates (check_generator_limits lets none through)");
-  std::array<J, kMaxBlockCoordinates> x;
-  for (int i = 0; i < q.size(); ++i) x[i] = J(q[i]);
+  J* x = jet_workspace<N>(static_cast<int>(q.size()));
+  for (int i = 0; i < q.size(); ++i) x[i].v.v = q[i];
   for (int a = 0; a < static_cast<int>(vars.size()); ++a)
     x[vars[a]] = ad::jet3_variable<N>(q[vars[a]], qdot[vars[a]], a);
-  const J r = h(x.data());
+  struct Restore {  // the variables back to constants, also when h throws
+    J* x;
+    const std::vector<int>& vars;
+    ~Restore() {
+      for (int v : vars) x[v] = J(x[v].v.v);
+    }
+  } restore{x, vars};
+  const J r = h(static_cast<const J*>(x));
   out.value += r.v.v;
   for (int a = 0; a < static_cast<int>(vars.size()); ++a) {
     const int ia = vars[a];

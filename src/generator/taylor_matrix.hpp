@@ -14,7 +14,11 @@ struct TaylorMatrix {
   Eigen::MatrixXd E;  // rows x (cols * coordinates): column block j is dM/dq_j
   int n = 0;          // coordinates
 
+  /// Sizes the matrix, zeroed; when the sizes do not change it keeps its entries and storage.
+  /// Callers either overwrite every entry they read or, like the block's JJ, write the same
+  /// entries at every evaluation (the others stay zero).
   void resize(int rows, int cols, int coordinates) {
+    if (rows == this->rows() && cols == this->cols() && coordinates == n) return;
     v.setZero(rows, cols);
     s1.setZero(rows, cols);
     s2.setZero(rows, cols);
