@@ -41,9 +41,14 @@ struct Frame2 {
 /// Every frame of the chain: platform P, links L_1..L_K (at their joints), gripper G, object O.
 template <class S>
 struct ChainFrames {
+  ChainFrames() {}  // NOLINT: leaves the links unconstructed (below)
   int joints = 0;
   Frame2<S> platform;
-  std::array<Frame2<S>, kMaxJoints> link;
+  // link[0 .. joints-1], written by chain_frames; the others are never constructed, so that a
+  // chain of Jet3 numbers (hundreds of bytes each) does not zero kMaxJoints frames per call.
+  union {
+    std::array<Frame2<S>, kMaxJoints> link;
+  };
   Frame2<S> gripper;
   Frame2<S> object;
 };
@@ -60,8 +65,7 @@ ChainFrames<S> chain_frames(const RobotModel& robot, const S* q) {
   S heading = q[kTheta];
   for (int k = 0; k < f.joints; ++k) {
     heading = heading + q[kFirstJoint + k];
-    f.link[k].origin = joint;
-    f.link[k].heading = heading;
+    f.link[k] = Frame2<S>{joint, heading};
     const double l = robot.arm.links[k].length_m;
     joint = {joint.x + l * cos(heading), joint.y + l * sin(heading)};
   }
