@@ -45,6 +45,18 @@ struct IndexJet {
   }
 };
 
+/// Adds a term's jet r over `vars` (slot a = coordinate vars[a]) to `out`.
+template <int N>
+void scatter_jet(const std::vector<int>& vars, const ad::Jet3<N>& r, IndexJet& out) {
+  out.value += r.v.v;
+  for (int a = 0; a < static_cast<int>(vars.size()); ++a) {
+    const int ia = vars[a];
+    out.grad[ia] += r.d[a].v;
+    out.third[ia] += 2.0 * r.d[a].s2;
+    for (int b = 0; b < static_cast<int>(vars.size()); ++b) out.hess(ia, vars[b]) += r.d[a].e[b];
+  }
+}
+
 /// The stacked jet array of accumulate_jet_fixed<N>, one per thread, grown on first use. Between
 /// calls every entry is a constant (all derivative coefficients zero), so that a call only
 /// writes the values and seeds its variables, instead of constructing kMaxBlockCoordinates jets.
@@ -75,14 +87,7 @@ void accumulate_jet_fixed(const std::vector<int>& vars, const Eigen::VectorXd& q
       for (int v : vars) x[v] = J(x[v].v.v);
     }
   } restore{x, vars};
-  const J r = h(static_cast<const J*>(x));
-  out.value += r.v.v;
-  for (int a = 0; a < static_cast<int>(vars.size()); ++a) {
-    const int ia = vars[a];
-    out.grad[ia] += r.d[a].v;
-    out.third[ia] += 2.0 * r.d[a].s2;
-    for (int b = 0; b < static_cast<int>(vars.size()); ++b) out.hess(ia, vars[b]) += r.d[a].e[b];
-  }
+  scatter_jet(vars, h(static_cast<const J*>(x)), out);
 }
 
 /// Runtime dispatch of accumulate_jet_fixed on the smallest supported N >= vars.size().

@@ -1,5 +1,6 @@
 #include "generator/index_terms.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -31,6 +32,65 @@ S cooperative_w(const SceneModel& scene, const BlockLayout& layout, const S* x) 
   return 1.0 / sqrt(kin::determinant3(sum));
 }
 
+/// Robot i's share adj(P_i)/det(P_i) of eq. (55) over its heading and joints (jet slots 0 ..
+/// joints), the other coordinates constant.
+template <int M>
+std::array<ad::Jet3<M>, 6> cooperative_share(const RobotModel& robot, const double* q, const double* qdot,
+                                             ManipulabilityMeasure measure) {
+  using K = ad::Jet3<M>;
+  std::array<K, kin::kMaxCoordinates> x;
+  for (int c = 0; c < robot.coordinate_count(); ++c) x[c] = K(q[c]);
+  x[kin::kTheta] = ad::jet3_variable<M>(q[kin::kTheta], qdot[kin::kTheta], 0);
+  for (int k = 0; k < robot.joint_count(); ++k)
+    x[kin::kFirstJoint + k] = ad::jet3_variable<M>(q[kin::kFirstJoint + k], qdot[kin::kFirstJoint + k], 1 + k);
+  const auto P = kin::manipulability_matrix(robot, x.data(), measure);
+  const auto adj = kin::adjugate3(P);
+  const K inv_det = 1.0 / kin::determinant3(P);
+  std::array<K, 6> share;
+  for (int k = 0; k < 6; ++k) share[k] = adj[k] * inv_det;
+  return share;
+}
+
+/// The Jet3<N> of a Jet3<M> over `m` variables that are slots first .. first+m-1 of N.
+template <int N, int M>
+ad::Jet3<N> embed_jet(const ad::Jet3<M>& a, int first, int m) {
+  auto embed_taylor = [&](const ad::Taylor2<M>& t) {
+    ad::Taylor2<N> r(t.v);
+    r.s1 = t.s1;
+    r.s2 = t.s2;
+    for (int j = 0; j < m; ++j) r.e[first + j] = t.e[j];
+    return r;
+  };
+  ad::Jet3<N> r(embed_taylor(a.v));
+  for (int j = 0; j < m; ++j) r.d[first + j] = embed_taylor(a.d[j]);
+  return r;
+}
+
+/// 1/(sigma + w) of eq. (55) on Jet3<N> over `vars` (each robot's heading and joints in order),
+/// its shares on Jet3<M>. Every share depends on its robot's variables alone, so the other
+/// slots of its Jet3<N> would hold zeros: this gives the numbers of cooperative_w on Jet3<N>
+/// (docs/design.md, "Derivatives") at a third of the work for two 3-link robots.
+template <int N, int M>
+void add_cooperative_fixed(const SceneModel& scene, const BlockLayout& layout, const std::vector<int>& vars,
+                           const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, IndexJet& out) {
+  using J = ad::Jet3<N>;
+  std::array<J, 6> sum;
+  for (auto& s : sum) s = J(0.0);
+  int first = 0;
+  for (int i = 0; i < scene.robot_count(); ++i) {
+    const RobotModel& robot = scene.robots[i];
+    const auto share = cooperative_share<M>(robot, q.data() + layout[i], qdot.data() + layout[i],
+                                            scene.generator.manipulability);
+    const int m = 1 + robot.joint_count();
+    for (int k = 0; k < 6; ++k) sum[k] += embed_jet<N, M>(share[k], first, m);
+    first += m;
+  }
+  using std::sqrt;
+  const J w = 1.0 / sqrt(kin::determinant3(sum));
+  const J r = 1.0 / (scene.generator.sigma + w);
+  scatter_jet(vars, r, out);
+}
+
 [[noreturn]] void throw_joint_limit(const RobotModel& robot, int joint, double value) {
   std::ostringstream s;
   s << "joint " << joint + 1 << " of robot '" << robot.name << "' reached its limit (" << value << " rad)";
@@ -52,15 +112,22 @@ void add_single_manipulability(const RobotModel& robot, int offset, const Eigen:
 void add_cooperative_manipulability(const SceneModel& scene, const BlockLayout& layout,
                                     const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                                     IndexJet& out) {
-  // w depends on the headings and the joints (not on x, y or the wheels).
+  // w depends on the headings and the joints (not on x, y or the wheels); each robot's share
+  // adj(P_i)/det(P_i) on its own (1 + joints) variables, the sum and the rest on all of them.
   std::vector<int> vars;
+  int widest = 0;
   for (int i = 0; i < scene.robot_count(); ++i) {
     vars.push_back(layout[i] + kin::kTheta);
     for (int v : joint_variables(scene.robots[i], layout[i])) vars.push_back(v);
+    widest = std::max(widest, 1 + scene.robots[i].joint_count());
   }
-  const double sigma = scene.generator.sigma;
-  accumulate_jet(vars, q, qdot, [&](const auto* x) { return 1.0 / (sigma + cooperative_w(scene, layout, x)); },
-                 out);
+  const int n = static_cast<int>(vars.size());
+  with_jet_size(n, [&](auto N) {
+    with_jet_size(widest, [&](auto M) {
+      if constexpr (decltype(M)::value <= decltype(N)::value)
+        add_cooperative_fixed<decltype(N)::value, decltype(M)::value>(scene, layout, vars, q, qdot, out);
+    });
+  });
 }
 
 void add_joint_limit_penalties(const RobotModel& robot, int offset,
