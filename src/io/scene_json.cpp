@@ -203,7 +203,7 @@ json generator(const GeneratorSettings& g) {
           {"project_follower_start", g.project_follower_start},
           {"stop", {{"e_p", g.e_p}, {"e_v", g.e_v}, {"time_limit_s", g.time_limit_s}, {"wall_time_limit_s", g.wall_time_limit_s}}},
           {"integrator",
-           {{"rel_tol", g.rel_tol}, {"abs_tol", g.abs_tol}, {"max_step_s", g.max_step_s},
+           {{"method", integrator_method_name(g.integrator)}, {"rel_tol", g.rel_tol}, {"abs_tol", g.abs_tol}, {"max_step_s", g.max_step_s},
             {"singular_condition", g.singular_condition}}}};
 }
 

@@ -94,6 +94,7 @@ void read_stop_and_integrator(YamlReader& generator, GeneratorSettings& s) {
     stop->finish();
   }
   if (std::optional<YamlReader> integrator = generator.optional_map("integrator")) {
+    if (std::optional<YamlReader> method = integrator->optional("method")) s.integrator = method->as_choice(kIntegratorMethodNames);
     s.rel_tol = integrator->number_or("rel_tol", s.rel_tol, kPositive);
     s.abs_tol = integrator->number_or("abs_tol", s.abs_tol, kPositive);
     s.max_step_s = integrator->number_or("max_step_s", s.max_step_s, kPositive);

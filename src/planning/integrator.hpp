@@ -1,6 +1,7 @@
 #pragma once
-// Adaptive integration of qdd = g(q, qd) with error control (Dormand-Prince 5(4) with dense
-// output, Boost.Odeint). Knows nothing of robots: it steps a second-order system, hands every
+// Adaptive integration of qdd = g(q, qd) with error control (Boost.Odeint): Dormand-Prince 5(4)
+// with its own dense output (the default), or Fehlberg 7(8) with the quintic Hermite dense output
+// of quintic_hermite.hpp. Knows nothing of robots: it steps a second-order system, hands every
 // accepted step to the caller and lets it read the state anywhere inside that step.
 
 #include <Eigen/Core>
@@ -9,7 +10,13 @@
 
 namespace tandem::planning {
 
+enum class IntegratorScheme {
+  kDormandPrince54,  ///< runge_kutta_dopri5, FSAL, 6 right-hand sides a step, its own dense output
+  kFehlberg78,       ///< runge_kutta_fehlberg78, 13 a step (12 + the end's for the Hermite output)
+};
+
 struct IntegratorSettings {
+  IntegratorScheme scheme = IntegratorScheme::kDormandPrince54;
   double rel_tol = 1e-8;
   double abs_tol = 1e-10;
   double max_step = 0.05;

@@ -62,6 +62,13 @@ void check_goal(const SceneModel& scene, CollisionWorld* world, const Eigen::Vec
 }
 
 /// The status and message of an outcome raised inside the right-hand side.
+/// The integrator the scene asks for (initial step 1e-4 s).
+planning::IntegratorSettings integrator_settings(const GeneratorSettings& g) {
+  planning::IntegratorSettings s{planning::IntegratorScheme::kDormandPrince54, g.rel_tol, g.abs_tol, g.max_step_s, 1e-4};
+  if (g.integrator == IntegratorMethod::kFehlberg78) s.scheme = planning::IntegratorScheme::kFehlberg78;
+  return s;
+}
+
 PlanStatus classify_failure(std::exception_ptr error, double t, std::string& message) {
   std::ostringstream s;
   try {
@@ -99,7 +106,7 @@ struct Run {
                    [&g](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd) {
                      g.acceleration(t, q, qd, qdd);
                    },
-                   planning::IntegratorSettings{s.generator.rel_tol, s.generator.abs_tol, s.generator.max_step_s, 1e-4}),
+                   integrator_settings(s.generator)),
         dt_sample(1.0 / s.output.rate_hz), arrival_s(o.reference ? o.reference->arrival_time_s() : 0.0) {}
 
   void sample(double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds) {

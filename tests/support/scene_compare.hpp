@@ -177,6 +177,7 @@ class SceneComparison {
     field("generator.e_v", ga.e_v, gb.e_v);
     field("generator.time_limit_s", ga.time_limit_s, gb.time_limit_s);
     field("generator.wall_time_limit_s", ga.wall_time_limit_s, gb.wall_time_limit_s);
+    field("generator.integrator", static_cast<int>(ga.integrator), static_cast<int>(gb.integrator));
     field("generator.rel_tol", ga.rel_tol, gb.rel_tol);
     field("generator.abs_tol", ga.abs_tol, gb.abs_tol);
     field("generator.max_step_s", ga.max_step_s, gb.max_step_s);

@@ -27,6 +27,8 @@ inline constexpr std::array<EnumName<GainReading>, 2> kGainReadingNames{
     {{GainReading::kLiteral, "literal"}, {GainReading::kTimeScaling, "time-scaling"}}};
 inline constexpr std::array<EnumName<GainMode>, 2> kGainModeNames{
     {{GainMode::kConstant, "constant"}, {GainMode::kAutoScale, "auto"}}};
+inline constexpr std::array<EnumName<IntegratorMethod>, 2> kIntegratorMethodNames{
+    {{IntegratorMethod::kDormandPrince54, "dopri5"}, {IntegratorMethod::kFehlberg78, "rkf78"}}};
 inline constexpr std::array<EnumName<ManipulabilityMeasure>, 2> kManipulabilityNames{
     {{ManipulabilityMeasure::kFull, "full"}, {ManipulabilityMeasure::kArmOnly, "arm"}}};
 inline constexpr std::array<EnumName<CollisionSettings::Shape>, 4> kPenaltyShapeNames{
@@ -80,6 +82,7 @@ std::string joined_names(const std::array<EnumName<Enum>, N>& table) {
 inline const char* method_name(Method m) { return name_of(kMethodNames, m); }
 inline const char* gain_reading_name(GainReading r) { return name_of(kGainReadingNames, r); }
 inline const char* gain_mode_name(GainMode g) { return name_of(kGainModeNames, g); }
+inline const char* integrator_method_name(IntegratorMethod m) { return name_of(kIntegratorMethodNames, m); }
 inline const char* manipulability_name(ManipulabilityMeasure m) { return name_of(kManipulabilityNames, m); }
 inline const char* penalty_shape_name(CollisionSettings::Shape s) { return name_of(kPenaltyShapeNames, s); }
 inline const char* penalty_tracking_name(CollisionSettings::Tracking t) { return name_of(kPenaltyTrackingNames, t); }

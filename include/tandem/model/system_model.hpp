@@ -174,6 +174,12 @@ enum class GainMode {
   kAutoScale,    ///< search the largest lambda_L (in the chosen reading) that keeps |u| <= u_max
 };
 
+/// The integration scheme of the generator's ODE (generator.integrator.method).
+enum class IntegratorMethod {
+  kDormandPrince54,  ///< Dormand-Prince 5(4) with its dense output (the default; the paper runs)
+  kFehlberg78,       ///< Fehlberg 7(8), quintic Hermite dense output on q, qd, qdd at the step ends
+};
+
 enum class ManipulabilityMeasure {
   kFull,     ///< eq. (22)/(55) with the full m x n_i Jacobian, as printed
   kArmOnly,  ///< the same with the m x K arm Jacobian only
@@ -198,6 +204,7 @@ struct GeneratorSettings {
   double e_v = 0.01;                     ///< stop: ||qdot_i|| < e_v for every robot
   double time_limit_s = 120.0;           ///< motion time after which the plan is "not converged"
   double wall_time_limit_s = 60.0;       ///< compute time limit
+  IntegratorMethod integrator = IntegratorMethod::kDormandPrince54;  ///< integration scheme
   double rel_tol = 1e-8;                 ///< integrator relative tolerance
   double abs_tol = 1e-10;                ///< integrator absolute tolerance
   double max_step_s = 0.05;              ///< largest integrator step
