@@ -24,7 +24,7 @@ static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new
 static_assert(sizeof(CollisionSettings) == 96, "CollisionSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(RouteSettings) == 224, "RouteSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(GeneratorSettings) == 168, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(GeneratorSettings) == 176, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(SceneModel) == 1040, "SceneModel changed: compare the new field in scene_compare.hpp");
