@@ -67,13 +67,17 @@ GeneratorBlock::GeneratorBlock(const SceneModel& scene, const BlockSpec& spec)
     append_split(robot, scene.generator, n_, split_);
     n_ += robot.coordinate_count();
   }
+  layout_.assign(scene.robot_count(), -1);
+  for (int k = 0; k < spec.robot_count; ++k) layout_[spec.first_robot + k] = robot_offset_[k];
   const int nonholonomic = kPlatformConstraints * spec.robot_count;
   gains_ = block_gains(scene.generator, spec.lambda_L, spec.reading, n_ - nonholonomic, nonholonomic);
 }
 
 void GeneratorBlock::evaluate(const Eigen::VectorXd& q_all, const Eigen::VectorXd& qd_all, const TaskTarget& target,
                               const CollisionPenalty& penalty) {
-  const Eigen::VectorXd q = q_all.segment(offset_, n_), qd = qd_all.segment(offset_, n_);
+  q_ = q_all.segment(offset_, n_);
+  qd_ = qd_all.segment(offset_, n_);
+  const Eigen::VectorXd &q = q_, &qd = qd_;
   for (int k = 0; k < spec_.robot_count; ++k)
     evaluate_robot_taylor(scene_.robots[spec_.first_robot + k], q.data() + robot_offset_[k],
                           qd.data() + robot_offset_[k], robot_taylor_[k]);
@@ -105,8 +109,7 @@ void GeneratorBlock::fill_constraint_matrix() {
 void GeneratorBlock::evaluate_index(const Eigen::VectorXd& q_all, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                     const CollisionPenalty& penalty) {
   index_.reset(n_);
-  BlockLayout layout(scene_.robot_count(), -1);
-  for (int k = 0; k < spec_.robot_count; ++k) layout[spec_.first_robot + k] = robot_offset_[k];
+  const BlockLayout& layout = layout_;
   if (spec_.manipulability == BlockManipulability::kCooperative) {
     add_cooperative_manipulability(scene_, layout, q, qd, index_);
   } else {

@@ -61,6 +61,8 @@ class GeneratorBlock {
 
   /// qdd of the block's coordinates with its own gains (eq. 35, 42, 66).
   Eigen::VectorXd acceleration() const { return solver_.acceleration(e_, gains_); }
+  /// The same into `qdd` (the block's size).
+  void acceleration(Eigen::Ref<Eigen::VectorXd> qdd) const { solver_.acceleration(e_, gains_, qdd); }
   /// Its gain-linear form qdd = Acal Lambda + b (eq. 43, 67).
   void linear_form(Eigen::MatrixXd& Acal, Eigen::VectorXd& b) const { solver_.linear_form(e_, gains_, Acal, b); }
   /// -EE^-1 rhs for any right-hand side of the block's size.
@@ -87,6 +89,8 @@ class GeneratorBlock {
   BlockSpec spec_;
   int offset_ = 0, n_ = 0;
   std::vector<int> robot_offset_;  // per robot of the block, in block coordinates
+  BlockLayout layout_;             // per robot of the scene: its offset in the block, or -1
+  Eigen::VectorXd q_, qd_;         // the block's coordinates at the last evaluation
   ColumnSplit split_;
   Gains gains_;
   std::vector<RobotTaylor> robot_taylor_;

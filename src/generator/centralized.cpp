@@ -29,7 +29,8 @@ class Centralized final : public Generator {
   void acceleration(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd,
                     GeneratorDiagnostics* diag) override {
     evaluate(t, q, qd);
-    qdd = block_.acceleration();
+    qdd.resize(n_);
+    block_.acceleration(qdd);
     if (diag) *diag = block_diagnostics(blocks(), penalty_);
   }
 

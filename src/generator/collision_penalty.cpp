@@ -148,7 +148,8 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
     Eigen::Vector3d local[2];
     for (int s = 0; s < 2; ++s)
       local[s] = bodies[s].is_static() ? points_W[s] : Eigen::Vector3d(poses.pose(bodies[s]).inverse() * points_W[s]);
-    std::vector<int> vars;
+    std::vector<int>& vars = vars_;
+    vars.clear();
     for (int s = 0; s < 2; ++s) {
       const int r = owner(bodies[s]);
       if (r < 0 || layout[r] < 0) continue;
@@ -178,7 +179,7 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
       }
       return d - (rounding + settings_.delta_m);  // d = nhat . (core_B - core_A) - r_a - r_b
     };
-    IndexJet psi;
+    IndexJet& psi = psi_;
     psi.reset(static_cast<int>(q_block.size()));
     accumulate_jet(vars, q_block, qd_block, term, psi);
     add_composed_penalty(settings_, psi, qd_block, out);

@@ -48,6 +48,9 @@ class CollisionPenalty {
   CollisionSettings settings_;
   CollisionWorld* world_;
   DistanceResult result_;
+  // Workspaces of add_to_index (one pair at a time), kept between evaluations.
+  mutable std::vector<int> vars_;
+  mutable IndexJet psi_;
 };
 
 }  // namespace tandem::gen

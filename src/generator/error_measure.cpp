@@ -5,9 +5,9 @@ namespace tandem::gen {
 
 bool BlockSolver::factorize(const ErrorMeasure& e, double singular_condition) {
   const int n1 = static_cast<int>(e.E1_q.rows()), n2 = static_cast<int>(e.A.rows());
-  Eigen::MatrixXd EE(n1 + n2, e.E1_q.cols());
-  EE << e.E1_q, e.A;
-  lu_.compute(EE);
+  EE_.resize(n1 + n2, e.E1_q.cols());
+  EE_ << e.E1_q, e.A;
+  lu_.compute(EE_);
   const double rcond = lu_.rcond();
   condition_ = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
   return condition_ < singular_condition;
@@ -18,6 +18,13 @@ Eigen::VectorXd BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g)
   rhs << e.E1_bias + g.V.cwiseProduct(e.E1_dot) + g.L.cwiseProduct(e.E1),
       e.E2_bias + g.II.cwiseProduct(e.E2);
   return -lu_.solve(rhs);
+}
+
+void BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g, Eigen::Ref<Eigen::VectorXd> qdd) const {
+  rhs_.resize(e.E1.size() + e.E2.size());
+  rhs_ << e.E1_bias + g.V.cwiseProduct(e.E1_dot) + g.L.cwiseProduct(e.E1), e.E2_bias + g.II.cwiseProduct(e.E2);
+  qdd = lu_.solve(rhs_);
+  qdd = -qdd;
 }
 
 void BlockSolver::linear_form(const ErrorMeasure& e, const Gains& g, Eigen::MatrixXd& Acal,

@@ -37,11 +37,15 @@ class BlockSolver {
   double condition() const { return condition_; }
   /// qdd = -EE^-1 [E1_bias + V*E1_dot + L*E1; E2_bias + II*E2].
   Eigen::VectorXd acceleration(const ErrorMeasure& e, const Gains& g) const;
+  /// The same into `qdd` (the block's size), without a heap allocation after the first call.
+  void acceleration(const ErrorMeasure& e, const Gains& g, Eigen::Ref<Eigen::VectorXd> qdd) const;
   /// Acal = -EE^-1 [[diag(E1_dot), diag(E1)]; 0], b = -EE^-1 [E1_bias; E2_bias + II*E2].
   void linear_form(const ErrorMeasure& e, const Gains& g, Eigen::MatrixXd& Acal, Eigen::VectorXd& b) const;
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const { return lu_.solve(rhs); }
 
  private:
+  Eigen::MatrixXd EE_;           // workspace of factorize
+  mutable Eigen::VectorXd rhs_;  // workspace of acceleration
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   double condition_ = 0.0;
 };

@@ -7,6 +7,7 @@
 // just those and scatters the result, so the cost follows the term, not the block.
 
 #include <Eigen/Core>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -47,7 +48,7 @@ struct IndexJet {
 
 /// Adds a term's jet r over `vars` (slot a = coordinate vars[a]) to `out`.
 template <int N>
-void scatter_jet(const std::vector<int>& vars, const ad::Jet3<N>& r, IndexJet& out) {
+void scatter_jet(std::span<const int> vars, const ad::Jet3<N>& r, IndexJet& out) {
   out.value += r.v.v;
   for (int a = 0; a < static_cast<int>(vars.size()); ++a) {
     const int ia = vars[a];
@@ -71,7 +72,7 @@ ad::Jet3<N>* jet_workspace(int n) {
 /// generic callable receiving a pointer to all block coordinates as Jet3<N> numbers (the
 /// coordinates not in `vars` are constants) and returning the term as a Jet3<N>.
 template <int N, class Term>
-void accumulate_jet_fixed(const std::vector<int>& vars, const Eigen::VectorXd& q,
+void accumulate_jet_fixed(std::span<const int> vars, const Eigen::VectorXd& q,
                           const Eigen::VectorXd& qdot, Term&& h, IndexJet& out) {
   using J = ad::Jet3<N>;
   TANDEM_CHECK(q.size() <= kMaxBlockCoordinates, "a generator block of " + std::to_string(q.size()) +
@@ -82,7 +83,7 @@ void accumulate_jet_fixed(const std::vector<int>& vars, const Eigen::VectorXd& q
     x[vars[a]] = ad::jet3_variable<N>(q[vars[a]], qdot[vars[a]], a);
   struct Restore {  // the variables back to constants, also when h throws
     J* x;
-    const std::vector<int>& vars;
+    std::span<const int> vars;
     ~Restore() {
       for (int v : vars) x[v] = J(x[v].v.v);
     }
@@ -92,7 +93,7 @@ void accumulate_jet_fixed(const std::vector<int>& vars, const Eigen::VectorXd& q
 
 /// Runtime dispatch of accumulate_jet_fixed on the smallest supported N >= vars.size().
 template <class Term>
-void accumulate_jet(const std::vector<int>& vars, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+void accumulate_jet(std::span<const int> vars, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                     Term&& h, IndexJet& out);
 
 }  // namespace tandem::gen

@@ -26,7 +26,7 @@ void with_jet_size(int n, F&& f) {
 }
 
 template <class Term>
-void accumulate_jet(const std::vector<int>& vars, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+void accumulate_jet(std::span<const int> vars, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                     Term&& h, IndexJet& out) {
   const int n = static_cast<int>(vars.size());
   if (n == 0) return;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <sstream>
 
 #include "kinematics/planar_kinematics.hpp"
@@ -10,8 +11,16 @@
 namespace tandem::gen {
 namespace {
 
-std::vector<int> joint_variables(const RobotModel& robot, int offset) {
-  std::vector<int> vars;
+/// Indices of a term's variables in the block, without a heap allocation.
+struct TermVariables {
+  std::array<int, kMaxJetVariables> index{};
+  int count = 0;
+  void push_back(int v) { index[count++] = v; }
+  std::span<const int> span() const { return {index.data(), static_cast<std::size_t>(count)}; }
+};
+
+TermVariables joint_variables(const RobotModel& robot, int offset) {
+  TermVariables vars;
   for (int k = 0; k < robot.joint_count(); ++k) vars.push_back(offset + kin::kFirstJoint + k);
   return vars;
 }
@@ -71,7 +80,7 @@ ad::Jet3<N> embed_jet(const ad::Jet3<M>& a, int first, int m) {
 /// slots of its Jet3<N> would hold zeros: this gives the numbers of cooperative_w on Jet3<N>
 /// (docs/design.md, "Derivatives") at a third of the work for two 3-link robots.
 template <int N, int M>
-void add_cooperative_fixed(const SceneModel& scene, const BlockLayout& layout, const std::vector<int>& vars,
+void add_cooperative_fixed(const SceneModel& scene, const BlockLayout& layout, std::span<const int> vars,
                            const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, IndexJet& out) {
   using J = ad::Jet3<N>;
   std::array<J, 6> sum;
@@ -105,7 +114,7 @@ void add_single_manipulability(const RobotModel& robot, int offset, const Eigen:
   // term's variables are the arm joints.
   const double sigma = settings.sigma;
   const ManipulabilityMeasure measure = settings.manipulability;
-  accumulate_jet(joint_variables(robot, offset), q, qdot,
+  accumulate_jet(joint_variables(robot, offset).span(), q, qdot,
                  [&](const auto* x) { return 1.0 / (sigma + kin::manipulability(robot, x + offset, measure)); }, out);
 }
 
@@ -114,18 +123,18 @@ void add_cooperative_manipulability(const SceneModel& scene, const BlockLayout& 
                                     IndexJet& out) {
   // w depends on the headings and the joints (not on x, y or the wheels); each robot's share
   // adj(P_i)/det(P_i) on its own (1 + joints) variables, the sum and the rest on all of them.
-  std::vector<int> vars;
+  TermVariables vars;
   int widest = 0;
   for (int i = 0; i < scene.robot_count(); ++i) {
     vars.push_back(layout[i] + kin::kTheta);
-    for (int v : joint_variables(scene.robots[i], layout[i])) vars.push_back(v);
+    for (int k = 0; k < scene.robots[i].joint_count(); ++k) vars.push_back(layout[i] + kin::kFirstJoint + k);
     widest = std::max(widest, 1 + scene.robots[i].joint_count());
   }
-  const int n = static_cast<int>(vars.size());
+  const int n = vars.count;
   with_jet_size(n, [&](auto N) {
     with_jet_size(widest, [&](auto M) {
       if constexpr (decltype(M)::value <= decltype(N)::value)
-        add_cooperative_fixed<decltype(N)::value, decltype(M)::value>(scene, layout, vars, q, qdot, out);
+        add_cooperative_fixed<decltype(N)::value, decltype(M)::value>(scene, layout, vars.span(), q, qdot, out);
     });
   });
 }

@@ -35,7 +35,7 @@ class LeaderFollower final : public Generator {
       GeneratorBlock& b = blocks_[i];
       if (i > 0) target = leader_end_effector(qd, &qdd);
       b.evaluate(q, qd, target, penalty_);
-      qdd.segment(b.offset(), b.size()) = b.acceleration();
+      b.acceleration(qdd.segment(b.offset(), b.size()));
     }
     if (diag) *diag = block_diagnostics(blocks_, penalty_);
   }

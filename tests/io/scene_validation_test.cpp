@@ -323,6 +323,12 @@ TEST(SceneValidation, EnumStringsListTheAllowedOnes) {
   s = valid_scene();
   s["generator"]["gains"]["mode"] = "Auto";
   expect_message(error_of(s), "generator.gains.mode", "one of constant, auto", "got Auto");
+  s = valid_scene();
+  s["generator"]["integrator"]["method"] = "rk4";
+  expect_message(error_of(s), "generator.integrator.method", "one of dopri5, rkf78", "got rk4");
+  s = valid_scene();
+  s["generator"]["integrator"]["method"] = "rkf78";
+  EXPECT_EQ(parse_scene(emit(s), "x.yaml", "").generator.integrator, IntegratorMethod::kFehlberg78);
 }
 
 TEST(SceneValidation, RatesStopCriteriaAndTolerances) {

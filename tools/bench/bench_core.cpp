@@ -102,6 +102,35 @@ void BM_WholePlanCase1(benchmark::State& state) {
 }
 BENCHMARK(BM_WholePlanCase1)->Args({0, 1})->Args({0, 0})->Args({1, 1})->Args({1, 0})->Unit(benchmark::kMillisecond);
 
+/// Whole case-1 plans (no output) with other integrator settings; counter rhs: right-hand sides.
+/// range(1): 0 the scene's (Dormand-Prince 5(4), rtol 1e-8, steps up to 0.05 s), 1 the same with
+/// steps up to 0.2 s, 2 Fehlberg 7(8) at rtol 1e-11 (the default's accuracy, docs/PERFORMANCE.md)
+/// with steps up to 0.2 s.
+void BM_WholePlanCase1Integrator(benchmark::State& state) {
+  const auto method = static_cast<tandem::Method>(state.range(0));
+  tandem::SceneModel scene = paper_scene(method);
+  const char* what = "dopri5, rtol 1e-8, max step 0.05 s";
+  if (state.range(1) >= 1) {
+    scene.generator.max_step_s = 0.2;
+    what = "dopri5, rtol 1e-8, max step 0.2 s";
+  }
+  if (state.range(1) == 2) {
+    scene.generator.integrator = tandem::IntegratorMethod::kFehlberg78;
+    scene.generator.rel_tol = 1e-11;
+    scene.generator.abs_tol = 1e-12;
+    what = "rkf78, rtol 1e-11, max step 0.2 s";
+  }
+  tandem::PlanOptions options;
+  options.sample_output = false;
+  long rhs = 0;
+  for (auto _ : state) rhs = tandem::plan(scene, options).rhs_evaluations;
+  state.counters["rhs"] = static_cast<double>(rhs);
+  state.SetLabel(std::string(tandem::method_name(method)) + ", " + what);
+}
+BENCHMARK(BM_WholePlanCase1Integrator)
+    ->Args({0, 0})->Args({0, 1})->Args({0, 2})->Args({1, 0})->Args({1, 1})->Args({1, 2})
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
