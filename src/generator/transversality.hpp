@@ -26,6 +26,8 @@ struct Transversality {
   // Workspace, kept between evaluations so that a right-hand side reuses its storage.
   TaylorMatrix JR, JF, X, gR, gF;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::MatrixXd wide;      // taylor_solve's nonzero right-hand sides
+  std::vector<int> nonzero;  // and their columns
 };
 
 /// `JJ` (r x n Taylor matrix over the n block coordinates), `index` the index derivatives over the
