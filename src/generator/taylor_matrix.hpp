@@ -65,7 +65,8 @@ inline void taylor_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const T
   X.s1 = lu.solve(F.s1 - R.s1 * X.v);
   X.s2 = lu.solve(F.s2 - R.s1 * X.s1 - R.s2 * X.v);
   X.E = F.E;
-  for (int j = 0; j < F.coordinates(); ++j) X.e(j).noalias() -= R.e(j) * X.v;
+  for (int j = 0; j < F.coordinates(); ++j)
+    if (!R.e(j).isZero(0.0)) X.e(j).noalias() -= R.e(j) * X.v;
   nonzero.clear();
   for (int c = 0; c < X.E.cols(); ++c)
     if (!X.E.col(c).isZero(0.0)) nonzero.push_back(c);
