@@ -15,7 +15,11 @@ namespace {
 struct TermVariables {
   std::array<int, kMaxJetVariables> index{};
   int count = 0;
-  void push_back(int v) { index[count++] = v; }
+  void push_back(int v) {
+    TANDEM_CHECK(count < kMaxJetVariables, "an index term over more than " + std::to_string(kMaxJetVariables) +
+                                               " variables (check_generator_limits lets none through)");
+    index[count++] = v;
+  }
   std::span<const int> span() const { return {index.data(), static_cast<std::size_t>(count)}; }
 };
 
