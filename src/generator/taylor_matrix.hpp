@@ -14,7 +14,11 @@ struct TaylorMatrix {
   Eigen::MatrixXd E;  // rows x (cols * coordinates): column block j is dM/dq_j
   int n = 0;          // coordinates
 
+  /// Sizes the matrix, zeroed; when the sizes do not change it keeps its entries and storage.
+  /// Callers either overwrite every entry they read or, like the block's JJ, write the same
+  /// entries at every evaluation (the others stay zero).
   void resize(int rows, int cols, int coordinates) {
+    if (rows == this->rows() && cols == this->cols() && coordinates == n) return;
     v.setZero(rows, cols);
     s1.setZero(rows, cols);
     s2.setZero(rows, cols);
@@ -51,15 +55,25 @@ struct TaylorMatrix {
 /// X = R^-1 F for Taylor matrices, with `lu` the factorisation of R.v:
 ///   X.v = R^-1 F.v, X.s1 = R^-1 (F.s1 - R.s1 X.v), X.s2 = R^-1 (F.s2 - R.s1 X.s1 - R.s2 X.v),
 ///   X.e[j] = R^-1 (F.e[j] - R.e[j] X.v)  (all j in one solve with a wide right-hand side).
+/// The columns of the wide right-hand side that are zero (the coordinates JJ does not depend on:
+/// x, y and the wheels) stay zero and are left out of the solve; `wide` is its workspace.
 inline void taylor_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const TaylorMatrix& R,
-                         const TaylorMatrix& F, TaylorMatrix& X) {
+                         const TaylorMatrix& F, TaylorMatrix& X, Eigen::MatrixXd& wide,
+                         std::vector<int>& nonzero) {
   X.resize(F.rows(), F.cols(), F.coordinates());
   X.v = lu.solve(F.v);  // resize keeps the storage when the sizes do not change
   X.s1 = lu.solve(F.s1 - R.s1 * X.v);
   X.s2 = lu.solve(F.s2 - R.s1 * X.s1 - R.s2 * X.v);
   X.E = F.E;
-  for (int j = 0; j < F.coordinates(); ++j) X.e(j).noalias() -= R.e(j) * X.v;
-  X.E = lu.solve(X.E);
+  for (int j = 0; j < F.coordinates(); ++j)
+    if (!R.e(j).isZero(0.0)) X.e(j).noalias() -= R.e(j) * X.v;
+  nonzero.clear();
+  for (int c = 0; c < X.E.cols(); ++c)
+    if (!X.E.col(c).isZero(0.0)) nonzero.push_back(c);
+  wide.resize(X.E.rows(), static_cast<Eigen::Index>(nonzero.size()));
+  for (int k = 0; k < static_cast<int>(nonzero.size()); ++k) wide.col(k) = X.E.col(nonzero[k]);
+  wide = lu.solve(wide);
+  for (int k = 0; k < static_cast<int>(nonzero.size()); ++k) X.E.col(nonzero[k]) = wide.col(k);
 }
 
 }  // namespace tandem::gen
