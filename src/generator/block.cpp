@@ -79,7 +79,7 @@ void GeneratorBlock::evaluate(const Eigen::VectorXd& q_all, const Eigen::VectorX
                           qd.data() + robot_offset_[k], robot_taylor_[k]);
   fill_constraint_matrix();
   evaluate_index(q_all, q, qd, penalty);
-  evaluate_transversality(JJ_, index_, qd, split_, tr_);
+  evaluate_transversality(JJ_, index_, qd, split_, tr_, scene_.generator.hessian_floor);
   fill_task_rows(qd, target);
   assemble(qd);
   if (!solver_.factorize(e_, scene_.generator.singular_condition)) {

@@ -88,6 +88,8 @@ void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const E
   out.value += k.value;
   out.grad += k.d1 * d.grad;
   out.hess += k.d2 * d.grad * d.grad.transpose() + k.d1 * d.hess;
+  out.begin_penalty_curvature();
+  out.hess_penalty_curvature += k.d2 * d.grad * d.grad.transpose();
   out.third += (k.d3 * g_qd * g_qd + k.d2 * qd.dot(H_qd)) * d.grad + 2.0 * k.d2 * g_qd * H_qd + k.d1 * d.third;
   if (c.tracking != CollisionSettings::Tracking::kGaussNewton) return;
   out.begin_untracked();

@@ -28,6 +28,10 @@ struct IndexJet {
   bool has_untracked = false;
   Eigen::VectorXd grad_untracked;
   Eigen::MatrixXd hess_untracked;
+  // The penalties' Gauss-Newton share of hess, sum over pairs of kappa'' grad d grad d^T: the scale
+  // of the reduced Hessian's floor (HessianFloor::penalty_relative). Only read when has_penalty_curvature.
+  bool has_penalty_curvature = false;
+  Eigen::MatrixXd hess_penalty_curvature;
 
   void reset(int n) {
     value = 0.0;
@@ -35,6 +39,7 @@ struct IndexJet {
     hess.setZero(n, n);
     third.setZero(n);
     has_untracked = false;
+    has_penalty_curvature = false;
   }
   /// Sizes and zeroes the untracked parts on first use in an evaluation.
   void begin_untracked() {
@@ -42,6 +47,12 @@ struct IndexJet {
     has_untracked = true;
     grad_untracked.setZero(grad.size());
     hess_untracked.setZero(grad.size(), grad.size());
+  }
+  /// Sizes and zeroes the penalties' curvature on first use in an evaluation.
+  void begin_penalty_curvature() {
+    if (has_penalty_curvature) return;
+    has_penalty_curvature = true;
+    hess_penalty_curvature.setZero(grad.size(), grad.size());
   }
 };
 

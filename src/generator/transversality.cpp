@@ -1,5 +1,8 @@
 #include "generator/transversality.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
 namespace tandem::gen {
 namespace {
 
@@ -19,10 +22,36 @@ void gradient_taylor(const IndexJet& index, const Eigen::VectorXd& qdot, const s
   }
 }
 
+/// The floor of the reduced Hessian Hr = T_q Z, Z = [-X; I] the basis of null(JJ) (rows in
+/// block order): where the smallest eigenvalue of (Hr + Hr^T) / 2 is below the floor, adds the
+/// difference mu to T_q's free columns, which adds mu I to Hr. Returns mu (0: T_q untouched).
+double lift_reduced_hessian(const ColumnSplit& split, const IndexJet& index, const HessianFloor& floor,
+                            Transversality& out) {
+  const int n = static_cast<int>(out.T_q.cols()), free = static_cast<int>(split.free.size());
+  out.Z.setZero(n, free);
+  for (int a = 0; a < static_cast<int>(split.related.size()); ++a) out.Z.row(split.related[a]) = -out.X.v.row(a);
+  for (int a = 0; a < free; ++a) out.Z(split.free[a], a) = 1.0;
+  out.reduced.noalias() = out.T_q * out.Z;
+  double level = floor.absolute;
+  if (floor.penalty_relative > 0.0 && index.has_penalty_curvature) {
+    out.reduced_penalty.noalias() = out.Z.transpose() * index.hess_penalty_curvature * out.Z;
+    level = std::max(level, floor.penalty_relative * out.reduced_penalty.norm());
+  }
+  if (!(level > 0.0)) return 0.0;
+  const Eigen::MatrixXd symmetric = 0.5 * (out.reduced + out.reduced.transpose());
+  if (Eigen::LLT<Eigen::MatrixXd>(symmetric - level * Eigen::MatrixXd::Identity(free, free)).info() == Eigen::Success)
+    return 0.0;  // every eigenvalue is above the floor
+  const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(symmetric, Eigen::EigenvaluesOnly).eigenvalues()[0];
+  const double mu = level - smallest;
+  if (!(mu > 0.0)) return 0.0;
+  for (int a = 0; a < free; ++a) out.T_q(a, split.free[a]) += mu;
+  return mu;
+}
+
 }  // namespace
 
 void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, const Eigen::VectorXd& qdot,
-                             const ColumnSplit& split, Transversality& out) {
+                             const ColumnSplit& split, Transversality& out, const HessianFloor& floor) {
   const int n = JJ.cols(), free = static_cast<int>(split.free.size());
   JJ.columns(split.related, out.JR);
   JJ.columns(split.free, out.JF);
@@ -49,6 +78,7 @@ void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, cons
     const Eigen::VectorXd Xtg = X.E.transpose() * g_untracked;
     out.T_q += Eigen::Map<const Eigen::MatrixXd>(Xtg.data(), free, n);
   }
+  out.floor_lift = floor.enabled() ? lift_reduced_hessian(split, index, floor, out) : 0.0;
 }
 
 }  // namespace tandem::gen

@@ -7,6 +7,7 @@
 
 #include "generator/index_jet.hpp"
 #include "generator/taylor_matrix.hpp"
+#include <tandem/model/system_model.hpp>
 
 namespace tandem::gen {
 
@@ -22,15 +23,18 @@ struct Transversality {
   Eigen::VectorXd T_dot;     // DT[qdot] = T_q qdot
   Eigen::VectorXd T_ddot;    // D^2 T[qdot, qdot] = (d/dt T_q) qdot
   double condition_JR = 0.0; // estimate of cond(JJ_R)
+  double floor_lift = 0.0;   // mu added to the reduced Hessian by the HessianFloor (0: untouched)
 
   // Workspace, kept between evaluations so that a right-hand side reuses its storage.
   TaylorMatrix JR, JF, X, gR, gF;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::MatrixXd Z, reduced, reduced_penalty;
 };
 
 /// `JJ` (r x n Taylor matrix over the n block coordinates), `index` the index derivatives over the
-/// same coordinates, `qdot` the block velocity.
+/// same coordinates, `qdot` the block velocity. `floor` lifts T_q where the reduced Hessian
+/// folds (off by default: then T_q is the exact Jacobian, up to Gauss-Newton tracking).
 void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, const Eigen::VectorXd& qdot,
-                             const ColumnSplit& split, Transversality& out);
+                             const ColumnSplit& split, Transversality& out, const HessianFloor& floor = {});
 
 }  // namespace tandem::gen

@@ -173,6 +173,11 @@ GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
     s.manipulability = measure->as_choice(kManipulabilityNames);
   }
   read_free_joints(*generator, scene, s);
+  if (std::optional<YamlReader> floor = generator->optional_map("hessian_floor")) {
+    s.hessian_floor.absolute = floor->number_or("absolute", s.hessian_floor.absolute, kNonNegative);
+    s.hessian_floor.penalty_relative = floor->number_or("penalty_relative", s.hessian_floor.penalty_relative, kNonNegative);
+    floor->finish();
+  }
   s.project_follower_start = generator->bool_or("project_follower_start", s.project_follower_start);
   read_stop_and_integrator(*generator, s);
   generator->finish();

@@ -9,6 +9,8 @@
 
 #include <random>
 
+#include <Eigen/Eigenvalues>
+
 #include "support/paper_system.hpp"
 #include "dynamics/robot_dynamics.hpp"
 #include "generator/index_terms.hpp"
@@ -161,8 +163,9 @@ TEST(Derivatives, KinematicTaylorMatchesDifferences) {
   }
 }
 
-/// T(q) of the leader's block with its derivatives.
-gen::Transversality leader_transversality(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+/// T(q) of the leader's block with its derivatives (T_q lifted by `floor`, off by default).
+gen::Transversality leader_transversality(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                          const HessianFloor& floor = {}, const Eigen::MatrixXd& penalty_curvature = {}) {
   gen::RobotTaylor rt;
   gen::evaluate_robot_taylor(scene.robots[0], q.data(), qd.data(), rt);
   gen::TaylorMatrix JJ;
@@ -171,9 +174,71 @@ gen::Transversality leader_transversality(const SceneModel& scene, const Eigen::
   JJ.set_block(3, 0, rt.A, 0);
   gen::ColumnSplit split;
   gen::append_split(scene.robots[0], scene.generator, 0, split);
+  gen::IndexJet index = single_index(scene, 0, q, qd);
+  if (penalty_curvature.size() > 0) {
+    index.begin_penalty_curvature();
+    index.hess_penalty_curvature = penalty_curvature;
+  }
   gen::Transversality tr;
-  gen::evaluate_transversality(JJ, single_index(scene, 0, q, qd), qd, split, tr);
+  gen::evaluate_transversality(JJ, index, qd, split, tr, floor);
   return tr;
+}
+
+/// Smallest eigenvalue of the symmetric part of the reduced Hessian T_q Z (Z = [-X; I]).
+double smallest_reduced_eigenvalue(const gen::Transversality& t) {
+  const Eigen::MatrixXd Hr = t.T_q * t.Z;
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (Hr + Hr.transpose())).eigenvalues()[0];
+}
+
+// The floor (docs/design.md, "The reduced Hessian's floor") changes T_q alone, and only its free
+// columns, by exactly the lift that brings the reduced Hessian's smallest eigenvalue to the floor;
+// above the floor T_q is the exact Jacobian bit for bit. Seeded states of the paper's leader
+// (smallest eigenvalue 0.1 to a few units); tolerance 1e-9: a 2 x 2 symmetric eigenvalue
+// problem with entries below 1e3, round-off ~1e-12.
+TEST(Derivatives, TheReducedHessianFloorLiftsTheFreeColumnsOnly) {
+  const SceneModel scene = test::paper_scene();
+  gen::ColumnSplit split;
+  gen::append_split(scene.robots[0], scene.generator, 0, split);
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 5; ++trial) {
+    const State s = random_state(scene.robots[0], rng);
+    const gen::Transversality exact = leader_transversality(scene, s.q, s.qd, HessianFloor{1e-300, 0.0});
+    ASSERT_EQ(exact.floor_lift, 0.0);
+    const double smallest = smallest_reduced_eigenvalue(exact);
+    ASSERT_GT(smallest, 0.0);
+
+    const gen::Transversality below = leader_transversality(scene, s.q, s.qd, HessianFloor{0.5 * smallest, 0.0});
+    EXPECT_EQ(below.floor_lift, 0.0);
+    EXPECT_EQ(below.T_q, exact.T_q);
+
+    const double level = smallest + 2.0;
+    const gen::Transversality lifted = leader_transversality(scene, s.q, s.qd, HessianFloor{level, 0.0});
+    EXPECT_NEAR(lifted.floor_lift, 2.0, 1e-9);
+    EXPECT_NEAR(smallest_reduced_eigenvalue(lifted), level, 1e-9);
+    EXPECT_EQ(lifted.T, exact.T);
+    EXPECT_EQ(lifted.T_dot, exact.T_dot);
+    EXPECT_EQ(lifted.T_ddot, exact.T_ddot);
+    for (int c : split.related) EXPECT_EQ(lifted.T_q.col(c), exact.T_q.col(c)) << "related column " << c;
+  }
+}
+
+// penalty_relative scales the floor by the penalties' reduced curvature |Z^T H_pen Z| (Frobenius):
+// a made-up H_pen = k g g^T, g along the first free joint, gives |Z^T H_pen Z| = k |Z^T g|^2 = k.
+TEST(Derivatives, TheReducedHessianFloorFollowsThePenaltyCurvature) {
+  const SceneModel scene = test::paper_scene();
+  gen::ColumnSplit split;
+  gen::append_split(scene.robots[0], scene.generator, 0, split);
+  std::mt19937 rng(12);
+  const State s = random_state(scene.robots[0], rng);
+  const double smallest = smallest_reduced_eigenvalue(leader_transversality(scene, s.q, s.qd, HessianFloor{1e-300, 0.0}));
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(8);
+  g[split.free[0]] = 1.0;
+  const double k = 100.0 * smallest, relative = 0.05;  // floor 5 * smallest
+  const Eigen::MatrixXd curvature = k * g * g.transpose();
+  const gen::Transversality t = leader_transversality(scene, s.q, s.qd, HessianFloor{0.0, relative}, curvature);
+  EXPECT_NEAR(smallest_reduced_eigenvalue(t), relative * k, 1e-9 * k);
+  const gen::Transversality none = leader_transversality(scene, s.q, s.qd, HessianFloor{0.0, relative});
+  EXPECT_EQ(none.floor_lift, 0.0);  // no penalty in the band: penalty_relative alone leaves T_q exact
 }
 
 TEST(Derivatives, TransversalityJacobianAndDirectionalTerm) {

@@ -179,6 +179,17 @@ enum class ManipulabilityMeasure {
   kArmOnly,  ///< the same with the m x K arm Jacobian only
 };
 
+/// The smallest eigenvalue that the posture tracking lets the reduced Hessian of the index have
+/// (docs/design.md, "The reduced Hessian's floor"): where the symmetric part of Hr = T_q Z falls
+/// below max(absolute, penalty_relative * |Z^T H_pen Z|), T_q's free columns are lifted by the
+/// difference (a Levenberg-Marquardt step), so EE stays regular where the index folds.
+/// H_pen = sum of kappa'' grad d grad d^T over the block's active penalty pairs. Both 0: off.
+struct HessianFloor {
+  double absolute = 0.0;
+  double penalty_relative = 0.0;
+  bool enabled() const { return absolute > 0.0 || penalty_relative > 0.0; }
+};
+
 struct GeneratorSettings {
   Method method = Method::kLeaderFollower;
   double lambda_L = 1.0;                 ///< Lambda_L^I = lambda_L * I (before the reading)
@@ -202,6 +213,7 @@ struct GeneratorSettings {
   double abs_tol = 1e-10;                ///< integrator absolute tolerance
   double max_step_s = 0.05;              ///< largest integrator step
   double singular_condition = 1e12;      ///< cond(E) above which E counts as singular
+  HessianFloor hessian_floor{0.05, 0.03};
 };
 
 /// The stage after the generator that sets the timing along its path (docs/design.md, "Timing").
