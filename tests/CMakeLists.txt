@@ -10,18 +10,14 @@ include(GoogleTest)
 set(TANDEM_TEST_LINKS GTest::gtest_main fcl ${OCTOMAP_LIBRARIES} assimp::assimp yaml-cpp nlohmann_json::nlohmann_json)
 find_package(PNG REQUIRED)  # the report's screenshot checks decode PNG (Debian: libpng-dev)
 
-function(tandem_add_test_program module library cli)
-  set(program test_${module})
-  if(NOT library STREQUAL "tandem::tandem")
-    set(program test_${module}_sanitized)
-  endif()
+# The program `program` of a module folder's test objects, linked against `library`, run after `cli` is built.
+function(tandem_add_test_program module program library cli)
   add_executable(${program} ${ARGN} $<TARGET_OBJECTS:test_${module}_objects>)
   target_link_libraries(${program} PRIVATE ${library} ${TANDEM_TEST_LINKS})
   if(module STREQUAL "report")
     target_link_libraries(${program} PRIVATE PNG::PNG)
   endif()
   add_dependencies(${program} ${cli})
-  set(${module}_program ${program} PARENT_SCOPE)
 endfunction()
 
 file(GLOB TANDEM_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -55,10 +51,10 @@ foreach(dir ${TANDEM_TEST_DIRS})
       # their file-local names must differ within the folder.
       set_target_properties(test_${module}_objects PROPERTIES UNITY_BUILD ${TANDEM_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
 
-      tandem_add_test_program(${module} tandem::tandem tandem_cli)
+      tandem_add_test_program(${module} test_${module} tandem::tandem tandem_cli)
       gtest_discover_tests(test_${module} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
       if(TANDEM_SANITIZED_TESTS)
-        tandem_add_test_program(${module} tandem_sanitized tandem_cli_sanitized EXCLUDE_FROM_ALL)
+        tandem_add_test_program(${module} test_${module}_sanitized tandem_sanitized tandem_cli_sanitized EXCLUDE_FROM_ALL)
         add_dependencies(sanitized test_${module}_sanitized)
         gtest_discover_tests(test_${module}_sanitized TEST_PREFIX "sanitized.${module}." DISCOVERY_TIMEOUT 120
                              PROPERTIES TIMEOUT 900 LABELS sanitized

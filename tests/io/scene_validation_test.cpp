@@ -355,6 +355,13 @@ TEST(SceneValidation, RatesStopCriteriaAndTolerances) {
   YAML::Node s = valid_scene();
   s["generator"]["integrator"]["singular_condition"] = 1;
   expect_message(error_of(s), "generator.integrator.singular_condition", "greater than 1", "got 1");
+  s = valid_scene();
+  s["generator"]["hessian_floor"] = plain("{absolute: -0.1}");
+  expect_message(error_of(s), "generator.hessian_floor.absolute", "a non-negative number", "got -0.1");
+  s = valid_scene();
+  s["generator"]["hessian_floor"] = plain("{relative: 0.1}");
+  expect_message(error_of(s), "generator.hessian_floor.relative", "one of the keys absolute, penalty_relative",
+                 "an unknown key 'relative'");
 }
 
 TEST(SceneValidation, Geometry) {

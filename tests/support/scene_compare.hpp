@@ -24,10 +24,10 @@ static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new
 static_assert(sizeof(CollisionSettings) == 96, "CollisionSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(RouteSettings) == 224, "RouteSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(GeneratorSettings) == 168, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(GeneratorSettings) == 184, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(SceneModel) == 1040, "SceneModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(SceneModel) == 1056, "SceneModel changed: compare the new field in scene_compare.hpp");
 
 class SceneComparison {
  public:
@@ -181,6 +181,8 @@ class SceneComparison {
     field("generator.abs_tol", ga.abs_tol, gb.abs_tol);
     field("generator.max_step_s", ga.max_step_s, gb.max_step_s);
     field("generator.singular_condition", ga.singular_condition, gb.singular_condition);
+    field("generator.hessian_floor.absolute", ga.hessian_floor.absolute, gb.hessian_floor.absolute);
+    field("generator.hessian_floor.penalty_relative", ga.hessian_floor.penalty_relative, gb.hessian_floor.penalty_relative);
     field("timing.mode", static_cast<int>(a.timing.mode), static_cast<int>(b.timing.mode));
     field("timing.torque_split", static_cast<int>(a.timing.torque_split), static_cast<int>(b.timing.torque_split));
     field("timing.grid_tolerance", a.timing.grid_tolerance, b.timing.grid_tolerance);
