@@ -5,7 +5,9 @@
 // transversality Jacobian (tracking: exact) the follower's reduced Hessian starts indefinite
 // (smallest eigenvalue -5.1 at t = 0, measured on main at 2a43998) and the plan ends `diverged`
 // (t = 0.64 s on main, 0.31 s with the core points). With the default Gauss-Newton tracking the
-// plan converges (T = 12.18 s) and keeps clearance >= delta (0.098 m measured at 100 Hz).
+// plan converges (T = 12.18 s) and keeps clearance >= delta (0.098 m measured at 100 Hz). These
+// figures are without the reduced Hessian's floor (generator.hessian_floor), which the exact
+// tracking's part below turns off; with the default floor the task converges either way.
 // Cost: ~2 s of CPU in release.
 //
 // Tolerances: none beyond the statuses and the clearance itself, checked on every 10th output
@@ -49,9 +51,15 @@ TEST(PenaltyTracking, AMapTaskThatFoldedTheGeneratorConvergesClear) {
   const ClearanceReport clearance = compute_clearance(scene, *world, every_tenth);
   EXPECT_GE(clearance.min_clearance_m, scene.collision.delta_m);
 
-  const PlanResult exact = plan_task(scene, CollisionSettings::Tracking::kExact, *world);
+  // Exact tracking folds at once without the reduced Hessian's floor; the floor alone (its
+  // absolute 0.05 lifts the follower's indefinite Hr) also lets it converge.
+  SceneModel unfloored = scene;
+  unfloored.generator.hessian_floor = HessianFloor{0.0, 0.0};
+  const PlanResult exact = plan_task(unfloored, CollisionSettings::Tracking::kExact, *world);
   EXPECT_EQ(exact.status, PlanStatus::kDiverged) << exact.message;
   EXPECT_LT(exact.final_time_s, 1.0);
+  const PlanResult exact_floored = plan_task(scene, CollisionSettings::Tracking::kExact, *world);
+  EXPECT_TRUE(exact_floored.converged) << exact_floored.message;
 }
 
 }  // namespace
