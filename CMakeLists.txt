@@ -38,6 +38,7 @@ find_package(CLI11 REQUIRED)
 find_package(fcl 0.7 REQUIRED)                    # links ccd, Eigen, octomap
 find_package(octomap REQUIRED)
 find_package(assimp REQUIRED)
+find_package(dynamicEDT3D REQUIRED)              # the static distance field (libdynamicedt3d-dev)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)  # coinor-libclp-dev: the LPs of timing: optimal
@@ -63,11 +64,11 @@ function(tandem_add_library target)
   add_library(${target} ${ARGN} ${TANDEM_LIB_SOURCES})
   target_include_directories(${target}
     PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
-    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OCTOMAP_INCLUDE_DIRS})
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OCTOMAP_INCLUDE_DIRS} ${DYNAMICEDT3D_INCLUDE_DIRS})
   target_include_directories(${target} SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${OPENCV_INCLUDE_DIR})  # their headers warn under C++20
   target_link_libraries(${target}
     PUBLIC  Eigen3::Eigen
-    PRIVATE Boost::boost yaml-cpp nlohmann_json::nlohmann_json fcl ${OCTOMAP_LIBRARIES} assimp::assimp
+    PRIVATE Boost::boost yaml-cpp nlohmann_json::nlohmann_json fcl ${OCTOMAP_LIBRARIES} assimp::assimp dynamicedt3d
             ${HTTPLIB_LIBRARY} OpenSSL::Crypto Threads::Threads PkgConfig::CLP ${OMPL_LIBRARY} ${OPENCV_IMGPROC_LIBRARY}
             ${OPENCV_CORE_LIBRARY})
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)

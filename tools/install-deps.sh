@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   cmake g++ make
-  libeigen3-dev libboost-dev libfcl-dev libccd-dev liboctomap-dev libassimp-dev
+  libeigen3-dev libboost-dev libfcl-dev libccd-dev liboctomap-dev libdynamicedt3d-dev libassimp-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcpp-httplib-dev libssl-dev
   coinor-libclp-dev pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev

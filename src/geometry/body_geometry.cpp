@@ -38,19 +38,6 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_of(const TriangleMesh& mesh) {
   return bvh;
 }
 
-// The surface of a box centred on its origin as 12 triangles.
-TriangleMesh box_mesh(const Eigen::Vector3d& size) {
-  TriangleMesh m;
-  for (int k = 0; k < 8; ++k)
-    m.vertices.emplace_back(0.5 * Eigen::Vector3d((k & 1) ? size.x() : -size.x(),
-                                                  (k & 2) ? size.y() : -size.y(),
-                                                  (k & 4) ? size.z() : -size.z()));
-  // Two triangles per face, counter-clockwise seen from outside.
-  m.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
-                 {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  return m;
-}
-
 std::shared_ptr<const CachedMesh> load_cached_mesh(const std::string& file,
                                                    const Eigen::Vector3d& scale) {
   static std::mutex mutex;
@@ -103,6 +90,19 @@ SweptPrimitive bounding_sphere(const TriangleMesh& mesh, const Obb& obb) {
 }
 
 }  // namespace
+
+TriangleMesh box_mesh(const Eigen::Vector3d& size) {
+  TriangleMesh m;
+  for (int k = 0; k < 8; ++k)
+    m.vertices.emplace_back(0.5 * Eigen::Vector3d((k & 1) ? size.x() : -size.x(),
+                                                  (k & 2) ? size.y() : -size.y(),
+                                                  (k & 4) ? size.z() : -size.z()));
+  // Two triangles per face, counter-clockwise seen from outside.
+  m.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                 {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  return m;
+}
+
 
 Obb bounding_obb(const TriangleMesh& mesh) {
   Obb best = box_along(mesh, Eigen::Matrix3d::Identity());

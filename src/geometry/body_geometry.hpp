@@ -36,6 +36,10 @@ const GeometrySpec& spec_of(const SceneModel& scene, const BodyId& b);
 /// @throws Error for a missing/zero/negative dimension or an unreadable mesh.
 BodyGeometry make_body_geometry(const GeometrySpec& spec, const std::string& owner);
 
+/// The surface of a box of full extents `size` centred on its origin, as 12 triangles
+/// (counter-clockwise seen from outside).
+TriangleMesh box_mesh(const Eigen::Vector3d& size);
+
 /// A tight oriented bounding box of the vertices: the smaller of the box along the mesh axes
 /// and the box along the principal axes of the vertices. Contains every vertex.
 Obb bounding_obb(const TriangleMesh& mesh);

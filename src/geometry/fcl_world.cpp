@@ -3,21 +3,29 @@
 #include <tandem/geometry/fcl_world.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <tuple>
 
 #include <tandem/core/error.hpp>
 #include <tandem/model/system_model.hpp>
 
 #include "geometry/body_geometry.hpp"
+#include "geometry/distance_field.hpp"
 #include "geometry/fcl_distance.hpp"
+#include "geometry/sphere_set.hpp"
 #include "geometry/voxel_map.hpp"
 
 namespace tandem {
 namespace {
 
 using geometry_detail::BodyGeometry;
+using geometry_detail::CoverSphere;
+using geometry_detail::DistanceField;
 using geometry_detail::SweptPrimitive;
 using geometry_detail::VoxelMap;
 using geometry_detail::VoxelQueryCache;
@@ -80,12 +88,23 @@ struct Body {
   SweptPrimitive proxy_W;               // current proxy in W
   Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  // of the bounding sphere
   double bounding_radius = 0.0;         // of the proxy about centre_W
+  // StaticDistance::kField: the field of a static body (frame F) ...
+  std::shared_ptr<const DistanceField> field;
+  Eigen::Isometry3d X_FW = Eigen::Isometry3d::Identity();
+  // ... and the sphere cover of a moving body (frame G), with its bounding sphere.
+  std::vector<CoverSphere> spheres;
+  Eigen::Vector3d cover_centre_G = Eigen::Vector3d::Zero();
+  double cover_radius = 0.0;
 };
 
 struct PairState {
   int a = -1, b = -1;  // indices into bodies_; for map pairs b is the map (flipped: A was the map)
   bool map_pair = false;
   bool flipped = false;
+  // StaticDistance::kField pairs of a moving and a static body (indices into bodies_).
+  bool field_pair = false;
+  int moving = -1, fixed = -1;
+  bool moving_first = true;  // the moving body is the pair's first
   VoxelQueryCache cache;
   // Temporal coherence for FCL pairs: the last witness points, fixed in the geometry frames.
   // At new poses their distance bounds the true distance from above and seeds FCL tighter.
@@ -113,6 +132,8 @@ class FclWorld final : public CollisionWorld {
                                   bool all_pairs, DistanceResult& result);
   std::optional<Witness> map_query(const Body& a, const Body& map, PairState& pair,
                                    double seed) const;
+  void prepare_field_pair(const SceneModel& scene, PairState& pair);
+  std::optional<PairDistance> field_distance(const PairState& pair, double seed, DistanceResult& result) const;
 
   std::vector<std::pair<BodyId, BodyId>> pairs_;
   FclWorldOptions options_;
@@ -135,6 +156,9 @@ FclWorld::FclWorld(const SceneModel& scene, std::vector<std::pair<BodyId, BodyId
     state.map_pair = a_map || b_map;
     state.flipped = a_map;
     if (a_map) std::swap(state.a, state.b);
+    if (options_.static_distance == FclWorldOptions::StaticDistance::kField && a.is_static() != b.is_static())
+      prepare_field_pair(scene, state);
+    state.moving_first = !a.is_static();
     states_.push_back(std::move(state));
   }
 }
@@ -189,6 +213,14 @@ void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
     PairState& pair = states_[k];
     const Body& a = bodies_[pair.a];
     const Body& b = bodies_[pair.b];
+    if (pair.field_pair && !request.all_pairs) {
+      if (std::optional<PairDistance> d = field_distance(pair, seed, result)) {
+        d->a = pairs_[k].first;
+        d->b = pairs_[k].second;
+        result.pairs.push_back(*d);
+      }
+      continue;
+    }
     std::optional<Witness> w = pair.map_pair
                                    ? map_pair(a, b, pair, seed, request.all_pairs, result)
                                    : geometry_pair(a, b, pair, seed, request.all_pairs, result);
@@ -290,12 +322,181 @@ std::optional<Witness> FclWorld::map_query(const Body& a, const Body& map, PairS
   return w;
 }
 
+
+// One field per static body: maps in their frame M, at their own resolution unless the options
+// set one; obstacles in their geometry frame G at the options' resolution, else the first map's,
+// else 2 cm. Map fields are shared per process (a weak cache, as the voxel maps).
+std::shared_ptr<const DistanceField> map_field(const ObstacleSpec& spec, const VoxelMap& map,
+                                               const geometry_detail::DistanceFieldOptions& options) {
+  static std::mutex mutex;
+  static std::map<std::tuple<std::string, double, double, double, double, double>,
+                  std::weak_ptr<const DistanceField>> cache;
+  const auto key = std::make_tuple(std::filesystem::absolute(spec.octomap_file).lexically_normal().string(),
+                                   spec.occupancy_threshold, spec.occupancy_min_z_m, spec.occupancy_max_z_m,
+                                   options.resolution_m, options.max_distance_m);
+  std::lock_guard lock(mutex);
+  if (auto hit = cache[key].lock()) return hit;
+  std::vector<geometry_detail::OccupiedShape> shapes;
+  const OccupiedVoxels& v = map.voxels();
+  shapes.reserve(v.centres_M.size());
+  for (std::size_t i = 0; i < v.centres_M.size(); ++i) {
+    geometry_detail::OccupiedShape s;
+    s.box.X_FB.translation() = v.centres_M[i];
+    s.box.half.setConstant(0.5 * v.sizes_m[i]);
+    shapes.push_back(s);
+  }
+  auto field = std::make_shared<const DistanceField>(shapes, options);
+  cache[key] = field;
+  return field;
+}
+
+std::vector<geometry_detail::OccupiedShape> obstacle_shapes(const BodyGeometry& g) {
+  using geometry_detail::OccupiedShape;
+  std::vector<OccupiedShape> shapes;
+  OccupiedShape s;
+  const GeometrySpec& spec = g.spec;
+  switch (spec.type) {
+    case GeometrySpec::Type::kBox:
+      s.kind = OccupiedShape::Kind::kBox;
+      s.box.half = 0.5 * spec.size_m;
+      shapes.push_back(s);
+      break;
+    case GeometrySpec::Type::kSphere:
+    case GeometrySpec::Type::kCapsule:
+      s.kind = OccupiedShape::Kind::kSegment;
+      s.p[0] = Eigen::Vector3d(0, 0, -0.5 * spec.length_m);
+      s.p[1] = Eigen::Vector3d(0, 0, 0.5 * spec.length_m);
+      if (spec.type == GeometrySpec::Type::kSphere) s.p[0] = s.p[1] = Eigen::Vector3d::Zero();
+      s.radius = spec.radius_m;
+      shapes.push_back(s);
+      break;
+    case GeometrySpec::Type::kCylinder:
+      s.kind = OccupiedShape::Kind::kCylinder;
+      s.radius = spec.radius_m;
+      s.half_length = 0.5 * spec.length_m;
+      shapes.push_back(s);
+      break;
+    case GeometrySpec::Type::kMesh:
+      s.kind = OccupiedShape::Kind::kTriangle;
+      for (const Eigen::Vector3i& t : g.mesh->triangles) {
+        for (int c = 0; c < 3; ++c) s.p[c] = g.mesh->vertices[t[c]];
+        shapes.push_back(s);
+      }
+      break;
+    case GeometrySpec::Type::kNone: break;
+  }
+  return shapes;
+}
+
+void FclWorld::prepare_field_pair(const SceneModel& scene, PairState& pair) {
+  pair.field_pair = true;
+  pair.moving = bodies_[pair.a].id.is_static() ? pair.b : pair.a;
+  pair.fixed = bodies_[pair.a].id.is_static() ? pair.a : pair.b;
+  Body& fixed = bodies_[pair.fixed];
+  Body& moving = bodies_[pair.moving];
+  if (!fixed.field) {
+    geometry_detail::DistanceFieldOptions o;
+    o.max_distance_m = options_.field_max_distance_m;
+    if (fixed.map) {
+      o.resolution_m = options_.field_resolution_m > 0.0 ? options_.field_resolution_m : fixed.map->voxels().resolution_m;
+      fixed.field = map_field(scene.obstacles[fixed.id.index], *fixed.map, o);
+    } else {
+      o.resolution_m = options_.field_resolution_m;
+      if (!(o.resolution_m > 0.0)) {
+        o.resolution_m = 0.02;
+        for (const ObstacleSpec& obstacle : scene.obstacles)
+          if (obstacle.type == ObstacleSpec::Type::kOctomap) {
+            o.resolution_m = geometry_detail::load_voxel_map(obstacle)->voxels().resolution_m;
+            break;
+          }
+      }
+      fixed.field = std::make_shared<const DistanceField>(obstacle_shapes(fixed.geometry), o);
+    }
+    fixed.X_FW = fixed.X_WG.inverse();
+  }
+  if (moving.spheres.empty()) {
+    moving.spheres = geometry_detail::cover_spheres(moving.geometry, options_.sphere_cell_m);
+    Eigen::AlignedBox3d box;
+    for (const CoverSphere& c : moving.spheres) box.extend(c.c_G);
+    moving.cover_centre_G = box.center();
+    for (const CoverSphere& c : moving.spheres)
+      moving.cover_radius = std::max(moving.cover_radius, (c.c_G - moving.cover_centre_G).norm() + c.radius);
+  }
+}
+
+std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, double seed, DistanceResult& result) const {
+  const Body& moving = bodies_[pair.moving];
+  const Body& fixed = bodies_[pair.fixed];
+  const DistanceField& field = *fixed.field;
+  const Eigen::Isometry3d X_FG = fixed.X_FW * moving.X_WG;
+  if (field.lower_bound(X_FG * moving.cover_centre_G) - moving.cover_radius >= seed) {
+    ++result.culled_pairs;
+    return std::nullopt;
+  }
+  double best = seed;
+  const CoverSphere* nearest = nullptr;
+  Eigen::Vector3d c_F = Eigen::Vector3d::Zero();
+  geometry_detail::FieldSample sample;
+  for (const CoverSphere& sphere : moving.spheres) {
+    const Eigen::Vector3d p_F = X_FG * sphere.c_G;
+    if (field.lower_bound(p_F) - sphere.radius >= best) continue;
+    throw_unless(seed + sphere.radius < field.covered_m(),
+                 "collision.field_max_distance_m: the distance field resolves " + std::to_string(field.covered_m()) +
+                     " m, but the activation distance " + std::to_string(seed) + " m plus a sphere radius of " +
+                     std::to_string(sphere.radius) + " m needs more: raise it");
+    geometry_detail::FieldSample s;
+    if (!field.evaluate(p_F, s) || s.distance >= field.covered_m()) continue;
+    if (s.distance - sphere.radius < best) {
+      best = s.distance - sphere.radius;
+      nearest = &sphere;
+      c_F = p_F;
+      sample = s;
+    }
+  }
+  if (!nearest) {
+    ++result.culled_pairs;
+    return std::nullopt;
+  }
+  ++result.narrow_phase_queries;
+  PairDistance out;
+  const Eigen::Vector3d c_W = fixed.X_WG * c_F;
+  const double g = sample.gradient.norm();
+  const Eigen::Vector3d n_W = g > 1e-12 ? Eigen::Vector3d(fixed.X_WG.linear() * (-sample.gradient / g))
+                                        : Eigen::Vector3d::Zero();
+  out.distance_m = std::max(best, 0.0);
+  Eigen::Vector3d p_moving = c_W, p_fixed = c_W;
+  double round_moving = 0.0;
+  if (out.distance_m > 0.0 && g > 1e-12) {
+    p_moving = c_W + nearest->radius * n_W;
+    p_fixed = c_W + sample.distance * n_W;
+    round_moving = nearest->radius;
+  }
+  const bool moving_is_a = pair.moving_first;
+  out.p_WA = moving_is_a ? p_moving : p_fixed;
+  out.p_WB = moving_is_a ? p_fixed : p_moving;
+  (moving_is_a ? out.round_a_m : out.round_b_m) = round_moving;
+  const double gap = (out.p_WB - out.p_WA).norm();
+  if (out.distance_m > 0.0 && gap > 1e-12) out.nhat_AB_W = (out.p_WB - out.p_WA) / gap;
+  return out;
+}
+
 }  // namespace
 
 std::unique_ptr<CollisionWorld> make_fcl_world(
     const SceneModel& scene, const std::vector<std::pair<BodyId, BodyId>>& checked_pairs,
     const FclWorldOptions& options) {
   return std::make_unique<FclWorld>(scene, checked_pairs, options);
+}
+
+FclWorldOptions fcl_world_options(const SceneModel& scene) {
+  FclWorldOptions o;
+  const CollisionSettings& c = scene.collision;
+  if (c.static_distance == CollisionSettings::StaticDistance::kField)
+    o.static_distance = FclWorldOptions::StaticDistance::kField;
+  o.field_resolution_m = c.field_resolution_m;
+  o.field_max_distance_m = c.field_max_distance_m;
+  o.sphere_cell_m = c.sphere_cell_m;
+  return o;
 }
 
 }  // namespace tandem

@@ -134,7 +134,7 @@ json pairs(const std::vector<BodyPairSpec>& list) {
 }
 
 json collision(const CollisionSettings& c) {
-  return {{"enabled", c.enabled},
+  json j = {{"enabled", c.enabled},
           {"delta_m", c.delta_m},
           {"epsilon_m", c.epsilon_m},
           {"rho_c", c.rho_c},
@@ -142,6 +142,14 @@ json collision(const CollisionSettings& c) {
           {"tracking", penalty_tracking_name(c.tracking)},
           {"extra_pairs", pairs(c.extra_pairs)},
           {"skip_pairs", pairs(c.skip_pairs)}};
+  // Written only when asked for, so that the outputs of scenes without it keep their bytes.
+  if (c.static_distance != CollisionSettings::StaticDistance::kExact) {
+    j["static_distance"] = static_distance_name(c.static_distance);
+    if (c.field_resolution_m > 0.0) j["field_resolution_m"] = c.field_resolution_m;
+    j["field_max_distance_m"] = c.field_max_distance_m;
+    j["sphere_cell_m"] = c.sphere_cell_m;
+  }
+  return j;
 }
 
 const char* route_mode(RouteSettings::Mode mode) {

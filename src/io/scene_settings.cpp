@@ -148,6 +148,21 @@ CollisionSettings read_collision(YamlReader& root, const SceneModel& scene) {
   if (std::optional<YamlReader> tracking = collision->optional("tracking")) {
     c.tracking = tracking->as_choice(kPenaltyTrackingNames);
   }
+  if (std::optional<YamlReader> mode = collision->optional("static_distance")) {
+    c.static_distance = mode->as_choice(kStaticDistanceNames);
+  }
+  if (std::optional<YamlReader> res = collision->optional("field_resolution_m")) {
+    c.field_resolution_m = res->as_number();
+    if (!(c.field_resolution_m >= 0.005 && c.field_resolution_m <= 1.0)) res->fail("a number from 0.005 to 1 (m)");
+  }
+  if (std::optional<YamlReader> d = collision->optional("field_max_distance_m")) {
+    c.field_max_distance_m = d->as_number();
+    if (!(c.field_max_distance_m > 0.0 && c.field_max_distance_m <= 10.0)) d->fail("a number > 0 and <= 10 (m)");
+  }
+  if (std::optional<YamlReader> cell = collision->optional("sphere_cell_m")) {
+    c.sphere_cell_m = cell->as_number();
+    if (!(c.sphere_cell_m >= 0.005 && c.sphere_cell_m <= 1.0)) cell->fail("a number from 0.005 to 1 (m)");
+  }
   const std::set<std::string> names = body_pair_names(scene);
   c.extra_pairs = read_pairs(*collision, "extra_pairs", names);
   c.skip_pairs = read_pairs(*collision, "skip_pairs", names);

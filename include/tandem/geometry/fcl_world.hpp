@@ -52,6 +52,20 @@ struct FclWorldOptions {
   MapQuery map_query = MapQuery::kConvexProxy;
   /// Search radii, m, for map pairs in all_pairs mode (increasing).
   std::vector<double> all_pairs_map_seeds_m = {0.25, 1.0, 4.0};
+  /// kField: pairs of a moving and a static body (obstacle or map) are answered, outside
+  /// all_pairs requests, from a distance field of the static body (built once per world; map
+  /// fields shared per process while a world holds them) queried at the spheres that cover the
+  /// moving body (docs/design.md, "Static distance field"). The pair's distance is the smallest
+  /// field distance of a sphere centre minus its radius: never more than the field's resolution
+  /// above the exact distance; p_WA lies on that sphere (round_a_m = its radius), the normal is
+  /// minus the normalised field gradient, p_WB = centre + field distance * normal. all_pairs
+  /// requests (clearance reports) stay exact.
+  enum class StaticDistance { kExact, kField };
+  StaticDistance static_distance = StaticDistance::kExact;
+  double field_resolution_m = 0.0;    ///< 0: a map's own resolution; obstacles the first map's, or 0.02 m
+  double field_max_distance_m = 1.0;  ///< distances the fields resolve (an activation distance plus a
+                                      ///< sphere radius beyond it is an error)
+  double sphere_cell_m = 0.05;        ///< cell size of the sphere covers of boxes and meshes
 };
 
 /// Builds the world: one FCL geometry per body that appears in `checked_pairs` (meshes and
@@ -62,5 +76,8 @@ struct FclWorldOptions {
 std::unique_ptr<CollisionWorld> make_fcl_world(
     const SceneModel& scene, const std::vector<std::pair<BodyId, BodyId>>& checked_pairs,
     const FclWorldOptions& options = {});
+
+/// The options a scene asks for (collision.static_distance and its field settings).
+FclWorldOptions fcl_world_options(const SceneModel& scene);
 
 }  // namespace tandem

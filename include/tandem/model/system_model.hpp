@@ -114,6 +114,16 @@ struct CollisionSettings {
   /// second derivative (docs/design.md, "Why penalties folded the generator").
   enum class Tracking { kGaussNewton, kExact };
   Tracking tracking = Tracking::kGaussNewton;
+  /// The distances the generator's penalties see between a moving body and a static one (an
+  /// obstacle or a map): kExact the FCL engine (docs/design.md, "Collision penalties"), kField a
+  /// distance field of each static body queried through sphere covers of the moving bodies
+  /// (docs/design.md, "Static distance field"). The clearance report and the plan's verdict use
+  /// the exact distances either way.
+  enum class StaticDistance { kExact, kField };
+  StaticDistance static_distance = StaticDistance::kExact;
+  double field_resolution_m = 0.0;    ///< 0: the first map's resolution, or 0.02 m without a map
+  double field_max_distance_m = 1.0;  ///< the field resolves distances up to this
+  double sphere_cell_m = 0.05;        ///< cell of the sphere covers of boxes and meshes
 };
 
 /// `task.route` (docs/scene-format.md): how the object travels from its start pose to the goal.

@@ -1,0 +1,249 @@
+// The static distance field (see geometry/distance_field.hpp and docs/design.md, "Static distance field").
+
+#include "geometry/distance_field.hpp"
+
+#include <dynamicEDT3D/dynamicEDT3D.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include <tandem/core/error.hpp>
+
+namespace tandem::geometry_detail {
+
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = va + vb + vc;
+  if (!(std::abs(denom) > 0.0)) return a;  // degenerate triangle: its vertices are still shapes
+  return a + ab * (vb / denom) + ac * (vc / denom);
+}
+
+double shape_distance(const OccupiedShape& s, const Eigen::Vector3d& p_F) {
+  switch (s.kind) {
+    case OccupiedShape::Kind::kBox: return point_box_distance(p_F, s.box).distance;
+    case OccupiedShape::Kind::kTriangle:
+      return (p_F - closest_point_on_triangle(p_F, s.p[0], s.p[1], s.p[2])).norm();
+    case OccupiedShape::Kind::kSegment: {
+      const Eigen::Vector3d d = s.p[1] - s.p[0];
+      const double l2 = d.squaredNorm();
+      const double t = l2 > 0.0 ? std::clamp((p_F - s.p[0]).dot(d) / l2, 0.0, 1.0) : 0.0;
+      return std::max(0.0, (p_F - (s.p[0] + t * d)).norm() - s.radius);
+    }
+    case OccupiedShape::Kind::kCylinder: {
+      const Eigen::Vector3d q = s.box.X_FB.inverse() * p_F;
+      const double radial = std::max(0.0, q.head<2>().norm() - s.radius);
+      const double axial = std::max(0.0, std::abs(q.z()) - s.half_length);
+      return std::hypot(radial, axial);
+    }
+  }
+  return 0.0;
+}
+
+namespace {
+
+Eigen::AlignedBox3d shape_bounds(const OccupiedShape& s) {
+  Eigen::AlignedBox3d b;
+  switch (s.kind) {
+    case OccupiedShape::Kind::kBox: {
+      const Eigen::Vector3d e = s.box.X_FB.linear().cwiseAbs() * s.box.half;
+      b.extend(s.box.X_FB.translation() - e);
+      b.extend(s.box.X_FB.translation() + e);
+      break;
+    }
+    case OccupiedShape::Kind::kTriangle:
+      for (const auto& v : s.p) b.extend(v);
+      break;
+    case OccupiedShape::Kind::kSegment:
+      b.extend(s.p[0]);
+      b.extend(s.p[1]);
+      b = Eigen::AlignedBox3d(b.min().array() - s.radius, b.max().array() + s.radius);
+      break;
+    case OccupiedShape::Kind::kCylinder: {
+      const Eigen::Vector3d e = s.box.X_FB.linear().cwiseAbs() *
+                                Eigen::Vector3d(s.radius, s.radius, s.half_length);
+      b.extend(s.box.X_FB.translation() - e);
+      b.extend(s.box.X_FB.translation() + e);
+      break;
+    }
+  }
+  return b;
+}
+
+// Cubic B-spline weights of the four nodes about t in [0, 1) (nodes -1, 0, 1, 2) and their
+// derivatives with respect to t.
+void bspline_weights(double t, double w[4], double dw[4]) {
+  const double s = 1.0 - t, t2 = t * t, t3 = t2 * t;
+  w[0] = s * s * s / 6.0;
+  w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
+  w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
+  w[3] = t3 / 6.0;
+  dw[0] = -0.5 * s * s;
+  dw[1] = 1.5 * t2 - 2.0 * t;
+  dw[2] = -1.5 * t2 + t + 0.5;
+  dw[3] = 0.5 * t2;
+}
+
+constexpr double kHalfDiagonal = 0.8660254037844386;  // sqrt(3) / 2
+constexpr double kCoveredCells = 5.5;  // see DistanceField(): the clamp lies this far above covered
+
+}  // namespace
+
+DistanceField::DistanceField(const std::vector<OccupiedShape>& shapes_F,
+                             const DistanceFieldOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point started = Clock::now();
+  res_ = options.resolution_m;
+  throw_unless(std::isfinite(res_) && res_ > 0.0,
+               "distance field: resolution: expected a number > 0, got " + std::to_string(res_));
+  throw_unless(std::isfinite(options.max_distance_m) && options.max_distance_m > 0.0,
+               "distance field: max distance: expected a number > 0, got " +
+                   std::to_string(options.max_distance_m));
+  throw_unless(!shapes_F.empty(), "distance field: no occupied shape to build it from");
+  // f < covered => S < covered + hd res => E(p) < S + res and every node of the support lies
+  // within 2 sqrt(3) res of p, so below E(p) + 3.47 res < the clamp: the spline saw no clamped node.
+  covered_ = options.max_distance_m;
+  max_m_ = covered_ + kCoveredCells * res_;
+  Eigen::AlignedBox3d bounds;
+  for (const OccupiedShape& s : shapes_F) bounds.extend(shape_bounds(s));
+  const double margin = max_m_ + 3.0 * res_;  // the spline's support of any point within max_m_
+  const Eigen::Array3d lo = bounds.min().array() - margin, hi = bounds.max().array() + margin;
+  const Eigen::Array3d first = (lo / res_ - options.node_phase).floor();
+  origin_ = ((first + options.node_phase) * res_).matrix();
+  const Eigen::Array3d count = ((hi - origin_.array()) / res_).ceil() + 1.0;
+  const double cells = count.prod();
+  throw_unless(count.minCoeff() >= 4.0 && cells <= static_cast<double>(options.max_cells),
+               "distance field: a grid of " + std::to_string(static_cast<long long>(count.x())) + " x " +
+                   std::to_string(static_cast<long long>(count.y())) + " x " +
+                   std::to_string(static_cast<long long>(count.z())) + " cells at resolution " +
+                   std::to_string(res_) + " m exceeds " + std::to_string(options.max_cells) +
+                   " cells: coarsen collision.field_resolution_m or lower collision.field_max_distance_m");
+  n_ = count.cast<int>().matrix();
+  stats_.cells = n_;
+
+  // Mark the nodes within the half diagonal of a shape (every cube meeting the shape).
+  std::vector<char> marked(static_cast<std::size_t>(cells), 0);
+  const double reach = kHalfDiagonal * res_ * (1.0 + 1e-9);
+  for (const OccupiedShape& s : shapes_F) {
+    const Eigen::AlignedBox3d b = shape_bounds(s);
+    // An axis-aligned box (a voxel) meets the cell of a node exactly when the gap along every
+    // axis is below half a cell (cells that only touch it, within 1e-3 of a cell, do not count):
+    // U is then exactly the voxels at the map's own resolution. Other shapes: the Euclidean test
+    // above (a superset).
+    const bool aligned = s.kind == OccupiedShape::Kind::kBox && s.box.X_FB.linear().isIdentity(0.0);
+    const auto cube_overlaps_box = [&](const Eigen::Vector3d& node) {
+      const Eigen::Array3d gap = (node - s.box.X_FB.translation()).array().abs() - s.box.half.array();
+      return gap.maxCoeff() < 0.5 * res_ * (1.0 - 2e-3);  // OctoMap's centres are floats: ~2e-6 m at 30 m
+    };
+    const Eigen::Vector3i i_lo =
+        ((b.min().array() - reach - origin_.array()) / res_).ceil().cast<int>().max(0).matrix();
+    const Eigen::Vector3i i_hi = ((b.max().array() + reach - origin_.array()) / res_)
+                                     .floor()
+                                     .cast<int>()
+                                     .min(n_.array() - 1)
+                                     .matrix();
+    for (int i = i_lo.x(); i <= i_hi.x(); ++i)
+      for (int j = i_lo.y(); j <= i_hi.y(); ++j)
+        for (int k = i_lo.z(); k <= i_hi.z(); ++k) {
+          char& m = marked[index(i, j, k)];
+          if (!m && (aligned ? cube_overlaps_box(node_position(i, j, k)) : shape_distance(s, node_position(i, j, k)) <= reach))
+            m = 1;
+        }
+  }
+
+  // The transform: dynamicEDT3D (brushfire propagation of the nearest marked node).
+  const int max_cells = static_cast<int>(std::ceil(max_m_ / res_)) + 1;
+  const Clock::time_point transform_started = Clock::now();
+  {
+    auto edt = std::make_unique<DynamicEDT3D>(max_cells * max_cells);
+    edt->initializeEmpty(n_.x(), n_.y(), n_.z(), true);  // occupyCell() writes its grid map
+    for (int i = 0; i < n_.x(); ++i)
+      for (int j = 0; j < n_.y(); ++j)
+        for (int k = 0; k < n_.z(); ++k)
+          if (marked[index(i, j, k)]) {
+            edt->occupyCell(i, j, k);
+            ++stats_.marked_cells;
+          }
+    throw_unless(stats_.marked_cells > 0, "distance field: no grid node lies on an occupied shape");
+    edt->update(true);
+    e_.resize(marked.size());
+    const float clamp = static_cast<float>(max_m_);
+    for (int i = 0; i < n_.x(); ++i)
+      for (int j = 0; j < n_.y(); ++j)
+        for (int k = 0; k < n_.z(); ++k) {
+          const int sq = edt->getSQCellDistance(i, j, k);
+          e_[index(i, j, k)] =
+              marked[index(i, j, k)] ? 0.0f
+                                     : std::min(clamp, static_cast<float>(std::sqrt(static_cast<double>(sq)) * res_));
+        }
+  }
+  const Clock::time_point done = Clock::now();
+  stats_.transform_s = std::chrono::duration<double>(done - transform_started).count();
+  stats_.build_s = std::chrono::duration<double>(done - started).count();
+  stats_.field_bytes = e_.size() * sizeof(float);
+  // DynamicEDT3D's per-cell record (float, 4 ints, char, bool: 24 bytes with padding) and its
+  // grid map (1 byte), our marking grid (1 byte), and their pointer tables.
+  stats_.transform_bytes = static_cast<std::size_t>(cells) * (24 + 1 + 1) +
+                           static_cast<std::size_t>(n_.x()) * n_.y() * sizeof(void*);
+}
+
+bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const {
+  const Eigen::Array3d u = (p_F - origin_).array() / res_;
+  const Eigen::Array3d f = u.floor();
+  if (!((f >= 1.0).all() && (f + 2.0 < n_.array().cast<double>()).all())) return false;
+  const Eigen::Vector3i i0 = f.cast<int>().matrix();
+  const Eigen::Array3d t = u - f;
+  double wx[4], wy[4], wz[4], dx[4], dy[4], dz[4];
+  bspline_weights(t.x(), wx, dx);
+  bspline_weights(t.y(), wy, dy);
+  bspline_weights(t.z(), wz, dz);
+  double value = 0.0, gx = 0.0, gy = 0.0, gz = 0.0;
+  for (int a = 0; a < 4; ++a) {
+    double v_a = 0.0, gy_a = 0.0, gz_a = 0.0;
+    for (int b = 0; b < 4; ++b) {
+      const float* row = &e_[index(i0.x() - 1 + a, i0.y() - 1 + b, i0.z() - 1)];
+      const double s = wz[0] * row[0] + wz[1] * row[1] + wz[2] * row[2] + wz[3] * row[3];
+      const double sz = dz[0] * row[0] + dz[1] * row[1] + dz[2] * row[2] + dz[3] * row[3];
+      v_a += wy[b] * s;
+      gy_a += dy[b] * s;
+      gz_a += wy[b] * sz;
+    }
+    value += wx[a] * v_a;
+    gx += dx[a] * v_a;
+    gy += wx[a] * gy_a;
+    gz += wx[a] * gz_a;
+  }
+  out.distance = value - kHalfDiagonal * res_;
+  out.gradient = Eigen::Vector3d(gx, gy, gz) / res_;
+  return true;
+}
+
+double DistanceField::lower_bound(const Eigen::Vector3d& p_F) const {
+  const Eigen::Array3d u = ((p_F - origin_).array() / res_).round();
+  if (!((u >= 0.0).all() && (u < n_.array().cast<double>()).all())) return covered_;
+  const Eigen::Vector3i i = u.cast<int>().matrix();
+  // E is 1-Lipschitz and f >= E - res - hd res (header): f(p) >= E(node) - |p - node| - (1 + hd) res.
+  return e_[index(i.x(), i.y(), i.z())] - (p_F - node_position(i.x(), i.y(), i.z())).norm() -
+         (1.0 + kHalfDiagonal) * res_;
+}
+
+}  // namespace tandem::geometry_detail

@@ -1,0 +1,109 @@
+#pragma once
+// A static Euclidean distance field: occupied shapes (OctoMap voxels, mesh triangles, primitive
+// solids) marked on a regular grid, the distance transform of the marked cell centres computed by
+// dynamicEDT3D, and a smooth query (cubic B-spline, C2) of distance and gradient.
+// docs/design.md, "Static distance field", states and derives the bounds quoted here.
+//
+// Grid: nodes at origin_F + res * (i, j, k), cell = the cube of edge res about a node. A cell is
+// marked when it overlaps an axis-aligned box shape (a voxel: the gap along every axis below half
+// a cell), or when its node lies within res * sqrt(3) / 2 (the half diagonal) of any other shape:
+// then every cell that meets a shape is marked, so the union U of the marked cells contains the
+// shapes and D_U <= D (D: the true distance to the shapes, D_U: to U). For OctoMap voxels at the
+// map's resolution the nodes are the voxel centres and U is exactly the voxels (D_U = D).
+//
+// Query at p: E(x) = distance from x to the nearest marked node (the transform, clamped at
+// max_distance_m); S(p) = sum_i w_i(p) E(x_i), the tensor cubic B-spline over the 4x4x4 nodes
+// about p (weights >= 0, sum 1, reproduce linear functions, per-axis second moment res^2 / 3);
+// f(p) = S(p) - res sqrt(3) / 2.
+// Bounds (valid where f < covered_m()):
+//   f(p) <= D_U(p) + res <= D(p) + res                       (never more than one cell above)
+//   f(p) >= D_U(p) - (1 + (sqrt 3 - 1) / 2) res              (at most 1.37 cells below D_U)
+// and D_U >= D - sqrt(3) res for triangles and primitives voxelised at another resolution.
+
+#include <Eigen/Geometry>
+
+#include <cstddef>
+#include <vector>
+
+#include "geometry/convex_distance.hpp"
+
+namespace tandem::geometry_detail {
+
+/// An occupied shape, in the field's frame F.
+struct OccupiedShape {
+  enum class Kind { kBox, kTriangle, kSegment, kCylinder };
+  Kind kind = Kind::kBox;
+  Obb box;                                   ///< kBox (a voxel, a box obstacle), kCylinder (pose)
+  Eigen::Vector3d p[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};                    ///< kTriangle vertices; kSegment p[0], p[1]
+  double radius = 0.0;                       ///< kSegment (sphere, capsule), kCylinder
+  double half_length = 0.0;                  ///< kCylinder, along the pose's z axis
+};
+
+/// Distance from p_F to a shape (0 inside a solid).
+double shape_distance(const OccupiedShape& s, const Eigen::Vector3d& p_F);
+/// Closest point of the triangle (a, b, c) to p (Ericson, Real-Time Collision Detection 5.1.5).
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+struct DistanceFieldOptions {
+  double resolution_m = 0.02;
+  double max_distance_m = 1.0;  ///< the transform stops here (clamped beyond)
+  /// Grid node coordinates are multiples of the resolution plus this (0.5: OctoMap voxel centres).
+  double node_phase = 0.5;
+  std::size_t max_cells = 60'000'000;  ///< larger grids are an error (memory: see build stats)
+};
+
+struct FieldSample {
+  double distance = 0.0;                        ///< f(p), m (negative deep inside)
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();  ///< grad f(p)
+};
+
+struct DistanceFieldStats {
+  Eigen::Vector3i cells = Eigen::Vector3i::Zero();
+  std::size_t marked_cells = 0;
+  double build_s = 0.0;          ///< marking plus the transform, wall clock
+  double transform_s = 0.0;      ///< dynamicEDT3D's update alone
+  std::size_t field_bytes = 0;   ///< the stored field (one float per node)
+  std::size_t transform_bytes = 0;  ///< dynamicEDT3D's grids during the build (freed after)
+};
+
+class DistanceField {
+ public:
+  /// Marks the shapes and runs the transform. @throws Error for a non-positive resolution or
+  /// distance, no shape, or a grid of more than options.max_cells (the message gives its size).
+  DistanceField(const std::vector<OccupiedShape>& shapes_F, const DistanceFieldOptions& options);
+
+  double resolution_m() const { return res_; }
+  /// f is trusted below this (the spline's support then lies below the clamp).
+  double covered_m() const { return covered_; }
+  /// The bound by which f may exceed the true distance to the shapes (one cell).
+  double overestimate_bound_m() const { return res_; }
+  const DistanceFieldStats& stats() const { return stats_; }
+
+  /// f and grad f at p_F; false when p_F is so far from every shape that the grid does not
+  /// reach it (then the distance is at least covered_m()).
+  bool evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const;
+  /// A cheap lower bound of f(p_F) from the nearest node (+inf outside the grid).
+  double lower_bound(const Eigen::Vector3d& p_F) const;
+  /// E at node (i, j, k), m (tests).
+  double node_distance(int i, int j, int k) const { return e_[index(i, j, k)]; }
+  Eigen::Vector3d node_position(int i, int j, int k) const {
+    return origin_ + res_ * Eigen::Vector3d(i, j, k);
+  }
+  bool node_marked(int i, int j, int k) const { return e_[index(i, j, k)] == 0.0f; }
+
+ private:
+  std::size_t index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(i) * n_.y() + j) * n_.z() + k;
+  }
+
+  double res_ = 0.0;
+  double max_m_ = 0.0;
+  double covered_ = 0.0;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  ///< node (0, 0, 0)
+  Eigen::Vector3i n_ = Eigen::Vector3i::Zero();
+  std::vector<float> e_;
+  DistanceFieldStats stats_;
+};
+
+}  // namespace tandem::geometry_detail

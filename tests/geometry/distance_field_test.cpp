@@ -1,0 +1,397 @@
+// The static distance field (geometry/distance_field.hpp) and the sphere covers
+// (geometry/sphere_set.hpp): the transform against brute force, the field against exact FCL
+// distances near real map voxels and meshes (never above by more than the stated bound, one cell),
+// the gradient against central differences, continuity across cells, the covers' conservativeness,
+// and the field pairs of the FCL world against its exact pairs.
+
+#include <gtest/gtest.h>
+
+#include <fcl/geometry/shape/sphere.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <random>
+
+#include <tandem/core/error.hpp>
+#include <tandem/geometry/fcl_world.hpp>
+#include <tandem/geometry/mesh.hpp>
+#include <tandem/geometry/octomap.hpp>
+
+#include "geometry/body_geometry.hpp"
+#include "geometry/distance_field.hpp"
+#include "geometry/fcl_distance.hpp"
+#include "geometry/scene_builder.hpp"
+#include "geometry/sphere_set.hpp"
+#include "geometry/voxel_map.hpp"
+
+namespace tandem {
+namespace {
+
+using namespace tandem::testing;
+using geometry_detail::DistanceField;
+using geometry_detail::DistanceFieldOptions;
+using geometry_detail::FieldSample;
+using geometry_detail::OccupiedShape;
+
+ObstacleSpec field_test_geb079() {
+  ObstacleSpec map = octomap("meshes/maps/geb079.bt");
+  map.occupancy_min_z_m = 0.0;  // as scenes/geb079-corridor.yaml
+  map.occupancy_max_z_m = 3.0;
+  return map;
+}
+
+std::vector<OccupiedShape> voxel_shapes(const OccupiedVoxels& v) {
+  std::vector<OccupiedShape> shapes;
+  for (std::size_t i = 0; i < v.centres_M.size(); ++i) {
+    OccupiedShape s;
+    s.box.X_FB.translation() = v.centres_M[i];
+    s.box.half.setConstant(0.5 * v.sizes_m[i]);
+    shapes.push_back(s);
+  }
+  return shapes;
+}
+
+std::vector<OccupiedShape> triangle_shapes(const TriangleMesh& mesh) {
+  std::vector<OccupiedShape> shapes;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    OccupiedShape s;
+    s.kind = OccupiedShape::Kind::kTriangle;
+    for (int c = 0; c < 3; ++c) s.p[c] = mesh.vertices[t[c]];
+    shapes.push_back(s);
+  }
+  return shapes;
+}
+
+// Exact FCL distance from a point (a sphere of 1 um, its radius added back) to `geometry` at X_WG.
+double fcl_point_distance(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& X_WG,
+                          const Eigen::Vector3d& p_W) {
+  constexpr double kTiny = 1e-6;
+  const fcl::Sphered point(kTiny);
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  X_WP.translation() = p_W;
+  const auto w = geometry_detail::fcl_distance(point, X_WP, geometry, X_WG, 2.0, false);
+  return w ? w->distance + (w->distance > 0.0 ? kTiny : 0.0) : 2.0;
+}
+
+TEST(DistanceField, TransformMatchesBruteForceOverMarkedNodes) {
+  // dynamicEDT3D propagates the nearest obstacle cell between neighbours (brushfire), which is
+  // not exact in every configuration: measure how far E strays from the true distance between
+  // node centres. The bounds of the header assume it is exact; the tolerance below is what they
+  // can absorb in the lower-bound direction (E too large would make f overestimate).
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> cell(0, 23);
+  std::vector<OccupiedShape> shapes;
+  for (int i = 0; i < 60; ++i) {
+    OccupiedShape s;
+    s.box.X_FB.translation() = Eigen::Vector3d(cell(rng) + 0.5, cell(rng) + 0.5, cell(rng) + 0.5);
+    s.box.half.setConstant(0.5);
+    shapes.push_back(s);
+  }
+  DistanceFieldOptions o;
+  o.resolution_m = 1.0;
+  o.max_distance_m = 30.0;
+  const DistanceField field(shapes, o);
+  const Eigen::Vector3i n = field.stats().cells;
+  EXPECT_EQ(field.stats().marked_cells, [&] {
+    std::vector<Eigen::Vector3d> c;
+    for (const auto& s : shapes)
+      if (std::find(c.begin(), c.end(), s.box.X_FB.translation()) == c.end()) c.push_back(s.box.X_FB.translation());
+    return c.size();
+  }());
+  double worst_over = 0.0, worst_under = 0.0;
+  for (int i = 0; i < n.x(); i += 2)
+    for (int j = 0; j < n.y(); j += 2)
+      for (int k = 0; k < n.z(); k += 2) {
+        const Eigen::Vector3d p = field.node_position(i, j, k);
+        double truth = std::numeric_limits<double>::infinity();
+        for (const auto& s : shapes) truth = std::min(truth, (p - s.box.X_FB.translation()).norm());
+        if (truth >= field.covered_m()) continue;  // clamped there
+        const double e = field.node_distance(i, j, k);
+        worst_over = std::max(worst_over, e - truth);
+        worst_under = std::max(worst_under, truth - e);
+      }
+  std::printf("transform vs brute force (cells): over %.4f, under %.4f\n", worst_over, worst_under);
+  EXPECT_LE(worst_over, 1e-5);   // measured 0 here (see the printout)
+  EXPECT_LE(worst_under, 1e-5);
+}
+
+TEST(DistanceField, GradientMatchesCentralDifferencesAndIsContinuousAcrossCells) {
+  const TriangleMesh mesh = load_mesh(repo_file("meshes/pmb2/base_collision.stl"), Eigen::Vector3d::Ones());
+  DistanceFieldOptions o;
+  o.resolution_m = 0.02;
+  o.max_distance_m = 0.4;
+  const DistanceField field(triangle_shapes(mesh), o);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.45, 0.45);
+  int checked = 0;
+  double worst_fd = 0.0, worst_jump_value = 0.0, worst_jump_gradient = 0.0;
+  while (checked < 300) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    FieldSample s;
+    if (!field.evaluate(p, s) || s.distance > 0.3) continue;
+    ++checked;
+    // Central differences: the spline is a cubic per cell, so the truncation error is
+    // h^2 / 6 |f'''| with |f'''| <= ~ 8 * max|E| ... bounded by (E range / res^3); with h = 1e-6 m
+    // and E below 0.5 m that is below 1e-12 / 6 * 0.5 / 8e-6 ~ 1e-8, and rounding ~ 1e-16 / 1e-6.
+    constexpr double h = 1e-6;
+    for (int a = 0; a < 3; ++a) {
+      FieldSample plus, minus;
+      const Eigen::Vector3d d = h * Eigen::Vector3d::Unit(a);
+      ASSERT_TRUE(field.evaluate(p + d, plus) && field.evaluate(p - d, minus));
+      worst_fd = std::max(worst_fd, std::abs((plus.distance - minus.distance) / (2 * h) - s.gradient[a]));
+    }
+    // Continuity: step across the nearest cell face along x (C2 spline: value and gradient agree).
+    const double res = field.resolution_m();
+    // The spline's pieces meet at the node planes.
+    const double x0 = field.node_position(0, 0, 0).x();
+    Eigen::Vector3d q = p;
+    q.x() = x0 + std::floor((p.x() - x0) / res) * res;
+    FieldSample left, right;
+    ASSERT_TRUE(field.evaluate(q - Eigen::Vector3d(1e-10, 0, 0), left) && field.evaluate(q + Eigen::Vector3d(1e-10, 0, 0), right));
+    worst_jump_value = std::max(worst_jump_value, std::abs(left.distance - right.distance));
+    worst_jump_gradient = std::max(worst_jump_gradient, (left.gradient - right.gradient).norm());
+  }
+  EXPECT_LT(worst_fd, 1e-6);
+  EXPECT_LT(worst_jump_value, 1e-8);     // f' <= sqrt(3) times 2e-10 m
+  EXPECT_LT(worst_jump_gradient, 1e-5);  // f'' <= ~ 2 / res times 2e-10 m, plus rounding of 1e-16 / 1e-10
+}
+
+TEST(DistanceField, NeverAboveExactFclByMoreThanOneCellNearGeb079Voxels) {
+  const ObstacleSpec spec = field_test_geb079();
+  const auto map = geometry_detail::load_voxel_map(spec);
+  const OccupiedVoxels& v = map->voxels();
+  DistanceFieldOptions o;
+  o.resolution_m = v.resolution_m;
+  o.max_distance_m = 1.0;
+  const DistanceField field(voxel_shapes(v), o);
+  std::printf("geb079 field: %d x %d x %d cells, %zu marked, build %.3f s (transform %.3f s), field %.1f MB, "
+              "transform %.1f MB\n",
+              field.stats().cells.x(), field.stats().cells.y(), field.stats().cells.z(), field.stats().marked_cells,
+              field.stats().build_s, field.stats().transform_s, field.stats().field_bytes / 1e6,
+              field.stats().transform_bytes / 1e6);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<std::size_t> pick(0, v.centres_M.size() - 1);
+  std::uniform_real_distribution<double> u(-0.6, 0.6);
+  int checked = 0;
+  double worst_over = -1.0, worst_under = -1.0;
+  while (checked < 200) {
+    const Eigen::Vector3d p = v.centres_M[pick(rng)] + Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const double exact = fcl_point_distance(*map->fcl_octree(), Eigen::Isometry3d::Identity(), p);
+    if (exact <= 0.0 || exact > 0.6) continue;
+    FieldSample s;
+    ASSERT_TRUE(field.evaluate(p, s));
+    ++checked;
+    worst_over = std::max(worst_over, s.distance - exact);
+    worst_under = std::max(worst_under, exact - s.distance);
+    // The stated bound: f <= D + res (docs/design.md, "Static distance field").
+    EXPECT_LE(s.distance, exact + field.overestimate_bound_m() + 1e-9) << "at " << p.transpose();
+    // And below by at most (1 + (sqrt 3 - 1) / 2) res for voxels at the map's resolution.
+    EXPECT_GE(s.distance, exact - 1.3661 * field.resolution_m() - 1e-9) << "at " << p.transpose();
+    EXPECT_GE(field.lower_bound(p), -1e9);
+    EXPECT_LE(field.lower_bound(p), s.distance + 1e-9);
+  }
+  std::printf("geb079 (res %.2f m): field - exact in [%.4f, %.4f] m over %d points\n", v.resolution_m, -worst_under,
+              worst_over, checked);
+}
+
+TEST(DistanceField, NeverAboveExactFclByMoreThanOneCellNearMeshes) {
+  for (const char* file : {"meshes/pmb2/base_collision.stl", "meshes/objects/2x4x48.dae"}) {
+    GeometrySpec spec = mesh(file);
+    const auto g = geometry_detail::make_body_geometry(spec, file);
+    DistanceFieldOptions o;
+    o.resolution_m = 0.02;
+    o.max_distance_m = 0.5;
+    const DistanceField field(triangle_shapes(*g.mesh), o);
+    const MeshBounds b = mesh_bounds(*g.mesh);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> ux(b.min_G.x() - 0.3, b.max_G.x() + 0.3), uy(b.min_G.y() - 0.3, b.max_G.y() + 0.3),
+        uz(b.min_G.z() - 0.3, b.max_G.z() + 0.3);
+    int checked = 0;
+    double worst_over = -1.0, worst_under = -1.0;
+    while (checked < 200) {
+      const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+      const double exact = fcl_point_distance(*g.fcl_geometry, Eigen::Isometry3d::Identity(), p);
+      if (exact <= 0.0 || exact > 0.4) continue;
+      FieldSample s;
+      ASSERT_TRUE(field.evaluate(p, s));
+      ++checked;
+      worst_over = std::max(worst_over, s.distance - exact);
+      worst_under = std::max(worst_under, exact - s.distance);
+      EXPECT_LE(s.distance, exact + field.overestimate_bound_m() + 1e-9) << file << " at " << p.transpose();
+      // Triangles: D_U >= D - sqrt(3) res on top of the 1.37 cells (header).
+      EXPECT_GE(s.distance, exact - (1.3661 + 1.7321) * field.resolution_m() - 1e-9) << file;
+      EXPECT_LE(field.lower_bound(p), s.distance + 1e-9);
+    }
+    std::printf("%s (res 0.02 m): field - exact in [%.4f, %.4f] m\n", file, -worst_under, worst_over);
+  }
+}
+
+TEST(DistanceField, RejectsBadInput) {
+  DistanceFieldOptions o;
+  EXPECT_THROW(DistanceField({}, o), Error);
+  OccupiedShape s;
+  s.box.half.setConstant(0.5);
+  o.resolution_m = 0.0;
+  EXPECT_THROW(DistanceField({s}, o), Error);
+  o.resolution_m = 0.001;
+  o.max_distance_m = 5.0;
+  o.max_cells = 1000;
+  try {
+    DistanceField f({s}, o);
+    ADD_FAILURE() << "a huge grid was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("collision.field_resolution_m"), std::string::npos) << e.what();
+  }
+}
+
+// Every vertex and sampled surface point of the body lies in some sphere of its cover.
+void expect_covered(const TriangleMesh& surface, const std::vector<geometry_detail::CoverSphere>& cover,
+                    const Eigen::Isometry3d& X_GS, const char* what) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto inside = [&](const Eigen::Vector3d& p) {
+    for (const auto& s : cover)
+      if ((p - s.c_G).norm() <= s.radius * (1.0 + 1e-9) + 1e-12) return true;
+    return false;
+  };
+  for (const auto& v : surface.vertices) ASSERT_TRUE(inside(X_GS * v)) << what << ": vertex " << v.transpose();
+  for (const Eigen::Vector3i& t : surface.triangles)
+    for (int k = 0; k < 20; ++k) {
+      double a = u(rng), b = u(rng);
+      if (a + b > 1.0) a = 1.0 - a, b = 1.0 - b;
+      const Eigen::Vector3d p = surface.vertices[t[0]] + a * (surface.vertices[t[1]] - surface.vertices[t[0]]) +
+                                b * (surface.vertices[t[2]] - surface.vertices[t[0]]);
+      ASSERT_TRUE(inside(X_GS * p)) << what << ": surface point " << p.transpose();
+    }
+}
+
+TEST(SphereCover, CoversEveryVertexAndSurfacePoint) {
+  for (const char* file : {"meshes/pmb2/base_collision.stl", "meshes/objects/2x4x48.dae", "meshes/husky/base_link.stl"}) {
+    const auto g = geometry_detail::make_body_geometry(mesh(file), file);
+    for (double cell : {0.02, 0.05, 0.1}) {
+      const auto cover = geometry_detail::cover_spheres(g, cell);
+      double r_max = 0.0;
+      for (const auto& s : cover) r_max = std::max(r_max, s.radius);
+      std::printf("%s cell %.2f: %zu spheres, largest radius %.4f m\n", file, cell, cover.size(), r_max);
+      EXPECT_LE(r_max, 0.5 * std::sqrt(3.0) * cell * (1.0 + 1e-9));
+      expect_covered(*g.mesh, cover, Eigen::Isometry3d::Identity(), file);
+    }
+  }
+  // Primitives: a box as its 12 triangles; a capsule and a cylinder through their surfaces
+  // sampled as fine meshes (rings of points).
+  const auto box_g = geometry_detail::make_body_geometry(box(0.5, 0.3, 0.2), "box");
+  expect_covered(geometry_detail::box_mesh(Eigen::Vector3d(0.5, 0.3, 0.2)),
+                 geometry_detail::cover_spheres(box_g, 0.05), Eigen::Isometry3d::Identity(), "box");
+  for (bool is_capsule : {true, false}) {
+    const double r = 0.03, length = 0.44;
+    const GeometrySpec spec = is_capsule ? capsule(r, length) : cylinder(r, length);
+    const auto cover = geometry_detail::cover_spheres(geometry_detail::make_body_geometry(spec, "prim"), 0.05);
+    TriangleMesh ring;  // points only: the side at many heights and angles, the caps / discs
+    for (int i = 0; i <= 200; ++i)
+      for (int k = 0; k < 24; ++k) {
+        const double phi = 2 * M_PI * k / 24, z = -0.5 * length + length * i / 200.0;
+        ring.vertices.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+      }
+    for (int i = 0; i <= 20; ++i)
+      for (int k = 0; k < 24; ++k) {
+        const double phi = 2 * M_PI * k / 24, t = M_PI / 2 * i / 20.0;
+        for (double sign : {-1.0, 1.0}) {
+          if (is_capsule)
+            ring.vertices.emplace_back(r * std::cos(t) * std::cos(phi), r * std::cos(t) * std::sin(phi),
+                                       sign * (0.5 * length + r * std::sin(t)));
+          else
+            ring.vertices.emplace_back(r * i / 20.0 * std::cos(phi), r * i / 20.0 * std::sin(phi), sign * 0.5 * length);
+        }
+      }
+    expect_covered(ring, cover, Eigen::Isometry3d::Identity(), is_capsule ? "capsule" : "cylinder");
+  }
+}
+
+// The world's field pairs against its exact pairs: the field distance never exceeds the exact one
+// by more than the field's resolution (the cover only lowers it), and the witness model holds.
+TEST(FieldWorld, FieldPairsAgainstExactPairsNearGeb079AndAMeshObstacle) {
+  SceneModel scene = two_platforms(mesh("meshes/pmb2/base_collision.stl"), capsule(0.03, 0.44));
+  scene.robots[0].platform.geometry.proxy = GeometrySpec::Proxy::kSphere;
+  scene.obstacles.push_back(field_test_geb079());
+  ObstacleSpec post;
+  post.name = "post";
+  post.geometry = mesh("meshes/objects/2x4x48.dae");
+  post.geometry.X_BG.translation() = Eigen::Vector3d(24.0, 0.3, 0.5);
+  scene.obstacles.push_back(post);
+  const std::vector<std::pair<BodyId, BodyId>> pairs = {{platform(0), map_body(0)},   {map_body(0), platform(1)},
+                                                        {platform(0), obstacle_body(1)}, {obstacle_body(1), platform(1)}};
+  FclWorldOptions field_options;
+  field_options.static_distance = FclWorldOptions::StaticDistance::kField;
+  auto field = make_fcl_world(scene, pairs, field_options);
+  FclWorldOptions exact_options;
+  exact_options.map_query = FclWorldOptions::MapQuery::kExactOctree;
+  auto exact = make_fcl_world(scene, pairs, exact_options);
+  std::mt19937 rng(23);
+  DistanceRequest request;
+  request.activation_distance_m = 0.3;
+  DistanceResult rf, re;
+  int compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const BodyPoses poses = two_poses(random_pose(rng, Eigen::Vector3d(24.0, 0.3, 0.4), 0.5),
+                                      random_pose(rng, Eigen::Vector3d(24.0, 0.3, 0.5), 0.4));
+    field->distances(poses, request, rf);
+    exact->distances(poses, request, re);
+    for (const PairDistance& f : rf.pairs) {
+      const auto it = std::find_if(re.pairs.begin(), re.pairs.end(), [&](const PairDistance& e) { return e.a == f.a && e.b == f.b; });
+      if (it == re.pairs.end()) continue;  // exact distance >= the activation distance: no upper limit to check
+      ++compared;
+      constexpr double res = 0.08;  // the map's; the obstacle's field takes it too
+      EXPECT_LE(f.distance_m, it->distance_m + res + 1e-9);
+      if (f.distance_m > 0.0) {
+        EXPECT_NEAR((f.p_WB - f.p_WA).norm(), f.distance_m, 1e-9);
+        EXPECT_NEAR(f.nhat_AB_W.norm(), 1.0, 1e-9);
+        EXPECT_GT(f.round_a_m + f.round_b_m, 0.0);
+      }
+    }
+    // A pair the exact engine puts within the activation distance minus a cell is reported.
+    for (const PairDistance& e : re.pairs)
+      if (e.distance_m < request.activation_distance_m - 0.08 - 1e-9)
+        EXPECT_TRUE(std::any_of(rf.pairs.begin(), rf.pairs.end(), [&](const PairDistance& f) { return f.a == e.a && f.b == e.b; }));
+  }
+  EXPECT_GT(compared, 20);
+  // all_pairs requests (the clearance report) stay exact.
+  const BodyPoses poses = two_poses(random_pose(rng, Eigen::Vector3d(24.0, 0.3, 0.4), 0.3),
+                                    random_pose(rng, Eigen::Vector3d(24.0, 0.3, 0.5), 0.3));
+  DistanceRequest all;
+  all.all_pairs = true;
+  auto exact_proxy = make_fcl_world(scene, pairs);
+  DistanceResult a, b;
+  field->distances(poses, all, a);
+  exact_proxy->distances(poses, all, b);
+  ASSERT_EQ(a.pairs.size(), b.pairs.size());
+  for (std::size_t i = 0; i < a.pairs.size(); ++i) EXPECT_EQ(a.pairs[i].distance_m, b.pairs[i].distance_m);
+}
+
+TEST(FieldWorld, ActivationBeyondTheFieldIsAClearError) {
+  SceneModel scene = two_platforms(sphere(0.2), sphere(0.2));
+  ObstacleSpec post;
+  post.name = "post";
+  post.geometry = box(0.1, 0.1, 1.0);
+  scene.obstacles.push_back(post);
+  FclWorldOptions o;
+  o.static_distance = FclWorldOptions::StaticDistance::kField;
+  o.field_max_distance_m = 0.3;
+  auto world = make_fcl_world(scene, {{platform(0), obstacle_body(0)}}, o);
+  DistanceRequest request;
+  request.activation_distance_m = 0.2;
+  DistanceResult r;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.3, 0, 0);
+  try {
+    world->distances(two_poses(X, X), request, r);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("collision.field_max_distance_m"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tandem
