@@ -91,8 +91,15 @@ struct Body {
   // StaticDistance::kField: the field of a static body (frame F) ...
   std::shared_ptr<const DistanceField> field;
   Eigen::Isometry3d X_FW = Eigen::Isometry3d::Identity();
-  // ... and the sphere cover of a moving body (frame G), with its bounding sphere.
+  // ... and the sphere cover of a moving body (frame G), with its bounding sphere, grouped into
+  // clusters of neighbouring spheres (each a range of `spheres` and its bounding sphere).
   std::vector<CoverSphere> spheres;
+  struct Cluster {
+    int begin = 0, end = 0;
+    Eigen::Vector3d centre_G = Eigen::Vector3d::Zero();
+    double radius = 0.0;
+  };
+  std::vector<Cluster> clusters;
   Eigen::Vector3d cover_centre_G = Eigen::Vector3d::Zero();
   double cover_radius = 0.0;
 };
@@ -421,6 +428,27 @@ void FclWorld::prepare_field_pair(const SceneModel& scene, PairState& pair) {
     moving.cover_centre_G = box.center();
     for (const CoverSphere& c : moving.spheres)
       moving.cover_radius = std::max(moving.cover_radius, (c.c_G - moving.cover_centre_G).norm() + c.radius);
+    // Clusters: the spheres sorted by the cell of a grid of 4 sphere cells that holds their
+    // centre; one bounding sphere per cell culls its spheres together.
+    const double cell = 4.0 * options_.sphere_cell_m;
+    const auto key = [&](const CoverSphere& c) {
+      const Eigen::Vector3i k = ((c.c_G - box.min()) / cell).array().floor().cast<int>();
+      return std::make_tuple(k.x(), k.y(), k.z());
+    };
+    std::stable_sort(moving.spheres.begin(), moving.spheres.end(),
+                     [&](const CoverSphere& x, const CoverSphere& y) { return key(x) < key(y); });
+    for (int i = 0; i < static_cast<int>(moving.spheres.size());) {
+      Body::Cluster c;
+      c.begin = i;
+      Eigen::AlignedBox3d b;
+      while (i < static_cast<int>(moving.spheres.size()) && key(moving.spheres[i]) == key(moving.spheres[c.begin]))
+        b.extend(moving.spheres[i++].c_G);
+      c.end = i;
+      c.centre_G = b.center();
+      for (int j = c.begin; j < c.end; ++j)
+        c.radius = std::max(c.radius, (moving.spheres[j].c_G - c.centre_G).norm() + moving.spheres[j].radius);
+      moving.clusters.push_back(c);
+    }
   }
 }
 
@@ -437,7 +465,10 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
   const CoverSphere* nearest = nullptr;
   Eigen::Vector3d c_F = Eigen::Vector3d::Zero();
   geometry_detail::FieldSample sample;
-  for (const CoverSphere& sphere : moving.spheres) {
+  for (const Body::Cluster& cluster : moving.clusters) {
+   if (moving.clusters.size() > 1 && field.lower_bound(X_FG * cluster.centre_G) - cluster.radius >= best) continue;
+   for (int s_index = cluster.begin; s_index < cluster.end; ++s_index) {
+    const CoverSphere& sphere = moving.spheres[s_index];
     const Eigen::Vector3d p_F = X_FG * sphere.c_G;
     if (field.lower_bound(p_F) - sphere.radius >= best) continue;
     throw_unless(seed + sphere.radius < field.covered_m(),
@@ -452,6 +483,7 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
       c_F = p_F;
       sample = s;
     }
+   }
   }
   if (!nearest) {
     ++result.culled_pairs;

@@ -25,10 +25,14 @@ bool plan_succeeded(const PlanResult& result) {
 }
 
 CheckedPlan plan_checked(const SceneModel& scene, const CheckedPlanOptions& options) {
-  const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
+  const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);  // exact: the verdict
+  // The penalties' world: the same one unless the scene asks for distance fields.
+  std::unique_ptr<CollisionWorld> field_world;
+  if (scene.collision.enabled && scene.collision.static_distance != CollisionSettings::StaticDistance::kExact)
+    field_world = make_planning_world(scene);
   PlanOptions plan_options;
   plan_options.progress = options.progress;
-  if (scene.collision.enabled) plan_options.world = world.get();
+  if (scene.collision.enabled) plan_options.world = field_world ? field_world.get() : world.get();
   CheckedPlan checked;
   checked.result = plan(scene, plan_options);
   if (!world || checked.result.status == PlanStatus::kCancelled) return checked;

@@ -116,6 +116,13 @@ std::unique_ptr<CollisionWorld> make_scene_world(const SceneModel& scene) {
   return make_fcl_world(scene, pairs);
 }
 
+std::unique_ptr<CollisionWorld> make_planning_world(const SceneModel& scene) {
+  if (scene.collision.static_distance == CollisionSettings::StaticDistance::kExact) return make_scene_world(scene);
+  const auto pairs = default_checked_pairs(scene, bodies_with_geometry(scene));
+  if (pairs.empty()) return nullptr;
+  return make_fcl_world(scene, pairs, fcl_world_options(scene));
+}
+
 long ClearanceReport::violations() const {
   long v = 0;
   for (const auto& p : pairs) v += p.violations;

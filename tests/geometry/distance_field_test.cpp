@@ -19,6 +19,9 @@
 #include <tandem/geometry/fcl_world.hpp>
 #include <tandem/geometry/mesh.hpp>
 #include <tandem/geometry/octomap.hpp>
+#include <tandem/io/scene.hpp>
+#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/plan.hpp>
 
 #include "geometry/body_geometry.hpp"
 #include "geometry/distance_field.hpp"
@@ -391,6 +394,34 @@ TEST(FieldWorld, ActivationBeyondTheFieldIsAClearError) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("collision.field_max_distance_m"), std::string::npos) << e.what();
   }
+}
+
+// scenes/geb079-corridor.yaml with `collision.static_distance: field`: the penalties see the field
+// (make_planning_world), the plan converges and the exact clearance (make_scene_world, FCL and the
+// closed-form map queries) keeps delta. Measured (docs/PERFORMANCE.md): min clearance 0.136 m
+// (exact distances 0.115 m), delta 0.04 m. The exact report runs on every 4th output sample (25 Hz)
+// to keep the test near 5 s: between them a body moves at most ~1 cm at this scene's speeds
+// (platforms <= 0.3 m/s, the arm's tips well under 1 m/s), far inside the 9.6 cm margin.
+TEST(FieldWorld, Geb079CorridorPlansWithTheFieldAndKeepsDeltaInTheExactReport) {
+  SceneModel scene = load_scene(repo_file("scenes/geb079-corridor.yaml"));
+  scene.collision.static_distance = CollisionSettings::StaticDistance::kField;
+  scene.generator.wall_time_limit_s = 900.0;  // sanitizer builds
+  const auto field_world = make_planning_world(scene);
+  ASSERT_TRUE(field_world);
+  PlanOptions options;
+  options.world = field_world.get();
+  const PlanResult r = plan(scene, options);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.limits_satisfied);
+  std::vector<TrajectorySample> every_fourth;
+  for (std::size_t i = 0; i < r.samples.size(); i += 4) every_fourth.push_back(r.samples[i]);
+  every_fourth.push_back(r.samples.back());
+  const auto exact = make_scene_world(scene);
+  const ClearanceReport c = compute_clearance(scene, *exact, every_fourth);
+  std::printf("geb079-corridor with the field: min clearance %.4f m (exact), delta %.3f m\n", c.min_clearance_m,
+              scene.collision.delta_m);
+  EXPECT_GE(c.min_clearance_m, scene.collision.delta_m);
+  EXPECT_EQ(c.violations(), 0);
 }
 
 }  // namespace

@@ -3,11 +3,16 @@
 
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+
 #include <random>
 
 #include <tandem/geometry/fcl_world.hpp>
 #include <tandem/geometry/octomap.hpp>
 #include <tandem/model/system_model.hpp>
+
+#include "geometry/distance_field.hpp"
+#include "geometry/voxel_map.hpp"
 
 namespace tandem {
 namespace {
@@ -133,10 +138,10 @@ void BM_GlidingMeshMesh(benchmark::State& s) {
 
 // A platform gliding over the corridor floor of geb079 (1 mm per call: the local voxel cache is
 // reused), or jumping to random floor spots (cache refilled every call).
-void map_pair(benchmark::State& state, const GeometrySpec& body, FclWorldOptions::MapQuery query,
+void map_pair(benchmark::State& state, const GeometrySpec& body, FclWorldOptions options,
               bool jumping, double lift) {
   const SceneModel scene = two_platforms(body, body);
-  auto world = make_fcl_world(scene, {{platform(0), map_body()}}, {query});
+  auto world = make_fcl_world(scene, {{platform(0), map_body()}}, options);
   const OccupiedVoxels v = load_occupied_voxels(scene.obstacles[0]);
   std::vector<BodyPoses> all;
   std::mt19937 rng(2);
@@ -166,10 +171,10 @@ void map_pair(benchmark::State& state, const GeometrySpec& body, FclWorldOptions
   run_pairs(state, *world, all);
 }
 void BM_MapProxyMeshGliding(benchmark::State& s) {
-  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions::MapQuery::kConvexProxy, false, 0.17);
+  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions{FclWorldOptions::MapQuery::kConvexProxy}, false, 0.17);
 }
 void BM_MapProxyMeshJumping(benchmark::State& s) {
-  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions::MapQuery::kConvexProxy, true, 0.17);
+  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions{FclWorldOptions::MapQuery::kConvexProxy}, true, 0.17);
 }
 GeometrySpec round_base_as_sphere() {
   GeometrySpec g = mesh("meshes/pmb2/base_collision.stl");
@@ -177,20 +182,120 @@ GeometrySpec round_base_as_sphere() {
   return g;
 }
 void BM_MapSphereProxyMeshGliding(benchmark::State& s) {
-  map_pair(s, round_base_as_sphere(), FclWorldOptions::MapQuery::kConvexProxy, false, 0.3);  // the sphere reaches 0.22 m below the box centre
+  map_pair(s, round_base_as_sphere(), FclWorldOptions{FclWorldOptions::MapQuery::kConvexProxy}, false, 0.3);  // the sphere reaches 0.22 m below the box centre
 }
 void BM_MapSphereProxyMeshJumping(benchmark::State& s) {
-  map_pair(s, round_base_as_sphere(), FclWorldOptions::MapQuery::kConvexProxy, true, 0.3);
+  map_pair(s, round_base_as_sphere(), FclWorldOptions{FclWorldOptions::MapQuery::kConvexProxy}, true, 0.3);
 }
 void BM_MapProxyCapsuleJumping(benchmark::State& s) {
-  map_pair(s, kCapsule, FclWorldOptions::MapQuery::kConvexProxy, true, 0.35);
+  map_pair(s, kCapsule, FclWorldOptions{FclWorldOptions::MapQuery::kConvexProxy}, true, 0.35);
 }
 void BM_MapExactMeshJumping(benchmark::State& s) {
-  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions::MapQuery::kExactOctree, true, 0.17);
+  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), FclWorldOptions{FclWorldOptions::MapQuery::kExactOctree}, true, 0.17);
 }
 void BM_MapExactCapsuleJumping(benchmark::State& s) {
-  map_pair(s, kCapsule, FclWorldOptions::MapQuery::kExactOctree, true, 0.35);
+  map_pair(s, kCapsule, FclWorldOptions{FclWorldOptions::MapQuery::kExactOctree}, true, 0.35);
 }
+
+// The same map pairs answered from the distance field (FclWorldOptions::StaticDistance::kField;
+// the field is built once, before the timing).
+FclWorldOptions field_options() {
+  FclWorldOptions o;
+  o.static_distance = FclWorldOptions::StaticDistance::kField;
+  return o;
+}
+void BM_MapFieldMeshGliding(benchmark::State& s) {  // the PMB2 hull covered by spheres of 5 cm cells
+  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), field_options(), false, 0.17);
+}
+void BM_MapFieldMeshJumping(benchmark::State& s) {
+  map_pair(s, mesh("meshes/pmb2/base_collision.stl"), field_options(), true, 0.17);
+}
+void BM_MapFieldSphereProxyMeshJumping(benchmark::State& s) {
+  map_pair(s, round_base_as_sphere(), field_options(), true, 0.3);
+}
+void BM_MapFieldCapsuleJumping(benchmark::State& s) {
+  map_pair(s, kCapsule, field_options(), true, 0.35);
+}
+
+// One field query (distance and gradient) at points 0-0.5 m from geb079's voxels.
+void BM_FieldPointQuery(benchmark::State& state) {
+  ObstacleSpec map;
+  map.octomap_file = repo_file("meshes/maps/geb079.bt");
+  const auto voxels = geometry_detail::load_voxel_map(map);
+  std::vector<geometry_detail::OccupiedShape> shapes;
+  for (std::size_t i = 0; i < voxels->voxels().centres_M.size(); ++i) {
+    geometry_detail::OccupiedShape sh;
+    sh.box.X_FB.translation() = voxels->voxels().centres_M[i];
+    sh.box.half.setConstant(0.5 * voxels->voxels().sizes_m[i]);
+    shapes.push_back(sh);
+  }
+  geometry_detail::DistanceFieldOptions o;
+  o.resolution_m = voxels->voxels().resolution_m;
+  const geometry_detail::DistanceField field(shapes, o);
+  std::mt19937 rng(4);
+  std::uniform_int_distribution<std::size_t> pick(0, shapes.size() - 1);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 1024; ++i)
+    points.push_back(shapes[pick(rng)].box.X_FB.translation() + Eigen::Vector3d(u(rng), u(rng), u(rng)));
+  geometry_detail::FieldSample sample;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(field.evaluate(points[k++ & 1023], sample));
+    benchmark::DoNotOptimize(sample);
+  }
+}
+
+// A moving PMB2 hull near a static Husky chassis mesh (a static meshed obstacle): exact FCL
+// mesh-mesh against the field of the obstacle (2 cm) and the hull's sphere cover (5 cm cells).
+void obstacle_pair(benchmark::State& state, FclWorldOptions options) {
+  SceneModel scene = two_platforms(mesh("meshes/pmb2/base_collision.stl"), mesh("meshes/pmb2/base_collision.stl"));
+  ObstacleSpec chassis;
+  chassis.name = "chassis";
+  chassis.geometry = mesh("meshes/husky/base_link.stl");
+  scene.obstacles.push_back(chassis);
+  options.field_resolution_m = 0.02;
+  auto world = make_fcl_world(scene, {{platform(1), {BodyId::Kind::kObstacle, -1, 1}}}, options);
+  run_pairs(state, *world, near_poses(0.67));
+}
+void BM_ObstacleMeshExact(benchmark::State& s) { obstacle_pair(s, {}); }
+void BM_ObstacleMeshField(benchmark::State& s) { obstacle_pair(s, field_options()); }
+
+// Field build time and memory (one iteration each): geb079 in the height band of
+// scenes/geb079-corridor.yaml, freiburg1_360 without its floor and ceiling (z in [0.05, 2.0] m).
+void field_build(benchmark::State& state, const std::string& file, double lo, double hi) {
+  ObstacleSpec map;
+  map.octomap_file = repo_file(file);
+  map.occupancy_min_z_m = lo;
+  map.occupancy_max_z_m = hi;
+  const auto voxels = geometry_detail::load_voxel_map(map);
+  std::vector<geometry_detail::OccupiedShape> shapes;
+  for (std::size_t i = 0; i < voxels->voxels().centres_M.size(); ++i) {
+    geometry_detail::OccupiedShape sh;
+    sh.box.X_FB.translation() = voxels->voxels().centres_M[i];
+    sh.box.half.setConstant(0.5 * voxels->voxels().sizes_m[i]);
+    shapes.push_back(sh);
+  }
+  geometry_detail::DistanceFieldOptions o;
+  o.resolution_m = voxels->voxels().resolution_m;
+  for (auto _ : state) {
+    rusage before{};
+    getrusage(RUSAGE_SELF, &before);
+    const geometry_detail::DistanceField field(shapes, o);
+    rusage after{};
+    getrusage(RUSAGE_SELF, &after);
+    const auto& st = field.stats();
+    state.counters["cells_M"] = static_cast<double>(st.cells.prod()) / 1e6;
+    state.counters["voxels"] = static_cast<double>(shapes.size());
+    state.counters["build_s"] = st.build_s;
+    state.counters["transform_s"] = st.transform_s;
+    state.counters["field_MB"] = static_cast<double>(st.field_bytes) / 1e6;
+    state.counters["transient_MB"] = static_cast<double>(st.transform_bytes) / 1e6;
+    state.counters["maxrss_growth_MB"] = static_cast<double>(after.ru_maxrss - before.ru_maxrss) / 1e3;
+  }
+}
+void BM_FieldBuildGeb079(benchmark::State& s) { field_build(s, "meshes/maps/geb079.bt", 0.0, 3.0); }
+void BM_FieldBuildFreiburg1_360(benchmark::State& s) { field_build(s, "meshes/maps/freiburg1_360.bt", 0.05, 2.0); }
 
 BENCHMARK(BM_Culled);
 BENCHMARK(BM_NearBoxBox);
@@ -207,6 +312,15 @@ BENCHMARK(BM_MapSphereProxyMeshJumping);
 BENCHMARK(BM_MapProxyCapsuleJumping);
 BENCHMARK(BM_MapExactMeshJumping);
 BENCHMARK(BM_MapExactCapsuleJumping);
+BENCHMARK(BM_MapFieldMeshGliding);
+BENCHMARK(BM_MapFieldMeshJumping);
+BENCHMARK(BM_MapFieldSphereProxyMeshJumping);
+BENCHMARK(BM_MapFieldCapsuleJumping);
+BENCHMARK(BM_FieldPointQuery);
+BENCHMARK(BM_ObstacleMeshExact);
+BENCHMARK(BM_ObstacleMeshField);
+BENCHMARK(BM_FieldBuildGeb079)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FieldBuildFreiburg1_360)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace tandem

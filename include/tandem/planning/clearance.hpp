@@ -30,6 +30,12 @@ std::vector<BodyId> bodies_with_geometry(const SceneModel& scene);
 /// @throws Error for unusable mesh or map files and unknown pair names.
 std::unique_ptr<CollisionWorld> make_scene_world(const SceneModel& scene);
 
+/// The world the generator's penalties query: make_scene_world() unless the scene asks for
+/// `collision.static_distance: field`, then the same pairs with moving-static pairs answered from
+/// distance fields (docs/design.md, "Static distance field"). Clearance reports and the plan's
+/// verdict use make_scene_world() (exact) either way.
+std::unique_ptr<CollisionWorld> make_planning_world(const SceneModel& scene);
+
 struct PairClearance {
   BodyId a, b;
   double min_distance_m = std::numeric_limits<double>::infinity();
