@@ -142,13 +142,13 @@ json collision(const CollisionSettings& c) {
           {"tracking", penalty_tracking_name(c.tracking)},
           {"extra_pairs", pairs(c.extra_pairs)},
           {"skip_pairs", pairs(c.skip_pairs)}};
-  // Written only when asked for, so that the outputs of scenes without it keep their bytes.
-  if (c.static_distance != CollisionSettings::StaticDistance::kExact) {
-    j["static_distance"] = static_distance_name(c.static_distance);
-    if (c.field_resolution_m > 0.0) j["field_resolution_m"] = c.field_resolution_m;
-    j["field_max_distance_m"] = c.field_max_distance_m;
-    j["sphere_cell_m"] = c.sphere_cell_m;
-  }
+  // Each written only when it differs from its default, so that the outputs of scenes without
+  // them keep their bytes.
+  const CollisionSettings defaults;
+  if (c.static_distance != defaults.static_distance) j["static_distance"] = static_distance_name(c.static_distance);
+  if (c.field_resolution_m != defaults.field_resolution_m) j["field_resolution_m"] = c.field_resolution_m;
+  if (c.field_max_distance_m != defaults.field_max_distance_m) j["field_max_distance_m"] = c.field_max_distance_m;
+  if (c.sphere_cell_m != defaults.sphere_cell_m) j["sphere_cell_m"] = c.sphere_cell_m;
   return j;
 }
 

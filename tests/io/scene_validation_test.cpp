@@ -311,11 +311,26 @@ TEST(SceneValidation, EnumStringsListTheAllowedOnes) {
   const Case cases[] = {{"generator", "method", "one of leader-follower, centralized"},
                         {"generator", "manipulability", "one of full, arm"},
                         {"collision", "penalty", "one of quadratic, cubic, barrier, cubic-barrier"},
-                        {"collision", "tracking", "one of gauss-newton, exact"}};
+                        {"collision", "tracking", "one of gauss-newton, exact"},
+                        {"collision", "static_distance", "one of exact, field"}};
   for (const Case& c : cases) {
     YAML::Node s = valid_scene();
     s[c.section][c.key] = "bogus";
     expect_message(error_of(s), std::string(c.section) + "." + c.key, c.allowed, "got bogus");
+  }
+  // The distance-field settings (docs/scene-format.md, `collision`).
+  const struct {
+    const char* key;
+    const char* value;
+    const char* expected;
+  } numbers[] = {{"field_resolution_m", "0", "a number from 0.005 to 1 (m)"},
+                 {"field_resolution_m", "2", "a number from 0.005 to 1 (m)"},
+                 {"field_max_distance_m", "-1", "a number > 0 and <= 10 (m)"},
+                 {"sphere_cell_m", "0.001", "a number from 0.005 to 1 (m)"}};
+  for (const auto& n : numbers) {
+    YAML::Node s = valid_scene();
+    s["collision"][n.key] = plain(n.value);
+    expect_message(error_of(s), std::string("collision.") + n.key, n.expected, std::string("got ") + n.value);
   }
   YAML::Node s = valid_scene();
   s["generator"]["gains"]["reading"] = "time_scaling";

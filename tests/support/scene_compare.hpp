@@ -21,13 +21,13 @@ static_assert(sizeof(GraspModel) == 24, "GraspModel changed: compare the new fie
 static_assert(sizeof(RobotModel) == 480, "RobotModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(ObjectModel) == 320, "ObjectModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(CollisionSettings) == 96, "CollisionSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(CollisionSettings) == 120, "CollisionSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(RouteSettings) == 224, "RouteSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(GeneratorSettings) == 168, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(SceneModel) == 1040, "SceneModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(SceneModel) == 1056, "SceneModel changed: compare the new field in scene_compare.hpp");
 
 class SceneComparison {
  public:
@@ -153,6 +153,10 @@ class SceneComparison {
     field("collision.rho_c", ca.rho_c, cb.rho_c);
     field("collision.shape", static_cast<int>(ca.shape), static_cast<int>(cb.shape));
     field("collision.tracking", static_cast<int>(ca.tracking), static_cast<int>(cb.tracking));
+    field("collision.static_distance", static_cast<int>(ca.static_distance), static_cast<int>(cb.static_distance));
+    field("collision.field_resolution_m", ca.field_resolution_m, cb.field_resolution_m);
+    field("collision.field_max_distance_m", ca.field_max_distance_m, cb.field_max_distance_m);
+    field("collision.sphere_cell_m", ca.sphere_cell_m, cb.sphere_cell_m);
     pairs("collision.extra_pairs", ca.extra_pairs, cb.extra_pairs);
     pairs("collision.skip_pairs", ca.skip_pairs, cb.skip_pairs);
     eigen("task.goal", a.task.goal, b.task.goal);
