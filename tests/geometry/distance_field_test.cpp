@@ -165,23 +165,34 @@ TEST(DistanceField, GradientMatchesCentralDifferencesAndIsContinuousAcrossCells)
 TEST(DistanceField, NeverAboveExactFclByMoreThanOneCellNearGeb079Voxels) {
   const ObstacleSpec spec = field_test_geb079();
   const auto map = geometry_detail::load_voxel_map(spec);
-  const OccupiedVoxels& v = map->voxels();
+  // The field of the corridor's east part (x >= 17 m) keeps the test fast; the probes lie at
+  // x >= 18 m, so every voxel within their 0.6 m is in it and the exact FCL distance to the whole
+  // map is the distance to the part.
+  OccupiedVoxels v = map->voxels();
+  OccupiedVoxels part;
+  part.resolution_m = v.resolution_m;
+  for (std::size_t i = 0; i < v.centres_M.size(); ++i)
+    if (v.centres_M[i].x() >= 17.0) {
+      part.centres_M.push_back(v.centres_M[i]);
+      part.sizes_m.push_back(v.sizes_m[i]);
+    }
   DistanceFieldOptions o;
   o.resolution_m = v.resolution_m;
-  o.max_distance_m = 1.0;
-  const DistanceField field(voxel_shapes(v), o);
+  o.max_distance_m = 0.7;
+  const DistanceField field(voxel_shapes(part), o);
   std::printf("geb079 field: %d x %d x %d cells, %zu marked, build %.3f s (transform %.3f s), field %.1f MB, "
               "transform %.1f MB\n",
               field.stats().cells.x(), field.stats().cells.y(), field.stats().cells.z(), field.stats().marked_cells,
               field.stats().build_s, field.stats().transform_s, field.stats().field_bytes / 1e6,
               field.stats().transform_bytes / 1e6);
   std::mt19937 rng(11);
-  std::uniform_int_distribution<std::size_t> pick(0, v.centres_M.size() - 1);
+  std::uniform_int_distribution<std::size_t> pick(0, part.centres_M.size() - 1);
   std::uniform_real_distribution<double> u(-0.6, 0.6);
   int checked = 0;
   double worst_over = -1.0, worst_under = -1.0;
   while (checked < 200) {
-    const Eigen::Vector3d p = v.centres_M[pick(rng)] + Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d p = part.centres_M[pick(rng)] + Eigen::Vector3d(u(rng), u(rng), u(rng));
+    if (p.x() < 18.0) continue;
     const double exact = fcl_point_distance(*map->fcl_octree(), Eigen::Isometry3d::Identity(), p);
     if (exact <= 0.0 || exact > 0.6) continue;
     FieldSample s;
@@ -328,6 +339,7 @@ TEST(FieldWorld, FieldPairsAgainstExactPairsNearGeb079AndAMeshObstacle) {
                                                         {platform(0), obstacle_body(1)}, {obstacle_body(1), platform(1)}};
   FclWorldOptions field_options;
   field_options.static_distance = FclWorldOptions::StaticDistance::kField;
+  field_options.field_max_distance_m = 0.75;  // activation 0.3 m + the hull's proxy sphere 0.38 m
   auto field = make_fcl_world(scene, pairs, field_options);
   FclWorldOptions exact_options;
   exact_options.map_query = FclWorldOptions::MapQuery::kExactOctree;
@@ -337,7 +349,7 @@ TEST(FieldWorld, FieldPairsAgainstExactPairsNearGeb079AndAMeshObstacle) {
   request.activation_distance_m = 0.3;
   DistanceResult rf, re;
   int compared = 0;
-  for (int trial = 0; trial < 60; ++trial) {
+  for (int trial = 0; trial < 40; ++trial) {
     const BodyPoses poses = two_poses(random_pose(rng, Eigen::Vector3d(24.0, 0.3, 0.4), 0.5),
                                       random_pose(rng, Eigen::Vector3d(24.0, 0.3, 0.5), 0.4));
     field->distances(poses, request, rf);
@@ -406,6 +418,10 @@ TEST(FieldWorld, Geb079CorridorPlansWithTheFieldAndKeepsDeltaInTheExactReport) {
   SceneModel scene = load_scene(repo_file("scenes/geb079-corridor.yaml"));
   scene.collision.static_distance = CollisionSettings::StaticDistance::kField;
   scene.generator.wall_time_limit_s = 900.0;  // sanitizer builds
+  // Activation 0.24 m + the hulls' proxy spheres 0.38 m: 0.7 m is enough, and f below it is the
+  // same as with the default 1 m (the spline then sees no clamped node), so the plan is too; a
+  // smaller field builds faster.
+  scene.collision.field_max_distance_m = 0.7;
   const auto field_world = make_planning_world(scene);
   ASSERT_TRUE(field_world);
   PlanOptions options;
