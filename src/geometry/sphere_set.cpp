@@ -45,7 +45,7 @@ Polygon clip_to_box(Polygon poly, const Eigen::Vector3d& lo, const Eigen::Vector
   return poly;
 }
 
-std::vector<CoverSphere> spheres_along_axis(double half_length, double r, double radius_of_slab_gap, bool slabs) {
+std::vector<CoverSphere> spheres_along_axis(double half_length, double r, double max_spacing, bool slabs) {
   std::vector<CoverSphere> out;
   if (slabs) {  // cylinder: n slabs of thickness t <= r, each in the sphere about its centre
     const int n = std::max(1, static_cast<int>(std::ceil(2.0 * half_length / r)));
@@ -56,7 +56,7 @@ std::vector<CoverSphere> spheres_along_axis(double half_length, double r, double
   }
   // capsule: centres on the segment, spacing s <= r; a surface point beside the segment is
   // within sqrt(r^2 + (s/2)^2) of the nearest centre, a point of a cap within r of an end.
-  const int n = std::max(1, static_cast<int>(std::ceil(2.0 * half_length / radius_of_slab_gap)));
+  const int n = std::max(1, static_cast<int>(std::ceil(2.0 * half_length / max_spacing)));
   const double s = 2.0 * half_length / n;
   for (int i = 0; i <= n; ++i)
     out.push_back({Eigen::Vector3d(0, 0, -half_length + i * s), std::hypot(r, 0.5 * s)});
@@ -135,7 +135,7 @@ std::vector<CoverSphere> cover_spheres(const BodyGeometry& g, double cell_m) {
     case GeometrySpec::Type::kCapsule:
       return spheres_along_axis(0.5 * spec.length_m, spec.radius_m, std::min(spec.radius_m, cell_m), false);
     case GeometrySpec::Type::kCylinder:
-      return spheres_along_axis(0.5 * spec.length_m, spec.radius_m, 0.0, true);
+      return spheres_along_axis(0.5 * spec.length_m, spec.radius_m, spec.radius_m, true);
     case GeometrySpec::Type::kBox: return mesh_spheres(box_mesh(spec.size_m), cell_m);
     case GeometrySpec::Type::kMesh: return mesh_spheres(*g.mesh, cell_m);
     case GeometrySpec::Type::kNone: break;

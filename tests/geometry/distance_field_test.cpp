@@ -137,8 +137,8 @@ TEST(DistanceField, GradientMatchesCentralDifferencesAndIsContinuousAcrossCells)
     if (!field.evaluate(p, s) || s.distance > 0.3) continue;
     ++checked;
     // Central differences: the spline is a cubic per cell, so the truncation error is
-    // h^2 / 6 |f'''| with |f'''| <= ~ 8 * max|E| ... bounded by (E range / res^3); with h = 1e-6 m
-    // and E below 0.5 m that is below 1e-12 / 6 * 0.5 / 8e-6 ~ 1e-8, and rounding ~ 1e-16 / 1e-6.
+    // h^2 / 6 |f'''| with |f'''| <~ 8 max|E| / res^3 = 8 * 0.4 / 8e-6 = 4e5 m^-2: below 1e-7 for
+    // h = 1e-6 m; rounding adds ~1e-16 / 1e-6 = 1e-10. Tolerance 1e-6.
     constexpr double h = 1e-6;
     for (int a = 0; a < 3; ++a) {
       FieldSample plus, minus;
