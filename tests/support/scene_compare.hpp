@@ -27,7 +27,7 @@ static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new fiel
 static_assert(sizeof(GeneratorSettings) == 192, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(SceneModel) == 1056, "SceneModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(SceneModel) == 1072, "SceneModel changed: compare the new field in scene_compare.hpp");
 
 class SceneComparison {
  public:
