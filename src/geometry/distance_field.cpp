@@ -38,6 +38,15 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   return a + ab * (vb / denom) + ac * (vc / denom);
 }
 
+std::vector<OccupiedShape> voxel_shapes(const OccupiedVoxels& voxels) {
+  std::vector<OccupiedShape> shapes(voxels.centres_M.size());
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    shapes[i].box.X_FB.translation() = voxels.centres_M[i];
+    shapes[i].box.half.setConstant(0.5 * voxels.sizes_m[i]);
+  }
+  return shapes;
+}
+
 double shape_distance(const OccupiedShape& s, const Eigen::Vector3d& p_F) {
   switch (s.kind) {
     case OccupiedShape::Kind::kBox: return point_box_distance(p_F, s.box).distance;

@@ -25,6 +25,8 @@
 #include <cstddef>
 #include <vector>
 
+#include <tandem/geometry/octomap.hpp>
+
 #include "geometry/convex_distance.hpp"
 
 namespace tandem::geometry_detail {
@@ -38,6 +40,9 @@ struct OccupiedShape {
   double radius = 0.0;                       ///< kSegment (sphere, capsule), kCylinder
   double half_length = 0.0;                  ///< kCylinder, along the pose's z axis
 };
+
+/// The occupied voxels of a map as box shapes in the map frame.
+std::vector<OccupiedShape> voxel_shapes(const OccupiedVoxels& voxels);
 
 /// Distance from p_F to a shape (0 inside a solid).
 double shape_distance(const OccupiedShape& s, const Eigen::Vector3d& p_F);

@@ -343,16 +343,7 @@ std::shared_ptr<const DistanceField> map_field(const ObstacleSpec& spec, const V
                                    options.resolution_m, options.max_distance_m);
   std::lock_guard lock(mutex);
   if (auto hit = cache[key].lock()) return hit;
-  std::vector<geometry_detail::OccupiedShape> shapes;
-  const OccupiedVoxels& v = map.voxels();
-  shapes.reserve(v.centres_M.size());
-  for (std::size_t i = 0; i < v.centres_M.size(); ++i) {
-    geometry_detail::OccupiedShape s;
-    s.box.X_FB.translation() = v.centres_M[i];
-    s.box.half.setConstant(0.5 * v.sizes_m[i]);
-    shapes.push_back(s);
-  }
-  auto field = std::make_shared<const DistanceField>(shapes, options);
+  auto field = std::make_shared<const DistanceField>(geometry_detail::voxel_shapes(map.voxels()), options);
   cache[key] = field;
   return field;
 }

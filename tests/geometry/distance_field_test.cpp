@@ -38,23 +38,13 @@ using geometry_detail::DistanceField;
 using geometry_detail::DistanceFieldOptions;
 using geometry_detail::FieldSample;
 using geometry_detail::OccupiedShape;
+using geometry_detail::voxel_shapes;
 
 ObstacleSpec field_test_geb079() {
   ObstacleSpec map = octomap("meshes/maps/geb079.bt");
   map.occupancy_min_z_m = 0.0;  // as scenes/geb079-corridor.yaml
   map.occupancy_max_z_m = 3.0;
   return map;
-}
-
-std::vector<OccupiedShape> voxel_shapes(const OccupiedVoxels& v) {
-  std::vector<OccupiedShape> shapes;
-  for (std::size_t i = 0; i < v.centres_M.size(); ++i) {
-    OccupiedShape s;
-    s.box.X_FB.translation() = v.centres_M[i];
-    s.box.half.setConstant(0.5 * v.sizes_m[i]);
-    shapes.push_back(s);
-  }
-  return shapes;
 }
 
 std::vector<OccupiedShape> triangle_shapes(const TriangleMesh& mesh) {

@@ -222,13 +222,7 @@ void BM_FieldPointQuery(benchmark::State& state) {
   ObstacleSpec map;
   map.octomap_file = repo_file("meshes/maps/geb079.bt");
   const auto voxels = geometry_detail::load_voxel_map(map);
-  std::vector<geometry_detail::OccupiedShape> shapes;
-  for (std::size_t i = 0; i < voxels->voxels().centres_M.size(); ++i) {
-    geometry_detail::OccupiedShape sh;
-    sh.box.X_FB.translation() = voxels->voxels().centres_M[i];
-    sh.box.half.setConstant(0.5 * voxels->voxels().sizes_m[i]);
-    shapes.push_back(sh);
-  }
+  const std::vector<geometry_detail::OccupiedShape> shapes = geometry_detail::voxel_shapes(voxels->voxels());
   geometry_detail::DistanceFieldOptions o;
   o.resolution_m = voxels->voxels().resolution_m;
   const geometry_detail::DistanceField field(shapes, o);
@@ -269,13 +263,7 @@ void field_build(benchmark::State& state, const std::string& file, double lo, do
   map.occupancy_min_z_m = lo;
   map.occupancy_max_z_m = hi;
   const auto voxels = geometry_detail::load_voxel_map(map);
-  std::vector<geometry_detail::OccupiedShape> shapes;
-  for (std::size_t i = 0; i < voxels->voxels().centres_M.size(); ++i) {
-    geometry_detail::OccupiedShape sh;
-    sh.box.X_FB.translation() = voxels->voxels().centres_M[i];
-    sh.box.half.setConstant(0.5 * voxels->voxels().sizes_m[i]);
-    shapes.push_back(sh);
-  }
+  const std::vector<geometry_detail::OccupiedShape> shapes = geometry_detail::voxel_shapes(voxels->voxels());
   geometry_detail::DistanceFieldOptions o;
   o.resolution_m = voxels->voxels().resolution_m;
   for (auto _ : state) {
