@@ -41,6 +41,7 @@ GeneratorDiagnostics block_diagnostics(std::span<const GeneratorBlock> blocks, c
   for (const GeneratorBlock& b : blocks) {
     d.condition_E = std::max(d.condition_E, b.condition_E());
     d.condition_JR = std::max(d.condition_JR, b.condition_JR());
+    d.floor_lift = std::max(d.floor_lift, b.floor_lift());
   }
   d.collision_pairs_active = static_cast<long>(penalty.active_pairs().size());
   for (const auto& p : penalty.active_pairs()) d.min_distance_m = std::min(d.min_distance_m, p.distance_m);

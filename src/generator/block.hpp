@@ -77,6 +77,7 @@ class GeneratorBlock {
   const RobotTaylor& robot_taylor(int k) const { return robot_taylor_[k]; }
   double condition_E() const { return solver_.condition(); }
   double condition_JR() const { return tr_.condition_JR; }
+  double floor_lift() const { return tr_.floor_lift; }
 
  private:
   void evaluate_index(const Eigen::VectorXd& q_all, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,

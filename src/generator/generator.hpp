@@ -20,6 +20,7 @@ class GeneratorBlock;
 struct GeneratorDiagnostics {
   double condition_E = 0.0;   // max over blocks of cond(EE)
   double condition_JR = 0.0;  // max over blocks of cond(JJ_R)
+  double floor_lift = 0.0;    // max over blocks of the reduced Hessian's lift (generator.hessian_floor)
   long collision_pairs_active = 0;
   double min_distance_m = std::numeric_limits<double>::infinity();  // over reported pairs
 };

@@ -186,6 +186,7 @@ std::string summary_json(const SceneModel& scene, const PlanResult& r) {
   j["joint_limit_use_max"] = r.metrics.joint_limit_use_max;
   j["cond_E_max"] = r.metrics.cond_E_max;
   j["cond_JR_max"] = r.metrics.cond_JR_max;
+  j["hessian_floor_lift_max"] = r.metrics.hessian_floor_lift_max;
   j["min_distance_m"] = io_detail::finite_or_null<nlohmann::ordered_json>(r.metrics.min_distance_m);
   j["steps"] = r.steps;
   j["rhs_evaluations"] = r.rhs_evaluations;

@@ -42,6 +42,7 @@ void read_metrics(const JsonAt& s, const SceneModel& scene, PlanMetrics& m) {
   m.joint_limit_use_max = s.at("joint_limit_use_max").number();
   m.cond_E_max = s.at("cond_E_max").number();
   m.cond_JR_max = s.at("cond_JR_max").number();
+  if (s.has("hessian_floor_lift_max")) m.hessian_floor_lift_max = s.at("hessian_floor_lift_max").number();
   if (s.has("min_distance_m")) m.min_distance_m = s.at("min_distance_m").number_or(kInfinity);
 }
 

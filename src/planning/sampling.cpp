@@ -67,6 +67,7 @@ void accumulate_metrics(const SceneModel& scene, const TrajectorySample& s, cons
   }
   m.cond_E_max = std::max(m.cond_E_max, diag.condition_E);
   m.cond_JR_max = std::max(m.cond_JR_max, diag.condition_JR);
+  m.hessian_floor_lift_max = std::max(m.hessian_floor_lift_max, diag.floor_lift);
   m.min_distance_m = std::min(m.min_distance_m, diag.min_distance_m);
 }
 

@@ -14,8 +14,8 @@ namespace {
 
 // A field added to one of these structs must be written and read below, or the service would
 // silently drop it; the sizes (x86-64) make the compiler point here when one changes.
-static_assert(sizeof(PlanResult) == 296, "PlanResult changed: update encode/decode in outcome_spool.cpp");
-static_assert(sizeof(PlanMetrics) == 120, "PlanMetrics changed: update encode/decode in outcome_spool.cpp");
+static_assert(sizeof(PlanResult) == 304, "PlanResult changed: update encode/decode in outcome_spool.cpp");
+static_assert(sizeof(PlanMetrics) == 128, "PlanMetrics changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(TrajectorySample) == 144, "TrajectorySample changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(ClearanceReport) == 128, "ClearanceReport changed: update encode/decode in outcome_spool.cpp");
 static_assert(sizeof(PairClearance) == 104, "PairClearance changed: update encode/decode in outcome_spool.cpp");
@@ -140,7 +140,7 @@ void write_metrics(Writer& w, const PlanMetrics& m) {
   w.vectors(m.torque_ratio);
   for (double v : {m.max_torque_ratio, m.closed_chain_residual_max_m, m.closed_chain_orientation_residual_max_rad,
                    m.initial_closed_chain_residual_m, m.nonholonomic_residual_max, m.joint_limit_use_max, m.cond_E_max,
-                   m.cond_JR_max, m.min_distance_m})
+                   m.cond_JR_max, m.hessian_floor_lift_max, m.min_distance_m})
     w.f64(v);
 }
 
@@ -150,7 +150,7 @@ PlanMetrics read_metrics(Reader& r) {
   m.torque_ratio = r.vectors();
   for (double* v : {&m.max_torque_ratio, &m.closed_chain_residual_max_m, &m.closed_chain_orientation_residual_max_rad,
                     &m.initial_closed_chain_residual_m, &m.nonholonomic_residual_max, &m.joint_limit_use_max, &m.cond_E_max,
-                    &m.cond_JR_max, &m.min_distance_m})
+                    &m.cond_JR_max, &m.hessian_floor_lift_max, &m.min_distance_m})
     *v = r.f64();
   return m;
 }

@@ -254,6 +254,7 @@ PlanResult retime_plan(const SceneModel& scene, const PlanResult& generated) {
   for (const TrajectorySample& s : r.samples) planning::accumulate_metrics(scene, s, none, r.metrics);
   r.metrics.cond_E_max = generated.metrics.cond_E_max;
   r.metrics.cond_JR_max = generated.metrics.cond_JR_max;
+  r.metrics.hessian_floor_lift_max = generated.metrics.hessian_floor_lift_max;
   r.metrics.min_distance_m = generated.metrics.min_distance_m;
   r.metrics.initial_closed_chain_residual_m = generated.metrics.initial_closed_chain_residual_m;
   r.final_time_s = T;

@@ -34,6 +34,7 @@ TEST(LongBeam, CentralizedConvergesWithTheReducedHessianFloor) {
   const PlanResult r = plan_once(long_beam(), {});
   ASSERT_TRUE(r.converged) << status_name(r.status) << ": " << r.message;
   EXPECT_LT(peak_torque(r), 5.0);
+  EXPECT_GT(r.metrics.hessian_floor_lift_max, 0.0);  // summary.json says that the floor acted
 }
 
 TEST(LongBeam, CentralizedDivergesWithoutTheFloor) {
@@ -41,6 +42,7 @@ TEST(LongBeam, CentralizedDivergesWithoutTheFloor) {
   scene.generator.hessian_floor = HessianFloor{0.0, 0.0};
   const PlanResult r = plan_once(scene, {});
   EXPECT_EQ(r.status, PlanStatus::kDiverged) << r.message;
+  EXPECT_EQ(r.metrics.hessian_floor_lift_max, 0.0);
 }
 
 TEST(LongBeam, LeaderFollowerConverges) {

@@ -47,6 +47,9 @@ struct PlanMetrics {
   double joint_limit_use_max = 0.0;             ///< max |q| / q_max over the joints (signed limits)
   double cond_E_max = 0.0;
   double cond_JR_max = 0.0;
+  /// Largest lift of the reduced Hessian by generator.hessian_floor at the samples (0: the
+  /// posture tracked a stationary point of the index throughout).
+  double hessian_floor_lift_max = 0.0;
   double min_distance_m = std::numeric_limits<double>::infinity();  ///< over pairs the generator saw
 };
 
