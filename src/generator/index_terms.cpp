@@ -131,7 +131,7 @@ void add_cooperative_manipulability(const SceneModel& scene, const BlockLayout& 
   int widest = 0;
   for (int i = 0; i < scene.robot_count(); ++i) {
     vars.push_back(layout[i] + kin::kTheta);
-    for (int v : joint_variables(scene.robots[i], layout[i]).span()) vars.push_back(v);
+    for (int k = 0; k < scene.robots[i].joint_count(); ++k) vars.push_back(layout[i] + kin::kFirstJoint + k);
     widest = std::max(widest, 1 + scene.robots[i].joint_count());
   }
   const int n = vars.count;

@@ -38,11 +38,9 @@ double lift_reduced_hessian(const ColumnSplit& split, const IndexJet& index, con
     level = std::max(level, floor.penalty_relative * out.reduced_penalty.norm());
   }
   if (!(level > 0.0)) return 0.0;
-  Eigen::MatrixXd& symmetric = out.reduced_symmetric;
-  symmetric = 0.5 * (out.reduced + out.reduced.transpose());
-  out.shifted = symmetric;
-  out.shifted.diagonal().array() -= level;
-  if (out.llt.compute(out.shifted).info() == Eigen::Success) return 0.0;  // every eigenvalue is above the floor
+  const Eigen::MatrixXd symmetric = 0.5 * (out.reduced + out.reduced.transpose());
+  if (Eigen::LLT<Eigen::MatrixXd>(symmetric - level * Eigen::MatrixXd::Identity(free, free)).info() == Eigen::Success)
+    return 0.0;  // every eigenvalue is above the floor
   const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(symmetric, Eigen::EigenvaluesOnly).eigenvalues()[0];
   const double mu = level - smallest;
   if (!(mu > 0.0)) return 0.0;

@@ -5,8 +5,6 @@
 
 #include <vector>
 
-#include <Eigen/Cholesky>
-
 #include "generator/index_jet.hpp"
 #include "generator/taylor_matrix.hpp"
 #include <tandem/model/system_model.hpp>
@@ -32,8 +30,7 @@ struct Transversality {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   Eigen::MatrixXd wide;      // taylor_solve's nonzero right-hand sides
   std::vector<int> nonzero;  // and their columns
-  Eigen::MatrixXd Z, reduced, reduced_penalty, reduced_symmetric, shifted;  // the floor's (lift_reduced_hessian)
-  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd Z, reduced, reduced_penalty;
 };
 
 /// `JJ` (r x n Taylor matrix over the n block coordinates), `index` the index derivatives over the

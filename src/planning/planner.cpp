@@ -61,6 +61,7 @@ void check_goal(const SceneModel& scene, CollisionWorld* world, const Eigen::Vec
   }
 }
 
+/// The status and message of an outcome raised inside the right-hand side.
 /// The integrator the scene asks for (initial step 1e-4 s).
 planning::IntegratorSettings integrator_settings(const GeneratorSettings& g) {
   planning::IntegratorSettings s{planning::IntegratorScheme::kDormandPrince54, g.rel_tol, g.abs_tol, g.max_step_s, 1e-4};
@@ -68,7 +69,6 @@ planning::IntegratorSettings integrator_settings(const GeneratorSettings& g) {
   return s;
 }
 
-/// The status and message of an outcome raised inside the right-hand side.
 PlanStatus classify_failure(std::exception_ptr error, double t, std::string& message) {
   std::ostringstream s;
   try {
