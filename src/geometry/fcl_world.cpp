@@ -137,6 +137,8 @@ class FclWorld final : public CollisionWorld {
                                                       PairState& pair, double seed);
   std::optional<Witness> map_pair(const Body& a, const Body& map, PairState& pair, double seed,
                                   bool all_pairs, DistanceResult& result);
+  /// All-pairs search of a map pair through the convex proxy (VoxelMap::nearest_within).
+  std::optional<Witness> map_nearest_within(const Body& a, const Body& map, double radius_m) const;
   std::optional<Witness> map_query(const Body& a, const Body& map, PairState& pair,
                                    double seed) const;
   void prepare_field_pair(const SceneModel& scene, PairState& pair);
@@ -306,11 +308,25 @@ std::optional<Witness> FclWorld::map_pair(const Body& a, const Body& map, PairSt
     return w;
   }
   ++result.narrow_phase_queries;
-  for (double radius : options_.all_pairs_map_seeds_m)
-    if (std::optional<Witness> w = map_query(a, map, pair, radius)) return w;
+  if (options_.map_query == FclWorldOptions::MapQuery::kConvexProxy) {
+    if (std::optional<Witness> w = map_nearest_within(a, map, options_.all_pairs_map_seeds_m.back())) return w;
+  } else {
+    for (double radius : options_.all_pairs_map_seeds_m)
+      if (std::optional<Witness> w = map_query(a, map, pair, radius)) return w;
+  }
   // Nothing within the largest radius: report that radius as a lower bound, without a normal.
   const Eigen::Vector3d p = a.X_WG.translation();
   return Witness{options_.all_pairs_map_seeds_m.back(), p, p};
+}
+
+std::optional<Witness> FclWorld::map_nearest_within(const Body& a, const Body& map, double radius_m) const {
+  const SweptPrimitive proxy_M = geometry_detail::transformed(a.proxy_W, map.X_WG.inverse());
+  std::optional<Witness> w = map.map->nearest_within(proxy_M, radius_m);
+  if (w) {
+    w->p_FA = map.X_WG * w->p_FA;
+    w->p_FB = map.X_WG * w->p_FB;
+  }
+  return w;
 }
 
 std::optional<Witness> FclWorld::map_query(const Body& a, const Body& map, PairState& pair,

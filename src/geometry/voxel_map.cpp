@@ -142,10 +142,14 @@ VoxelMap::VoxelMap(const ObstacleSpec& map) {
   fcl_octree_ = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
   fcl_octree_->computeLocalAABB();
   cell_size_m_ = std::max(0.25, 4.0 * voxels_.resolution_m);
+  first_cell_.setConstant(std::numeric_limits<int>::max());
+  last_cell_.setConstant(std::numeric_limits<int>::min());
   for (int i = 0; i < static_cast<int>(voxels_.centres_M.size()); ++i) {
     const double h = 0.5 * voxels_.sizes_m[i];
     const Eigen::Vector3i lo = ((voxels_.centres_M[i].array() - h) / cell_size_m_).floor().cast<int>();
     const Eigen::Vector3i hi = ((voxels_.centres_M[i].array() + h) / cell_size_m_).floor().cast<int>();
+    first_cell_ = first_cell_.cwiseMin(lo);
+    last_cell_ = last_cell_.cwiseMax(hi);
     for (int x = lo.x(); x <= hi.x(); ++x)
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int z = lo.z(); z <= hi.z(); ++z) cells_[cell_key({x, y, z})].push_back(i);
@@ -239,6 +243,56 @@ std::optional<Witness> VoxelMap::nearest(const SweptPrimitive& proxy_M, double s
   if (first < n) try_cube(first);
   for (std::size_t k = 0; k < n && best > 0.0; ++k)
     if (k != first) try_cube(k);
+  return found;
+}
+
+void VoxelMap::search_cell(const Eigen::Vector3i& cell, const SweptPrimitive& proxy_M,
+                           const Eigen::AlignedBox3d& proxy_box, double& best,
+                           std::optional<Witness>& found) const {
+  const auto it = cells_.find(cell_key(cell));
+  if (it == cells_.end()) return;
+  const bool box_core = proxy_M.core == SweptPrimitive::Core::kBox;
+  SweptPrimitive cube;
+  cube.core = SweptPrimitive::Core::kBox;
+  for (int i : it->second) {
+    const Eigen::Vector3d& c = voxels_.centres_M[i];
+    const double h = 0.5 * voxels_.sizes_m[i];
+    const Eigen::Array3d gap =
+        ((proxy_box.min().array() - c.array() - h).max(c.array() - h - proxy_box.max().array())).max(0.0);
+    if (gap.matrix().squaredNorm() >= best * best) continue;
+    cube.box.X_FB.translation() = c;
+    cube.box.half.setConstant(h);
+    if (box_core && box_box_separation(proxy_M.box, cube.box) >= best) continue;
+    const Witness w = swept_distance(proxy_M, cube);
+    if (w.distance < best) {
+      best = w.distance;
+      found = w;
+    }
+  }
+}
+
+std::optional<Witness> VoxelMap::nearest_within(const SweptPrimitive& proxy_M, double radius_m) const {
+  const Eigen::AlignedBox3d proxy_box = bounds(proxy_M);
+  const Eigen::Vector3i lo = (proxy_box.min().array() / cell_size_m_).floor().cast<int>();
+  const Eigen::Vector3i hi = (proxy_box.max().array() / cell_size_m_).floor().cast<int>();
+  double best = radius_m;
+  std::optional<Witness> found;
+  // Ring k: the cells at Chebyshev index distance k from [lo, hi]. Every point of such a cell is
+  // more than (k - 1) cells from the proxy's bounds, so the rings stop there once that reaches best.
+  for (int k = 0; best > 0.0 && (k == 0 || (k - 1) * cell_size_m_ < best); ++k) {
+    const Eigen::Vector3i a = lo.array() - k, b = hi.array() + k;
+    const Eigen::Vector3i from = a.cwiseMax(first_cell_), to = b.cwiseMin(last_cell_);
+    const auto in_map_z = [&](int z) { return z >= first_cell_.z() && z <= last_cell_.z(); };
+    for (int x = from.x(); x <= to.x(); ++x)
+      for (int y = from.y(); y <= to.y(); ++y) {
+        if (k == 0 || x == a.x() || x == b.x() || y == a.y() || y == b.y()) {
+          for (int z = from.z(); z <= to.z(); ++z) search_cell({x, y, z}, proxy_M, proxy_box, best, found);
+          continue;
+        }
+        if (in_map_z(a.z())) search_cell({x, y, a.z()}, proxy_M, proxy_box, best, found);
+        if (in_map_z(b.z())) search_cell({x, y, b.z()}, proxy_M, proxy_box, best, found);
+      }
+  }
   return found;
 }
 

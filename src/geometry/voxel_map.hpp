@@ -43,14 +43,25 @@ class VoxelMap {
   std::optional<Witness> nearest(const SweptPrimitive& proxy_M, double seed_m,
                                  VoxelQueryCache& cache) const;
 
+  /// The same answer for a one-off query with a large `radius_m` (a clearance report's
+  /// all-pairs search): the bucket cells are visited ring by ring outward from the proxy's
+  /// bounds and the search stops once the next ring cannot hold a cube nearer than the best,
+  /// so a far pair costs its shell of cells, not every voxel within radius_m.
+  std::optional<Witness> nearest_within(const SweptPrimitive& proxy_M, double radius_m) const;
+
  private:
   void fill_candidates(const Eigen::AlignedBox3d& region_M, std::vector<int>& out) const;
   std::uint64_t cell_key(const Eigen::Vector3i& cell) const;
+  /// Lowers `best` (and sets `found`) with the cubes of bucket `cell` nearer to the proxy.
+  void search_cell(const Eigen::Vector3i& cell, const SweptPrimitive& proxy_M,
+                   const Eigen::AlignedBox3d& proxy_box, double& best, std::optional<Witness>& found) const;
 
   OccupiedVoxels voxels_;
   std::shared_ptr<fcl::OcTreed> fcl_octree_;
   double cell_size_m_ = 0.25;
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+  Eigen::Vector3i first_cell_ = Eigen::Vector3i::Zero();  ///< the bucket cells' index bounds
+  Eigen::Vector3i last_cell_ = Eigen::Vector3i::Zero();
 };
 
 /// Reads an OctoMap file (.bt binary or .ot full) as it is: no threshold, no height band.

@@ -305,6 +305,43 @@ TEST(MapPairs, AllPairsAndContact) {
   }
 }
 
+// all_pairs through the proxy visits the voxel buckets ring by ring and stops early: seeded
+// poses from touching to ~3.5 m away from the map (both maps, freiburg rotated and shifted) get
+// the closed-form brute force's distance over every voxel within the 4 m radius, to rounding
+// (1e-9, the same closed forms on both sides), and a witness pair that is that far apart.
+TEST(MapPairs, AllPairsRingSearchMatchesBruteForce) {
+  ObstacleSpec geb = octomap("meshes/maps/geb079.bt");
+  ObstacleSpec freiburg = octomap("meshes/maps/freiburg1_360.bt");
+  freiburg.X_WM = Eigen::Translation3d(1.0, -2.0, 0.3) * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ());
+  std::mt19937 rng(5);
+  DistanceRequest all;
+  all.all_pairs = true;
+  for (const ObstacleSpec& map : {geb, freiburg}) {
+    const OccupiedVoxels v = load_occupied_voxels(map);
+    for (const ShapeCase& shape : query_shapes()) {
+      auto world = make_fcl_world(scene_with_map(shape.spec, map), kBothOrders, {MapQuery::kConvexProxy});
+      int far = 0;
+      for (int trial = 0; trial < 24; ++trial) {
+        const Eigen::Isometry3d X_WG = random_pose(rng, v.X_WM * v.centres_M[rng() % v.centres_M.size()], 3.5);
+        DistanceResult r;
+        world->distances(two_poses(X_WG, X_WG), all, r);
+        const double truth = brute_force_closed_form(shape.spec, X_WG, v, 4.0);
+        ASSERT_EQ(r.pairs.size(), 2u);
+        const PairDistance& d = r.pairs[0];
+        if (std::isinf(truth)) {
+          EXPECT_EQ(d.distance_m, 4.0) << map.octomap_file << " " << trial;
+          continue;
+        }
+        far += truth > 1.0;
+        EXPECT_NEAR(d.distance_m, truth, 1e-9) << map.octomap_file << " " << trial;
+        if (d.distance_m > 0.0)
+          EXPECT_NEAR((d.p_WB - d.p_WA).norm(), d.distance_m, 1e-9) << map.octomap_file << " " << trial;
+      }
+      EXPECT_GE(far, 2) << "the draws should include pairs beyond the first rings";
+    }
+  }
+}
+
 // The height band (ObstacleSpec::occupancy_{min,max}_z_m, scene key octomap.z_range_m) keeps
 // exactly the occupied volume whose voxel centres lie in the band: pruned leaves are copied as
 // their finest voxels and re-pruned, so the leaves may differ but the volume may not (compared

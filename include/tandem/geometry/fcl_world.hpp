@@ -33,9 +33,12 @@
 ///    Cost: ~12 us per body-map pair when the body moves a little per call, ~30 us when it jumps.
 ///    MapQuery::kExactOctree runs FCL's octree traversal on the true geometry instead (seeded at
 ///    the activation distance; 3.6 ms per mesh-map pair, 300x slower).
-///    all_pairs for a map pair searches within growing radii (all_pairs_map_seeds_m); if no
-///    voxel lies within the largest, the pair is reported with distance = that radius (a lower
-///    bound), p_WA = p_WB = a point of body A and nhat_AB_W = 0.
+///    all_pairs for a map pair searches within the largest of all_pairs_map_seeds_m: the proxy
+///    query visits the voxel buckets ring by ring outward and stops when no nearer cube can
+///    remain (exact, its cost grows with the distance found, not with the radius); the exact
+///    octree query tries the radii in turn. If no voxel lies within the largest radius, the pair
+///    is reported with distance = that radius (a lower bound), p_WA = p_WB = a point of body A and
+///    nhat_AB_W = 0.
 ///
 /// Contact (distance <= 0) is reported as distance 0 with a zero normal (docs/design.md, "Collision penalties").
 
@@ -50,7 +53,7 @@ namespace tandem {
 struct FclWorldOptions {
   enum class MapQuery { kConvexProxy, kExactOctree };
   MapQuery map_query = MapQuery::kConvexProxy;
-  /// Search radii, m, for map pairs in all_pairs mode (increasing).
+  /// Search radii, m, for map pairs in all_pairs mode (increasing; the proxy query uses the last).
   std::vector<double> all_pairs_map_seeds_m = {0.25, 1.0, 4.0};
   /// kField: pairs of a moving and a static body (obstacle or map) are answered, outside
   /// all_pairs requests, from a distance field of the static body (built once per world; map
