@@ -14,10 +14,9 @@ bool BlockSolver::factorize(const ErrorMeasure& e, double singular_condition) {
 }
 
 Eigen::VectorXd BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g) const {
-  Eigen::VectorXd rhs(e.E1.size() + e.E2.size());
-  rhs << e.E1_bias + g.V.cwiseProduct(e.E1_dot) + g.L.cwiseProduct(e.E1),
-      e.E2_bias + g.II.cwiseProduct(e.E2);
-  return -lu_.solve(rhs);
+  Eigen::VectorXd qdd(e.E1.size() + e.E2.size());
+  acceleration(e, g, qdd);
+  return qdd;
 }
 
 void BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g, Eigen::Ref<Eigen::VectorXd> qdd) const {

@@ -20,6 +20,7 @@ void with_jet_size(int n, F&& f) {
   if (n <= 8) return f(std::integral_constant<int, 8>{});
   if (n <= 12) return f(std::integral_constant<int, 12>{});
   if (n <= 16) return f(std::integral_constant<int, 16>{});
+  static_assert(kMaxJetVariables == 24, "instantiate the jet sizes up to kMaxJetVariables");
   TANDEM_CHECK(n <= kMaxJetVariables, "an index term over " + std::to_string(n) +
                                           " variables (check_generator_limits lets none through)");
   return f(std::integral_constant<int, 24>{});
@@ -28,20 +29,9 @@ void with_jet_size(int n, F&& f) {
 template <class Term>
 void accumulate_jet(std::span<const int> vars, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                     Term&& h, IndexJet& out) {
-  const int n = static_cast<int>(vars.size());
-  if (n == 0) return;
-  if (n <= 1) return accumulate_jet_fixed<1>(vars, q, qdot, h, out);
-  if (n <= 2) return accumulate_jet_fixed<2>(vars, q, qdot, h, out);
-  if (n <= 3) return accumulate_jet_fixed<3>(vars, q, qdot, h, out);
-  if (n <= 4) return accumulate_jet_fixed<4>(vars, q, qdot, h, out);
-  if (n <= 6) return accumulate_jet_fixed<6>(vars, q, qdot, h, out);
-  if (n <= 8) return accumulate_jet_fixed<8>(vars, q, qdot, h, out);
-  if (n <= 12) return accumulate_jet_fixed<12>(vars, q, qdot, h, out);
-  if (n <= 16) return accumulate_jet_fixed<16>(vars, q, qdot, h, out);
-  static_assert(kMaxJetVariables == 24, "instantiate accumulate_jet_fixed up to kMaxJetVariables");
-  TANDEM_CHECK(n <= kMaxJetVariables, "an index term over " + std::to_string(n) +
-                                          " variables (check_generator_limits lets none through)");
-  return accumulate_jet_fixed<24>(vars, q, qdot, h, out);
+  if (vars.empty()) return;
+  with_jet_size(static_cast<int>(vars.size()),
+                [&](auto N) { accumulate_jet_fixed<decltype(N)::value>(vars, q, qdot, h, out); });
 }
 
 }  // namespace tandem::gen

@@ -131,7 +131,8 @@ void add_cooperative_manipulability(const SceneModel& scene, const BlockLayout& 
   int widest = 0;
   for (int i = 0; i < scene.robot_count(); ++i) {
     vars.push_back(layout[i] + kin::kTheta);
-    for (int k = 0; k < scene.robots[i].joint_count(); ++k) vars.push_back(layout[i] + kin::kFirstJoint + k);
+    const TermVariables joints = joint_variables(scene.robots[i], layout[i]);  // named: span() points into it
+    for (int v : joints.span()) vars.push_back(v);
     widest = std::max(widest, 1 + scene.robots[i].joint_count());
   }
   const int n = vars.count;

@@ -91,7 +91,7 @@ void Integrator::initialize(double t0, const Eigen::VectorXd& q0, const Eigen::V
     impl.x[i] = q0[i];
     impl.x[n + i] = qd0[i];
   }
-  if (impl.settings.scheme == IntegratorScheme::kDormandPrince54) {
+  if (impl.settings.scheme == IntegratorMethod::kDormandPrince54) {
     impl.dense.initialize(impl.x, t0, impl.settings.initial_step);
     return;
   }
@@ -103,14 +103,14 @@ void Integrator::initialize(double t0, const Eigen::VectorXd& q0, const Eigen::V
 
 std::pair<double, double> Integrator::step() {
   Impl& impl = *impl_;
-  if (impl.settings.scheme == IntegratorScheme::kFehlberg78) return impl.step78();
+  if (impl.settings.scheme == IntegratorMethod::kFehlberg78) return impl.step78();
   return impl.dense.do_step(std::ref(impl.system));
 }
 
 void Integrator::state_at(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd) const {
   const Impl& impl = *impl_;
   const int n = impl.n();
-  if (impl.settings.scheme == IntegratorScheme::kFehlberg78) {
+  if (impl.settings.scheme == IntegratorMethod::kFehlberg78) {
     if (t >= impl.end.t || impl.begin.q.size() == 0) {  // the step's end exactly (or no step yet)
       q = impl.end.q;
       qd = impl.end.qd;

@@ -8,15 +8,14 @@
 #include <functional>
 #include <memory>
 
+#include <tandem/model/system_model.hpp>
+
 namespace tandem::planning {
 
-enum class IntegratorScheme {
-  kDormandPrince54,  ///< runge_kutta_dopri5, FSAL, 6 right-hand sides a step, its own dense output
-  kFehlberg78,       ///< runge_kutta_fehlberg78, 13 a step (12 + the end's for the Hermite output)
-};
-
 struct IntegratorSettings {
-  IntegratorScheme scheme = IntegratorScheme::kDormandPrince54;
+  /// kDormandPrince54: runge_kutta_dopri5, FSAL, 6 right-hand sides a step, its own dense output;
+  /// kFehlberg78: runge_kutta_fehlberg78, 13 a step (12 + the end's for the Hermite output).
+  IntegratorMethod scheme = IntegratorMethod::kDormandPrince54;
   double rel_tol = 1e-8;
   double abs_tol = 1e-10;
   double max_step = 0.05;

@@ -61,14 +61,12 @@ void check_goal(const SceneModel& scene, CollisionWorld* world, const Eigen::Vec
   }
 }
 
-/// The status and message of an outcome raised inside the right-hand side.
 /// The integrator the scene asks for (initial step 1e-4 s).
 planning::IntegratorSettings integrator_settings(const GeneratorSettings& g) {
-  planning::IntegratorSettings s{planning::IntegratorScheme::kDormandPrince54, g.rel_tol, g.abs_tol, g.max_step_s, 1e-4};
-  if (g.integrator == IntegratorMethod::kFehlberg78) s.scheme = planning::IntegratorScheme::kFehlberg78;
-  return s;
+  return {g.integrator, g.rel_tol, g.abs_tol, g.max_step_s, 1e-4};
 }
 
+/// The status and message of an outcome raised inside the right-hand side.
 PlanStatus classify_failure(std::exception_ptr error, double t, std::string& message) {
   std::ostringstream s;
   try {

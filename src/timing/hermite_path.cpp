@@ -3,10 +3,13 @@
 #include <tandem/timing/path.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
 #include <tandem/core/error.hpp>
+
+#include "core/quintic_hermite_basis.hpp"
 
 namespace tandem::timing {
 namespace {
@@ -52,16 +55,22 @@ size_t HermitePath::piece(double& s, double& r) const {
   return k;
 }
 
+namespace {
+
+/// sum_i w[i] * (p0, h p0', h^2 p0'', h^2 p1'', h p1', p1)[i], in that order.
+Eigen::VectorXd combine(const std::array<double, 6>& w, const PathKnot& p0, const PathKnot& p1, double h) {
+  return w[0] * p0.q + w[1] * h * p0.dq + w[2] * h * h * p0.ddq + w[3] * h * h * p1.ddq + w[4] * h * p1.dq +
+         w[5] * p1.q;
+}
+
+}  // namespace
+
 Eigen::VectorXd HermitePath::position(double s) const {
   double r = 0.0;
   const size_t k = piece(s, r);
   const PathKnot& p0 = knots_[k];
   const PathKnot& p1 = knots_[k + 1];
-  const double h = p1.s - p0.s;
-  const double r2 = r * r, r3 = r2 * r, r4 = r3 * r, r5 = r4 * r;
-  return (1 - 10 * r3 + 15 * r4 - 6 * r5) * p0.q + (r - 6 * r3 + 8 * r4 - 3 * r5) * h * p0.dq +
-         (0.5 * r2 - 1.5 * r3 + 1.5 * r4 - 0.5 * r5) * h * h * p0.ddq + (0.5 * r3 - r4 + 0.5 * r5) * h * h * p1.ddq +
-         (-4 * r3 + 7 * r4 - 3 * r5) * h * p1.dq + (10 * r3 - 15 * r4 + 6 * r5) * p1.q;
+  return combine(quintic_hermite_basis(r), p0, p1, p1.s - p0.s);
 }
 
 void HermitePath::evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Eigen::VectorXd& ddq) const {
@@ -70,24 +79,9 @@ void HermitePath::evaluate(double s, Eigen::VectorXd& q, Eigen::VectorXd& dq, Ei
   const PathKnot& p0 = knots_[k];
   const PathKnot& p1 = knots_[k + 1];
   const double h = p1.s - p0.s;
-  const double r2 = r * r, r3 = r2 * r, r4 = r3 * r, r5 = r4 * r;
-  // Basis for p0, h p0', h^2 p0'', h^2 p1'', h p1', p1 and its first two derivatives in r.
-  const double H[6] = {1 - 10 * r3 + 15 * r4 - 6 * r5, r - 6 * r3 + 8 * r4 - 3 * r5,
-                       0.5 * r2 - 1.5 * r3 + 1.5 * r4 - 0.5 * r5, 0.5 * r3 - r4 + 0.5 * r5,
-                       -4 * r3 + 7 * r4 - 3 * r5, 10 * r3 - 15 * r4 + 6 * r5};
-  const double D[6] = {-30 * r2 + 60 * r3 - 30 * r4, 1 - 18 * r2 + 32 * r3 - 15 * r4,
-                       r - 4.5 * r2 + 6 * r3 - 2.5 * r4, 1.5 * r2 - 4 * r3 + 2.5 * r4,
-                       -12 * r2 + 28 * r3 - 15 * r4, 30 * r2 - 60 * r3 + 30 * r4};
-  const double DD[6] = {-60 * r + 180 * r2 - 120 * r3, -36 * r + 96 * r2 - 60 * r3,
-                        1 - 9 * r + 18 * r2 - 10 * r3, 3 * r - 12 * r2 + 10 * r3,
-                        -24 * r + 84 * r2 - 60 * r3, 60 * r - 180 * r2 + 120 * r3};
-  const auto combine = [&](const double* w, double scale, Eigen::VectorXd& out) {
-    out = (w[0] * p0.q + w[1] * h * p0.dq + w[2] * h * h * p0.ddq + w[3] * h * h * p1.ddq + w[4] * h * p1.dq +
-           w[5] * p1.q) * scale;
-  };
-  combine(H, 1.0, q);
-  combine(D, 1.0 / h, dq);
-  combine(DD, 1.0 / (h * h), ddq);
+  q = combine(quintic_hermite_basis(r), p0, p1, h);
+  dq = combine(quintic_hermite_basis_slope(r), p0, p1, h) * (1.0 / h);
+  ddq = combine(quintic_hermite_basis_curvature(r), p0, p1, h) * (1.0 / (h * h));
 }
 
 }  // namespace tandem::timing

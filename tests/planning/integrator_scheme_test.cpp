@@ -82,7 +82,7 @@ TEST(QuinticHermite, ErrorOnASmoothFunctionFallsWithTheSixthAndFifthPowerOfTheSt
 }
 
 /// qdd = -omega^2 q: q = cos(omega t), qd = -omega sin(omega t) from q = 1, qd = 0.
-void expect_oscillator(planning::IntegratorScheme scheme, double rel_tol, double max_step, double bound) {
+void expect_oscillator(IntegratorMethod scheme, double rel_tol, double max_step, double bound) {
   const double omega = 2.0;
   planning::IntegratorSettings settings;
   settings.scheme = scheme;
@@ -111,8 +111,8 @@ void expect_oscillator(planning::IntegratorScheme scheme, double rel_tol, double
 TEST(IntegratorScheme, BothSchemesFollowAnOscillatorInsideTheirSteps) {
   // Global error over 5 s (1.6 periods) within a few hundred times the relative tolerance.
   // Steps of 0.1 s keep the quintic's own error, (omega h)^6 / 46080 = 1.4e-9 here, below it.
-  expect_oscillator(planning::IntegratorScheme::kDormandPrince54, 1e-8, 0.1, 1e-6);
-  expect_oscillator(planning::IntegratorScheme::kFehlberg78, 1e-8, 0.1, 1e-6);
+  expect_oscillator(IntegratorMethod::kDormandPrince54, 1e-8, 0.1, 1e-6);
+  expect_oscillator(IntegratorMethod::kFehlberg78, 1e-8, 0.1, 1e-6);
 }
 
 double max_difference(const PlanResult& a, const PlanResult& b, bool velocities) {
