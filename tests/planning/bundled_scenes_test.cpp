@@ -8,13 +8,15 @@
 // check is the measured minimum over all pairs and all output samples (100 Hz) against delta;
 // measured margins (docs/scenes.md) are, with penalties / without: paper-meshes 2.7 cm above
 // delta / 3.7 cm below it, geb079-corridor 7.5 cm above / 4 cm below (contact), close-pass
-// 7.6 cm above / 2.4 cm below, far larger than
+// 7.6 cm above / 2.4 cm below, geb079-wall-pass 10.6 cm above / 4 cm below (contact),
+// freiburg1-office 9.8 cm above / 4 cm below (contact), far larger than
 // the distance engine's error (closed forms ~1e-12 m, GJK pairs with the cylinder <= 5e-5 m,
 // mesh-capsule pairs <= 5e-5 m, map pairs exact for their proxy; include/tandem/geometry/
 // fcl_world.hpp) and than the run-to-run change of an adaptive integration (identical on one
 // machine).
 // Cost on one core (release), plan with penalties + clearance of both plans: paper-meshes
-// ~1.3 s + ~6 s, geb079-corridor ~0.1 s + ~10 s, close-pass ~0.1 s + ~4 s.
+// ~1.3 s + ~6 s, geb079-corridor ~0.1 s + ~10 s, close-pass ~0.1 s + ~4 s, and the whole test
+// (map loading included) ~10 s of CPU for geb079-wall-pass and ~11 s for freiburg1-office.
 
 #include <gtest/gtest.h>
 
@@ -75,7 +77,8 @@ TEST_P(BundledScene, PenaltiesKeepTheClearanceThatIsLostWithoutThem) {
               GetParam(), with.min_clearance_m, without.min_clearance_m, delta, without.violations);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene, ::testing::Values("paper-meshes", "geb079-corridor", "close-pass"),
+INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene, ::testing::Values("paper-meshes", "geb079-corridor", "close-pass",
+                                                                   "geb079-wall-pass", "freiburg1-office"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& ch : n) if (ch == '-') ch = '_';
