@@ -17,6 +17,8 @@
 #include <thread>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
+
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
@@ -56,6 +58,9 @@ sweep::DrawSpec draw_spec(const SweepCommand& cmd) {
   spec.path = cmd.path_check == "none"     ? sweep::PathCheck::kNone
               : cmd.path_check == "object" ? sweep::PathCheck::kObject
                                            : sweep::PathCheck::kFormation;
+  spec.regions = cmd.regions == "same"        ? sweep::Connectivity::kSame
+                 : cmd.regions == "different" ? sweep::Connectivity::kDifferent
+                                              : sweep::Connectivity::kAny;
   spec.max_attempts = cmd.max_attempts;
   spec.min_distance_m = cmd.min_distance_m;
   spec.max_distance_m = cmd.max_distance_m;
@@ -93,12 +98,34 @@ std::vector<TimingMode> timings(const SweepCommand& cmd, const SceneModel& scene
   return {value_named(kTimingModeNames, cmd.timing).value_or(scene.timing.mode)};
 }
 
+/// The object positions the draws can reach: the (x, y) box around the start and goal regions
+/// (or the scene's start or goal where a region is not given).
+Eigen::Vector4d region_bounds(const sweep::DrawSpec& spec, const SceneModel& scene) {
+  Eigen::AlignedBox2d box;
+  const auto add = [&](const std::optional<sweep::PoseRegion>& r, const Eigen::Vector3d& fixed) {
+    if (r) {
+      box.extend(r->lo.head<2>());
+      box.extend(r->hi.head<2>());
+    } else {
+      box.extend(fixed.head<2>());
+    }
+  };
+  add(spec.start_region, sweep::start_object_pose(scene));
+  add(spec.goal_region, scene.task.goal);
+  return {box.min().x(), box.max().x(), box.min().y(), box.max().y()};
+}
+
 /// Every unit of the sweep in row order: per task, per method, per timing.
 std::vector<SweepTask> draw_units(const SweepCommand& cmd, const SceneModel& scene, sweep::DrawStats& stats,
                                   Progress& progress) {
   const sweep::DrawSpec spec = draw_spec(cmd);
   std::unique_ptr<sweep::FreeSpace> free;
   if (spec.free_space) free = std::make_unique<sweep::FreeSpace>(scene, spec.margin_m);
+  if (spec.regions != sweep::Connectivity::kAny) {
+    free->label_regions(region_bounds(spec, scene));
+    progress.note("labelled " + std::to_string(free->region_count()) +
+                  " connected free regions of the formation's footprint (0.1 m x 72 headings)");
+  }
   std::vector<SweepTask> units;
   for (int k = 0; k < cmd.goals; ++k) {
     SweepTask task = sweep::draw_task(scene, spec, k, free.get(), &stats);
@@ -117,7 +144,7 @@ std::vector<SweepTask> draw_units(const SweepCommand& cmd, const SceneModel& sce
     progress.note("drew " + std::to_string(cmd.goals) + " tasks (rejected: " + std::to_string(stats.distance_rejected) +
                   " start-goal distances, " + std::to_string(stats.start_blocked) + " start footprints, " +
                   std::to_string(stats.goal_blocked) + " goal footprints, " + std::to_string(stats.path_blocked) +
-                  " paths)");
+                  " paths, " + std::to_string(stats.region_rejected) + " in the wrong regions)");
   return units;
 }
 
@@ -211,11 +238,13 @@ std::string options_json(const SweepCommand& cmd, const SceneModel& scene, const
       {"free_space", spec->free_space},
       {"margin_m", spec->margin_m},
       {"path_check", spec->free_space ? OrderedJson(cmd.path_check) : OrderedJson(nullptr)},
+      {"regions", cmd.regions.empty() ? OrderedJson(nullptr) : OrderedJson(cmd.regions)},
       {"min_distance_m", spec->min_distance_m},
       {"max_distance_m", std::isfinite(spec->max_distance_m) ? OrderedJson(spec->max_distance_m) : OrderedJson(nullptr)},
       {"max_attempts", spec->max_attempts},
       {"rejected", {{"distance", stats.distance_rejected}, {"start_footprint", stats.start_blocked},
-                    {"goal_footprint", stats.goal_blocked}, {"path", stats.path_blocked}}}};
+                    {"goal_footprint", stats.goal_blocked}, {"path", stats.path_blocked},
+                    {"regions", stats.region_rejected}}}};
   for (const auto& [key, value] : rest.items()) j[key] = value;
   return j.dump();
 }
@@ -289,6 +318,10 @@ void add_sweep_command(CLI::App& app, SweepCommand& cmd) {
   sub->add_option("--path-check", cmd.path_check, "With --free-space: carry the whole start formation (default) or the object alone along the straight line, or none")
       ->check(CLI::IsMember({"object", "formation", "none"}))
       ->needs(free);
+  draw.push_back(sub->add_option("--regions", cmd.regions,
+                                 "With --free-space: keep tasks whose start and goal lie in one connected free region of the formation's route footprint (same) or in two (different: no_route tasks)")
+                     ->check(CLI::IsMember({"same", "different"}))
+                     ->needs(free));
   draw.push_back(sub->add_option("--min-distance", cmd.min_distance_m, "Redraw tasks whose object travels less than this in (x, y) (m)")
                      ->check(CLI::Range(0.0, 1e6)));
   draw.push_back(sub->add_option("--max-distance", cmd.max_distance_m, "Redraw tasks whose object travels more than this in (x, y) (m)")

@@ -21,6 +21,7 @@ struct SweepCommand {
   bool free_space = false;
   double margin_m = 0.0;
   std::string path_check = "formation";
+  std::string regions;  ///< "", "same" or "different" (--regions)
   int max_attempts = 1000;
   double min_distance_m = 0.0, max_distance_m = std::numeric_limits<double>::infinity();
   std::string penalties, gains, reading;  // "" = as in the scene

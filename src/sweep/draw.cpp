@@ -102,7 +102,14 @@ std::string rejection(const DrawSpec& spec, const FreeSpace* free, const Eigen::
     ++stats.path_blocked;
     return b->what;
   }
-  return "";
+  if (spec.regions == Connectivity::kAny) return "";
+  const int a = free->region_of(start), b = free->region_of(goal);
+  if (a >= 0 && b >= 0 && (a == b) == (spec.regions == Connectivity::kSame)) return "";
+  ++stats.region_rejected;
+  std::ostringstream s;
+  s << "free regions of start and goal: " << a << " and " << b << " (-1: not free on the grid), wanted "
+    << (spec.regions == Connectivity::kSame ? "the same" : "different ones");
+  return s.str();
 }
 
 SweepTask draw_task(const SceneModel& scene, const DrawSpec& spec, int k, const FreeSpace* free, DrawStats* stats) {
@@ -113,6 +120,8 @@ SweepTask draw_task(const SceneModel& scene, const DrawSpec& spec, int k, const 
   const Eigen::Vector3d scene_start = start_object_pose(scene);
   const Eigen::Vector3d scene_goal = scene.task.goal;
   throw_unless(!spec.free_space || free, "draw_task: free-space drawing needs a FreeSpace");
+  throw_unless(spec.regions == Connectivity::kAny || spec.free_space,
+               "draw_task: a region check (--regions) needs the free-space draw (--free-space)");
   throw_unless(spec.max_attempts >= 1, "--max-attempts: expected a positive number, got " +
                                            std::to_string(spec.max_attempts));
   if (spec.free_space && !spec.start_region) require_clear(*free, scene_start, scene.source_file + ": the scene's start");
@@ -137,7 +146,8 @@ SweepTask draw_task(const SceneModel& scene, const DrawSpec& spec, int k, const 
         << (spec.goal_region ? region_text(*spec.goal_region) : "the scene's") << "): " << local.distance_rejected
         << " start-goal distances outside [" << spec.min_distance_m << ", " << spec.max_distance_m << "] m, "
         << local.start_blocked << " start footprints, " << local.goal_blocked << " goal footprints and "
-        << local.path_blocked << " straight paths blocked; the last: " << why;
+        << local.path_blocked << " straight paths blocked, " << local.region_rejected
+        << " start-goal pairs in the wrong free regions; the last: " << why;
       throw Error(s.str());
     }
   }
@@ -146,6 +156,7 @@ SweepTask draw_task(const SceneModel& scene, const DrawSpec& spec, int k, const 
     stats->start_blocked += local.start_blocked;
     stats->goal_blocked += local.goal_blocked;
     stats->path_blocked += local.path_blocked;
+    stats->region_rejected += local.region_rejected;
   }
   return task;
 }

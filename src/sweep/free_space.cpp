@@ -12,6 +12,9 @@
 #include <tandem/core/error.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
+#include <tandem/route/footprint.hpp>
+#include <tandem/route/footprint_field.hpp>
+#include <tandem/route/free_regions.hpp>
 
 namespace tandem::sweep {
 namespace {
@@ -76,6 +79,20 @@ FreeSpace::FreeSpace(const SceneModel& scene, double margin_m)
 }
 
 FreeSpace::~FreeSpace() = default;
+
+void FreeSpace::label_regions(const Eigen::Vector4d& bounds_m) {
+  if (!footprint_field_) footprint_field_ = std::make_unique<FootprintField>(scene_, formation_footprint(scene_));
+  FreeRegionOptions options;
+  options.min_clearance_m = scene_.task.route.min_clearance_m;
+  regions_ = std::make_unique<FreeRegions>(*footprint_field_, bounds_m, options);
+}
+
+int FreeSpace::region_of(const Eigen::Vector3d& p_W) const {
+  throw_unless(regions_ != nullptr, "FreeSpace::region_of: label_regions was not called");
+  return regions_->region_of(p_W);
+}
+
+long FreeSpace::region_count() const { return regions_ ? regions_->region_count() : 0; }
 
 std::optional<Blocker> FreeSpace::footprint(const Eigen::Vector3d& p_W) const {
   const SceneModel placed = place_formation(scene_, p_W);

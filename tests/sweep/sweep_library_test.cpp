@@ -18,6 +18,7 @@
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/clearance.hpp>
+#include <tandem/route/route.hpp>
 #include <tandem/sweep/draw.hpp>
 #include <tandem/sweep/sweep.hpp>
 
@@ -246,6 +247,45 @@ TEST(FreeSpace, BlockedCandidatesAreRejected) {
   // A path that turns the object across the corridor on the way is blocked somewhere.
   EXPECT_TRUE(free.path(along, Eigen::Vector3d(25.45, 0.65, std::numbers::pi + 2.0), PathCheck::kFormation));
   EXPECT_FALSE(free.path(along, Eigen::Vector3d(25.45, 0.65, std::numbers::pi), PathCheck::kObject));
+}
+
+/// --regions: tasks drawn in one connected free region get a route from plan_route (the route
+/// layer's own search, independent of the region grid), and tasks drawn across regions end
+/// no_route. The straight path is not checked (route tasks may need bends); the corridor's east
+/// half, where 24 regions of the paper train's footprint include small pockets between the doors.
+TEST(FreeSpace, RegionDrawsGiveRoutesOrNoRoute) {
+  const SceneModel scene = load_scene(scene_path("geb079-route-narrowings.yaml"));
+  FreeSpace free(scene, 0.0);
+  DrawSpec spec;
+  spec.seed = 3;
+  spec.free_space = true;
+  spec.path = PathCheck::kNone;
+  spec.start_region = parse_pose_region("12 25 -1.3 1.15 -pi pi", "--start-region");
+  spec.goal_region = spec.start_region;
+  spec.min_distance_m = 2.0;
+  spec.max_attempts = 100000;
+  EXPECT_NE(error_of([&] {
+              spec.regions = Connectivity::kSame;
+              draw_task(scene, spec, 0, &free);
+            }).find("label_regions was not called"),
+            std::string::npos);
+  free.label_regions({12, 25, -1.3, 1.15});
+  EXPECT_GT(free.region_count(), 1);
+  for (Connectivity c : {Connectivity::kSame, Connectivity::kDifferent}) {
+    spec.regions = c;
+    DrawStats stats;
+    for (int k = 0; k < 2; ++k) {
+      const SweepTask t = draw_task(scene, spec, k, &free, &stats);
+      const int a = free.region_of(*t.overrides.start_W), b = free.region_of(*t.overrides.goal_W);
+      ASSERT_GE(a, 0);
+      ASSERT_GE(b, 0);
+      EXPECT_EQ(a == b, c == Connectivity::kSame);
+      const RouteResult r = plan_route(apply_overrides(scene, t.overrides));
+      EXPECT_EQ(r.status, c == Connectivity::kSame ? RouteStatus::kFound : RouteStatus::kNoRoute)
+          << "task " << k << ": " << r.message;
+    }
+    if (c == Connectivity::kDifferent) EXPECT_GT(stats.region_rejected, 0);  // most pairs share the big region
+  }
 }
 
 TEST(FreeSpace, ARegionWithoutFreePoseIsAClearError) {

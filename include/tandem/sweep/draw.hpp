@@ -19,6 +19,8 @@
 
 namespace tandem {
 class CollisionWorld;
+class FootprintField;
+class FreeRegions;
 }
 
 namespace tandem::sweep {
@@ -41,6 +43,14 @@ enum class PathCheck {
   kFormation,  ///< the whole start formation, rigidly (platforms, links, object)
 };
 
+/// Which start-goal pairs a free-space draw keeps, by the connected free regions of the
+/// formation's route footprint (FreeSpace::label_regions).
+enum class Connectivity {
+  kAny,        ///< no region check
+  kSame,       ///< start and goal in one region: some route joins them
+  kDifferent,  ///< in two different regions: no route at the grid's resolution (no_route tasks)
+};
+
 struct DrawSpec {
   std::uint64_t seed = 1;
   std::optional<PoseRegion> start_region;  ///< unset: the scene's start
@@ -52,6 +62,8 @@ struct DrawSpec {
   double min_distance_m = 0.0;
   double max_distance_m = std::numeric_limits<double>::infinity();
   int max_attempts = 1000;                 ///< draws per task before giving up
+  /// With free_space: keep tasks by their regions (the FreeSpace must have labelled them).
+  Connectivity regions = Connectivity::kAny;
 };
 
 /// Why a candidate was rejected, or nothing.
@@ -84,15 +96,29 @@ class FreeSpace {
   /// threshold (or within 1 mm of it, where advancement would stall).
   std::optional<Blocker> path(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, PathCheck which) const;
 
+  /// Labels the connected free regions of the formation's route footprint (route/footprint.hpp,
+  /// the route's conservative discs and object outline, clearance task.route.min_clearance_m)
+  /// for object positions in `bounds_m` (x0, x1, y0, y1), on the grid of FreeRegionOptions'
+  /// defaults (0.1 m x 72 headings). After it, region_of answers.
+  /// @throws Error as FreeRegions (too many grid states).
+  void label_regions(const Eigen::Vector4d& bounds_m);
+  /// The labelled free region of object pose `p_W`, or -1 where the nearest grid state is not free
+  /// (or lies outside the bounds). @throws Error before label_regions.
+  int region_of(const Eigen::Vector3d& p_W) const;
+  /// Grid states and regions labelled (0 before label_regions).
+  long region_count() const;
+
  private:
   SceneModel scene_;
   std::unique_ptr<CollisionWorld> world_;
   double threshold_m_ = 0.0;
+  std::unique_ptr<FootprintField> footprint_field_;
+  std::unique_ptr<FreeRegions> regions_;
 };
 
 /// Counts of rejected candidates, by reason.
 struct DrawStats {
-  long distance_rejected = 0, start_blocked = 0, goal_blocked = 0, path_blocked = 0;
+  long distance_rejected = 0, start_blocked = 0, goal_blocked = 0, path_blocked = 0, region_rejected = 0;
 };
 
 /// Task k of a sweep: poses drawn from stream (seed, k), by rejection (the travel bounds, and with
