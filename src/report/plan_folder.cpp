@@ -1,5 +1,5 @@
 // `tandem report DIR`: a plan folder read back into the model (the scene echo of summary.json,
-// trajectory.csv, clearance.json and clearance.csv, timing.json), nothing more.
+// trajectory.csv, clearance.json and clearance.csv, timing.json, route.json), nothing more.
 
 #include <charconv>
 #include <cmath>
@@ -10,6 +10,7 @@
 
 #include <tandem/io/outputs.hpp>
 #include <tandem/report/report.hpp>
+#include <tandem/route/route.hpp>
 #include <tandem/timing/plan_timing.hpp>
 
 #include "io/json_access.hpp"
@@ -105,6 +106,31 @@ ClearanceReport read_clearance(const SceneModel& scene, const std::string& file)
   return report;
 }
 
+/// route.json (route/route_json.cpp): what the report draws of the route, its status, waypoints
+/// and footprint elements.
+std::shared_ptr<const RouteResult> read_route(const std::string& file) {
+  const nlohmann::json j = io_detail::read_json_object(file);
+  const JsonAt r(j, file);
+  auto route = std::make_shared<RouteResult>();
+  const JsonAt status = r.at("status", "straight, found or no_route");
+  const std::string name = status.string();
+  if (name == "found") route->status = RouteStatus::kFound;
+  else if (name == "no_route") route->status = RouteStatus::kNoRoute;
+  else if (name == "straight") route->status = RouteStatus::kStraight;
+  else status.fail("straight, found or no_route");
+  for (const JsonAt& w : r.at("waypoints", "a list of poses [x, y, phi]").list()) route->waypoints.push_back(point(w));
+  for (const JsonAt& e : r.at("footprint", "the route's footprint").at("elements", "a list of footprint elements").list()) {
+    FootprintElement element;
+    element.body = e.at("body", "a body name").string();
+    const std::vector<double> p0 = e.at("p0_O_m", "a point [x, y]").numbers(2), p1 = e.at("p1_O_m", "a point [x, y]").numbers(2);
+    element.p0_O = {p0[0], p0[1]};
+    element.p1_O = {p1[0], p1[1]};
+    element.radius_m = e.at("radius_m", "a number").number();
+    route->footprint.elements.push_back(element);
+  }
+  return route;
+}
+
 }  // namespace
 
 PlanFolder read_plan_folder(const std::string& dir) {
@@ -123,6 +149,8 @@ PlanFolder read_plan_folder(const std::string& dir) {
     plan.clearance = read_clearance(plan.scene, json.string());
     read_class_minima(csv.string(), *plan.clearance);
   }
+  const fs::path route = folder / "route.json";
+  if (fs::exists(route, ec)) plan.result.route = read_route(route.string());
   const fs::path timing = folder / "timing.json";
   if (fs::exists(timing, ec))
     plan.result.timing = std::make_shared<timing::TimingReport>(timing::read_timing_json(timing.string()));

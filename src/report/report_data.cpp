@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <tandem/core/error.hpp>
+#include <tandem/route/route.hpp>
 
 namespace tandem::report {
 namespace {
@@ -64,6 +65,18 @@ void add_clearance(ReportData& d, const ClearanceReport* report) {
   }
 }
 
+/// The route of a plan that followed one: its waypoints, the reference p_d at the samples and
+/// the route's footprint (empty when the route came without one, e.g. from a service worker).
+void add_route(ReportData& d) {
+  const std::shared_ptr<const RouteResult>& route = d.result->route;
+  if (!route || route->status != RouteStatus::kFound) return;
+  RouteDrawing r;
+  for (const Eigen::Vector3d& w : route->waypoints) r.waypoints.push_back({w.x(), w.y()});
+  for (const TrajectorySample& s : d.result->samples) r.reference.push_back(s.reference_pose);
+  r.footprint = route->footprint.elements;
+  d.route = std::move(r);
+}
+
 }  // namespace
 
 kin::ChainFrames<double> ReportData::frames(std::size_t robot, std::size_t k) const {
@@ -95,6 +108,7 @@ ReportData build_report_data(const SceneModel& scene, const PlanResult& result, 
   add_obstacles(d);
   add_map_slices(d);
   add_clearance(d, clearance);
+  add_route(d);
   return d;
 }
 

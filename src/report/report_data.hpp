@@ -5,12 +5,14 @@
 // (kin::chain_frames); the figure builders see only this data.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <tandem/model/system_model.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
+#include <tandem/route/footprint.hpp>
 
 #include "kinematics/planar_kinematics.hpp"
 #include "report/footprint.hpp"
@@ -56,6 +58,13 @@ struct ClearanceData {
   const ClearanceReport* report = nullptr;
 };
 
+/// The route a plan followed (task.route other than straight, a route found).
+struct RouteDrawing {
+  std::vector<P2> waypoints;                 ///< the simplified polyline, start .. goal (x, y)
+  std::vector<Eigen::Vector3d> reference;    ///< p_d at the samples (x, y, phi)
+  std::vector<FootprintElement> footprint;   ///< the route's conservative footprint, in O
+};
+
 struct ReportData {
   const SceneModel* scene = nullptr;
   const PlanResult* result = nullptr;
@@ -66,6 +75,7 @@ struct ReportData {
   std::vector<Shape2> obstacles;
   std::vector<MapSlice> maps;
   ClearanceData clearance;
+  std::optional<RouteDrawing> route;   ///< the route, when the plan followed one
   std::vector<std::string> notes;      ///< what the report could not show exactly
 
   /// Frames of robot i at sample k (kin::chain_frames on the sample's q).

@@ -70,6 +70,48 @@ std::string map_layer(const MapSlice& m, const View& v) {
   return o.str();
 }
 
+/// The route's footprint at object pose p (x, y, phi): each element a capsule, drawn as a round-capped
+/// segment as wide as the capsule.
+std::string route_footprint(const View& v, const std::vector<FootprintElement>& elements, const Eigen::Vector3d& p) {
+  const kin::Frame2<double> frame{{p.x(), p.y()}, p.z()};
+  std::ostringstream o;
+  o << "<g class=\"route-footprint\" stroke=\"#9467bd\" stroke-opacity=\"0.18\" stroke-linecap=\"round\">";
+  for (const FootprintElement& e : elements) {
+    const std::vector<P2> ends = placed(frame, {{e.p0_O.x(), e.p0_O.y()}, {e.p1_O.x(), e.p1_O.y()}});
+    o << "<line " << segment(v, ends[0], ends[1]) << " stroke-width=\"" << fmt(2.0 * e.radius_m * v.s, 5)
+      << "\"><title>" << esc(e.body) << " (route footprint, r = " << fmt(e.radius_m, 4) << " m)</title></line>";
+  }
+  o << "</g>\n";
+  return o.str();
+}
+
+/// The route (orange polyline through its waypoints), the reference p_d the generator tracked
+/// (purple), and the route's footprint at kRouteFootprints evenly spaced reference samples.
+std::string route_layer(const ReportData& d, const View& v) {
+  if (!d.route) return "";
+  constexpr std::size_t kRouteFootprints = 6;
+  const RouteDrawing& r = *d.route;
+  std::ostringstream o;
+  o << "<g class=\"route\">\n";
+  const std::size_t n = r.reference.size();
+  if (!r.footprint.empty() && n > 0)
+    for (std::size_t j = 0; j < kRouteFootprints; ++j)
+      o << route_footprint(v, r.footprint, r.reference[(n - 1) * j / (kRouteFootprints - 1)]);
+  std::string ref;
+  const std::size_t step = std::max<std::size_t>(1, n / 1500);
+  for (std::size_t k = 0; k < n; k += step) ref += v.pt(r.reference[k].x(), r.reference[k].y()) + " ";
+  if (n > 0) ref += v.pt(r.reference[n - 1].x(), r.reference[n - 1].y());
+  o << "<polyline class=\"reference\" fill=\"none\" stroke=\"#9467bd\" stroke-width=\"1.5\" points=\"" << ref
+    << "\"><title>reference p_d(t) of the object</title></polyline>\n";
+  o << "<polyline class=\"route-line\" fill=\"none\" stroke=\"#ff7f0e\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\" points=\""
+    << polygon(v, r.waypoints) << "\"><title>route: " << r.waypoints.size() << " waypoints</title></polyline>\n";
+  for (const P2& w : r.waypoints)
+    o << "<circle class=\"waypoint\" cx=\"" << fmt(v.px(w[0]), 6) << "\" cy=\"" << fmt(v.py(w[1]), 6)
+      << "\" r=\"3\" fill=\"#ff7f0e\"/>";
+  o << "\n</g>\n";
+  return o.str();
+}
+
 }  // namespace
 
 const char* robot_dash(std::size_t i) { return kRobotDash[std::min<std::size_t>(i, 3)]; }
@@ -98,6 +140,8 @@ View make_view(const ReportData& d, int max_w, int max_h) {
     }
   }
   add({d.scene->task.goal.x(), d.scene->task.goal.y()});
+  if (d.route)
+    for (const P2& w : d.route->waypoints) add(w);
   const double m = 0.4;
   x0 -= m, x1 += m, y0 -= m, y1 += m;
   View v;
@@ -213,7 +257,7 @@ std::string motion_figure(const ReportData& d) {
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"topview\" id=\"plot-motion\" width=\"" << v.w << "\" height=\""
     << v.h << "\" viewBox=\"0 0 " << v.w << ' ' << v.h << "\">\n";
-  o << static_layer(d, v, "motion") << paths_layer(d, v);
+  o << static_layer(d, v, "motion") << route_layer(d, v) << paths_layer(d, v);
   static const char* colours[] = {"#1f77b4", "#2ca02c", "#ff7f0e", "#d62728"};
   std::ostringstream legend;
   for (int p = 0; p < 4; ++p) {
@@ -232,6 +276,10 @@ std::string motion_figure(const ReportData& d) {
                "] m (the height band of the robots, arms and object).";
   }
   if (!d.obstacles.empty()) caption += " Brown: obstacles (their outline on the ground, rotations included).";
+  if (d.route)
+    caption += " Orange, dashed: the object's route through its " + std::to_string(d.route->waypoints.size()) +
+               " waypoints; purple: the reference p_d(t) the generator tracked, with the route's conservative "
+               "footprint (the discs and capsules the route planner kept clear) at six of its poses.";
   return "<section class=\"figure\" id=\"fig-motion\">\n<h2>Motion (Pajak 2018 Figs. 4, 8)</h2>\n<p class=\"caption\">" +
          caption + "</p>\n<p class=\"legend\">" + legend.str() + "</p>\n" + o.str() + "</section>\n";
 }

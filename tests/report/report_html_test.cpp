@@ -13,6 +13,8 @@
 
 #include <tandem/core/error.hpp>
 #include <tandem/report/report.hpp>
+#include <tandem/route/route.hpp>
+#include <tandem/route/route_json.hpp>
 
 #include "report/report_fixture.hpp"
 
@@ -213,6 +215,56 @@ TEST(ReportHtml, AnObjectWithoutGeometryIsDrawnAsItsSticks) {
   EXPECT_EQ(count(html, "class=\"stick\""), 4u * 2u);  // 4 snapshots x 2 robots
   EXPECT_NE(html.find("\"object\":{\"foot\":[]}"), std::string::npos);
   EXPECT_NE(html.find("drawn as its virtual sticks"), std::string::npos);
+}
+
+/// A route: its waypoints (orange), the reference p_d the samples tracked (purple) and the route's
+/// footprint at six reference poses; nothing of it for a plan without a found route. The same
+/// drawing from a plan folder's route.json (tandem report DIR) as from the plan in memory.
+TEST(ReportHtml, DrawsTheRouteTheReferenceAndTheFootprint) {
+  Fixture f;
+  f.scene.task.route.mode = RouteSettings::Mode::kAuto;  // trajectory.csv then has the ref.* columns
+  auto route = std::make_shared<RouteResult>();
+  route->status = RouteStatus::kFound;
+  route->mode = RouteSettings::Mode::kAuto;
+  route->waypoints = {{0, 0, 0}, {1.5, 1.0, 0.3}, {3.0, 0.5, 0.6}};
+  FootprintElement disc, capsule;
+  disc.body = "leader/platform";
+  disc.p0_O = disc.p1_O = Eigen::Vector2d(2.3, 0.0);
+  disc.radius_m = 0.35;
+  capsule.body = "object";
+  capsule.p0_O = Eigen::Vector2d(-0.85, 0);
+  capsule.p1_O = Eigen::Vector2d(0.85, 0);
+  capsule.radius_m = 0.05;
+  route->footprint.elements = {disc, capsule};
+  for (std::size_t k = 0; k < f.result.samples.size(); ++k)
+    f.result.samples[k].reference_pose = Eigen::Vector3d(0.06 * k, 0.02 * k, 0.01 * k);
+  const std::string without = f.html();
+  EXPECT_EQ(count(without, "class=\"route\""), 0u);
+  f.result.route = route;
+  const std::string html = f.html();
+  EXPECT_EQ(count(html, "class=\"route\""), 1u);
+  EXPECT_EQ(count(html, "class=\"waypoint\""), 3u);
+  EXPECT_EQ(count(html, "class=\"route-footprint\""), 6u);
+  EXPECT_EQ(count(html, "(route footprint, r = 0.35 m)"), 6u);  // the disc at each of the six poses
+  EXPECT_EQ(count(html, "(route footprint, r = 0.05 m)"), 6u);
+  EXPECT_EQ(count(html, "class=\"reference\""), 1u);
+  EXPECT_NE(html.find("through its 3 waypoints"), std::string::npos);
+  route->status = RouteStatus::kNoRoute;
+  EXPECT_EQ(count(f.html(), "class=\"route\""), 0u);
+
+  // Through the plan folder: route.json written by the route module, read back by tandem report.
+  route->status = RouteStatus::kFound;
+  TempDir dir("route");
+  write_trajectory_csv(f.scene, f.result, dir.file("trajectory.csv"));
+  write_summary_json(f.scene, f.result, dir.file("summary.json"));
+  write_text(dir.file("route.json"), route_json(f.scene, route->footprint, *route));
+  write_report(dir.str());
+  const std::string folder = read_text(dir.file("report.html"));
+  const auto route_group = [](const std::string& h) {
+    const std::size_t a = h.find("<g class=\"route\">");
+    return h.substr(a, h.find("\n</g>\n", a) - a);
+  };
+  EXPECT_EQ(route_group(folder), route_group(html));
 }
 
 TEST(ReportHtml, ResultsThatDoNotFitTheSceneAreErrors) {

@@ -36,7 +36,8 @@ struct PlanFolder {
 };
 
 /// Reads `dir`/summary.json, `dir`/trajectory.csv and, when present, `dir`/clearance.json and
-/// `dir`/clearance.csv, and `dir`/timing.json (into result.timing). @throws Error naming the
+/// `dir`/clearance.csv, `dir`/timing.json (into result.timing) and `dir`/route.json (into
+/// result.route: status, waypoints, footprint). @throws Error naming the
 /// file (and the key path, row or column) when one is missing or malformed.
 PlanFolder read_plan_folder(const std::string& dir);
 
