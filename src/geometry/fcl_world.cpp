@@ -17,6 +17,7 @@
 #include "geometry/body_geometry.hpp"
 #include "geometry/distance_field.hpp"
 #include "geometry/fcl_distance.hpp"
+#include "geometry/sphere_pairs.hpp"
 #include "geometry/sphere_set.hpp"
 #include "geometry/voxel_map.hpp"
 
@@ -102,6 +103,8 @@ struct Body {
   std::vector<Cluster> clusters;
   Eigen::Vector3d cover_centre_G = Eigen::Vector3d::Zero();
   double cover_radius = 0.0;
+  // MovingDistance::kSpheres / kRefined: the round cover of a moving body (geometry frame G).
+  std::shared_ptr<const geometry_detail::RoundCover> round_cover;
 };
 
 struct PairState {
@@ -112,6 +115,9 @@ struct PairState {
   bool field_pair = false;
   int moving = -1, fixed = -1;
   bool moving_first = true;  // the moving body is the pair's first
+  // MovingDistance::kSpheres / kRefined pairs of two moving bodies (not both primitives).
+  bool cover_pair = false;
+  geometry_detail::CoverPairWorkspace cover_workspace;
   VoxelQueryCache cache;
   // Temporal coherence for FCL pairs: the last witness points, fixed in the geometry frames.
   // At new poses their distance bounds the true distance from above and seeds FCL tighter.
@@ -141,6 +147,7 @@ class FclWorld final : public CollisionWorld {
                                    double seed) const;
   void prepare_field_pair(const SceneModel& scene, PairState& pair);
   std::optional<PairDistance> field_distance(const PairState& pair, double seed, DistanceResult& result) const;
+  std::optional<PairDistance> moving_pair_distance(PairState& pair, double seed, DistanceResult& result);
 
   std::vector<std::pair<BodyId, BodyId>> pairs_;
   FclWorldOptions options_;
@@ -166,6 +173,15 @@ FclWorld::FclWorld(const SceneModel& scene, std::vector<std::pair<BodyId, BodyId
     if (options_.static_distance == FclWorldOptions::StaticDistance::kField && a.is_static() != b.is_static())
       prepare_field_pair(scene, state);
     state.moving_first = !a.is_static();
+    const bool primitives = bodies_[state.a].geometry.proxy_is_exact && bodies_[state.b].geometry.proxy_is_exact;
+    if (options_.moving_distance != FclWorldOptions::MovingDistance::kExact && !a.is_static() && !b.is_static() &&
+        !primitives) {
+      state.cover_pair = true;
+      for (const int body : {state.a, state.b})
+        if (!bodies_[body].round_cover)
+          bodies_[body].round_cover = std::make_shared<const geometry_detail::RoundCover>(
+              geometry_detail::make_round_cover(bodies_[body].geometry, options_.sphere_cell_m));
+    }
     states_.push_back(std::move(state));
   }
 }
@@ -207,9 +223,9 @@ void FclWorld::place(Body& body, const Eigen::Isometry3d& X_WB) {
 
 void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
                          DistanceResult& result) {
-  throw_unless(std::isfinite(request.activation_distance_m) && request.activation_distance_m >= 0.0,
-               "DistanceRequest.activation_distance_m: expected a finite number >= 0, got " +
-                   std::to_string(request.activation_distance_m));
+  if (!(std::isfinite(request.activation_distance_m) && request.activation_distance_m >= 0.0))
+    throw Error("DistanceRequest.activation_distance_m: expected a finite number >= 0, got " +
+                std::to_string(request.activation_distance_m));
   result.pairs.clear();
   result.narrow_phase_queries = 0;
   result.culled_pairs = 0;
@@ -222,6 +238,14 @@ void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
     const Body& b = bodies_[pair.b];
     if (pair.field_pair && !request.all_pairs) {
       if (std::optional<PairDistance> d = field_distance(pair, seed, result)) {
+        d->a = pairs_[k].first;
+        d->b = pairs_[k].second;
+        result.pairs.push_back(*d);
+      }
+      continue;
+    }
+    if (pair.cover_pair && !request.all_pairs) {
+      if (std::optional<PairDistance> d = moving_pair_distance(pair, seed, result)) {
         d->a = pairs_[k].first;
         d->b = pairs_[k].second;
         result.pairs.push_back(*d);
@@ -270,6 +294,46 @@ std::optional<Witness> FclWorld::geometry_pair(const Body& a, const Body& b, Pai
   ++result.narrow_phase_queries;
   if (a.geometry.proxy_is_exact && b.geometry.proxy_is_exact) return bound;
   return coherent_fcl_distance(a, b, pair, all_pairs ? std::numeric_limits<double>::infinity() : seed);
+}
+
+// Two moving bodies through their round covers (geometry/sphere_pairs.hpp); kRefined then asks
+// FCL for the exact distance of a pair whose cover distance is inside the activation band.
+std::optional<PairDistance> FclWorld::moving_pair_distance(PairState& pair, double seed, DistanceResult& result) {
+  const Body& a = bodies_[pair.a];
+  const Body& b = bodies_[pair.b];
+  const auto culled = [&] {
+    ++result.culled_pairs;
+    return std::nullopt;
+  };
+  if ((a.centre_W - b.centre_W).norm() - a.bounding_radius - b.bounding_radius >= seed) return culled();
+  const std::optional<geometry_detail::CoverWitness> c =
+      geometry_detail::cover_distance(*a.round_cover, a.X_WG, *b.round_cover, b.X_WG, seed, pair.cover_workspace);
+  if (!c) return culled();
+  ++result.narrow_phase_queries;
+  PairDistance out;
+  if (options_.moving_distance == FclWorldOptions::MovingDistance::kRefined) {
+    const std::optional<Witness> w = coherent_fcl_distance(a, b, pair, seed);
+    if (!w) return std::nullopt;  // the exact distance is beyond the band
+    out.distance_m = w->distance;
+    out.p_WA = w->p_FA;
+    out.p_WB = w->p_FB;
+  } else {
+    out.distance_m = c->distance;
+    const Eigen::Vector3d gap = c->core_WB - c->core_WA;
+    const double length = gap.norm();
+    const Eigen::Vector3d n = length > 1e-12 ? Eigen::Vector3d(gap / length) : Eigen::Vector3d::Zero();
+    out.p_WA = c->core_WA + c->radius_a * n;
+    out.p_WB = c->core_WB - c->radius_b * n;
+    if (out.distance_m > 0.0) {
+      out.round_a_m = c->radius_a;
+      out.round_b_m = c->radius_b;
+      out.nhat_AB_W = n;
+    }
+    return out;
+  }
+  const double gap = (out.p_WB - out.p_WA).norm();
+  if (out.distance_m > 0.0 && gap > 1e-12) out.nhat_AB_W = (out.p_WB - out.p_WA) / gap;
+  return out;
 }
 
 std::optional<Witness> FclWorld::coherent_fcl_distance(const Body& a, const Body& b,
@@ -462,10 +526,10 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
     const CoverSphere& sphere = moving.spheres[s_index];
     const Eigen::Vector3d p_F = X_FG * sphere.c_G;
     if (field.lower_bound(p_F) - sphere.radius >= best) continue;
-    throw_unless(seed + sphere.radius < field.covered_m(),
-                 "collision.field_max_distance_m: the distance field resolves " + std::to_string(field.covered_m()) +
-                     " m, but the activation distance " + std::to_string(seed) + " m plus a sphere radius of " +
-                     std::to_string(sphere.radius) + " m needs more: raise it");
+    if (!(seed + sphere.radius < field.covered_m()))  // (the message is built only when it is thrown)
+      throw Error("collision.field_max_distance_m: the distance field resolves " + std::to_string(field.covered_m()) +
+                  " m, but the activation distance " + std::to_string(seed) + " m plus a sphere radius of " +
+                  std::to_string(sphere.radius) + " m needs more: raise it");
     geometry_detail::FieldSample s;
     if (!field.evaluate(p_F, s) || s.distance >= field.covered_m()) continue;
     if (s.distance - sphere.radius < best) {
@@ -519,6 +583,10 @@ FclWorldOptions fcl_world_options(const SceneModel& scene) {
   o.field_resolution_m = c.field_resolution_m;
   o.field_max_distance_m = c.field_max_distance_m;
   o.sphere_cell_m = c.sphere_cell_m;
+  if (c.moving_distance == CollisionSettings::MovingDistance::kSpheres)
+    o.moving_distance = FclWorldOptions::MovingDistance::kSpheres;
+  if (c.moving_distance == CollisionSettings::MovingDistance::kRefined)
+    o.moving_distance = FclWorldOptions::MovingDistance::kRefined;
   return o;
 }
 

@@ -152,6 +152,9 @@ CollisionSettings read_collision(YamlReader& root, const SceneModel& scene) {
   if (std::optional<YamlReader> mode = collision->optional("static_distance")) {
     c.static_distance = mode->as_choice(kStaticDistanceNames);
   }
+  if (std::optional<YamlReader> mode = collision->optional("moving_distance")) {
+    c.moving_distance = mode->as_choice(kMovingDistanceNames);
+  }
   if (std::optional<YamlReader> res = collision->optional("field_resolution_m")) {
     c.field_resolution_m = res->as_number();
     if (!(c.field_resolution_m >= 0.005 && c.field_resolution_m <= 1.0)) res->fail("a number from 0.005 to 1 (m)");

@@ -312,7 +312,8 @@ TEST(SceneValidation, EnumStringsListTheAllowedOnes) {
                         {"generator", "manipulability", "one of full, arm"},
                         {"collision", "penalty", "one of quadratic, cubic, barrier, cubic-barrier"},
                         {"collision", "tracking", "one of gauss-newton, exact"},
-                        {"collision", "static_distance", "one of exact, field"}};
+                        {"collision", "static_distance", "one of exact, field"},
+                        {"collision", "moving_distance", "one of exact, spheres, refined"}};
   for (const Case& c : cases) {
     YAML::Node s = valid_scene();
     s[c.section][c.key] = "bogus";

@@ -4,7 +4,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "generator/generator.hpp"
 #include <tandem/io/scene.hpp>
@@ -91,6 +94,49 @@ void BM_WholePlanScene(benchmark::State& state, const std::string& scene_file) {
 }
 BENCHMARK_CAPTURE(BM_WholePlanScene, geb079_corridor, std::string("geb079-corridor.yaml"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_WholePlanScene, paper_meshes, std::string("paper-meshes.yaml"))->Unit(benchmark::kMillisecond);
+
+/// A world that counts the pairs it reports per call (those the penalties evaluate).
+class CountingWorld final : public tandem::CollisionWorld {
+ public:
+  explicit CountingWorld(std::unique_ptr<tandem::CollisionWorld> world) : world_(std::move(world)) {}
+  const std::vector<std::pair<tandem::BodyId, tandem::BodyId>>& checked_pairs() const override {
+    return world_->checked_pairs();
+  }
+  void distances(const tandem::BodyPoses& poses, const tandem::DistanceRequest& request,
+                 tandem::DistanceResult& result) override {
+    world_->distances(poses, request, result);
+    ++calls;
+    reported += static_cast<long>(result.pairs.size());
+  }
+  long calls = 0, reported = 0;
+
+ private:
+  std::unique_ptr<tandem::CollisionWorld> world_;
+};
+
+/// Whole plans (100 Hz output) of paper-meshes and tools/bench/scenes/static-meshes.yaml with the
+/// distance settings of the penalties' world (make_planning_world) as in the scene (0), with
+/// `collision.static_distance: field` (1), and with the field and `collision.moving_distance:
+/// spheres` (2) or `refined` (3); beside BM_WholePlanCase1/0/1 (docs/PERFORMANCE.md).
+void BM_WholePlanDistances(benchmark::State& state, const std::string& scene_path) {
+  tandem::SceneModel scene = tandem::load_scene(std::string(TANDEM_SOURCE_DIR) + "/" + scene_path);
+  const int variant = static_cast<int>(state.range(0));
+  if (variant >= 1) scene.collision.static_distance = tandem::CollisionSettings::StaticDistance::kField;
+  if (variant == 2) scene.collision.moving_distance = tandem::CollisionSettings::MovingDistance::kSpheres;
+  if (variant == 3) scene.collision.moving_distance = tandem::CollisionSettings::MovingDistance::kRefined;
+  CountingWorld world(tandem::make_planning_world(scene));
+  tandem::PlanOptions options;
+  options.world = &world;
+  time_whole_plans(state, scene, options);
+  state.counters["pairs_in_band"] = static_cast<double>(world.reported) / static_cast<double>(world.calls);
+  static const char* const kLabels[] = {"as the scene", "static field", "static field, moving spheres",
+                                        "static field, moving refined"};
+  state.SetLabel(kLabels[variant]);
+}
+BENCHMARK_CAPTURE(BM_WholePlanDistances, paper_meshes, std::string("scenes/paper-meshes.yaml"))
+    ->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_WholePlanDistances, static_meshes, std::string("tools/bench/scenes/static-meshes.yaml"))
+    ->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 void BM_WholePlanCase1(benchmark::State& state) {
   const auto method = static_cast<tandem::Method>(state.range(0));

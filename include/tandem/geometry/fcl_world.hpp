@@ -66,6 +66,16 @@ struct FclWorldOptions {
   double field_max_distance_m = 1.0;  ///< distances the fields resolve (an activation distance plus a
                                       ///< sphere radius beyond it is an error)
   double sphere_cell_m = 0.05;        ///< cell size of the sphere covers of boxes and meshes
+  /// Pairs of two moving bodies (platforms, links, the object) that are not both spheres,
+  /// capsules or boxes (those keep their closed forms), outside all_pairs requests:
+  /// kExact FCL as above; kSpheres the closed-form distance of the bodies' round covers (a sphere
+  /// or capsule is its own segment, a mesh, cylinder or box the spheres that cover its surface at
+  /// sphere_cell_m), never above the true distance and at most 2 (r_A + r_B) below it (r the
+  /// largest cover sphere radius, 0 for a capsule); witnesses on the two elements (round_a_m,
+  /// round_b_m their radii). kRefined: the cover distance culls, and a pair inside the activation
+  /// distance gets the exact FCL answer (docs/design.md, "Moving pairs through sphere covers").
+  enum class MovingDistance { kExact, kSpheres, kRefined };
+  MovingDistance moving_distance = MovingDistance::kExact;
 };
 
 /// Builds the world: one FCL geometry per body that appears in `checked_pairs` (meshes and
@@ -77,7 +87,8 @@ std::unique_ptr<CollisionWorld> make_fcl_world(
     const SceneModel& scene, const std::vector<std::pair<BodyId, BodyId>>& checked_pairs,
     const FclWorldOptions& options = {});
 
-/// The options a scene asks for (collision.static_distance and its field settings).
+/// The options a scene asks for (collision.static_distance and its field settings,
+/// collision.moving_distance).
 FclWorldOptions fcl_world_options(const SceneModel& scene);
 
 }  // namespace tandem

@@ -40,6 +40,10 @@ inline constexpr std::array<EnumName<CollisionSettings::Tracking>, 2> kPenaltyTr
     {{CollisionSettings::Tracking::kGaussNewton, "gauss-newton"}, {CollisionSettings::Tracking::kExact, "exact"}}};
 inline constexpr std::array<EnumName<CollisionSettings::StaticDistance>, 2> kStaticDistanceNames{
     {{CollisionSettings::StaticDistance::kExact, "exact"}, {CollisionSettings::StaticDistance::kField, "field"}}};
+inline constexpr std::array<EnumName<CollisionSettings::MovingDistance>, 3> kMovingDistanceNames{
+    {{CollisionSettings::MovingDistance::kExact, "exact"},
+     {CollisionSettings::MovingDistance::kSpheres, "spheres"},
+     {CollisionSettings::MovingDistance::kRefined, "refined"}}};
 inline constexpr std::array<EnumName<TimingMode>, 2> kTimingModeNames{
     {{TimingMode::kPaper, "paper"}, {TimingMode::kOptimal, "optimal"}}};
 inline constexpr std::array<EnumName<TorqueSplit>, 2> kTorqueSplitNames{
@@ -89,6 +93,7 @@ inline const char* manipulability_name(ManipulabilityMeasure m) { return name_of
 inline const char* penalty_shape_name(CollisionSettings::Shape s) { return name_of(kPenaltyShapeNames, s); }
 inline const char* penalty_tracking_name(CollisionSettings::Tracking t) { return name_of(kPenaltyTrackingNames, t); }
 inline const char* static_distance_name(CollisionSettings::StaticDistance d) { return name_of(kStaticDistanceNames, d); }
+inline const char* moving_distance_name(CollisionSettings::MovingDistance d) { return name_of(kMovingDistanceNames, d); }
 inline const char* timing_mode_name(TimingMode m) { return name_of(kTimingModeNames, m); }
 inline const char* torque_split_name(TorqueSplit s) { return name_of(kTorqueSplitNames, s); }
 inline const char* route_mode_name(RouteSettings::Mode m) { return name_of(kRouteModeNames, m); }

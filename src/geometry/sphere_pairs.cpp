@@ -1,0 +1,148 @@
+// Moving pairs through round covers (see geometry/sphere_pairs.hpp).
+
+#include "geometry/sphere_pairs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "geometry/sphere_set.hpp"
+
+namespace tandem::geometry_detail {
+namespace {
+
+// The clusters of a cover: elements sorted by the cell of a grid of edge `cell` that holds their
+// centre; one bounding sphere per occupied cell.
+void cluster_elements(RoundCover& cover, double cell) {
+  Eigen::AlignedBox3d box;
+  for (const RoundElement& e : cover.elements) box.extend(0.5 * (e.a_G + e.b_G));
+  const auto key = [&](const RoundElement& e) {
+    const Eigen::Vector3i k = ((0.5 * (e.a_G + e.b_G) - box.min()) / cell).array().floor().cast<int>();
+    return std::make_tuple(k.x(), k.y(), k.z());
+  };
+  std::stable_sort(cover.elements.begin(), cover.elements.end(),
+                   [&](const RoundElement& x, const RoundElement& y) { return key(x) < key(y); });
+  const int n = static_cast<int>(cover.elements.size());
+  for (int i = 0; i < n;) {
+    ElementCluster c;
+    c.begin = i;
+    Eigen::AlignedBox3d b;
+    while (i < n && key(cover.elements[i]) == key(cover.elements[c.begin])) {
+      b.extend(cover.elements[i].a_G);
+      b.extend(cover.elements[i++].b_G);
+    }
+    c.end = i;
+    c.centre_G = b.center();
+    for (int j = c.begin; j < c.end; ++j) {
+      const RoundElement& e = cover.elements[j];
+      c.radius = std::max(c.radius, std::max((e.a_G - c.centre_G).norm(), (e.b_G - c.centre_G).norm()) + e.radius);
+    }
+    c.radius *= 1.0 + 1e-12;
+    cover.clusters.push_back(c);
+  }
+}
+
+// Closest points of two element cores (points or segments) and their squared distance.
+double closest_core_points(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, bool a_point,
+                           const Eigen::Vector3d& b0, const Eigen::Vector3d& b1, bool b_point,
+                           Eigen::Vector3d& pa, Eigen::Vector3d& pb) {
+  const auto on_segment = [](const Eigen::Vector3d& p, const Eigen::Vector3d& s0, const Eigen::Vector3d& s1) {
+    const Eigen::Vector3d d = s1 - s0;
+    const double t = std::clamp((p - s0).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return Eigen::Vector3d(s0 + t * d);
+  };
+  if (a_point && b_point) {
+    pa = a0;
+    pb = b0;
+  } else if (b_point) {
+    pa = on_segment(b0, a0, a1);
+    pb = b0;
+  } else if (a_point) {
+    pa = a0;
+    pb = on_segment(a0, b0, b1);
+  } else {
+    const Witness w = segment_segment_distance(a0, a1, b0, b1);
+    pa = w.p_FA;
+    pb = w.p_FB;
+  }
+  return (pb - pa).squaredNorm();
+}
+
+}  // namespace
+
+RoundCover make_round_cover(const BodyGeometry& g, double cell_m) {
+  RoundCover cover;
+  const GeometrySpec& spec = g.spec;
+  if (spec.type == GeometrySpec::Type::kSphere || spec.type == GeometrySpec::Type::kCapsule) {
+    cover.exact = true;
+    cover.elements.push_back({g.proxy_G.p0_F, g.proxy_G.p1_F, g.proxy_G.radius});
+  } else {
+    for (const CoverSphere& s : cover_spheres(g, cell_m)) {
+      cover.elements.push_back({s.c_G, s.c_G, s.radius});
+      cover.max_sphere_radius_m = std::max(cover.max_sphere_radius_m, s.radius);
+    }
+  }
+  cluster_elements(cover, 4.0 * cell_m);
+  return cover;
+}
+
+std::optional<CoverWitness> cover_distance(const RoundCover& a, const Eigen::Isometry3d& X_WA,
+                                           const RoundCover& b, const Eigen::Isometry3d& X_WB,
+                                           double seed_m, CoverPairWorkspace& ws) {
+  // Everything in A's frame.
+  const Eigen::Isometry3d X_AB = X_WA.inverse() * X_WB;
+  ws.centres_WB.resize(b.clusters.size());
+  for (std::size_t j = 0; j < b.clusters.size(); ++j) ws.centres_WB[j] = X_AB * b.clusters[j].centre_G;
+  ws.candidates.clear();
+  for (int i = 0; i < static_cast<int>(a.clusters.size()); ++i)
+    for (int j = 0; j < static_cast<int>(b.clusters.size()); ++j) {
+      const double bound = (a.clusters[i].centre_G - ws.centres_WB[j]).norm() - a.clusters[i].radius - b.clusters[j].radius;
+      if (bound < seed_m) ws.candidates.push_back({bound, i, j});
+    }
+  if (ws.candidates.empty()) return std::nullopt;
+  std::sort(ws.candidates.begin(), ws.candidates.end(),
+            [](const auto& x, const auto& y) { return x.lower_bound < y.lower_bound; });
+  double best = seed_m;
+  const RoundElement* best_a = nullptr;
+  Eigen::Vector3d core_A, core_B;
+  double radius_b = 0.0;
+  for (const CoverPairWorkspace::Candidate& c : ws.candidates) {
+    if (c.lower_bound >= best) break;
+    const ElementCluster& ca = a.clusters[c.i];
+    const ElementCluster& cb = b.clusters[c.j];
+    for (int k = cb.begin; k < cb.end; ++k) {
+      const RoundElement& eb = b.elements[k];
+      const bool b_point = eb.a_G == eb.b_G;
+      const Eigen::Vector3d b0 = X_AB * eb.a_G;
+      const Eigen::Vector3d b1 = b_point ? b0 : Eigen::Vector3d(X_AB * eb.b_G);
+      // The element of B against A's cluster sphere first.
+      if (b_point && (b0 - ca.centre_G).norm() - ca.radius - eb.radius >= best) continue;
+      for (int m = ca.begin; m < ca.end; ++m) {
+        const RoundElement& ea = a.elements[m];
+        const double reach = best + ea.radius + eb.radius;
+        if (reach <= 0.0) continue;  // cannot come below best (overlap already found)
+        Eigen::Vector3d pa, pb;
+        const double d2 = closest_core_points(ea.a_G, ea.b_G, ea.a_G == ea.b_G, b0, b1, b_point, pa, pb);
+        if (d2 >= reach * reach) continue;
+        const double d = std::sqrt(d2) - ea.radius - eb.radius;
+        if (d < best) {
+          best = d;
+          best_a = &ea;
+          core_A = pa;
+          core_B = pb;
+          radius_b = eb.radius;
+        }
+      }
+    }
+  }
+  if (!best_a) return std::nullopt;
+  CoverWitness out;
+  out.distance = std::max(best, 0.0);
+  out.core_WA = X_WA * core_A;
+  out.core_WB = X_WA * core_B;
+  out.radius_a = best_a->radius;
+  out.radius_b = radius_b;
+  return out;
+}
+
+}  // namespace tandem::geometry_detail
