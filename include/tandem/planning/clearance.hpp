@@ -31,9 +31,11 @@ std::vector<BodyId> bodies_with_geometry(const SceneModel& scene);
 std::unique_ptr<CollisionWorld> make_scene_world(const SceneModel& scene);
 
 /// The world the generator's penalties query: make_scene_world() unless the scene asks for
-/// `collision.static_distance: field`, then the same pairs with moving-static pairs answered from
-/// distance fields (docs/design.md, "Static distance field"). Clearance reports and the plan's
-/// verdict use make_scene_world() (exact) either way.
+/// `collision.static_distance: field` or `collision.moving_distance: spheres | refined`, then the
+/// same pairs with moving-static pairs answered from distance fields (docs/design.md, "Static
+/// distance field") and/or moving-moving pairs from sphere covers (docs/design.md, "Moving pairs
+/// through sphere covers"). Clearance reports and the plan's verdict use make_scene_world()
+/// (exact) either way.
 std::unique_ptr<CollisionWorld> make_planning_world(const SceneModel& scene);
 
 struct PairClearance {
