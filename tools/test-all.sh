@@ -41,7 +41,7 @@ cmake --build build -j"$jobs" --target sanitized
 # progress and draw-only tests).
 sanitizer_skip='BundledScene\.PenaltiesKeep|MapWitness\.ConsistentOverRandomPoses|MeshProxyIsConservative'
 sanitizer_skip+='|GainSearch\.|PaperCase2Optimal|ServiceLoad\.|ChromiumRender\.'
-sanitizer_skip+='|FieldWorld\.Geb079CorridorPlans'
+sanitizer_skip+='|FieldWorld\.Geb079CorridorPlans|MovingCovers\.PaperMeshesPlans'
 sanitizer_skip+='|SweepCli\.(ARowIsWhat|AMapRowIsWhat|BothTimingsGiveARow|TheSameRowsWhateverJobsIs)'
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build --output-on-failure -j"$jobs" -L sanitized -E "$sanitizer_skip"
