@@ -1,7 +1,8 @@
 // Moving pairs through round covers (geometry/sphere_pairs.hpp, collision.moving_distance):
 // the cover distance against exact FCL on the bundled meshes (never above it, never below it by
 // more than the stated bound 2 (r_A + r_B)), the witness model against central differences, the
-// world's sphere pairs against its exact pairs, and paper-meshes planned with the covers.
+// world's sphere pairs against its exact pairs, `refined` against exact, and paper-meshes planned
+// with the covers.
 
 #include <gtest/gtest.h>
 
@@ -210,6 +211,41 @@ TEST(MovingCovers, WorldSpherePairsAgainstExactAndTheirGradient) {
   ASSERT_EQ(rs.pairs.size(), 1u);
   ASSERT_EQ(re.pairs.size(), 1u);
   EXPECT_EQ(rs.pairs[0].distance_m, re.pairs[0].distance_m);
+}
+
+// kRefined: the covers only cull (they are conservative, so no pair the exact engine puts inside
+// the activation distance is lost), and every reported distance is FCL's exact one.
+TEST(MovingCovers, RefinedReportsTheExactPairsAndDistances) {
+  SceneModel scene = two_platforms(mesh("meshes/pmb2/base_collision.stl"), beam_mesh());
+  const std::vector<std::pair<BodyId, BodyId>> pairs = {{platform(0), platform(1)}};
+  FclWorldOptions o;
+  o.moving_distance = FclWorldOptions::MovingDistance::kRefined;
+  auto refined = make_fcl_world(scene, pairs, o);
+  auto exact = make_fcl_world(scene, pairs);
+  std::mt19937 rng(41);
+  DistanceRequest request;
+  request.activation_distance_m = 0.3;
+  DistanceResult a, b;
+  int reported = 0, apart = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Eigen::Isometry3d X1 = random_pose(rng, Eigen::Vector3d::Zero(), 0.0);
+    X1.translation() = std::uniform_real_distribution<double>(0.3, 0.8)(rng) * Eigen::Vector3d(random_rotation(rng).col(0));
+    const BodyPoses poses = two_poses(random_pose(rng, Eigen::Vector3d::Zero(), 0.0), X1);
+    refined->distances(poses, request, a);
+    exact->distances(poses, request, b);
+    ASSERT_EQ(a.pairs.size(), b.pairs.size());
+    for (std::size_t k = 0; k < a.pairs.size(); ++k) {
+      ++reported;
+      // The same FCL query; only the temporal-coherence seed may differ (the answer does not).
+      EXPECT_NEAR(a.pairs[k].distance_m, b.pairs[k].distance_m, 1e-9);
+      if (a.pairs[k].distance_m > 0.0) {  // (contact has no witness pair)
+        ++apart;
+        EXPECT_NEAR((a.pairs[k].p_WB - a.pairs[k].p_WA).norm(), a.pairs[k].distance_m, 1e-9);
+      }
+    }
+  }
+  EXPECT_GT(reported, 10);
+  EXPECT_GT(apart, 5);
 }
 
 // Two capsules keep the closed form under kSpheres: the same answer as the default world.
