@@ -89,7 +89,11 @@ void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const E
   out.grad += k.d1 * d.grad;
   out.hess += k.d2 * d.grad * d.grad.transpose() + k.d1 * d.hess;
   out.begin_penalty_curvature();
-  out.hess_penalty_curvature += k.d2 * d.grad * d.grad.transpose();
+  // The floor's scale counts kappa'' up to the cubic's largest, 6 rho_c (docs/design.md, "The
+  // reduced Hessian's floor"): a barrier's unbounded curvature near contact would lift Hr without
+  // bound and stall the posture.
+  out.hess_penalty_curvature +=
+      std::min(k.d2, kFloorCurvatureCap * c.rho_c) * d.grad * d.grad.transpose();
   out.third += (k.d3 * g_qd * g_qd + k.d2 * qd.dot(H_qd)) * d.grad + 2.0 * k.d2 * g_qd * H_qd + k.d1 * d.third;
   if (c.tracking != CollisionSettings::Tracking::kGaussNewton) return;
   out.begin_untracked();

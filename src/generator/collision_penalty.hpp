@@ -22,6 +22,10 @@ struct PenaltyDerivatives {
 inline constexpr double kBarrierContinuation = 0.01;
 /// cubic-barrier: the cubic plus the barrier over the inner kBarrierTail of the band.
 inline constexpr double kBarrierTail = 0.25;
+/// The reduced Hessian's floor scales with the pairs' kappa'' counted up to this many rho_c: the
+/// cubic's largest curvature (6 rho_c at contact), so the quadratic and the cubic are counted
+/// whole and a barrier's unbounded tail is not.
+inline constexpr double kFloorCurvatureCap = 6.0;
 PenaltyDerivatives penalty_derivatives(const CollisionSettings& settings, double psi);
 
 /// World poses of all moving bodies; the object is placed by robot `object_robot`'s kinematics.

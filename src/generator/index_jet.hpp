@@ -29,8 +29,9 @@ struct IndexJet {
   bool has_untracked = false;
   Eigen::VectorXd grad_untracked;
   Eigen::MatrixXd hess_untracked;
-  // The penalties' Gauss-Newton share of hess, sum over pairs of kappa'' grad d grad d^T: the scale
-  // of the reduced Hessian's floor (HessianFloor::penalty_relative). Only read when has_penalty_curvature.
+  // The penalties' Gauss-Newton share of hess, sum over pairs of kappa'' grad d grad d^T with kappa''
+  // counted up to kFloorCurvatureCap rho_c: the scale of the reduced Hessian's floor
+  // (HessianFloor::penalty_relative). Only read when has_penalty_curvature.
   bool has_penalty_curvature = false;
   Eigen::MatrixXd hess_penalty_curvature;
 

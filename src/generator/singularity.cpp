@@ -91,7 +91,27 @@ std::string null_direction(const SceneModel& scene, const BlockLayoutRows& layou
   return s.str();
 }
 
+std::string describe(const SceneModel& scene, const PinnedJoint& pinned) {
+  std::ostringstream s;
+  s << "joint " << pinned.joint + 1 << " of robot '" << scene.robots[pinned.robot].name << "' pinned at its limit ("
+    << pinned.value_rad << " rad, limit " << pinned.limit_rad << " rad, " << std::setprecision(4) << 100 * pinned.use
+    << std::setprecision(6) << "% of its half range";
+  if (pinned.others > 0) s << "; " << pinned.others << " more of its joints pinned";
+  s << ")";
+  return s.str();
+}
+
 }  // namespace
+
+std::string pinned_joint_description(const SceneModel& scene, const Eigen::VectorXd& q_all) {
+  BlockLayoutRows layout;
+  for (int i = 0; i < scene.robot_count(); ++i) {
+    layout.robot_offset.push_back(scene.coordinate_offset(i));
+    layout.robot_size.push_back(scene.robots[i].coordinate_count());
+  }
+  const PinnedJoint pinned = pinned_joint(scene, layout, q_all, -1);
+  return pinned.joint >= 0 ? describe(scene, pinned) : std::string();
+}
 
 std::string coordinate_name(int robot, int coordinate) {
   static const std::array<const char*, kin::kFirstJoint> platform = {"x", "y", "theta", "phi1", "phi2"};
@@ -109,11 +129,7 @@ void throw_singular_ee(const SceneModel& scene, const BlockLayoutRows& layout, c
   const PinnedJoint pinned = pinned_joint(scene, layout, q, robot);
   std::ostringstream s;
   if (pinned.joint >= 0) {
-    s << "joint " << pinned.joint + 1 << " of robot '" << scene.robots[pinned.robot].name << "' pinned at its limit ("
-      << pinned.value_rad << " rad, limit " << pinned.limit_rad << " rad, " << std::setprecision(4) << 100 * pinned.use
-      << std::setprecision(6) << "% of its half range";
-    if (pinned.others > 0) s << "; " << pinned.others << " more of its joints pinned";
-    s << "); EE turned singular (cond " << condition << ") as a consequence: " << direction;
+    s << describe(scene, pinned) << "; EE turned singular (cond " << condition << ") as a consequence: " << direction;
     throw PlanStop(PlanStatus::kJointLimitReached, s.str());
   }
   s << "singular EE (cond " << condition << "): " << direction;

@@ -33,6 +33,11 @@ inline constexpr double kPinnedJointUse = 0.99;
 [[noreturn]] void throw_singular_ee(const SceneModel& scene, const BlockLayoutRows& layout, const Eigen::VectorXd& q,
                                     const ErrorMeasure& e, double condition);
 
+/// "joint 2 of robot 'leader' pinned at its limit (1.037 rad, limit 1.047 rad, 99.1% of its half
+/// range)" for the joint of the scene nearest its limit among those at kPinnedJointUse or more of
+/// their half range, at the stacked state `q_all`; empty when none is.
+std::string pinned_joint_description(const SceneModel& scene, const Eigen::VectorXd& q_all);
+
 /// `r{i}.x`, `r{i}.theta`, `r{i}.q2`, ...: the trajectory.csv name of a robot coordinate.
 std::string coordinate_name(int robot, int coordinate);
 

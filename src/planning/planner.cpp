@@ -6,6 +6,7 @@
 #include "generator/error_measure.hpp"
 #include "generator/index_terms.hpp"
 #include "generator/limits.hpp"
+#include "generator/singularity.hpp"
 #include "planning/divergence.hpp"
 #include "planning/integrator.hpp"
 #include "planning/sampling.hpp"
@@ -151,6 +152,9 @@ struct Run {
     } catch (const PlanStop& stop) {
       s << "; the generator there: " << stop.what();
     }
+    // An arm pinned at its limit is the cause, not the runaway rate that follows (issue 10, item 2).
+    const std::string pinned = gen::pinned_joint_description(scene, q);
+    if (!pinned.empty()) throw PlanStop(PlanStatus::kJointLimitReached, pinned + "; then " + s.str());
     throw PlanStop(PlanStatus::kDiverged, s.str());
   }
 

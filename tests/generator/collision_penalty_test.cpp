@@ -314,3 +314,59 @@ TEST(CollisionPenalty, GoalInsideAnObstacleIsAnInputError) {
 
 }  // namespace
 }  // namespace tandem
+
+namespace tandem {
+namespace {
+
+TEST(CollisionPenalty, TheFloorScaleCountsCurvatureUpToTheCubicsLargest) {
+  // The scale of the reduced Hessian's floor (IndexJet::hess_penalty_curvature) is
+  // min(kappa'', kFloorCurvatureCap rho_c) grad d grad d^T (docs/design.md, "The reduced Hessian's
+  // floor"): the whole Gauss-Newton curvature for the cubic at psi >= 0 (its kappa'' <= 6 rho_c
+  // there), capped inside cubic-barrier's tail, where kappa'' grows without bound. The pillar
+  // beside the follower's round platform is placed so that psi = 0.01 m (tail: 0.05 m).
+  // Tolerance 1e-9 relative: both sides are the same rank-one product, rounded differently.
+  SceneModel s = scene_with_pillar();
+  s.collision.delta_m = 0.04;
+  s.collision.epsilon_m = 0.2;
+  s.collision.rho_c = 5.0;
+  Eigen::VectorXd q(16);
+  q << s.robots[0].initial_q, s.robots[1].initial_q;
+  Eigen::Vector3d pillar{0.6, 2.0, 0.5};
+  {  // move the pillar along the pair's normal to psi = 0.01 m
+    SphereCollisionWorld spheres = make_world(pillar);
+    gen::CollisionPenalty penalty(s, &spheres);
+    penalty.update(q);
+    for (const PairDistance& p : penalty.active_pairs())
+      if (p.a == kFollowerPlatform || p.b == kFollowerPlatform) {
+        const double sign = p.a == kFollowerPlatform ? 1.0 : -1.0;  // nhat points from a to b
+        pillar -= sign * (p.distance_m - s.collision.delta_m - 0.01) * p.nhat_AB_W;
+      }
+  }
+  SphereCollisionWorld spheres = make_world(pillar);
+  for (Shape shape : {Shape::kCubic, Shape::kCubicBarrier}) {
+    s.collision.shape = shape;
+    gen::CollisionPenalty penalty(s, &spheres);
+    penalty.update(q);
+    double psi = std::numeric_limits<double>::infinity();
+    for (const PairDistance& p : penalty.active_pairs())
+      if (p.a == kFollowerPlatform || p.b == kFollowerPlatform) psi = p.distance_m - s.collision.delta_m;
+    ASSERT_NEAR(psi, 0.01, 1e-9);
+    gen::IndexJet jet;
+    jet.reset(8);
+    penalty.add_to_index({-1, 0}, 1, q.segment(8, 8), Eigen::VectorXd::Zero(8), q, jet);
+    ASSERT_TRUE(jet.has_penalty_curvature);
+    const gen::PenaltyDerivatives k = gen::penalty_derivatives(s.collision, psi);
+    const Eigen::MatrixXd g_gT = jet.grad * jet.grad.transpose() / (k.d1 * k.d1);  // grad d grad d^T
+    const double counted = std::min(k.d2, gen::kFloorCurvatureCap * s.collision.rho_c);
+    EXPECT_LT((jet.hess_penalty_curvature - counted * g_gT).norm(), 1e-9 * jet.hess_penalty_curvature.norm())
+        << penalty_shape_name(shape);
+    if (shape == Shape::kCubic) {
+      EXPECT_EQ(counted, k.d2);  // the cubic is counted whole
+    } else {
+      EXPECT_GT(k.d2, 10.0 * counted);  // the barrier's tail is not
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tandem

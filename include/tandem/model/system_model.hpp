@@ -199,7 +199,8 @@ enum class ManipulabilityMeasure {
 /// (docs/design.md, "The reduced Hessian's floor"): where the symmetric part of Hr = T_q Z falls
 /// below max(absolute, penalty_relative * |Z^T H_pen Z|), T_q's free columns are lifted by the
 /// difference (a Levenberg-Marquardt step), so EE stays regular where the index folds.
-/// H_pen = sum of kappa'' grad d grad d^T over the block's active penalty pairs. Both 0: off.
+/// H_pen = sum of kappa'' grad d grad d^T over the block's active penalty pairs, kappa'' counted up to
+/// 6 rho_c (the cubic's largest: a barrier's unbounded tail does not raise the level). Both 0: off.
 struct HessianFloor {
   double absolute = 0.0;
   double penalty_relative = 0.0;
