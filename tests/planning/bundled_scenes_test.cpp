@@ -82,5 +82,32 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene, ::testing::Values("paper-meshes",
                            return n;
                          });
 
+// The same scenes with the other generator (issue 10: "every bundled scene converges with both
+// methods, clearance >= delta"): penalties on, converged, within the limits, every checked pair at
+// least delta apart. Measured (docs/scenes.md): paper-meshes centralized 0.0667 m, close-pass
+// centralized 0.0564 m (delta 0.04 / 0.05 m). geb079-corridor is not here: its centralized plan
+// ends `contact` (docs/design.md, "The reduced Hessian's floor"). Cost ~8 s + ~4 s (release).
+class BundledSceneOtherMethod : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BundledSceneOtherMethod, PenaltiesKeepTheClearanceWithTheOtherMethod) {
+  SceneModel scene = load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/" + GetParam() + ".yaml");
+  scene.generator.wall_time_limit_s = 900.0;
+  scene.generator.method =
+      scene.generator.method == Method::kLeaderFollower ? Method::kCentralized : Method::kLeaderFollower;
+  const Outcome with = run(scene, true);
+  EXPECT_TRUE(with.limits);
+  EXPECT_GE(with.min_clearance_m, scene.collision.delta_m);
+  EXPECT_EQ(with.violations, 0);
+  std::printf("%s, %s: min clearance %.4f m (delta %.3f m)\n", GetParam(), method_name(scene.generator.method),
+              with.min_clearance_m, scene.collision.delta_m);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, BundledSceneOtherMethod, ::testing::Values("paper-meshes", "close-pass"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& ch : n) if (ch == '-') ch = '_';
+                           return n;
+                         });
+
 }  // namespace
 }  // namespace tandem

@@ -11,6 +11,7 @@
 #include <tandem/io/scene.hpp>
 #include <tandem/planning/plan.hpp>
 
+#include "generator/singularity.hpp"
 #include "planning/divergence.hpp"
 #include "support/source_dir.hpp"
 
@@ -42,6 +43,24 @@ TEST(FailureCauses, AnArmPinnedAtItsLimitsIsJointLimitReached) {
   EXPECT_NE(r.message.find("EE turned singular"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("near t = "), std::string::npos) << r.message;
   EXPECT_NEAR(r.final_time_s, 1.37, 0.05);  // where the singularity was found
+}
+
+TEST(FailureCauses, ADivergenceWithAPinnedJointNamesTheJoint) {
+  // The planner turns a runaway rate into joint_limit_reached when an arm joint is at
+  // kPinnedJointUse (0.99) of its half range or more (the route scenes' leader: 99.13%,
+  // docs/design.md); pinned_joint_description names that joint. Case 1's start has every joint
+  // at 75% or less; the follower's second joint (limits +-pi/3) is set to 99.5% and then 98.5%.
+  const SceneModel scene = edited_case1("goal: [4.0, 2.0, -pi/2]", "goal: [4.0, 2.0, -pi/2]");
+  Eigen::VectorXd q(scene.coordinate_count());
+  q << scene.robots[0].initial_q, scene.robots[1].initial_q;
+  EXPECT_EQ(gen::pinned_joint_description(scene, q), "");
+  const int joint = scene.coordinate_offset(1) + 5 + 1;  // x, y, theta, two wheels, then the joints
+  q[joint] = 0.995 * M_PI / 3.0;
+  const std::string pinned = gen::pinned_joint_description(scene, q);
+  EXPECT_NE(pinned.find("joint 2 of robot 'follower' pinned at its limit"), std::string::npos) << pinned;
+  EXPECT_NE(pinned.find("99.5% of its half range"), std::string::npos) << pinned;
+  q[joint] = 0.985 * M_PI / 3.0;
+  EXPECT_EQ(gen::pinned_joint_description(scene, q), "");
 }
 
 TEST(FailureCauses, ASingularEeNamesTheRobotAndRowsOfItsNullDirection) {
