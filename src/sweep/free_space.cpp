@@ -89,6 +89,9 @@ void FreeSpace::label_regions(const Eigen::Vector4d& bounds_m) {
 
 int FreeSpace::region_of(const Eigen::Vector3d& p_W) const {
   throw_unless(regions_ != nullptr, "FreeSpace::region_of: label_regions was not called");
+  // The pose itself, not only its nearest grid state, must keep the route footprint clear: the
+  // route planner refuses a start or goal that does not.
+  if (!footprint_field_->clear(p_W, scene_.task.route.min_clearance_m)) return -1;
   return regions_->region_of(p_W);
 }
 

@@ -279,10 +279,12 @@ TEST(FreeSpace, RegionDrawsGiveRoutesOrNoRoute) {
       const int a = free.region_of(*t.overrides.start_W), b = free.region_of(*t.overrides.goal_W);
       ASSERT_GE(a, 0);
       ASSERT_GE(b, 0);
+      const SceneModel task = apply_overrides(scene, t.overrides);
       EXPECT_EQ(a == b, c == Connectivity::kSame);
-      const RouteResult r = plan_route(apply_overrides(scene, t.overrides));
+      const RouteResult r = plan_route(task);
       EXPECT_EQ(r.status, c == Connectivity::kSame ? RouteStatus::kFound : RouteStatus::kNoRoute)
           << "task " << k << ": " << r.message;
+      EXPECT_EQ(r.message.find("footprint in collision"), std::string::npos) << r.message;  // drawn clear
     }
     if (c == Connectivity::kDifferent) EXPECT_GT(stats.region_rejected, 0);  // most pairs share the big region
   }

@@ -102,8 +102,9 @@ class FreeSpace {
   /// defaults (0.1 m x 72 headings). After it, region_of answers.
   /// @throws Error as FreeRegions (too many grid states).
   void label_regions(const Eigen::Vector4d& bounds_m);
-  /// The labelled free region of object pose `p_W`, or -1 where the nearest grid state is not free
-  /// (or lies outside the bounds). @throws Error before label_regions.
+  /// The labelled free region of object pose `p_W`, or -1 where the pose's route footprint is not
+  /// clear or its nearest grid state is not free (or lies outside the bounds).
+  /// @throws Error before label_regions.
   int region_of(const Eigen::Vector3d& p_W) const;
   /// Grid states and regions labelled (0 before label_regions).
   long region_count() const;
