@@ -88,8 +88,10 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene, ::testing::Values("paper-meshes",
 // The same scenes with the other generator (issue 10: "every bundled scene converges with both
 // methods, clearance >= delta"): penalties on, converged, within the limits, every checked pair at
 // least delta apart. Measured (docs/scenes.md): paper-meshes centralized 0.0667 m, close-pass
-// centralized 0.0564 m (delta 0.04 / 0.05 m). geb079-corridor is not here: its centralized plan
-// ends `contact` (docs/design.md, "The reduced Hessian's floor"). Cost ~8 s + ~4 s (release).
+// centralized 0.0564 m (delta 0.04 / 0.05 m), geb079-wall-pass centralized 0.1316 m,
+// freiburg1-office centralized 0.1555 m (delta 0.04 m). geb079-corridor is not here: its
+// centralized plan ends `contact` (docs/design.md, "The reduced Hessian's floor"). Cost ~8 s +
+// ~4 s + ~8 s + ~9 s (release).
 class BundledSceneOtherMethod : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(BundledSceneOtherMethod, PenaltiesKeepTheClearanceWithTheOtherMethod) {
@@ -105,7 +107,8 @@ TEST_P(BundledSceneOtherMethod, PenaltiesKeepTheClearanceWithTheOtherMethod) {
               with.min_clearance_m, scene.collision.delta_m);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, BundledSceneOtherMethod, ::testing::Values("paper-meshes", "close-pass"),
+INSTANTIATE_TEST_SUITE_P(Scenes, BundledSceneOtherMethod,
+                         ::testing::Values("paper-meshes", "close-pass", "geb079-wall-pass", "freiburg1-office"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& ch : n) if (ch == '-') ch = '_';
