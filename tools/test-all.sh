@@ -7,6 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${TANDEM_JOBS:-2}
+# The distance fields the tests build are cached in the build folder, not in the user's home.
+export TANDEM_FIELD_CACHE="$PWD/build/field-cache"
 
 # Each stage prints its name, and the time the previous one took (CI output shows where time goes).
 stage_started=$SECONDS

@@ -7,6 +7,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 #include <limits>
 #include <memory>
 #include <string>
@@ -253,6 +258,142 @@ double DistanceField::lower_bound(const Eigen::Vector3d& p_F) const {
   // E is 1-Lipschitz and f >= E - res - hd res (header): f(p) >= E(node) - |p - node| - (1 + hd) res.
   return e_[index(i.x(), i.y(), i.z())] - (p_F - node_position(i.x(), i.y(), i.z())).norm() -
          (1.0 + kHalfDiagonal) * res_;
+}
+
+}  // namespace tandem::geometry_detail
+
+// The field cache (cached_distance_field): a content key, and the fields' files.
+
+namespace tandem::geometry_detail {
+namespace {
+
+constexpr char kFieldMagic[8] = {'T', 'A', 'N', 'D', 'F', 'L', 'D', '1'};
+constexpr std::uint32_t kFieldFormat = 1;  // bump when the build or the file layout changes
+
+struct Fnv1a {
+  std::uint64_t h = 1469598103934665603ull;
+  void bytes(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  }
+  void number(double v) { bytes(&v, sizeof v); }
+  void vector(const Eigen::Vector3d& v) { bytes(v.data(), 3 * sizeof(double)); }
+};
+
+/// The header of a field file: everything but the node values.
+struct FieldHeader {
+  char magic[8];
+  std::uint32_t format, endian;
+  std::uint64_t key;
+  double res, max_m, covered, origin[3];
+  std::int32_t n[3];
+  std::int32_t unused = 0;  // no padding left uninitialised
+  std::uint64_t marked_cells, values;
+};
+
+std::string cache_folder() {
+  const char* set = std::getenv("TANDEM_FIELD_CACHE");
+  if (set && *set) return std::string(set) == "off" ? std::string() : std::string(set);
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::string(xdg) + "/tandem/fields";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/tandem/fields";
+  return "";
+}
+
+}  // namespace
+
+std::uint64_t field_key(const std::vector<OccupiedShape>& shapes_F, const DistanceFieldOptions& options) {
+  Fnv1a f;
+  f.bytes(&kFieldFormat, sizeof kFieldFormat);
+  for (double v : {options.resolution_m, options.max_distance_m, options.node_phase}) f.number(v);
+  const std::uint64_t max_cells = options.max_cells, count = shapes_F.size();
+  f.bytes(&max_cells, sizeof max_cells);
+  f.bytes(&count, sizeof count);
+  for (const OccupiedShape& s : shapes_F) {
+    const int kind = static_cast<int>(s.kind);
+    f.bytes(&kind, sizeof kind);
+    f.bytes(s.box.X_FB.matrix().data(), 16 * sizeof(double));
+    f.vector(s.box.half);
+    for (const Eigen::Vector3d& p : s.p) f.vector(p);
+    f.number(s.radius);
+    f.number(s.half_length);
+  }
+  return f.h;
+}
+
+void DistanceField::save(const std::string& file, std::uint64_t key) const {
+  FieldHeader h{};
+  std::copy(std::begin(kFieldMagic), std::end(kFieldMagic), h.magic);
+  h.format = kFieldFormat;
+  h.endian = 0x01020304u;
+  h.key = key;
+  h.res = res_;
+  h.max_m = max_m_;
+  h.covered = covered_;
+  for (int i = 0; i < 3; ++i) {
+    h.origin[i] = origin_[i];
+    h.n[i] = n_[i];
+  }
+  h.marked_cells = stats_.marked_cells;
+  h.values = e_.size();
+  const std::string temporary = file + ".tmp" + std::to_string(::getpid()) + "-" +
+                                std::to_string(reinterpret_cast<std::uintptr_t>(this));
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(&h), sizeof h);
+    out.write(reinterpret_cast<const char*>(e_.data()), static_cast<std::streamsize>(e_.size() * sizeof(float)));
+    throw_unless(static_cast<bool>(out.flush()), file + ": cannot write the distance field");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, file, ec);
+  if (ec) std::filesystem::remove(temporary, ec);
+  throw_unless(!ec, file + ": cannot write the distance field");
+}
+
+std::shared_ptr<const DistanceField> DistanceField::load(const std::string& file, std::uint64_t key) {
+  const auto started = std::chrono::steady_clock::now();
+  std::ifstream in(file, std::ios::binary);
+  FieldHeader h{};
+  if (!in || !in.read(reinterpret_cast<char*>(&h), sizeof h)) return nullptr;
+  if (!std::equal(std::begin(kFieldMagic), std::end(kFieldMagic), h.magic) || h.format != kFieldFormat ||
+      h.endian != 0x01020304u || h.key != key || h.n[0] < 4 || h.n[1] < 4 || h.n[2] < 4 ||
+      h.values != static_cast<std::uint64_t>(h.n[0]) * h.n[1] * h.n[2])
+    return nullptr;
+  std::shared_ptr<DistanceField> f(new DistanceField());
+  f->res_ = h.res;
+  f->max_m_ = h.max_m;
+  f->covered_ = h.covered;
+  f->origin_ = Eigen::Vector3d(h.origin[0], h.origin[1], h.origin[2]);
+  f->n_ = Eigen::Vector3i(h.n[0], h.n[1], h.n[2]);
+  f->e_.resize(h.values);
+  if (!in.read(reinterpret_cast<char*>(f->e_.data()), static_cast<std::streamsize>(h.values * sizeof(float))) ||
+      in.peek() != std::char_traits<char>::eof())
+    return nullptr;
+  f->stats_.cells = f->n_;
+  f->stats_.marked_cells = h.marked_cells;
+  f->stats_.field_bytes = f->e_.size() * sizeof(float);
+  f->stats_.from_cache = true;
+  f->stats_.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return f;
+}
+
+std::shared_ptr<const DistanceField> cached_distance_field(const std::vector<OccupiedShape>& shapes_F,
+                                                           const DistanceFieldOptions& options) {
+  const std::string folder = cache_folder();
+  if (folder.empty()) return std::make_shared<const DistanceField>(shapes_F, options);
+  const std::uint64_t key = field_key(shapes_F, options);
+  char name[32];
+  std::snprintf(name, sizeof name, "%016llx.field", static_cast<unsigned long long>(key));
+  const std::string file = folder + "/" + name;
+  if (auto hit = DistanceField::load(file, key)) return hit;
+  auto built = std::make_shared<const DistanceField>(shapes_F, options);
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  try {
+    if (!ec) built->save(file, key);
+  } catch (const Error&) {
+    // An unwritable cache costs the next process a build, nothing else.
+  }
+  return built;
 }
 
 }  // namespace tandem::geometry_detail

@@ -23,6 +23,9 @@
 #include <Eigen/Geometry>
 
 #include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <tandem/geometry/octomap.hpp>
@@ -70,7 +73,13 @@ struct DistanceFieldStats {
   double transform_s = 0.0;      ///< dynamicEDT3D's update alone
   std::size_t field_bytes = 0;   ///< the stored field (one float per node)
   std::size_t transform_bytes = 0;  ///< dynamicEDT3D's grids during the build (freed after)
+  bool from_cache = false;       ///< read from the field cache (cached_distance_field), not built
+  double load_s = 0.0;           ///< reading it, wall clock (from_cache)
 };
+
+/// A content key of a field's inputs (FNV-1a over every shape's fields and the options, and
+/// the cache format's version): equal keys build equal fields.
+std::uint64_t field_key(const std::vector<OccupiedShape>& shapes_F, const DistanceFieldOptions& options);
 
 class DistanceField {
  public:
@@ -92,12 +101,20 @@ class DistanceField {
   double lower_bound(const Eigen::Vector3d& p_F) const;
   /// E at node (i, j, k), m (tests).
   double node_distance(int i, int j, int k) const { return e_[index(i, j, k)]; }
+
+  /// Writes the field and `key` to `file` (a temporary beside it, then a rename: whole or not at
+  /// all). @throws Error naming the file when it cannot be written.
+  void save(const std::string& file, std::uint64_t key) const;
+  /// The field `save` wrote for `key`; null when `file` is missing, is not a field of this format
+  /// and machine, is truncated, or was written for another key.
+  static std::shared_ptr<const DistanceField> load(const std::string& file, std::uint64_t key);
   Eigen::Vector3d node_position(int i, int j, int k) const {
     return origin_ + res_ * Eigen::Vector3d(i, j, k);
   }
   bool node_marked(int i, int j, int k) const { return e_[index(i, j, k)] == 0.0f; }
 
  private:
+  DistanceField() = default;
   std::size_t index(int i, int j, int k) const {
     return (static_cast<std::size_t>(i) * n_.y() + j) * n_.z() + k;
   }
@@ -110,5 +127,13 @@ class DistanceField {
   std::vector<float> e_;
   DistanceFieldStats stats_;
 };
+
+/// The field of `shapes_F`, read from the field cache when it holds one for their content key,
+/// else built (and written there for the next process). The cache is the folder of the
+/// environment variable TANDEM_FIELD_CACHE (`off`: no cache), else $XDG_CACHE_HOME/tandem/fields,
+/// else $HOME/.cache/tandem/fields; a cache that cannot be read or written is skipped (the field
+/// is built, as without one). Files are `<key as 16 hex digits>.field`, in this machine's byte order.
+std::shared_ptr<const DistanceField> cached_distance_field(const std::vector<OccupiedShape>& shapes_F,
+                                                           const DistanceFieldOptions& options);
 
 }  // namespace tandem::geometry_detail

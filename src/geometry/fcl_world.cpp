@@ -423,7 +423,7 @@ std::shared_ptr<const DistanceField> map_field(const ObstacleSpec& spec, const V
                                    options.resolution_m, options.max_distance_m);
   std::lock_guard lock(mutex);
   if (auto hit = cache[key].lock()) return hit;
-  auto field = std::make_shared<const DistanceField>(geometry_detail::voxel_shapes(map.voxels()), options);
+  auto field = geometry_detail::cached_distance_field(geometry_detail::voxel_shapes(map.voxels()), options);
   cache[key] = field;
   return field;
 }
@@ -488,7 +488,7 @@ void FclWorld::prepare_field_pair(const SceneModel& scene, PairState& pair) {
             break;
           }
       }
-      fixed.field = std::make_shared<const DistanceField>(obstacle_shapes(fixed.geometry), o);
+      fixed.field = geometry_detail::cached_distance_field(obstacle_shapes(fixed.geometry), o);
     }
     fixed.X_FW = fixed.X_WG.inverse();
   }

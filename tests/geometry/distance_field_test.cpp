@@ -8,9 +8,13 @@
 
 #include <fcl/geometry/shape/sphere.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <random>
@@ -231,6 +235,62 @@ TEST(DistanceField, NeverAboveExactFclByMoreThanOneCellNearMeshes) {
     }
     std::printf("%s (res 0.02 m): field - exact in [%.4f, %.4f] m\n", file, -worst_under, worst_over);
   }
+}
+
+// The field cache: a second build of the same shapes and options is read back, node for node
+// equal (exact: the same floats), and answers every query as the built one; other options are
+// another key; a truncated or foreign file is built again; `off` writes nothing.
+TEST(DistanceField, CacheReadsBackTheSameFieldByContentKey) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("tandem_field_cache_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(::setenv("TANDEM_FIELD_CACHE", dir.c_str(), 1), 0);
+  OccupiedShape box;
+  box.box.half = Eigen::Vector3d(0.3, 0.2, 0.1);
+  box.box.X_FB.translation() = Eigen::Vector3d(0.5, -0.2, 0.3);
+  OccupiedShape rod;
+  rod.kind = OccupiedShape::Kind::kSegment;
+  rod.p[0] = Eigen::Vector3d(-0.4, 0.1, 0.0);
+  rod.p[1] = Eigen::Vector3d(-0.1, 0.4, 0.5);
+  rod.radius = 0.05;
+  DistanceFieldOptions o;
+  o.resolution_m = 0.05;
+  o.max_distance_m = 0.3;
+  const auto built = geometry_detail::cached_distance_field({box, rod}, o);
+  EXPECT_FALSE(built->stats().from_cache);
+  const auto read = geometry_detail::cached_distance_field({box, rod}, o);
+  ASSERT_TRUE(read->stats().from_cache);
+  ASSERT_EQ(read->stats().cells, built->stats().cells);
+  EXPECT_EQ(read->stats().marked_cells, built->stats().marked_cells);
+  const Eigen::Vector3i n = built->stats().cells;
+  for (int i = 0; i < n.x(); ++i)
+    for (int j = 0; j < n.y(); ++j)
+      for (int k = 0; k < n.z(); ++k) ASSERT_EQ(read->node_distance(i, j, k), built->node_distance(i, j, k));
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-0.8, 1.0);
+  for (int t = 0; t < 50; ++t) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    FieldSample a, b;
+    ASSERT_EQ(built->evaluate(p, a), read->evaluate(p, b));
+    EXPECT_EQ(a.distance, b.distance);
+    EXPECT_EQ(a.gradient, b.gradient);
+  }
+  DistanceFieldOptions finer = o;
+  finer.resolution_m = 0.04;
+  EXPECT_NE(geometry_detail::field_key({box, rod}, finer), geometry_detail::field_key({box, rod}, o));
+  EXPECT_NE(geometry_detail::field_key({box}, o), geometry_detail::field_key({box, rod}, o));
+  EXPECT_FALSE(geometry_detail::cached_distance_field({box, rod}, finer)->stats().from_cache);
+  // A truncated file is not a field: built again (and rewritten whole).
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    std::filesystem::resize_file(entry.path(), std::filesystem::file_size(entry.path()) / 2);
+  EXPECT_FALSE(geometry_detail::cached_distance_field({box, rod}, o)->stats().from_cache);
+  EXPECT_TRUE(geometry_detail::cached_distance_field({box, rod}, o)->stats().from_cache);
+  // off: nothing read, nothing written.
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(::setenv("TANDEM_FIELD_CACHE", "off", 1), 0);
+  EXPECT_FALSE(geometry_detail::cached_distance_field({box, rod}, o)->stats().from_cache);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  ::unsetenv("TANDEM_FIELD_CACHE");
 }
 
 TEST(DistanceField, RejectsBadInput) {
