@@ -472,18 +472,9 @@ TEST(FieldWorld, Geb079CorridorPlansWithTheFieldAndKeepsDeltaInTheExactReport) {
   // same as with the default 1 m (the spline then sees no clamped node), so the plan is too; a
   // smaller field builds faster.
   scene.collision.field_max_distance_m = 0.7;
-  const auto field_world = make_planning_world(scene);
-  ASSERT_TRUE(field_world);
-  PlanOptions options;
-  options.world = field_world.get();
-  const PlanResult r = plan(scene, options);
-  ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_TRUE(r.limits_satisfied);
-  std::vector<TrajectorySample> every_fourth;
-  for (std::size_t i = 0; i < r.samples.size(); i += 4) every_fourth.push_back(r.samples[i]);
-  every_fourth.push_back(r.samples.back());
-  const auto exact = make_scene_world(scene);
-  const ClearanceReport c = compute_clearance(scene, *exact, every_fourth);
+  PlanResult r;
+  const ClearanceReport c = plan_and_exact_clearance(scene, r);
+  ASSERT_TRUE(r.converged);
   std::printf("geb079-corridor with the field: min clearance %.4f m (exact), delta %.3f m\n", c.min_clearance_m,
               scene.collision.delta_m);
   EXPECT_GE(c.min_clearance_m, scene.collision.delta_m);

@@ -283,18 +283,9 @@ TEST(MovingCovers, PaperMeshesPlansWithCoversAndKeepsTheExactVerdict) {
   scene.collision.static_distance = CollisionSettings::StaticDistance::kField;
   scene.collision.moving_distance = CollisionSettings::MovingDistance::kSpheres;
   scene.generator.wall_time_limit_s = 900.0;  // sanitizer builds
-  const auto world = make_planning_world(scene);
-  ASSERT_TRUE(world);
-  PlanOptions options;
-  options.world = world.get();
-  const PlanResult r = plan(scene, options);
-  ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_TRUE(r.limits_satisfied);
-  std::vector<TrajectorySample> every_fourth;
-  for (std::size_t i = 0; i < r.samples.size(); i += 4) every_fourth.push_back(r.samples[i]);
-  every_fourth.push_back(r.samples.back());
-  const auto exact = make_scene_world(scene);
-  const ClearanceReport c = compute_clearance(scene, *exact, every_fourth);
+  PlanResult r;
+  const ClearanceReport c = plan_and_exact_clearance(scene, r);
+  ASSERT_TRUE(r.converged);
   std::printf("paper-meshes with field + covers: min clearance %.5f m (exact report), T %.4f s, %ld right-hand sides\n",
               c.min_clearance_m, r.final_time_s, r.rhs_evaluations);
   EXPECT_GE(c.min_clearance_m, scene.collision.delta_m);

@@ -5,8 +5,13 @@
 #include <Eigen/Geometry>
 #include <random>
 #include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 #include <tandem/collision/collision_world.hpp>
+#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/plan.hpp>
 #include <tandem/model/system_model.hpp>
 
 namespace tandem::testing {
@@ -88,6 +93,25 @@ inline Eigen::Isometry3d random_pose(std::mt19937& rng, const Eigen::Vector3d& c
   X.linear() = random_rotation(rng);
   X.translation() = centre + Eigen::Vector3d(u(rng), u(rng), u(rng));
   return X;
+}
+
+/// The scene planned with its planning world (make_planning_world: the field or covers the scene
+/// asks for), asserted converged within its limits, and the exact clearance report (the scene's
+/// exact world) of every 4th output sample plus the last (25 Hz: the arms move well under 1 cm
+/// between them; the minimum lies at the end in the scenes that use it). The plan into `result`.
+inline ClearanceReport plan_and_exact_clearance(const SceneModel& scene, PlanResult& result) {
+  const auto world = make_planning_world(scene);
+  EXPECT_TRUE(world);
+  PlanOptions options;
+  options.world = world.get();
+  result = plan(scene, options);
+  EXPECT_TRUE(result.converged) << result.message;
+  EXPECT_TRUE(result.limits_satisfied);
+  std::vector<TrajectorySample> every_fourth;
+  for (std::size_t i = 0; i < result.samples.size(); i += 4) every_fourth.push_back(result.samples[i]);
+  if (!result.samples.empty()) every_fourth.push_back(result.samples.back());
+  const auto exact = make_scene_world(scene);
+  return compute_clearance(scene, *exact, every_fourth);
 }
 
 }  // namespace tandem::testing
