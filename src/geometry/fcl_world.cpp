@@ -2,6 +2,7 @@
 
 #include <tandem/geometry/fcl_world.hpp>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -54,6 +55,13 @@ std::string describe(const SceneModel& scene, const BodyId& b) {
   return "?";
 }
 
+/// The unit normal from A's witness point to B's, where the pair is apart and the points are
+/// (left zero otherwise: contact, or a lower bound without witnesses).
+void set_normal_from_witnesses(PairDistance& out) {
+  const double gap = (out.p_WB - out.p_WA).norm();
+  if (out.distance_m > 0.0 && gap > 1e-12) out.nhat_AB_W = (out.p_WB - out.p_WA) / gap;
+}
+
 }  // namespace
 
 const GeometrySpec& geometry_detail::spec_of(const SceneModel& scene, const BodyId& b) {
@@ -95,12 +103,7 @@ struct Body {
   // ... and the sphere cover of a moving body (frame G), with its bounding sphere, grouped into
   // clusters of neighbouring spheres (each a range of `spheres` and its bounding sphere).
   std::vector<CoverSphere> spheres;
-  struct Cluster {
-    int begin = 0, end = 0;
-    Eigen::Vector3d centre_G = Eigen::Vector3d::Zero();
-    double radius = 0.0;
-  };
-  std::vector<Cluster> clusters;
+  std::vector<geometry_detail::CoverCluster> clusters;
   Eigen::Vector3d cover_centre_G = Eigen::Vector3d::Zero();
   double cover_radius = 0.0;
   // MovingDistance::kSpheres / kRefined: the round cover of a moving body (geometry frame G).
@@ -143,10 +146,10 @@ class FclWorld final : public CollisionWorld {
                                                       PairState& pair, double seed);
   std::optional<Witness> map_pair(const Body& a, const Body& map, PairState& pair, double seed,
                                   bool all_pairs, DistanceResult& result);
-  /// All-pairs search of a map pair through the convex proxy (VoxelMap::nearest_within).
-  std::optional<Witness> map_nearest_within(const Body& a, const Body& map, double radius_m) const;
-  std::optional<Witness> map_query(const Body& a, const Body& map, PairState& pair,
-                                   double seed) const;
+  /// The map pair within `seed` of body A, witnesses in W. The convex proxy's query reuses the
+  /// pair's voxel `cache` (temporal coherence), or without one searches ring by ring
+  /// (VoxelMap::nearest_within: a one-off all-pairs query).
+  std::optional<Witness> map_query(const Body& a, const Body& map, double seed, VoxelQueryCache* cache) const;
   void prepare_field_pair(const SceneModel& scene, PairState& pair);
   std::optional<PairDistance> field_distance(const PairState& pair, double seed, DistanceResult& result) const;
   std::optional<PairDistance> moving_pair_distance(PairState& pair, double seed, DistanceResult& result);
@@ -238,16 +241,10 @@ void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
     PairState& pair = states_[k];
     const Body& a = bodies_[pair.a];
     const Body& b = bodies_[pair.b];
-    if (pair.field_pair && !request.all_pairs) {
-      if (std::optional<PairDistance> d = field_distance(pair, seed, result)) {
-        d->a = pairs_[k].first;
-        d->b = pairs_[k].second;
-        result.pairs.push_back(*d);
-      }
-      continue;
-    }
-    if (pair.cover_pair && !request.all_pairs) {
-      if (std::optional<PairDistance> d = moving_pair_distance(pair, seed, result)) {
+    if ((pair.field_pair || pair.cover_pair) && !request.all_pairs) {  // all_pairs stays exact
+      std::optional<PairDistance> d =
+          pair.field_pair ? field_distance(pair, seed, result) : moving_pair_distance(pair, seed, result);
+      if (d) {
         d->a = pairs_[k].first;
         d->b = pairs_[k].second;
         result.pairs.push_back(*d);
@@ -274,8 +271,7 @@ void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
     out.distance_m = w->distance;
     out.p_WA = w->p_FA;
     out.p_WB = w->p_FB;
-    const double gap = (out.p_WB - out.p_WA).norm();
-    if (out.distance_m > 0.0 && gap > 1e-12) out.nhat_AB_W = (out.p_WB - out.p_WA) / gap;
+    set_normal_from_witnesses(out);
     result.pairs.push_back(out);
   }
 }
@@ -333,8 +329,7 @@ std::optional<PairDistance> FclWorld::moving_pair_distance(PairState& pair, doub
     }
     return out;
   }
-  const double gap = (out.p_WB - out.p_WA).norm();
-  if (out.distance_m > 0.0 && gap > 1e-12) out.nhat_AB_W = (out.p_WB - out.p_WA) / gap;
+  set_normal_from_witnesses(out);
   return out;
 }
 
@@ -367,41 +362,31 @@ std::optional<Witness> FclWorld::coherent_fcl_distance(const Body& a, const Body
 std::optional<Witness> FclWorld::map_pair(const Body& a, const Body& map, PairState& pair,
                                           double seed, bool all_pairs, DistanceResult& result) {
   if (!all_pairs) {
-    std::optional<Witness> w = map_query(a, map, pair, seed);
+    std::optional<Witness> w = map_query(a, map, seed, &pair.cache);
     ++(w ? result.narrow_phase_queries : result.culled_pairs);
     return w;
   }
   ++result.narrow_phase_queries;
   if (options_.map_query == FclWorldOptions::MapQuery::kConvexProxy) {
-    if (std::optional<Witness> w = map_nearest_within(a, map, options_.all_pairs_map_seeds_m.back())) return w;
+    if (std::optional<Witness> w = map_query(a, map, options_.all_pairs_map_seeds_m.back(), nullptr)) return w;
   } else {
     for (double radius : options_.all_pairs_map_seeds_m)
-      if (std::optional<Witness> w = map_query(a, map, pair, radius)) return w;
+      if (std::optional<Witness> w = map_query(a, map, radius, nullptr)) return w;
   }
   // Nothing within the largest radius: report that radius as a lower bound, without a normal.
   const Eigen::Vector3d p = a.X_WG.translation();
   return Witness{options_.all_pairs_map_seeds_m.back(), p, p};
 }
 
-std::optional<Witness> FclWorld::map_nearest_within(const Body& a, const Body& map, double radius_m) const {
-  const SweptPrimitive proxy_M = geometry_detail::transformed(a.proxy_W, map.X_WG.inverse());
-  std::optional<Witness> w = map.map->nearest_within(proxy_M, radius_m);
-  if (w) {
-    w->p_FA = map.X_WG * w->p_FA;
-    w->p_FB = map.X_WG * w->p_FB;
-  }
-  return w;
-}
-
-std::optional<Witness> FclWorld::map_query(const Body& a, const Body& map, PairState& pair,
-                                           double seed) const {
+std::optional<Witness> FclWorld::map_query(const Body& a, const Body& map, double seed,
+                                           VoxelQueryCache* cache) const {
   if (options_.map_query == FclWorldOptions::MapQuery::kExactOctree) {
     return geometry_detail::fcl_distance(*a.geometry.fcl_geometry, a.X_WG, *map.map->fcl_octree(),
                                          map.X_WG, seed, false);
   }
   const Eigen::Isometry3d X_MW = map.X_WG.inverse();
   const SweptPrimitive proxy_M = geometry_detail::transformed(a.proxy_W, X_MW);
-  std::optional<Witness> w = map.map->nearest(proxy_M, seed, pair.cache);
+  std::optional<Witness> w = cache ? map.map->nearest(proxy_M, seed, *cache) : map.map->nearest_within(proxy_M, seed);
   if (w) {
     w->p_FA = map.X_WG * w->p_FA;
     w->p_FB = map.X_WG * w->p_FB;
@@ -499,27 +484,12 @@ void FclWorld::prepare_field_pair(const SceneModel& scene, PairState& pair) {
     moving.cover_centre_G = box.center();
     for (const CoverSphere& c : moving.spheres)
       moving.cover_radius = std::max(moving.cover_radius, (c.c_G - moving.cover_centre_G).norm() + c.radius);
-    // Clusters: the spheres sorted by the cell of a grid of 4 sphere cells that holds their
+    // Clusters: the spheres grouped by the cell of a grid of 4 sphere cells that holds their
     // centre; one bounding sphere per cell culls its spheres together.
-    const double cell = 4.0 * options_.sphere_cell_m;
-    const auto key = [&](const CoverSphere& c) {
-      const Eigen::Vector3i k = ((c.c_G - box.min()) / cell).array().floor().cast<int>();
-      return std::make_tuple(k.x(), k.y(), k.z());
-    };
-    std::stable_sort(moving.spheres.begin(), moving.spheres.end(),
-                     [&](const CoverSphere& x, const CoverSphere& y) { return key(x) < key(y); });
-    for (int i = 0; i < static_cast<int>(moving.spheres.size());) {
-      Body::Cluster c;
-      c.begin = i;
-      Eigen::AlignedBox3d b;
-      while (i < static_cast<int>(moving.spheres.size()) && key(moving.spheres[i]) == key(moving.spheres[c.begin]))
-        b.extend(moving.spheres[i++].c_G);
-      c.end = i;
-      c.centre_G = b.center();
-      for (int j = c.begin; j < c.end; ++j)
-        c.radius = std::max(c.radius, (moving.spheres[j].c_G - c.centre_G).norm() + moving.spheres[j].radius);
-      moving.clusters.push_back(c);
-    }
+    moving.clusters = geometry_detail::cluster_by_cell(
+        moving.spheres, 4.0 * options_.sphere_cell_m, [](const CoverSphere& c) { return c.c_G; },
+        [](const CoverSphere& c) { return std::array<Eigen::Vector3d, 1>{c.c_G}; },
+        [](const CoverSphere& c) { return c.radius; });
   }
 }
 
@@ -536,7 +506,7 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
   const CoverSphere* nearest = nullptr;
   Eigen::Vector3d c_F = Eigen::Vector3d::Zero();
   geometry_detail::FieldSample sample;
-  for (const Body::Cluster& cluster : moving.clusters) {
+  for (const geometry_detail::CoverCluster& cluster : moving.clusters) {
    if (moving.clusters.size() > 1 && field.lower_bound(X_FG * cluster.centre_G) - cluster.radius >= best) continue;
    for (int s_index = cluster.begin; s_index < cluster.end; ++s_index) {
     const CoverSphere& sphere = moving.spheres[s_index];
@@ -578,8 +548,7 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
   out.p_WA = moving_is_a ? p_moving : p_fixed;
   out.p_WB = moving_is_a ? p_fixed : p_moving;
   (moving_is_a ? out.round_a_m : out.round_b_m) = round_moving;
-  const double gap = (out.p_WB - out.p_WA).norm();
-  if (out.distance_m > 0.0 && gap > 1e-12) out.nhat_AB_W = (out.p_WB - out.p_WA) / gap;
+  set_normal_from_witnesses(out);
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include "geometry/sphere_pairs.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <tuple>
 
@@ -11,35 +12,14 @@
 namespace tandem::geometry_detail {
 namespace {
 
-// The clusters of a cover: elements sorted by the cell of a grid of edge `cell` that holds their
-// centre; one bounding sphere per occupied cell.
+// The clusters of a cover: elements grouped by the cell of a grid of edge `cell` that holds
+// their centre; one bounding sphere per occupied cell (widened by 1e-12 against rounding).
 void cluster_elements(RoundCover& cover, double cell) {
-  Eigen::AlignedBox3d box;
-  for (const RoundElement& e : cover.elements) box.extend(0.5 * (e.a_G + e.b_G));
-  const auto key = [&](const RoundElement& e) {
-    const Eigen::Vector3i k = ((0.5 * (e.a_G + e.b_G) - box.min()) / cell).array().floor().cast<int>();
-    return std::make_tuple(k.x(), k.y(), k.z());
-  };
-  std::stable_sort(cover.elements.begin(), cover.elements.end(),
-                   [&](const RoundElement& x, const RoundElement& y) { return key(x) < key(y); });
-  const int n = static_cast<int>(cover.elements.size());
-  for (int i = 0; i < n;) {
-    ElementCluster c;
-    c.begin = i;
-    Eigen::AlignedBox3d b;
-    while (i < n && key(cover.elements[i]) == key(cover.elements[c.begin])) {
-      b.extend(cover.elements[i].a_G);
-      b.extend(cover.elements[i++].b_G);
-    }
-    c.end = i;
-    c.centre_G = b.center();
-    for (int j = c.begin; j < c.end; ++j) {
-      const RoundElement& e = cover.elements[j];
-      c.radius = std::max(c.radius, std::max((e.a_G - c.centre_G).norm(), (e.b_G - c.centre_G).norm()) + e.radius);
-    }
-    c.radius *= 1.0 + 1e-12;
-    cover.clusters.push_back(c);
-  }
+  cover.clusters = cluster_by_cell(
+      cover.elements, cell, [](const RoundElement& e) { return Eigen::Vector3d(0.5 * (e.a_G + e.b_G)); },
+      [](const RoundElement& e) { return std::array<Eigen::Vector3d, 2>{e.a_G, e.b_G}; },
+      [](const RoundElement& e) { return e.radius; });
+  for (CoverCluster& c : cover.clusters) c.radius *= 1.0 + 1e-12;
 }
 
 // Closest points of two element cores (points or segments) and their squared distance.
@@ -108,8 +88,8 @@ std::optional<CoverWitness> cover_distance(const RoundCover& a, const Eigen::Iso
   double radius_b = 0.0;
   for (const CoverPairWorkspace::Candidate& c : ws.candidates) {
     if (c.lower_bound >= best) break;
-    const ElementCluster& ca = a.clusters[c.i];
-    const ElementCluster& cb = b.clusters[c.j];
+    const CoverCluster& ca = a.clusters[c.i];
+    const CoverCluster& cb = b.clusters[c.j];
     for (int k = cb.begin; k < cb.end; ++k) {
       const RoundElement& eb = b.elements[k];
       const bool b_point = eb.a_G == eb.b_G;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "geometry/body_geometry.hpp"
+#include "geometry/sphere_set.hpp"
 
 namespace tandem::geometry_detail {
 
@@ -31,16 +32,9 @@ struct RoundElement {
   double radius = 0.0;
 };
 
-/// Neighbouring elements [begin, end) and a sphere about them (centre_G, radius) that holds them.
-struct ElementCluster {
-  int begin = 0, end = 0;
-  Eigen::Vector3d centre_G = Eigen::Vector3d::Zero();
-  double radius = 0.0;
-};
-
 struct RoundCover {
   std::vector<RoundElement> elements;   ///< sorted by cluster
-  std::vector<ElementCluster> clusters;
+  std::vector<CoverCluster> clusters;   ///< cluster_by_cell (geometry/sphere_set.hpp)
   bool exact = false;                   ///< the elements are the geometry itself (sphere, capsule)
   double max_sphere_radius_m = 0.0;     ///< of the covering spheres (0 when exact)
   /// The bound by which the cover distance of this body may fall below the true one: 2 r.

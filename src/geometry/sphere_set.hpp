@@ -4,8 +4,10 @@
 // surface lies inside some sphere, so the smallest (field distance at a centre - radius) over
 // the set never exceeds the field distance of the body itself.
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
+#include <algorithm>
+#include <tuple>
 #include <vector>
 
 #include <tandem/geometry/mesh.hpp>
@@ -33,5 +35,44 @@ std::vector<CoverSphere> mesh_spheres(const TriangleMesh& mesh, double cell_m);
 /// its proxy sphere, as the map queries use it.
 /// @throws Error for a cell size that is not a positive number.
 std::vector<CoverSphere> cover_spheres(const BodyGeometry& geometry, double cell_m);
+
+/// Neighbouring cover elements [begin, end) of a sorted list and a sphere about them (centre_G,
+/// radius) that holds them: a query culls a cluster's elements together.
+struct CoverCluster {
+  int begin = 0, end = 0;
+  Eigen::Vector3d centre_G = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
+/// Sorts `items` (stably) by the cell of a grid of edge `cell_m`, anchored at the lowest corner of
+/// their centres' box, that holds each item's `centre`, and returns one cluster per occupied cell:
+/// centred on the box of the cell's items' `ends` (a sphere's centre, a segment's two ends),
+/// radius the largest |end - centre| + the item's `radius`.
+template <class Item, class Centre, class Ends, class Radius>
+std::vector<CoverCluster> cluster_by_cell(std::vector<Item>& items, double cell_m, Centre centre, Ends ends,
+                                          Radius radius) {
+  Eigen::AlignedBox3d box;
+  for (const Item& item : items) box.extend(centre(item));
+  const auto key = [&](const Item& item) {
+    const Eigen::Vector3i k = ((centre(item) - box.min()) / cell_m).array().floor().template cast<int>();
+    return std::make_tuple(k.x(), k.y(), k.z());
+  };
+  std::stable_sort(items.begin(), items.end(), [&](const Item& x, const Item& y) { return key(x) < key(y); });
+  std::vector<CoverCluster> clusters;
+  const int n = static_cast<int>(items.size());
+  for (int i = 0; i < n;) {
+    CoverCluster c;
+    c.begin = i;
+    Eigen::AlignedBox3d b;
+    while (i < n && key(items[i]) == key(items[c.begin]))
+      for (const Eigen::Vector3d& e : ends(items[i++])) b.extend(e);
+    c.end = i;
+    c.centre_G = b.center();
+    for (int j = c.begin; j < c.end; ++j)
+      for (const Eigen::Vector3d& e : ends(items[j])) c.radius = std::max(c.radius, (e - c.centre_G).norm() + radius(items[j]));
+    clusters.push_back(c);
+  }
+  return clusters;
+}
 
 }  // namespace tandem::geometry_detail

@@ -135,6 +135,17 @@ Eigen::AlignedBox3d bounds(const SweptPrimitive& s) {
   return {b.min().array() - s.radius, b.max().array() + s.radius};
 }
 
+namespace {
+
+/// The squared gap between an axis-aligned box and the cube of centre c and half edge h (0 when
+/// they overlap): a lower bound of the squared distance of anything inside the box to the cube.
+double box_gap_squared(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& c, double h) {
+  const Eigen::Array3d gap = ((box.min().array() - c.array() - h).max(c.array() - h - box.max().array())).max(0.0);
+  return gap.matrix().squaredNorm();
+}
+
+}  // namespace
+
 VoxelMap::VoxelMap(const ObstacleSpec& map) {
   const std::shared_ptr<octomap::OcTree> tree = read_thresholded(map);
   voxels_ = occupied_leaves(*tree, map);
@@ -208,11 +219,8 @@ std::optional<Witness> VoxelMap::nearest(const SweptPrimitive& proxy_M, double s
     const int i = cache.candidates[k];
     const Eigen::Vector3d& c = voxels_.centres_M[i];
     const double h = 0.5 * voxels_.sizes_m[i];
-    const Eigen::Array3d gap =
-        ((proxy_box.min().array() - c.array() - h).max(c.array() - h - proxy_box.max().array()))
-            .max(0.0);
     double& bound = cache.lower_bounds[k];
-    const double gap_squared = gap.matrix().squaredNorm();
+    const double gap_squared = box_gap_squared(proxy_box, c, h);
     if (gap_squared >= seed_m * seed_m) {  // most of the cached region: outside the query box
       bound = std::numeric_limits<double>::infinity();
       continue;
@@ -226,19 +234,8 @@ std::optional<Witness> VoxelMap::nearest(const SweptPrimitive& proxy_M, double s
   // Pass 2: exact distances, the most promising cube first so that the rest prune well.
   double best = seed_m;
   std::optional<Witness> found;
-  SweptPrimitive cube;
-  cube.core = SweptPrimitive::Core::kBox;
   const auto try_cube = [&](std::size_t k) {
-    if (cache.lower_bounds[k] >= best) return;
-    const int i = cache.candidates[k];
-    cube.box.X_FB.translation() = voxels_.centres_M[i];
-    cube.box.half.setConstant(0.5 * voxels_.sizes_m[i]);
-    if (box_core && box_box_separation(proxy_M.box, cube.box) >= best) return;
-    const Witness w = swept_distance(proxy_M, cube);
-    if (w.distance < best) {
-      best = w.distance;
-      found = w;
-    }
+    if (cache.lower_bounds[k] < best) try_cube_of(cache.candidates[k], proxy_M, best, found);
   };
   if (first < n) try_cube(first);
   for (std::size_t k = 0; k < n && best > 0.0; ++k)
@@ -251,23 +248,21 @@ void VoxelMap::search_cell(const Eigen::Vector3i& cell, const SweptPrimitive& pr
                            std::optional<Witness>& found) const {
   const auto it = cells_.find(cell_key(cell));
   if (it == cells_.end()) return;
-  const bool box_core = proxy_M.core == SweptPrimitive::Core::kBox;
+  for (int i : it->second)
+    if (box_gap_squared(proxy_box, voxels_.centres_M[i], 0.5 * voxels_.sizes_m[i]) < best * best)
+      try_cube_of(i, proxy_M, best, found);
+}
+
+void VoxelMap::try_cube_of(int i, const SweptPrimitive& proxy_M, double& best, std::optional<Witness>& found) const {
   SweptPrimitive cube;
   cube.core = SweptPrimitive::Core::kBox;
-  for (int i : it->second) {
-    const Eigen::Vector3d& c = voxels_.centres_M[i];
-    const double h = 0.5 * voxels_.sizes_m[i];
-    const Eigen::Array3d gap =
-        ((proxy_box.min().array() - c.array() - h).max(c.array() - h - proxy_box.max().array())).max(0.0);
-    if (gap.matrix().squaredNorm() >= best * best) continue;
-    cube.box.X_FB.translation() = c;
-    cube.box.half.setConstant(h);
-    if (box_core && box_box_separation(proxy_M.box, cube.box) >= best) continue;
-    const Witness w = swept_distance(proxy_M, cube);
-    if (w.distance < best) {
-      best = w.distance;
-      found = w;
-    }
+  cube.box.X_FB.translation() = voxels_.centres_M[i];
+  cube.box.half.setConstant(0.5 * voxels_.sizes_m[i]);
+  if (proxy_M.core == SweptPrimitive::Core::kBox && box_box_separation(proxy_M.box, cube.box) >= best) return;
+  const Witness w = swept_distance(proxy_M, cube);
+  if (w.distance < best) {
+    best = w.distance;
+    found = w;
   }
 }
 

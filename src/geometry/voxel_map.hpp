@@ -55,6 +55,8 @@ class VoxelMap {
   /// Lowers `best` (and sets `found`) with the cubes of bucket `cell` nearer to the proxy.
   void search_cell(const Eigen::Vector3i& cell, const SweptPrimitive& proxy_M,
                    const Eigen::AlignedBox3d& proxy_box, double& best, std::optional<Witness>& found) const;
+  /// Lowers `best` (and sets `found`) with cube `i` when it is nearer to the proxy than `best`.
+  void try_cube_of(int i, const SweptPrimitive& proxy_M, double& best, std::optional<Witness>& found) const;
 
   OccupiedVoxels voxels_;
   std::shared_ptr<fcl::OcTreed> fcl_octree_;
