@@ -28,9 +28,7 @@ CheckedPlan plan_checked(const SceneModel& scene, const CheckedPlanOptions& opti
   const std::unique_ptr<CollisionWorld> world = make_scene_world(scene);  // exact: the verdict
   // The penalties' world: the same one unless the scene asks for distance fields.
   std::unique_ptr<CollisionWorld> field_world;
-  if (scene.collision.enabled && (scene.collision.static_distance != CollisionSettings::StaticDistance::kExact ||
-                                  scene.collision.moving_distance != CollisionSettings::MovingDistance::kExact))
-    field_world = make_planning_world(scene);
+  if (scene.collision.enabled && !scene.collision.exact_distances()) field_world = make_planning_world(scene);
   PlanOptions plan_options;
   plan_options.progress = options.progress;
   if (scene.collision.enabled) plan_options.world = field_world ? field_world.get() : world.get();

@@ -117,9 +117,7 @@ std::unique_ptr<CollisionWorld> make_scene_world(const SceneModel& scene) {
 }
 
 std::unique_ptr<CollisionWorld> make_planning_world(const SceneModel& scene) {
-  if (scene.collision.static_distance == CollisionSettings::StaticDistance::kExact &&
-      scene.collision.moving_distance == CollisionSettings::MovingDistance::kExact)
-    return make_scene_world(scene);
+  if (scene.collision.exact_distances()) return make_scene_world(scene);
   const auto pairs = default_checked_pairs(scene, bodies_with_geometry(scene));
   if (pairs.empty()) return nullptr;
   return make_fcl_world(scene, pairs, fcl_world_options(scene));
