@@ -115,28 +115,30 @@ class CountingWorld final : public tandem::CollisionWorld {
 };
 
 /// Whole plans (100 Hz output) of paper-meshes and tools/bench/scenes/static-meshes.yaml with the
-/// distance settings of the penalties' world (make_planning_world) as in the scene (0), with
-/// `collision.static_distance: field` (1), and with the field and `collision.moving_distance:
-/// spheres` (2) or `refined` (3); beside BM_WholePlanCase1/0/1 (docs/PERFORMANCE.md).
+/// distance settings of the penalties' world (make_planning_world): every distance exact (0),
+/// `collision.static_distance: field` with exact moving pairs (1), the field with
+/// `collision.moving_distance: spheres` (2) or `refined` (3), and the defaults (4: exact static
+/// pairs, moving spheres); beside BM_WholePlanCase1/0/1 (docs/PERFORMANCE.md).
 void BM_WholePlanDistances(benchmark::State& state, const std::string& scene_path) {
+  using Moving = tandem::CollisionSettings::MovingDistance;
   tandem::SceneModel scene = tandem::load_scene(std::string(TANDEM_SOURCE_DIR) + "/" + scene_path);
   const int variant = static_cast<int>(state.range(0));
-  if (variant >= 1) scene.collision.static_distance = tandem::CollisionSettings::StaticDistance::kField;
-  if (variant == 2) scene.collision.moving_distance = tandem::CollisionSettings::MovingDistance::kSpheres;
-  if (variant == 3) scene.collision.moving_distance = tandem::CollisionSettings::MovingDistance::kRefined;
+  if (variant >= 1 && variant <= 3) scene.collision.static_distance = tandem::CollisionSettings::StaticDistance::kField;
+  static const Moving kMoving[] = {Moving::kExact, Moving::kExact, Moving::kSpheres, Moving::kRefined, Moving::kSpheres};
+  scene.collision.moving_distance = kMoving[variant];
   CountingWorld world(tandem::make_planning_world(scene));
   tandem::PlanOptions options;
   options.world = &world;
   time_whole_plans(state, scene, options);
   state.counters["pairs_in_band"] = static_cast<double>(world.reported) / static_cast<double>(world.calls);
-  static const char* const kLabels[] = {"as the scene", "static field", "static field, moving spheres",
-                                        "static field, moving refined"};
+  static const char* const kLabels[] = {"exact", "static field", "static field, moving spheres",
+                                        "static field, moving refined", "the defaults"};
   state.SetLabel(kLabels[variant]);
 }
 BENCHMARK_CAPTURE(BM_WholePlanDistances, paper_meshes, std::string("scenes/paper-meshes.yaml"))
-    ->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+    ->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_WholePlanDistances, static_meshes, std::string("tools/bench/scenes/static-meshes.yaml"))
-    ->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+    ->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 void BM_WholePlanCase1(benchmark::State& state) {
   const auto method = static_cast<tandem::Method>(state.range(0));

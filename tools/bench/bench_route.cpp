@@ -13,9 +13,13 @@
 #include <algorithm>
 #include <random>
 
+#include <fstream>
+#include <sstream>
+
 #include <tandem/io/scene.hpp>
 #include <tandem/route/free_regions.hpp>
 #include <tandem/route/route.hpp>
+#include <tandem/sweep/sweep.hpp>
 
 namespace tandem {
 namespace {
@@ -93,6 +97,38 @@ BENCHMARK_CAPTURE(BM_RouteTasks, paper_train_disconnected, "geb079-route-pallets
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_RouteTasks, compact_connected, "geb079-route-doorway.yaml", true)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// Whole route plans (route, generator, exact clearance report: `tandem sweep`'s unit of work) of
+/// six tasks of the geb079 route sweep (tools/bench/scenes/route-tasks.csv, drawn by
+/// docs/robustness.md "Routes through geb079"; all six converge) with
+/// geb079-route-narrowings.yaml's settings and the moving pairs exact (0) or through the covers
+/// (1, the default). Counters: the median and the smallest of T / compute_time_s over the tasks
+/// (real-time factors of the plans; compute_time_s leaves out the route and the report).
+void BM_RouteWholePlans(benchmark::State& state) {
+  SceneModel scene = load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/geb079-route-narrowings.yaml");
+  scene.collision.moving_distance = state.range(0) == 0 ? CollisionSettings::MovingDistance::kExact
+                                                        : CollisionSettings::MovingDistance::kSpheres;
+  const std::string file = std::string(TANDEM_SOURCE_DIR) + "/tools/bench/scenes/route-tasks.csv";
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::vector<sweep::SweepTask> tasks = sweep::read_tasks_csv(text.str(), file);
+  std::vector<double> factors;
+  long converged = 0;
+  for (auto _ : state) {
+    for (const sweep::SweepTask& task : tasks) {
+      const sweep::SweepRow row = sweep::run_task(scene, task).row;
+      converged += row.status == "converged";
+      factors.push_back(row.final_time_s / row.compute_time_s);
+    }
+  }
+  std::sort(factors.begin(), factors.end());
+  state.counters["tasks"] = static_cast<double>(tasks.size());
+  state.counters["converged_share"] = static_cast<double>(converged) / static_cast<double>(factors.size());
+  state.counters["realtime_median"] = factors[factors.size() / 2];
+  state.counters["realtime_min"] = factors.front();
+}
+BENCHMARK(BM_RouteWholePlans)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// One bundled scene's whole route, the field from the cache (planning only).
 void BM_RouteBundled(benchmark::State& state, const char* name) {

@@ -124,9 +124,10 @@ struct CollisionSettings {
   /// The distances the penalties see between two moving bodies that are not both primitives:
   /// kExact FCL, kSpheres closed forms on the bodies' round covers (conservative), kRefined the
   /// covers as a cull and FCL inside the activation band (docs/design.md, "Moving pairs through
-  /// sphere covers"). The clearance report and the verdict stay exact.
+  /// sphere covers"). The clearance report and the verdict stay exact. kSpheres is the default:
+  /// GJK's ~5e-5 m noise between meshes made the integrator chase it (docs/design.md).
   enum class MovingDistance { kExact, kSpheres, kRefined };
-  MovingDistance moving_distance = MovingDistance::kExact;
+  MovingDistance moving_distance = MovingDistance::kSpheres;
   double field_resolution_m = 0.0;    ///< 0: the first map's resolution, or 0.02 m without a map
   double field_max_distance_m = 1.0;  ///< the field resolves distances up to this
   double sphere_cell_m = 0.05;        ///< cell of the sphere covers of boxes and meshes
