@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "kinematics/planar_kinematics.hpp"
 #include <tandem/planning/plan_status.hpp>
@@ -16,22 +17,12 @@ Eigen::Isometry3d planar_pose(double x, double y, double heading, double z) {
   return X;
 }
 
-/// The planar frame of a moving body as a function of the coordinates (any scalar type).
-template <class S>
-kin::Frame2<S> body_frame(const SceneModel& scene, const BodyId& body, const kin::ChainFrames<S>& f) {
+/// The index of a moving body's frame in its robot's chain (PenaltyPairTerm::frame).
+int frame_index(const BodyId& body) {
   switch (body.kind) {
-    case BodyId::Kind::kPlatform: return f.platform;
-    case BodyId::Kind::kLink: return f.link[body.index];
-    default: return f.object;
-  }
-  (void)scene;
-}
-
-double body_height(const SceneModel& scene, const BodyId& body) {
-  switch (body.kind) {
-    case BodyId::Kind::kPlatform: return 0.0;
-    case BodyId::Kind::kLink: return scene.robots[body.robot].arm.plane_height_m;
-    default: return scene.object.plane_height_m;
+    case BodyId::Kind::kPlatform: return 0;
+    case BodyId::Kind::kLink: return 1 + body.index;
+    default: return PenaltyPairTerm::kObjectFrame;
   }
 }
 
@@ -131,65 +122,105 @@ void CollisionPenalty::update(const Eigen::VectorXd& q_all) {
       throw PlanStop(PlanStatus::kContact, body_name(scene_, p.a) + " touched " + body_name(scene_, p.b));
 }
 
-void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
-                                    const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all,
-                                    IndexJet& out) const {
+int CollisionPenalty::collect_terms(const BlockLayout& layout, int object_robot, int block_size,
+                                    const Eigen::VectorXd& q_all) const {
   const BodyPoses poses = compute_body_poses(scene_, q_all, object_robot);
-  auto owner = [&](const BodyId& b) {
-    if (b.is_static()) return -1;
-    return b.kind == BodyId::Kind::kObject ? object_robot : b.robot;
+  auto mover = [&](const BodyId& b) {  // the block's robot that moves b, or -1
+    const int r = b.is_static() ? -1 : b.kind == BodyId::Kind::kObject ? object_robot : b.robot;
+    return r >= 0 && layout[r] >= 0 ? r : -1;
   };
-  auto moves = [&](const BodyId& b) {  // a platform or link of a robot in the block
-    return !b.is_static() && b.kind != BodyId::Kind::kObject && layout[b.robot] >= 0;
+  auto own = [&](const BodyId& b) {  // a platform or link of a robot in the block
+    return b.kind != BodyId::Kind::kObject && mover(b) >= 0;
   };
+  int count = 0;
   for (const PairDistance& pair : result_.pairs) {
-    if (!moves(pair.a) && !moves(pair.b)) continue;
+    if (!own(pair.a) && !own(pair.b)) continue;
     if (pair.distance_m - settings_.delta_m > settings_.epsilon_m) continue;
+    if (count == static_cast<int>(terms_.size())) terms_.emplace_back();
+    PenaltyPairTerm& term = terms_[count++];
+    term.psi.reset(block_size);
+    term.psi.value = -(pair.round_a_m + pair.round_b_m + settings_.delta_m);  // psi = d - delta
     // Witness points in their body frames (fixed during this evaluation); on a rounded body its
     // core point under the witness, so that turning a sphere about its centre leaves d unchanged.
     const BodyId bodies[2] = {pair.a, pair.b};
     const Eigen::Vector3d points_W[2] = {pair.p_WA - pair.round_a_m * pair.nhat_AB_W,
                                          pair.p_WB + pair.round_b_m * pair.nhat_AB_W};
-    const double rounding = pair.round_a_m + pair.round_b_m;
-    Eigen::Vector3d local[2];
-    for (int s = 0; s < 2; ++s)
-      local[s] = bodies[s].is_static() ? points_W[s] : Eigen::Vector3d(poses.pose(bodies[s]).inverse() * points_W[s]);
-    std::vector<int>& vars = vars_;
-    vars.clear();
+    const Eigen::Vector3d& n = pair.nhat_AB_W;
     for (int s = 0; s < 2; ++s) {
-      const int r = owner(bodies[s]);
-      if (r < 0 || layout[r] < 0) continue;
-      const int n_moving = bodies[s].kind == BodyId::Kind::kPlatform ? 3 : 3 + scene_.robots[r].joint_count();
-      for (int c = 0; c < n_moving; ++c) {
-        const int v = layout[r] + (c < 3 ? c : kin::kFirstJoint + c - 3);
-        if (std::find(vars.begin(), vars.end(), v) == vars.end()) vars.push_back(v);
+      const double sign = s == 0 ? -1.0 : 1.0;  // d = nhat . (core_B - core_A) - r_a - r_b
+      term.robot[s] = mover(bodies[s]);
+      if (term.robot[s] < 0) {
+        term.psi.value += sign * n.dot(points_W[s]);
+        continue;
       }
+      // The bodies move in horizontal planes: the witness's height is constant.
+      term.psi.value += sign * n.z() * points_W[s].z();
+      const Eigen::Vector3d p_local = poses.pose(bodies[s]).inverse() * points_W[s];
+      const double x = p_local.x(), y = p_local.y();
+      // nhat . (t + R(h) p_local) = n_x t_x + n_y t_y + (n_x x + n_y y) cos h + (n_y x - n_x y) sin h
+      term.coeff[s] = {sign * n.x(), sign * n.y(), sign * (n.x() * x + n.y() * y), sign * (n.y() * x - n.x() * y)};
+      term.frame[s] = frame_index(bodies[s]);
     }
-    const Eigen::Vector3d nhat = pair.nhat_AB_W;
-    auto term = [&](const auto* x) {
-      using S = std::remove_cv_t<std::remove_reference_t<decltype(x[0])>>;
-      S d(0.0);
-      for (int s = 0; s < 2; ++s) {
-        const double sign = s == 0 ? -1.0 : 1.0;  // d = nhat . (p_B - p_A)
-        const int r = owner(bodies[s]);
-        if (r < 0) {
-          d += sign * nhat.dot(local[s]);
-          continue;
-        }
-        std::array<S, kin::kMaxCoordinates> qr;
-        const int nr = scene_.robots[r].coordinate_count();
-        for (int c = 0; c < nr; ++c) qr[c] = layout[r] >= 0 ? x[layout[r] + c] : S(q_all[scene_.coordinate_offset(r) + c]);
-        const auto frames = kin::chain_frames(scene_.robots[r], qr.data());
-        const auto p = body_frame(scene_, bodies[s], frames).transform(local[s].x(), local[s].y());
-        d += sign * (nhat.x() * p.x + nhat.y() * p.y + nhat.z() * (body_height(scene_, bodies[s]) + local[s].z()));
-      }
-      return d - (rounding + settings_.delta_m);  // d = nhat . (core_B - core_A) - r_a - r_b
-    };
-    IndexJet& psi = psi_;
-    psi.reset(static_cast<int>(q_block.size()));
-    accumulate_jet(vars, q_block, qd_block, term, psi);
-    add_composed_penalty(settings_, psi, qd_block, out);
   }
+  return count;
+}
+
+namespace {
+
+/// Adds to each term's psi the jet of its sides on robot `r`: the robot's chain is evaluated once
+/// on Jet3<N> numbers over its first `n_vars` moving coordinates (x, y, theta, then the joints),
+/// each frame's cos h and sin h once, and every side is a linear combination of them.
+template <int N>
+void add_robot_sides(const RobotModel& robot, int r, int offset, int n_vars, const Eigen::VectorXd& q,
+                     const Eigen::VectorXd& qd, std::span<PenaltyPairTerm> terms) {
+  using J = ad::Jet3<N>;
+  std::array<J, kin::kMaxCoordinates> q_r;
+  for (int c = 0; c < robot.coordinate_count(); ++c) q_r[c] = J(q[offset + c]);
+  std::array<int, N> vars;
+  for (int a = 0; a < n_vars; ++a) {
+    const int c = a < 3 ? a : kin::kFirstJoint + a - 3;
+    vars[a] = offset + c;
+    q_r[c] = ad::jet3_variable<N>(q[vars[a]], qd[vars[a]], a);
+  }
+  const kin::ChainFrames<J> chain = kin::chain_frames(robot, q_r.data());
+  const std::span<const int> slots(vars.data(), n_vars);
+  auto uses = [&](const PenaltyPairTerm& t, int s, int frame) { return t.robot[s] == r && t.frame[s] == frame; };
+  for (int frame = 0; frame <= PenaltyPairTerm::kObjectFrame; ++frame) {
+    if (frame > robot.joint_count() && frame != PenaltyPairTerm::kObjectFrame) continue;
+    if (std::none_of(terms.begin(), terms.end(), [&](const auto& t) { return uses(t, 0, frame) || uses(t, 1, frame); }))
+      continue;
+    const kin::Frame2<J>& X = frame == 0 ? chain.platform : frame == PenaltyPairTerm::kObjectFrame ? chain.object
+                                                                                                  : chain.link[frame - 1];
+    const J c = cos(X.heading), s = sin(X.heading);
+    for (PenaltyPairTerm& t : terms)
+      for (int side = 0; side < 2; ++side) {
+        if (!uses(t, side, frame)) continue;
+        const std::array<double, 4>& k = t.coeff[side];
+        scatter_jet(slots, k[0] * X.origin.x + k[1] * X.origin.y + k[2] * c + k[3] * s, t.psi);
+      }
+  }
+}
+
+}  // namespace
+
+void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
+                                    const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all,
+                                    IndexJet& out) const {
+  const int count = collect_terms(layout, object_robot, static_cast<int>(q_block.size()), q_all);
+  const std::span<PenaltyPairTerm> terms(terms_.data(), count);
+  for (int r = 0; r < scene_.robot_count(); ++r) {
+    // The moving coordinates the robot's sides need: x, y, theta for a platform, and the joints
+    // for a link or the object.
+    int n_vars = 0;
+    for (const PenaltyPairTerm& t : terms)
+      for (int s = 0; s < 2; ++s)
+        if (t.robot[s] == r) n_vars = std::max(n_vars, t.frame[s] == 0 ? 3 : 3 + scene_.robots[r].joint_count());
+    if (n_vars == 0) continue;
+    with_jet_size(n_vars, [&](auto N) {
+      add_robot_sides<decltype(N)::value>(scene_.robots[r], r, layout[r], n_vars, q_block, qd_block, terms);
+    });
+  }
+  for (const PenaltyPairTerm& t : terms) add_composed_penalty(settings_, t.psi, qd_block, out);
 }
 
 }  // namespace tandem::gen
