@@ -173,14 +173,16 @@ TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
   EXPECT_NEAR(below.d2, above.d2, 1e-5);
 }
 
-/// A world that reports the pairs of one query of `inner` whatever the poses: the penalty then
-/// evaluates its witness-point model d(q) (the witness fixed in the bodies) at any q.
+/// A world that reports the pairs of one query of `inner` whatever the poses (or only its pair
+/// `only_pair`): the penalty then evaluates its witness-point model d(q) (the witness fixed in the
+/// bodies) at any q.
 class FrozenWorld : public CollisionWorld {
  public:
-  FrozenWorld(CollisionWorld& inner, const BodyPoses& poses) : inner_(inner) {
+  FrozenWorld(CollisionWorld& inner, const BodyPoses& poses, int only_pair = -1) : inner_(inner) {
     DistanceRequest r;
     r.all_pairs = true;
     inner.distances(poses, r, frozen_);
+    if (only_pair >= 0) frozen_.pairs = {frozen_.pairs.at(only_pair)};
   }
   const std::vector<std::pair<BodyId, BodyId>>& checked_pairs() const override { return inner_.checked_pairs(); }
   void distances(const BodyPoses&, const DistanceRequest&, DistanceResult& out) override { out = frozen_; }
@@ -365,6 +367,127 @@ TEST(CollisionPenalty, TheFloorScaleCountsCurvatureUpToTheCubicsLargest) {
     } else {
       EXPECT_GT(k.d2, 10.0 * counted);  // the barrier's tail is not
     }
+  }
+}
+
+}  // namespace
+}  // namespace tandem
+
+namespace tandem {
+namespace {
+
+TEST(CollisionPenalty, SharedChainJetsMatchPairByPairAndFiniteDifferences) {
+  // add_to_index evaluates each robot's chain on jets once and shares it among the pairs that
+  // touch the robot. Six pairs, all in the band (epsilon 4 m): two on the leader alone (its second
+  // link and its platform against a pillar), a link against the object, two between the robots
+  // and the follower's platform against the pillar. In the centralized block (both robots move)
+  // and in the follower's block (the leader frozen, the object moving with the follower):
+  // - its value is the true penalty of the block's pairs and its gradient that penalty's central
+  //   differences (h = 1e-6; the witness model's first derivative is exact for spheres);
+  // - the jet equals the sum of the jets of the pairs taken one at a time (1e-12 relative: the
+  //   same sums, rounded in another order);
+  // - gradient, Hessian and D^3[qd, qd, .] against central differences of the model's lower
+  //   derivatives (FrozenWorld; h = 1e-5, truncation ~1e-10; 1e-6 relative to the largest entry).
+  SceneModel s = scene_with_pillar();
+  s.collision.delta_m = 0.04;
+  s.collision.epsilon_m = 4.0;
+  s.collision.rho_c = 5.0;
+  s.collision.shape = Shape::kCubic;
+  const BodyId leader_platform{BodyId::Kind::kPlatform, 0, -1}, leader_link1{BodyId::Kind::kLink, 0, 0},
+      follower_link2{BodyId::Kind::kLink, 1, 1}, object{BodyId::Kind::kObject, -1, -1};
+  SphereCollisionWorld spheres({{kLeaderLink2, {{0.25, 0, 0}}, {0.05}},
+                                {leader_link1, {{0.2, 0.02, 0}}, {0.04}},
+                                {leader_platform, {{0.1, 0, 0.15}}, {0.3}},
+                                {kFollowerPlatform, {{0, 0, 0.15}}, {0.3}},
+                                {follower_link2, {{0.2, -0.03, 0}}, {0.05}},
+                                {object, {{0.3, 0.1, 0}}, {0.1}},
+                                {kPillar, {{1.224, -1.07, 0.5}}, {0.2}}},
+                               {{kLeaderLink2, kPillar}, {leader_platform, kPillar}, {leader_link1, object},
+                                {kLeaderLink2, kFollowerPlatform}, {follower_link2, object}, {kFollowerPlatform, kPillar}});
+  Eigen::VectorXd q(16), qd(16);
+  q << s.robots[0].initial_q, s.robots[1].initial_q;
+  qd << 0.1, -0.05, 0.3, 0.2, -0.1, 0.4, -0.3, 0.2, -0.2, 0.15, -0.25, 0.1, 0.3, -0.2, 0.35, -0.1;
+  struct Block {
+    gen::BlockLayout layout;
+    int object_robot, offset, size;
+  };
+  for (const Block& block : {Block{{0, 8}, 0, 0, 16}, Block{{-1, 0}, 1, 8, 8}}) {
+    const int n = block.size;
+    const Eigen::VectorXd q_block = q.segment(block.offset, n), qd_block = qd.segment(block.offset, n);
+    const BodyPoses poses = gen::compute_body_poses(s, q, block.object_robot);
+    auto jet_at = [&](CollisionWorld& world, const Eigen::VectorXd& x) {
+      gen::CollisionPenalty penalty(s, &world);
+      penalty.update(q);
+      gen::IndexJet jet;
+      jet.reset(n);
+      penalty.add_to_index(block.layout, block.object_robot, x, qd_block, q, jet);
+      return jet;
+    };
+    FrozenWorld world(spheres, poses);
+    {
+      gen::CollisionPenalty penalty(s, &world);
+      penalty.update(q);
+      ASSERT_EQ(penalty.active_pairs().size(), 6u);
+      for (const PairDistance& p : penalty.active_pairs())
+        ASSERT_LT(p.distance_m - s.collision.delta_m, s.collision.epsilon_m) << body_name(s, p.a) << " - " << body_name(s, p.b);
+    }
+    const gen::IndexJet jet = jet_at(world, q_block);
+    auto true_block_penalty = [&](const Eigen::VectorXd& x_block) {  // the pairs with a platform or link of the block
+      Eigen::VectorXd x = q;
+      x.segment(block.offset, n) = x_block;
+      DistanceRequest all;
+      all.all_pairs = true;
+      DistanceResult d;
+      spheres.distances(gen::compute_body_poses(s, x, block.object_robot), all, d);
+      double k = 0.0;
+      for (const PairDistance& p : d.pairs)
+        for (const BodyId& b : {p.a, p.b})
+          if (b.kind != BodyId::Kind::kObject && !b.is_static() && block.layout[b.robot] >= 0) {
+            k += gen::penalty_derivatives(s.collision, p.distance_m - s.collision.delta_m).value;
+            break;
+          }
+      return k;
+    };
+    EXPECT_NEAR(jet.value, true_block_penalty(q_block), 1e-12 * jet.value) << "block of " << n;
+    for (int j = 0; j < n; ++j) {
+      Eigen::VectorXd dq = Eigen::VectorXd::Zero(n);
+      dq[j] = 1e-6;
+      const double fd = (true_block_penalty(q_block + dq) - true_block_penalty(q_block - dq)) / 2e-6;
+      EXPECT_NEAR(jet.grad[j], fd, 1e-6 * (1.0 + jet.grad.cwiseAbs().maxCoeff())) << "block of " << n << ", " << j;
+    }
+    gen::IndexJet sum;
+    sum.reset(n);
+    for (int i = 0; i < 6; ++i) {
+      FrozenWorld one(spheres, poses, i);
+      const gen::IndexJet part = jet_at(one, q_block);
+      sum.value += part.value;
+      sum.grad += part.grad;
+      sum.hess += part.hess;
+      sum.third += part.third;
+    }
+    EXPECT_NEAR(jet.value, sum.value, 1e-12 * std::abs(sum.value)) << "block of " << n;
+    EXPECT_LT((jet.grad - sum.grad).norm(), 1e-12 * sum.grad.norm()) << "block of " << n;
+    EXPECT_LT((jet.hess - sum.hess).norm(), 1e-12 * sum.hess.norm()) << "block of " << n;
+    EXPECT_LT((jet.third - sum.third).norm(), 1e-12 * sum.third.norm()) << "block of " << n;
+
+    const double h = 1e-5;
+    const auto near = [](double a, double b, double scale) { return std::abs(a - b) <= 1e-6 * (1.0 + scale); };
+    const double grad_scale = jet.grad.cwiseAbs().maxCoeff(), hess_scale = jet.hess.cwiseAbs().maxCoeff();
+    for (int j = 0; j < n; ++j) {
+      Eigen::VectorXd dq = Eigen::VectorXd::Zero(n);
+      dq[j] = h;
+      const gen::IndexJet up = jet_at(world, q_block + dq), down = jet_at(world, q_block - dq);
+      EXPECT_TRUE(near(jet.grad[j], (up.value - down.value) / (2 * h), grad_scale)) << "block of " << n << ", " << j;
+      for (int i = 0; i < n; ++i)
+        EXPECT_TRUE(near(jet.hess(i, j), (up.grad[i] - down.grad[i]) / (2 * h), hess_scale))
+            << "block of " << n << ", H(" << i << ", " << j << ")";
+    }
+    const Eigen::VectorXd third_fd =
+        (jet_at(world, q_block + h * qd_block).hess - jet_at(world, q_block - h * qd_block).hess) * qd_block / (2 * h);
+    for (int k = 0; k < n; ++k)
+      EXPECT_TRUE(near(jet.third[k], third_fd[k], third_fd.cwiseAbs().maxCoeff())) << "block of " << n << ", third " << k;
+    // Both robots' coordinates couple in the centralized block (the pairs between them).
+    if (n == 16) EXPECT_GT(jet.hess.block(0, 8, 8, 8).cwiseAbs().maxCoeff(), 1e-3 * hess_scale);
   }
 }
 
