@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <span>
 
+#include "generator/chain_linear_form.hpp"
 #include "kinematics/planar_kinematics.hpp"
 #include <tandem/planning/plan_status.hpp>
 
@@ -15,15 +15,6 @@ Eigen::Isometry3d planar_pose(double x, double y, double heading, double z) {
   X.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   X.translation() << x, y, z;
   return X;
-}
-
-/// The index of a moving body's frame in its robot's chain (PenaltyPairTerm::frame).
-int frame_index(const BodyId& body) {
-  switch (body.kind) {
-    case BodyId::Kind::kPlatform: return 0;
-    case BodyId::Kind::kLink: return 1 + body.index;
-    default: return PenaltyPairTerm::kObjectFrame;
-  }
 }
 
 PenaltyDerivatives cubic_penalty(double rho, double eps, double psi) {
@@ -122,24 +113,21 @@ void CollisionPenalty::update(const Eigen::VectorXd& q_all) {
       throw PlanStop(PlanStatus::kContact, body_name(scene_, p.a) + " touched " + body_name(scene_, p.b));
 }
 
-int CollisionPenalty::collect_terms(const BlockLayout& layout, int object_robot, int block_size,
-                                    const Eigen::VectorXd& q_all) const {
+void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
+                                    const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all,
+                                    IndexJet& out) const {
   const BodyPoses poses = compute_body_poses(scene_, q_all, object_robot);
   auto mover = [&](const BodyId& b) {  // the block's robot that moves b, or -1
     const int r = b.is_static() ? -1 : b.kind == BodyId::Kind::kObject ? object_robot : b.robot;
     return r >= 0 && layout[r] >= 0 ? r : -1;
   };
-  auto own = [&](const BodyId& b) {  // a platform or link of a robot in the block
-    return b.kind != BodyId::Kind::kObject && mover(b) >= 0;
-  };
-  int count = 0;
+  auto own = [&](const BodyId& b) { return b.kind != BodyId::Kind::kObject && mover(b) >= 0; };
   for (const PairDistance& pair : result_.pairs) {
     if (!own(pair.a) && !own(pair.b)) continue;
     if (pair.distance_m - settings_.delta_m > settings_.epsilon_m) continue;
-    if (count == static_cast<int>(terms_.size())) terms_.emplace_back();
-    PenaltyPairTerm& term = terms_[count++];
-    term.psi.reset(block_size);
-    term.psi.value = -(pair.round_a_m + pair.round_b_m + settings_.delta_m);  // psi = d - delta
+    IndexJet& psi = psi_;
+    psi.reset(static_cast<int>(q_block.size()));
+    psi.value = -(pair.round_a_m + pair.round_b_m + settings_.delta_m);  // psi = d - delta
     // Witness points in their body frames (fixed during this evaluation); on a rounded body its
     // core point under the witness, so that turning a sphere about its centre leaves d unchanged.
     const BodyId bodies[2] = {pair.a, pair.b};
@@ -148,79 +136,18 @@ int CollisionPenalty::collect_terms(const BlockLayout& layout, int object_robot,
     const Eigen::Vector3d& n = pair.nhat_AB_W;
     for (int s = 0; s < 2; ++s) {
       const double sign = s == 0 ? -1.0 : 1.0;  // d = nhat . (core_B - core_A) - r_a - r_b
-      term.robot[s] = mover(bodies[s]);
-      if (term.robot[s] < 0) {
-        term.psi.value += sign * n.dot(points_W[s]);
+      const int r = mover(bodies[s]);
+      if (r < 0) {
+        psi.value += sign * n.dot(points_W[s]);
         continue;
       }
-      // The bodies move in horizontal planes: the witness's height is constant.
-      term.psi.value += sign * n.z() * points_W[s].z();
-      const Eigen::Vector3d p_local = poses.pose(bodies[s]).inverse() * points_W[s];
-      const double x = p_local.x(), y = p_local.y();
-      // nhat . (t + R(h) p_local) = n_x t_x + n_y t_y + (n_x x + n_y y) cos h + (n_y x - n_x y) sin h
-      term.coeff[s] = {sign * n.x(), sign * n.y(), sign * (n.x() * x + n.y() * y), sign * (n.y() * x - n.x() * y)};
-      term.frame[s] = frame_index(bodies[s]);
+      psi.value += sign * n.z() * points_W[s].z();  // the bodies move in horizontal planes
+      const Eigen::Vector3d p_B = poses.pose(bodies[s]).inverse() * points_W[s];
+      const ChainLinearForm form = chain_linear_form(scene_.robots[r], bodies[s], p_B, sign * n.x(), sign * n.y());
+      add_chain_form_jet(form, layout[r], q_block.data() + layout[r], qd_block.data() + layout[r], psi);
     }
+    add_composed_penalty(settings_, psi, qd_block, out);
   }
-  return count;
-}
-
-namespace {
-
-/// Adds to each term's psi the jet of its sides on robot `r`: the robot's chain is evaluated once
-/// on Jet3<N> numbers over its first `n_vars` moving coordinates (x, y, theta, then the joints),
-/// each frame's cos h and sin h once, and every side is a linear combination of them.
-template <int N>
-void add_robot_sides(const RobotModel& robot, int r, int offset, int n_vars, const Eigen::VectorXd& q,
-                     const Eigen::VectorXd& qd, std::span<PenaltyPairTerm> terms) {
-  using J = ad::Jet3<N>;
-  std::array<J, kin::kMaxCoordinates> q_r;
-  for (int c = 0; c < robot.coordinate_count(); ++c) q_r[c] = J(q[offset + c]);
-  std::array<int, N> vars;
-  for (int a = 0; a < n_vars; ++a) {
-    const int c = a < 3 ? a : kin::kFirstJoint + a - 3;
-    vars[a] = offset + c;
-    q_r[c] = ad::jet3_variable<N>(q[vars[a]], qd[vars[a]], a);
-  }
-  const kin::ChainFrames<J> chain = kin::chain_frames(robot, q_r.data());
-  const std::span<const int> slots(vars.data(), n_vars);
-  auto uses = [&](const PenaltyPairTerm& t, int s, int frame) { return t.robot[s] == r && t.frame[s] == frame; };
-  for (int frame = 0; frame <= PenaltyPairTerm::kObjectFrame; ++frame) {
-    if (frame > robot.joint_count() && frame != PenaltyPairTerm::kObjectFrame) continue;
-    if (std::none_of(terms.begin(), terms.end(), [&](const auto& t) { return uses(t, 0, frame) || uses(t, 1, frame); }))
-      continue;
-    const kin::Frame2<J>& X = frame == 0 ? chain.platform : frame == PenaltyPairTerm::kObjectFrame ? chain.object
-                                                                                                  : chain.link[frame - 1];
-    const J c = cos(X.heading), s = sin(X.heading);
-    for (PenaltyPairTerm& t : terms)
-      for (int side = 0; side < 2; ++side) {
-        if (!uses(t, side, frame)) continue;
-        const std::array<double, 4>& k = t.coeff[side];
-        scatter_jet(slots, k[0] * X.origin.x + k[1] * X.origin.y + k[2] * c + k[3] * s, t.psi);
-      }
-  }
-}
-
-}  // namespace
-
-void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
-                                    const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all,
-                                    IndexJet& out) const {
-  const int count = collect_terms(layout, object_robot, static_cast<int>(q_block.size()), q_all);
-  const std::span<PenaltyPairTerm> terms(terms_.data(), count);
-  for (int r = 0; r < scene_.robot_count(); ++r) {
-    // The moving coordinates the robot's sides need: x, y, theta for a platform, and the joints
-    // for a link or the object.
-    int n_vars = 0;
-    for (const PenaltyPairTerm& t : terms)
-      for (int s = 0; s < 2; ++s)
-        if (t.robot[s] == r) n_vars = std::max(n_vars, t.frame[s] == 0 ? 3 : 3 + scene_.robots[r].joint_count());
-    if (n_vars == 0) continue;
-    with_jet_size(n_vars, [&](auto N) {
-      add_robot_sides<decltype(N)::value>(scene_.robots[r], r, layout[r], n_vars, q_block, qd_block, terms);
-    });
-  }
-  for (const PenaltyPairTerm& t : terms) add_composed_penalty(settings_, t.psi, qd_block, out);
 }
 
 }  // namespace tandem::gen

@@ -6,11 +6,9 @@
 // (surface curvature neglected); kappa(d(q)) by the chain rule on the jet of d.
 
 #include <Eigen/Core>
-#include <array>
 #include <vector>
 
 #include "generator/index_terms.hpp"
-#include "kinematics/planar_kinematics.hpp"
 #include <tandem/collision/collision_world.hpp>
 #include <tandem/model/system_model.hpp>
 
@@ -33,17 +31,6 @@ PenaltyDerivatives penalty_derivatives(const CollisionSettings& settings, double
 /// World poses of all moving bodies; the object is placed by robot `object_robot`'s kinematics.
 BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot = 0);
 
-/// One pair of a block's band in the witness-point model: psi(q) = d(q) - delta is a constant plus,
-/// for each side on a robot of the block, coeff . (t_x, t_y, cos h, sin h) of the side's body frame
-/// (origin t, heading h) with constant coefficients (the witness fixed in its body, nhat fixed).
-struct PenaltyPairTerm {
-  int robot[2] = {-1, -1};  ///< the block's robot that moves side a / b, or -1 (then a constant)
-  int frame[2] = {0, 0};    ///< the side's frame in its chain: 0 platform, 1 + k link k, kObjectFrame
-  std::array<double, 4> coeff[2];
-  IndexJet psi;             ///< the jet of psi over the block's coordinates
-  static constexpr int kObjectFrame = kin::kMaxJoints + 1;
-};
-
 class CollisionPenalty {
  public:
   CollisionPenalty(const SceneModel& scene, CollisionWorld* world);
@@ -56,8 +43,8 @@ class CollisionPenalty {
 
   /// Adds the penalties of the pairs that involve a body of a robot in the block.
   /// `layout[i]`: offset of robot i's coordinates in the block, or -1 when robot i is frozen
-  /// (then taken from q_all). The object moves with robot `object_robot`. Each robot's chain is
-  /// evaluated on jets once and shared by all the pairs that touch it.
+  /// (then taken from q_all). The object moves with robot `object_robot`. Each pair's jet is in
+  /// closed form (generator/chain_linear_form.hpp).
   void add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
                     const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all, IndexJet& out) const;
 
@@ -66,10 +53,8 @@ class CollisionPenalty {
   CollisionSettings settings_;
   CollisionWorld* world_;
   DistanceResult result_;
-  /// Fills terms_ with the pairs in the band that involve a robot of the block; returns their count.
-  int collect_terms(const BlockLayout& layout, int object_robot, int block_size, const Eigen::VectorXd& q_all) const;
-  // Workspace of add_to_index, kept between evaluations (terms_[0 .. count) are this call's).
-  mutable std::vector<PenaltyPairTerm> terms_;
+  // Workspace of add_to_index (one pair at a time), kept between evaluations.
+  mutable IndexJet psi_;
 };
 
 }  // namespace tandem::gen

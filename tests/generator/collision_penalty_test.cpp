@@ -376,9 +376,8 @@ TEST(CollisionPenalty, TheFloorScaleCountsCurvatureUpToTheCubicsLargest) {
 namespace tandem {
 namespace {
 
-TEST(CollisionPenalty, SharedChainJetsMatchPairByPairAndFiniteDifferences) {
-  // add_to_index evaluates each robot's chain on jets once and shares it among the pairs that
-  // touch the robot. Six pairs, all in the band (epsilon 4 m): two on the leader alone (its second
+TEST(CollisionPenalty, ClosedFormPairJetsMatchTheTruePenaltyAndFiniteDifferences) {
+  // add_to_index writes each pair's jet in closed form (generator/chain_linear_form.hpp). Six pairs, all in the band (epsilon 4 m): two on the leader alone (its second
   // link and its platform against a pillar), a link against the object, two between the robots
   // and the follower's platform against the pillar. In the centralized block (both robots move)
   // and in the follower's block (the leader frozen, the object moving with the follower):
@@ -393,6 +392,10 @@ TEST(CollisionPenalty, SharedChainJetsMatchPairByPairAndFiniteDifferences) {
   s.collision.epsilon_m = 4.0;
   s.collision.rho_c = 5.0;
   s.collision.shape = Shape::kCubic;
+  // A grasp turned off the paper's 0 and pi and off the beam's axis, so that every term of the
+  // object's placement counts (the penalty does not need the closed chain).
+  s.robots[1].grasp.phi_rad = 2.8;
+  s.robots[1].grasp.y_m = 0.05;
   const BodyId leader_platform{BodyId::Kind::kPlatform, 0, -1}, leader_link1{BodyId::Kind::kLink, 0, 0},
       follower_link2{BodyId::Kind::kLink, 1, 1}, object{BodyId::Kind::kObject, -1, -1};
   SphereCollisionWorld spheres({{kLeaderLink2, {{0.25, 0, 0}}, {0.05}},
