@@ -66,17 +66,21 @@ namespace {
 void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const Eigen::VectorXd& qd, IndexJet& out) {
   const PenaltyDerivatives k = penalty_derivatives(c, d.value);
   const double g_qd = d.grad.dot(qd);
-  const Eigen::VectorXd H_qd = d.hess * qd;
   out.value += k.value;
   out.grad += k.d1 * d.grad;
-  out.hess += k.d2 * d.grad * d.grad.transpose() + k.d1 * d.hess;
   out.begin_penalty_curvature();
   // The floor's scale counts kappa'' up to the cubic's largest, 6 rho_c (docs/design.md, "The
   // reduced Hessian's floor"): a barrier's unbounded curvature near contact would lift Hr without
   // bound and stall the posture.
-  out.hess_penalty_curvature +=
-      std::min(k.d2, kFloorCurvatureCap * c.rho_c) * d.grad * d.grad.transpose();
-  out.third += (k.d3 * g_qd * g_qd + k.d2 * qd.dot(H_qd)) * d.grad + 2.0 * k.d2 * g_qd * H_qd + k.d1 * d.third;
+  const double floor_curvature = std::min(k.d2, kFloorCurvatureCap * c.rho_c);
+  double qd_H_qd = 0.0;
+  for (int j = 0; j < qd.size(); ++j) {  // column by column: no temporaries
+    out.hess.col(j) += k.d2 * d.grad[j] * d.grad + k.d1 * d.hess.col(j);
+    out.hess_penalty_curvature.col(j) += floor_curvature * d.grad[j] * d.grad;
+    qd_H_qd += qd[j] * d.hess.col(j).dot(qd);
+  }
+  out.third += (k.d3 * g_qd * g_qd + k.d2 * qd_H_qd) * d.grad + k.d1 * d.third;
+  out.third.noalias() += (2.0 * k.d2 * g_qd) * d.hess * qd;
   if (c.tracking != CollisionSettings::Tracking::kGaussNewton) return;
   out.begin_untracked();
   out.grad_untracked += k.d1 * d.grad;
