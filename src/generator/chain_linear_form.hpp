@@ -24,17 +24,18 @@ struct ChainLinearForm {
   int headings = 0;  ///< phi_0 .. phi_{headings - 1} enter
   std::array<double, kin::kMaxJoints + 1> alpha{}, beta{};
 
-  /// Adds n . (R(phi_m) p) for a point p given in a frame turned by phi_m.
-  void add_turned(int m, double n_x_, double n_y_, double p_x, double p_y) {
-    alpha[m] += n_x_ * p_x + n_y_ * p_y;
-    beta[m] += n_y_ * p_x - n_x_ * p_y;
+  /// Adds (nx, ny) . (R(phi_m) p) for a point p given in a frame turned by phi_m.
+  void add_turned(int m, double nx, double ny, double p_x, double p_y) {
+    alpha[m] += nx * p_x + ny * p_y;
+    beta[m] += ny * p_x - nx * p_y;
     headings = std::max(headings, m + 1);
   }
 };
 
 /// The form of nhat . p_W(q) for the point p_B (in the frame of `body`, a platform, link or the
 /// object of `robot`): the chain's origin, base offset and link lengths, then p_B turned with
-/// its frame. nhat is the horizontal part of the pair's normal (the height does not move).
+/// its frame. (n_x, n_y): the horizontal part of the pair's normal, signed for the side (heights
+/// do not move).
 inline ChainLinearForm chain_linear_form(const RobotModel& robot, const BodyId& body, const Eigen::Vector3d& p_B,
                                          double n_x, double n_y) {
   ChainLinearForm f;
