@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "generator/chain_linear_form.hpp"
 #include "kinematics/planar_kinematics.hpp"
 #include <tandem/planning/plan_status.hpp>
 
@@ -14,25 +15,6 @@ Eigen::Isometry3d planar_pose(double x, double y, double heading, double z) {
   X.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   X.translation() << x, y, z;
   return X;
-}
-
-/// The planar frame of a moving body as a function of the coordinates (any scalar type).
-template <class S>
-kin::Frame2<S> body_frame(const SceneModel& scene, const BodyId& body, const kin::ChainFrames<S>& f) {
-  switch (body.kind) {
-    case BodyId::Kind::kPlatform: return f.platform;
-    case BodyId::Kind::kLink: return f.link[body.index];
-    default: return f.object;
-  }
-  (void)scene;
-}
-
-double body_height(const SceneModel& scene, const BodyId& body) {
-  switch (body.kind) {
-    case BodyId::Kind::kPlatform: return 0.0;
-    case BodyId::Kind::kLink: return scene.robots[body.robot].arm.plane_height_m;
-    default: return scene.object.plane_height_m;
-  }
 }
 
 PenaltyDerivatives cubic_penalty(double rho, double eps, double psi) {
@@ -84,17 +66,21 @@ namespace {
 void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const Eigen::VectorXd& qd, IndexJet& out) {
   const PenaltyDerivatives k = penalty_derivatives(c, d.value);
   const double g_qd = d.grad.dot(qd);
-  const Eigen::VectorXd H_qd = d.hess * qd;
   out.value += k.value;
   out.grad += k.d1 * d.grad;
-  out.hess += k.d2 * d.grad * d.grad.transpose() + k.d1 * d.hess;
   out.begin_penalty_curvature();
   // The floor's scale counts kappa'' up to the cubic's largest, 6 rho_c (docs/design.md, "The
   // reduced Hessian's floor"): a barrier's unbounded curvature near contact would lift Hr without
   // bound and stall the posture.
-  out.hess_penalty_curvature +=
-      std::min(k.d2, kFloorCurvatureCap * c.rho_c) * d.grad * d.grad.transpose();
-  out.third += (k.d3 * g_qd * g_qd + k.d2 * qd.dot(H_qd)) * d.grad + 2.0 * k.d2 * g_qd * H_qd + k.d1 * d.third;
+  const double floor_curvature = std::min(k.d2, kFloorCurvatureCap * c.rho_c);
+  double qd_H_qd = 0.0;
+  for (int j = 0; j < qd.size(); ++j) {  // column by column: no temporaries
+    out.hess.col(j) += k.d2 * d.grad[j] * d.grad + k.d1 * d.hess.col(j);
+    out.hess_penalty_curvature.col(j) += floor_curvature * d.grad[j] * d.grad;
+    qd_H_qd += qd[j] * d.hess.col(j).dot(qd);
+  }
+  out.third += (k.d3 * g_qd * g_qd + k.d2 * qd_H_qd) * d.grad + k.d1 * d.third;
+  out.third.noalias() += (2.0 * k.d2 * g_qd) * d.hess * qd;
   if (c.tracking != CollisionSettings::Tracking::kGaussNewton) return;
   out.begin_untracked();
   out.grad_untracked += k.d1 * d.grad;
@@ -135,59 +121,35 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
                                     const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all,
                                     IndexJet& out) const {
   const BodyPoses poses = compute_body_poses(scene_, q_all, object_robot);
-  auto owner = [&](const BodyId& b) {
-    if (b.is_static()) return -1;
-    return b.kind == BodyId::Kind::kObject ? object_robot : b.robot;
+  auto mover = [&](const BodyId& b) {  // the block's robot that moves b, or -1
+    const int r = b.is_static() ? -1 : b.kind == BodyId::Kind::kObject ? object_robot : b.robot;
+    return r >= 0 && layout[r] >= 0 ? r : -1;
   };
-  auto moves = [&](const BodyId& b) {  // a platform or link of a robot in the block
-    return !b.is_static() && b.kind != BodyId::Kind::kObject && layout[b.robot] >= 0;
-  };
+  auto own = [&](const BodyId& b) { return b.kind != BodyId::Kind::kObject && mover(b) >= 0; };
   for (const PairDistance& pair : result_.pairs) {
-    if (!moves(pair.a) && !moves(pair.b)) continue;
+    if (!own(pair.a) && !own(pair.b)) continue;
     if (pair.distance_m - settings_.delta_m > settings_.epsilon_m) continue;
+    IndexJet& psi = psi_;
+    psi.reset(static_cast<int>(q_block.size()));
+    psi.value = -(pair.round_a_m + pair.round_b_m + settings_.delta_m);  // psi = d - delta
     // Witness points in their body frames (fixed during this evaluation); on a rounded body its
     // core point under the witness, so that turning a sphere about its centre leaves d unchanged.
     const BodyId bodies[2] = {pair.a, pair.b};
     const Eigen::Vector3d points_W[2] = {pair.p_WA - pair.round_a_m * pair.nhat_AB_W,
                                          pair.p_WB + pair.round_b_m * pair.nhat_AB_W};
-    const double rounding = pair.round_a_m + pair.round_b_m;
-    Eigen::Vector3d local[2];
-    for (int s = 0; s < 2; ++s)
-      local[s] = bodies[s].is_static() ? points_W[s] : Eigen::Vector3d(poses.pose(bodies[s]).inverse() * points_W[s]);
-    std::vector<int>& vars = vars_;
-    vars.clear();
+    const Eigen::Vector3d& n = pair.nhat_AB_W;
     for (int s = 0; s < 2; ++s) {
-      const int r = owner(bodies[s]);
-      if (r < 0 || layout[r] < 0) continue;
-      const int n_moving = bodies[s].kind == BodyId::Kind::kPlatform ? 3 : 3 + scene_.robots[r].joint_count();
-      for (int c = 0; c < n_moving; ++c) {
-        const int v = layout[r] + (c < 3 ? c : kin::kFirstJoint + c - 3);
-        if (std::find(vars.begin(), vars.end(), v) == vars.end()) vars.push_back(v);
+      const double sign = s == 0 ? -1.0 : 1.0;  // d = nhat . (core_B - core_A) - r_a - r_b
+      const int r = mover(bodies[s]);
+      if (r < 0) {
+        psi.value += sign * n.dot(points_W[s]);
+        continue;
       }
+      psi.value += sign * n.z() * points_W[s].z();  // the bodies move in horizontal planes
+      const Eigen::Vector3d p_B = poses.pose(bodies[s]).inverse() * points_W[s];
+      const ChainLinearForm form = chain_linear_form(scene_.robots[r], bodies[s], p_B, sign * n.x(), sign * n.y());
+      add_chain_form_jet(form, layout[r], q_block.data() + layout[r], qd_block.data() + layout[r], psi);
     }
-    const Eigen::Vector3d nhat = pair.nhat_AB_W;
-    auto term = [&](const auto* x) {
-      using S = std::remove_cv_t<std::remove_reference_t<decltype(x[0])>>;
-      S d(0.0);
-      for (int s = 0; s < 2; ++s) {
-        const double sign = s == 0 ? -1.0 : 1.0;  // d = nhat . (p_B - p_A)
-        const int r = owner(bodies[s]);
-        if (r < 0) {
-          d += sign * nhat.dot(local[s]);
-          continue;
-        }
-        std::array<S, kin::kMaxCoordinates> qr;
-        const int nr = scene_.robots[r].coordinate_count();
-        for (int c = 0; c < nr; ++c) qr[c] = layout[r] >= 0 ? x[layout[r] + c] : S(q_all[scene_.coordinate_offset(r) + c]);
-        const auto frames = kin::chain_frames(scene_.robots[r], qr.data());
-        const auto p = body_frame(scene_, bodies[s], frames).transform(local[s].x(), local[s].y());
-        d += sign * (nhat.x() * p.x + nhat.y() * p.y + nhat.z() * (body_height(scene_, bodies[s]) + local[s].z()));
-      }
-      return d - (rounding + settings_.delta_m);  // d = nhat . (core_B - core_A) - r_a - r_b
-    };
-    IndexJet& psi = psi_;
-    psi.reset(static_cast<int>(q_block.size()));
-    accumulate_jet(vars, q_block, qd_block, term, psi);
     add_composed_penalty(settings_, psi, qd_block, out);
   }
 }

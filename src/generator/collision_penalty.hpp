@@ -43,7 +43,8 @@ class CollisionPenalty {
 
   /// Adds the penalties of the pairs that involve a body of a robot in the block.
   /// `layout[i]`: offset of robot i's coordinates in the block, or -1 when robot i is frozen
-  /// (then taken from q_all). The object moves with robot `object_robot`.
+  /// (then taken from q_all). The object moves with robot `object_robot`. Each pair's jet is in
+  /// closed form (generator/chain_linear_form.hpp).
   void add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
                     const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all, IndexJet& out) const;
 
@@ -52,8 +53,7 @@ class CollisionPenalty {
   CollisionSettings settings_;
   CollisionWorld* world_;
   DistanceResult result_;
-  // Workspaces of add_to_index (one pair at a time), kept between evaluations.
-  mutable std::vector<int> vars_;
+  // Workspace of add_to_index (one pair at a time), kept between evaluations.
   mutable IndexJet psi_;
 };
 
