@@ -83,7 +83,7 @@ void GeneratorBlock::evaluate(const Eigen::VectorXd& q_all, const Eigen::VectorX
     evaluate_robot_taylor(scene_.robots[spec_.first_robot + k], q.data() + robot_offset_[k],
                           qd.data() + robot_offset_[k], robot_taylor_[k]);
   fill_constraint_matrix();
-  evaluate_index(q_all, q, qd, penalty);
+  evaluate_index(q_all, q, qd, target, penalty);
   evaluate_transversality(JJ_, index_, qd, split_, tr_, scene_.generator.hessian_floor);
   fill_task_rows(qd, target);
   assemble(qd);
@@ -107,8 +107,17 @@ void GeneratorBlock::fill_constraint_matrix() {
   }
 }
 
+Eigen::Vector3d GeneratorBlock::steering_object_velocity(const TaskTarget& target) const {
+  // The target's rate (the reference's, or the leader's end-effector's for a follower), which does
+  // not depend on this block's velocities; at rest (a goal without a reference) the direction of
+  // the task error, scaled by sqrt(lambda_L): the object moves along the straight line back to it.
+  if (!target.velocity.isZero(0.0)) return target.velocity;
+  const Eigen::Vector3d error = robot_taylor_[spec_.groups[0].robot_a].pose() - target.pose;
+  return -std::sqrt(spec_.lambda_L) * error;
+}
+
 void GeneratorBlock::evaluate_index(const Eigen::VectorXd& q_all, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                    const CollisionPenalty& penalty) {
+                                    const TaskTarget& target, const CollisionPenalty& penalty) {
   index_.reset(n_);
   const BlockLayout& layout = layout_;
   if (spec_.manipulability == BlockManipulability::kCooperative) {
@@ -121,6 +130,12 @@ void GeneratorBlock::evaluate_index(const Eigen::VectorXd& q_all, const Eigen::V
   for (int k = 0; k < spec_.robot_count; ++k)
     add_joint_limit_penalties(scene_.robots[spec_.first_robot + k], robot_offset_[k], q, qd, scene_.generator.rho_m,
                               index_);
+  if (scene_.generator.steering.enabled()) {
+    const Eigen::Vector3d object_velocity = steering_object_velocity(target);
+    for (int k = 0; k < spec_.robot_count; ++k)
+      add_steering(scene_.robots[spec_.first_robot + k], robot_offset_[k], q, qd, scene_.generator.steering,
+                   object_velocity, index_);
+  }
   if (penalty.enabled()) penalty.add_to_index(layout, spec_.first_robot, q, qd, q_all, index_);
 }
 

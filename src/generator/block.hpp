@@ -81,7 +81,8 @@ class GeneratorBlock {
 
  private:
   void evaluate_index(const Eigen::VectorXd& q_all, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                      const CollisionPenalty& penalty);
+                      const TaskTarget& target, const CollisionPenalty& penalty);
+  Eigen::Vector3d steering_object_velocity(const TaskTarget& target) const;
   void fill_constraint_matrix();
   void fill_task_rows(const Eigen::VectorXd& qd, const TaskTarget& target);
   void assemble(const Eigen::VectorXd& qd);

@@ -104,6 +104,38 @@ void add_cooperative_fixed(const SceneModel& scene, const BlockLayout& layout, s
   scatter_jet(vars, r, out);
 }
 
+/// The arm base's position in the object frame and the platform's heading there, on any scalar type.
+template <class S>
+std::array<S, 3> base_in_object_frame(const kin::ChainFrames<S>& f, const S& theta) {
+  using std::cos;
+  using std::sin;
+  const S dx = f.link[0].origin.x - f.object.origin.x, dy = f.link[0].origin.y - f.object.origin.y;
+  const S c = cos(f.object.heading), s = sin(f.object.heading);
+  return {c * dx + s * dy, -s * dx + c * dy, theta - f.object.heading};
+}
+
+/// D, y and s of add_steering on any scalar type (x: the robot's coordinates).
+template <class S>
+SteeringTerms<S> steering_terms(const RobotModel& robot, const S* x, const SteeringSettings& steering,
+                                const Eigen::Vector3d& object_velocity) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const kin::ChainFrames<S> f = kin::chain_frames(robot, x);
+  // The object-fixed point under the arm base moves at w = v + phi' k x (p_b - p_O).
+  const S rx = f.link[0].origin.x - f.object.origin.x, ry = f.link[0].origin.y - f.object.origin.y;
+  const S wx = object_velocity[0] - object_velocity[2] * ry, wy = object_velocity[1] + object_velocity[2] * rx;
+  const S scale = sqrt(wx * wx + wy * wy + steering.speed_scale_m_s * steering.speed_scale_m_s);
+  const S across = cos(x[kin::kTheta]) * wy - sin(x[kin::kTheta]) * wx;  // h x w = |w| sin(angle of w - heading)
+  const S along = cos(x[kin::kTheta]) * wx + sin(x[kin::kTheta]) * wy;   // h . w
+  // y: the base's offset in the object frame from the start posture's, along the start heading's left normal.
+  const kin::ChainFrames<double> f0 = kin::chain_frames(robot, robot.initial_q.data());
+  const auto b0 = base_in_object_frame(f0, robot.initial_q[kin::kTheta]);
+  const auto b = base_in_object_frame(f, x[kin::kTheta]);
+  const S y = -std::sin(b0[2]) * (b[0] - b0[0]) + std::cos(b0[2]) * (b[1] - b0[1]);
+  return {across / scale, y, along / scale};
+}
+
 [[noreturn]] void throw_joint_limit(const RobotModel& robot, int joint, double value) {
   std::ostringstream s;
   s << "joint " << joint + 1 << " of robot '" << robot.name << "' reached its limit (" << value << " rad)";
@@ -162,6 +194,30 @@ void add_joint_limit_penalties(const RobotModel& robot, int offset,
       out.third[i] += sign * k3 * qdot[i] * qdot[i];
     }
   }
+}
+
+double steering_coupling(const RobotModel& robot, const SteeringSettings& steering) {
+  return steering.heading / (2.0 * robot.arm.base_offset_m + steering.backing_length_m);
+}
+
+void add_steering(const RobotModel& robot, int offset, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                  const SteeringSettings& steering, const Eigen::Vector3d& object_velocity, IndexJet& out) {
+  // D, y and s depend on the heading and, through the arm base's place on the object, on the joints.
+  TermVariables vars;
+  vars.push_back(offset + kin::kTheta);
+  for (int k = 0; k < robot.joint_count(); ++k) vars.push_back(offset + kin::kFirstJoint + k);
+  const double K = steering.heading, C = steering_coupling(robot, steering);
+  accumulate_jet(vars.span(), q, qdot,
+                 [&](const auto* x) {
+                   const auto t = steering_terms(robot, x + offset, steering, object_velocity);
+                   return 0.5 * K * t.deviation * t.deviation - C * t.direction * t.direction * t.lateral * t.deviation;
+                 },
+                 out);
+}
+
+SteeringTerms<double> steering_terms_at(const RobotModel& robot, const double* q, const SteeringSettings& steering,
+                                        const Eigen::Vector3d& object_velocity) {
+  return steering_terms(robot, q, steering, object_velocity);
 }
 
 double single_manipulability(const RobotModel& robot, const double* q, ManipulabilityMeasure measure) {

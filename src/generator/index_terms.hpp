@@ -30,6 +30,30 @@ void add_joint_limit_penalties(const RobotModel& robot, int offset,
                                const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, double rho_m,
                                IndexJet& out);
 
+/// The parts of the steering term at a state: D = (h x w) / sqrt(|w|^2 + speed_scale^2), which is
+/// sin(delta) for |w| >> speed_scale, delta the angle from the heading h to w, the velocity of
+/// the object-fixed point under the arm base; y, the arm base's offset in the object frame from
+/// the start posture's, along the start heading's left normal (m); s = h . w / sqrt(|w|^2 +
+/// speed_scale^2), +1 driven forward, -1 backward.
+template <class S>
+struct SteeringTerms {
+  S deviation, lateral, direction;
+};
+
+/// C = K / (2 b + backing_length) of robot `robot` (b its arm base offset).
+double steering_coupling(const RobotModel& robot, const SteeringSettings& steering);
+
+/// Adds the steering term I_s = K/2 D^2 - C s^2 y D of robot `robot` (docs/design.md, "The pushed
+/// platform turns around") for the object velocity `object_velocity` (x, y, phi rates), which the
+/// term holds constant (its time derivative is left out, as leader-follower leaves out the
+/// motion of the frozen robots); its variables are the heading and the joints. K = steering.heading.
+void add_steering(const RobotModel& robot, int offset, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                  const SteeringSettings& steering, const Eigen::Vector3d& object_velocity, IndexJet& out);
+
+/// D, y and s at q_i in double.
+SteeringTerms<double> steering_terms_at(const RobotModel& robot, const double* q, const SteeringSettings& steering,
+                                        const Eigen::Vector3d& object_velocity);
+
 /// The single-robot manipulability w_i(q_i) (eq. 22) in double.
 double single_manipulability(const RobotModel& robot, const double* q, ManipulabilityMeasure measure);
 

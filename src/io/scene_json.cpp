@@ -210,6 +210,8 @@ json generator(const GeneratorSettings& g) {
           {"manipulability", manipulability_name(g.manipulability)},
           {"free_joints", g.free_joints},
           {"hessian_floor", {{"absolute", g.hessian_floor.absolute}, {"penalty_relative", g.hessian_floor.penalty_relative}}},
+          {"steering", {{"heading", g.steering.heading}, {"speed_scale_m_s", g.steering.speed_scale_m_s},
+                          {"backing_length_m", g.steering.backing_length_m}}},
           {"project_follower_start", g.project_follower_start},
           {"stop", {{"e_p", g.e_p}, {"e_v", g.e_v}, {"time_limit_s", g.time_limit_s}, {"wall_time_limit_s", g.wall_time_limit_s}}},
           {"integrator",

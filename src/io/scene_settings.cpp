@@ -197,6 +197,12 @@ GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
     s.hessian_floor.penalty_relative = floor->number_or("penalty_relative", s.hessian_floor.penalty_relative, kNonNegative);
     floor->finish();
   }
+  if (std::optional<YamlReader> steering = generator->optional_map("steering")) {
+    s.steering.heading = steering->number_or("heading", s.steering.heading, kNonNegative);
+    s.steering.speed_scale_m_s = steering->number_or("speed_scale_m_s", s.steering.speed_scale_m_s, kPositive);
+    s.steering.backing_length_m = steering->number_or("backing_length_m", s.steering.backing_length_m, kPositive);
+    steering->finish();
+  }
   s.project_follower_start = generator->bool_or("project_follower_start", s.project_follower_start);
   read_stop_and_integrator(*generator, s);
   generator->finish();

@@ -134,6 +134,29 @@ TEST(Derivatives, CooperativeIndexGradientHessianThird) {
   }
 }
 
+// The steering term (docs/design.md, "The pushed platform turns around") over the heading and
+// the joints, with an object velocity that translates and turns (so that w depends on where the
+// arm base sits), on top of the index it is added to. Its deviation D is a quotient of smooth
+// functions of kinematic quantities whose denominator |w| stays near 0.5 m/s here (far above the
+// speed scale), so the index tolerances above hold for it too.
+TEST(Derivatives, SteeringTermGradientHessianThird) {
+  SceneModel scene = test::paper_scene();
+  scene.generator.steering.heading = 2.0;
+  const Eigen::Vector3d object_velocity(0.3, -0.2, 0.4);
+  std::mt19937 rng(13);
+  for (int trial = 0; trial < 4; ++trial)
+    for (int r = 0; r < 2; ++r) {
+      const State s = random_state(scene.robots[r], rng);
+      check_index_jet(
+          [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+            gen::IndexJet jet = single_index(scene, r, q, qd);
+            gen::add_steering(scene.robots[r], 0, q, qd, scene.generator.steering, object_velocity, jet);
+            return jet;
+          },
+          s.q, s.qd);
+    }
+}
+
 TEST(Derivatives, KinematicTaylorMatchesDifferences) {
   const SceneModel scene = test::paper_scene();
   std::mt19937 rng(3);

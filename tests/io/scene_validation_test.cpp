@@ -384,6 +384,15 @@ TEST(SceneValidation, RatesStopCriteriaAndTolerances) {
   s["generator"]["hessian_floor"] = plain("{relative: 0.1}");
   expect_message(error_of(s), "generator.hessian_floor.relative", "one of the keys absolute, penalty_relative",
                  "an unknown key 'relative'");
+  s = valid_scene();
+  s["generator"]["steering"] = plain("{heading: -1}");
+  expect_message(error_of(s), "generator.steering.heading", "a non-negative number", "got -1");
+  s = valid_scene();
+  s["generator"]["steering"] = plain("{heading: 1, backing_length_m: 0}");
+  expect_message(error_of(s), "generator.steering.backing_length_m", "a positive number", "got 0");
+  s = valid_scene();
+  s["generator"]["steering"] = plain("{heading: 1, speed_scale_m_s: -0.1}");
+  expect_message(error_of(s), "generator.steering.speed_scale_m_s", "a positive number", "got -0.1");
 }
 
 TEST(SceneValidation, Geometry) {

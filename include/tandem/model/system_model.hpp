@@ -217,6 +217,16 @@ struct HessianFloor {
   bool enabled() const { return absolute > 0.0 || penalty_relative > 0.0; }
 };
 
+/// The steering term of a platform that its arm pushes (docs/design.md, "The pushed platform
+/// turns around"): I_s = heading/2 D^2 per robot, D = sin of the angle between the platform's
+/// heading and the line along which the object carries its arm base. Off (0) by default.
+struct SteeringSettings {
+  double heading = 0.0;              ///< K, index units (D is dimensionless)
+  double speed_scale_m_s = 1e-4;     ///< D = (h x w) / sqrt(|w|^2 + speed_scale^2)
+  double backing_length_m = 0.1;     ///< the coupling C = heading / (2 b + this), b the arm base offset
+  bool enabled() const { return heading > 0.0; }
+};
+
 struct GeneratorSettings {
   Method method = Method::kLeaderFollower;
   double lambda_L = 1.0;                 ///< Lambda_L^I = lambda_L * I (before the reading)
@@ -242,6 +252,7 @@ struct GeneratorSettings {
   double max_step_s = 0.05;              ///< largest integrator step
   double singular_condition = 1e12;      ///< cond(E) above which E counts as singular
   HessianFloor hessian_floor{0.05, 0.03};
+  SteeringSettings steering;
 };
 
 /// The stage after the generator that sets the timing along its path (docs/design.md, "Timing").
