@@ -38,6 +38,16 @@ SceneModel scene_with_pillar() {
   return s;
 }
 
+/// The pillar scene with the map scenes' margin and weight (delta 0.04 m, rho_c 5) and the band
+/// `epsilon_m`.
+SceneModel scene_with_pillar_band(double epsilon_m) {
+  SceneModel s = scene_with_pillar();
+  s.collision.delta_m = 0.04;
+  s.collision.epsilon_m = epsilon_m;
+  s.collision.rho_c = 5.0;
+  return s;
+}
+
 double true_penalty(const SceneModel& s, SphereCollisionWorld& world, const Eigen::VectorXd& q_all, int robot) {
   DistanceRequest request;
   request.all_pairs = true;
@@ -201,10 +211,7 @@ TEST(CollisionPenalty, ModelHessianAndThirdDerivativeMatchFiniteDifferences) {
   // Gauss-Newton tracking the untracked parts are kappa' grad d and kappa' Hess d, so what the
   // Jacobian keeps, hess - hess_untracked = kappa'' grad d grad d^T = (kappa''/kappa'^2) g g^T,
   // is positive semi-definite of rank one.
-  SceneModel s = scene_with_pillar();
-  s.collision.delta_m = 0.04;
-  s.collision.epsilon_m = 0.2;
-  s.collision.rho_c = 5.0;
+  SceneModel s = scene_with_pillar_band(0.2);
   Eigen::VectorXd q(16);
   q << s.robots[0].initial_q, s.robots[1].initial_q;
   const Eigen::Vector3d pillars[2] = {{1.224, -1.07, 0.5}, {0.6, 2.0, 0.5}};
@@ -327,10 +334,7 @@ TEST(CollisionPenalty, TheFloorScaleCountsCurvatureUpToTheCubicsLargest) {
   // there), capped inside cubic-barrier's tail, where kappa'' grows without bound. The pillar
   // beside the follower's round platform is placed so that psi = 0.01 m (tail: 0.05 m).
   // Tolerance 1e-9 relative: both sides are the same rank-one product, rounded differently.
-  SceneModel s = scene_with_pillar();
-  s.collision.delta_m = 0.04;
-  s.collision.epsilon_m = 0.2;
-  s.collision.rho_c = 5.0;
+  SceneModel s = scene_with_pillar_band(0.2);
   Eigen::VectorXd q(16);
   q << s.robots[0].initial_q, s.robots[1].initial_q;
   Eigen::Vector3d pillar{0.6, 2.0, 0.5};
@@ -387,10 +391,7 @@ TEST(CollisionPenalty, ClosedFormPairJetsMatchTheTruePenaltyAndFiniteDifferences
   //   same sums, rounded in another order);
   // - gradient, Hessian and D^3[qd, qd, .] against central differences of the model's lower
   //   derivatives (FrozenWorld; h = 1e-5, truncation ~1e-10; 1e-6 relative to the largest entry).
-  SceneModel s = scene_with_pillar();
-  s.collision.delta_m = 0.04;
-  s.collision.epsilon_m = 4.0;
-  s.collision.rho_c = 5.0;
+  SceneModel s = scene_with_pillar_band(4.0);
   s.collision.shape = Shape::kCubic;
   // A grasp turned off the paper's 0 and pi and off the beam's axis, so that every term of the
   // object's placement counts (the penalty does not need the closed chain).
