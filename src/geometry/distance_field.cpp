@@ -122,6 +122,20 @@ constexpr double kCoveredCells = 5.5;  // see DistanceField(): the clamp lies th
 
 }  // namespace
 
+FieldGrid field_grid(const std::vector<OccupiedShape>& shapes_F, const DistanceFieldOptions& options) {
+  const double res = options.resolution_m;
+  Eigen::AlignedBox3d bounds;
+  for (const OccupiedShape& s : shapes_F) bounds.extend(shape_bounds(s));
+  // The clamp (max distance + kCoveredCells cells) plus the spline's support beyond it.
+  const double margin = options.max_distance_m + kCoveredCells * res + 3.0 * res;
+  const Eigen::Array3d lo = bounds.min().array() - margin, hi = bounds.max().array() + margin;
+  const Eigen::Array3d first = (lo / res - options.node_phase).floor();
+  FieldGrid grid;
+  grid.origin = ((first + options.node_phase) * res).matrix();
+  grid.count = ((hi - grid.origin.array()) / res).ceil() + 1.0;
+  return grid;
+}
+
 DistanceField::DistanceField(const std::vector<OccupiedShape>& shapes_F,
                              const DistanceFieldOptions& options) {
   using Clock = std::chrono::steady_clock;
@@ -137,13 +151,9 @@ DistanceField::DistanceField(const std::vector<OccupiedShape>& shapes_F,
   // within 2 sqrt(3) res of p, so below E(p) + 3.47 res < the clamp: the spline saw no clamped node.
   covered_ = options.max_distance_m;
   max_m_ = covered_ + kCoveredCells * res_;
-  Eigen::AlignedBox3d bounds;
-  for (const OccupiedShape& s : shapes_F) bounds.extend(shape_bounds(s));
-  const double margin = max_m_ + 3.0 * res_;  // the spline's support of any point within max_m_
-  const Eigen::Array3d lo = bounds.min().array() - margin, hi = bounds.max().array() + margin;
-  const Eigen::Array3d first = (lo / res_ - options.node_phase).floor();
-  origin_ = ((first + options.node_phase) * res_).matrix();
-  const Eigen::Array3d count = ((hi - origin_.array()) / res_).ceil() + 1.0;
+  const FieldGrid grid = field_grid(shapes_F, options);
+  origin_ = grid.origin;
+  const Eigen::Array3d count = grid.count;
   const double cells = count.prod();
   throw_unless(count.minCoeff() >= 4.0 && cells <= static_cast<double>(options.max_cells),
                "distance field: a grid of " + std::to_string(static_cast<long long>(count.x())) + " x " +

@@ -61,6 +61,13 @@ struct DistanceFieldOptions {
   std::size_t max_cells = 60'000'000;  ///< larger grids are an error (memory: see build stats)
 };
 
+/// The node grid a field of `shapes_F` gets: its first node and its node counts per axis.
+struct FieldGrid {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Array3d count = Eigen::Array3d::Zero();
+};
+FieldGrid field_grid(const std::vector<OccupiedShape>& shapes_F, const DistanceFieldOptions& options);
+
 struct FieldSample {
   double distance = 0.0;                        ///< f(p), m (negative deep inside)
   Eigen::Vector3d gradient = Eigen::Vector3d::Zero();  ///< grad f(p)

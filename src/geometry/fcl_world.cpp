@@ -151,6 +151,7 @@ class FclWorld final : public CollisionWorld {
   /// (VoxelMap::nearest_within: a one-off all-pairs query).
   std::optional<Witness> map_query(const Body& a, const Body& map, double seed, VoxelQueryCache* cache) const;
   void prepare_field_pair(const SceneModel& scene, PairState& pair);
+  bool obstacle_fields_fit(const SceneModel& scene);
   std::optional<PairDistance> field_distance(const PairState& pair, double seed, DistanceResult& result) const;
   std::optional<PairDistance> moving_pair_distance(PairState& pair, double seed, DistanceResult& result);
 
@@ -165,6 +166,8 @@ FclWorld::FclWorld(const SceneModel& scene, std::vector<std::pair<BodyId, BodyId
     : pairs_(std::move(checked_pairs)), options_(std::move(options)) {
   throw_unless(!options_.all_pairs_map_seeds_m.empty(),
                "FclWorldOptions.all_pairs_map_seeds_m: expected at least one radius, got none");
+  const bool obstacle_fields = options_.static_distance == FclWorldOptions::StaticDistance::kObstacleField &&
+                               obstacle_fields_fit(scene);
   for (const auto& [a, b] : pairs_) {
     PairState state;
     state.a = add_body(scene, a);
@@ -175,8 +178,9 @@ FclWorld::FclWorld(const SceneModel& scene, std::vector<std::pair<BodyId, BodyId
     state.map_pair = a_map || b_map;
     state.flipped = a_map;
     if (a_map) std::swap(state.a, state.b);
-    if (options_.static_distance == FclWorldOptions::StaticDistance::kField && a.is_static() != b.is_static())
-      prepare_field_pair(scene, state);
+    const bool field = options_.static_distance == FclWorldOptions::StaticDistance::kField ||
+                       (obstacle_fields && !state.map_pair);
+    if (field && a.is_static() != b.is_static()) prepare_field_pair(scene, state);
     state.moving_first = !a.is_static();
     const bool primitives = bodies_[state.a].geometry.proxy_is_exact && bodies_[state.b].geometry.proxy_is_exact;
     if (options_.moving_distance != FclWorldOptions::MovingDistance::kExact && !a.is_static() && !b.is_static() &&
@@ -451,6 +455,38 @@ std::vector<geometry_detail::OccupiedShape> obstacle_shapes(const BodyGeometry& 
   return shapes;
 }
 
+/// An obstacle's field resolution: field_resolution_m when set; else, under kField, the first
+/// map's (one grid for a map and the shapes on it), else 0.02 m.
+double obstacle_field_resolution(const SceneModel& scene, const FclWorldOptions& options) {
+  if (options.field_resolution_m > 0.0) return options.field_resolution_m;
+  if (options.static_distance == FclWorldOptions::StaticDistance::kField)
+    for (const ObstacleSpec& obstacle : scene.obstacles)
+      if (obstacle.type == ObstacleSpec::Type::kOctomap)
+        return geometry_detail::load_voxel_map(obstacle)->voxels().resolution_m;
+  return 0.02;
+}
+
+/// kObstacleField: whether the fields of the obstacles that a checked pair joins to a moving body
+/// have at most kAutoFieldCells nodes together (each obstacle counted once).
+bool FclWorld::obstacle_fields_fit(const SceneModel& scene) {
+  geometry_detail::DistanceFieldOptions o;
+  o.max_distance_m = options_.field_max_distance_m;
+  o.resolution_m = obstacle_field_resolution(scene, options_);
+  std::vector<int> counted;
+  double cells = 0.0;
+  for (const auto& [a, b] : pairs_) {
+    if (a.is_static() == b.is_static()) continue;
+    const BodyId& obstacle = a.is_static() ? a : b;
+    if (obstacle.kind != BodyId::Kind::kObstacle) continue;
+    const int body = add_body(scene, obstacle);
+    if (std::find(counted.begin(), counted.end(), body) != counted.end()) continue;
+    counted.push_back(body);
+    cells += geometry_detail::field_grid(obstacle_shapes(bodies_[body].geometry), o).count.prod();
+    if (cells > FclWorldOptions::kAutoFieldCells) return false;
+  }
+  return true;
+}
+
 void FclWorld::prepare_field_pair(const SceneModel& scene, PairState& pair) {
   pair.field_pair = true;
   pair.moving = bodies_[pair.a].id.is_static() ? pair.b : pair.a;
@@ -464,15 +500,7 @@ void FclWorld::prepare_field_pair(const SceneModel& scene, PairState& pair) {
       o.resolution_m = options_.field_resolution_m > 0.0 ? options_.field_resolution_m : fixed.map->voxels().resolution_m;
       fixed.field = map_field(scene.obstacles[fixed.id.index], *fixed.map, o);
     } else {
-      o.resolution_m = options_.field_resolution_m;
-      if (!(o.resolution_m > 0.0)) {
-        o.resolution_m = 0.02;
-        for (const ObstacleSpec& obstacle : scene.obstacles)
-          if (obstacle.type == ObstacleSpec::Type::kOctomap) {
-            o.resolution_m = geometry_detail::load_voxel_map(obstacle)->voxels().resolution_m;
-            break;
-          }
-      }
+      o.resolution_m = obstacle_field_resolution(scene, options_);
       fixed.field = geometry_detail::cached_distance_field(obstacle_shapes(fixed.geometry), o);
     }
     fixed.X_FW = fixed.X_WG.inverse();
@@ -565,6 +593,8 @@ FclWorldOptions fcl_world_options(const SceneModel& scene) {
   const CollisionSettings& c = scene.collision;
   if (c.static_distance == CollisionSettings::StaticDistance::kField)
     o.static_distance = FclWorldOptions::StaticDistance::kField;
+  if (c.static_distance == CollisionSettings::StaticDistance::kAuto)
+    o.static_distance = FclWorldOptions::StaticDistance::kObstacleField;
   o.field_resolution_m = c.field_resolution_m;
   o.field_max_distance_m = c.field_max_distance_m;
   o.sphere_cell_m = c.sphere_cell_m;

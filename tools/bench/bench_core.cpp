@@ -117,13 +117,15 @@ class CountingWorld final : public tandem::CollisionWorld {
 /// Whole plans (100 Hz output) of paper-meshes and tools/bench/scenes/static-meshes.yaml with the
 /// distance settings of the penalties' world (make_planning_world): every distance exact (0),
 /// `collision.static_distance: field` with exact moving pairs (1), the field with
-/// `collision.moving_distance: spheres` (2) or `refined` (3), and the defaults (4: exact static
-/// pairs, moving spheres); beside BM_WholePlanCase1/0/1 (docs/PERFORMANCE.md).
+/// `collision.moving_distance: spheres` (2) or `refined` (3), and the defaults (4: `static_distance:
+/// auto`, moving spheres); beside BM_WholePlanCase1/0/1 (docs/PERFORMANCE.md).
 void BM_WholePlanDistances(benchmark::State& state, const std::string& scene_path) {
   using Moving = tandem::CollisionSettings::MovingDistance;
   tandem::SceneModel scene = tandem::load_scene(std::string(TANDEM_SOURCE_DIR) + "/" + scene_path);
   const int variant = static_cast<int>(state.range(0));
-  if (variant >= 1 && variant <= 3) scene.collision.static_distance = tandem::CollisionSettings::StaticDistance::kField;
+  using Static = tandem::CollisionSettings::StaticDistance;
+  static const Static kStatic[] = {Static::kExact, Static::kField, Static::kField, Static::kField, Static::kAuto};
+  scene.collision.static_distance = kStatic[variant];
   static const Moving kMoving[] = {Moving::kExact, Moving::kExact, Moving::kSpheres, Moving::kRefined, Moving::kSpheres};
   scene.collision.moving_distance = kMoving[variant];
   CountingWorld world(tandem::make_planning_world(scene));

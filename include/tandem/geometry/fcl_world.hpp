@@ -62,10 +62,16 @@ struct FclWorldOptions {
   /// field distance of a sphere centre minus its radius: never more than the field's resolution
   /// above the exact distance; p_WA lies on that sphere (round_a_m = its radius), the normal is
   /// minus the normalised field gradient, p_WB = centre + field distance * normal. all_pairs
-  /// requests (clearance reports) stay exact.
-  enum class StaticDistance { kExact, kField };
+  /// requests (clearance reports) stay exact. kObstacleField: the same for obstacles only (their
+  /// fields at field_resolution_m, or 0.02 m, whatever the maps' resolution), when their grids
+  /// together have at most kAutoFieldCells nodes (else every static pair stays exact); map pairs
+  /// exact.
+  enum class StaticDistance { kExact, kField, kObstacleField };
   StaticDistance static_distance = StaticDistance::kExact;
+  /// kObstacleField's budget: about 160 MB of float nodes, several times the bundled scenes' needs.
+  static constexpr double kAutoFieldCells = 40e6;
   double field_resolution_m = 0.0;    ///< 0: a map's own resolution; obstacles the first map's, or 0.02 m
+                                      ///< (kObstacleField: 0.02 m)
   double field_max_distance_m = 1.0;  ///< distances the fields resolve (an activation distance plus a
                                       ///< sphere radius beyond it is an error)
   double sphere_cell_m = 0.05;        ///< cell size of the sphere covers of boxes and meshes

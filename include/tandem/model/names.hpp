@@ -38,8 +38,10 @@ inline constexpr std::array<EnumName<CollisionSettings::Shape>, 4> kPenaltyShape
      {CollisionSettings::Shape::kCubicBarrier, "cubic-barrier"}}};
 inline constexpr std::array<EnumName<CollisionSettings::Tracking>, 2> kPenaltyTrackingNames{
     {{CollisionSettings::Tracking::kGaussNewton, "gauss-newton"}, {CollisionSettings::Tracking::kExact, "exact"}}};
-inline constexpr std::array<EnumName<CollisionSettings::StaticDistance>, 2> kStaticDistanceNames{
-    {{CollisionSettings::StaticDistance::kExact, "exact"}, {CollisionSettings::StaticDistance::kField, "field"}}};
+inline constexpr std::array<EnumName<CollisionSettings::StaticDistance>, 3> kStaticDistanceNames{
+    {{CollisionSettings::StaticDistance::kExact, "exact"},
+     {CollisionSettings::StaticDistance::kField, "field"},
+     {CollisionSettings::StaticDistance::kAuto, "auto"}}};
 inline constexpr std::array<EnumName<CollisionSettings::MovingDistance>, 3> kMovingDistanceNames{
     {{CollisionSettings::MovingDistance::kExact, "exact"},
      {CollisionSettings::MovingDistance::kSpheres, "spheres"},

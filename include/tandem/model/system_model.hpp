@@ -117,10 +117,13 @@ struct CollisionSettings {
   /// The distances the generator's penalties see between a moving body and a static one (an
   /// obstacle or a map): kExact the FCL engine (docs/design.md, "Collision penalties"), kField a
   /// distance field of each static body queried through sphere covers of the moving bodies
-  /// (docs/design.md, "Static distance field"). The clearance report and the plan's verdict use
-  /// the exact distances either way.
-  enum class StaticDistance { kExact, kField };
-  StaticDistance static_distance = StaticDistance::kExact;
+  /// (docs/design.md, "Static distance field"), kAuto (the default) the field for shape and mesh
+  /// obstacles (at field_resolution_m, or 0.02 m) while their grids together stay within
+  /// kAutoFieldCells, and the exact engine for maps, whose voxel pairs are cheap already and whose
+  /// fields cost a build per map. The clearance report and the plan's verdict use the exact
+  /// distances either way.
+  enum class StaticDistance { kExact, kField, kAuto };
+  StaticDistance static_distance = StaticDistance::kAuto;
   /// The distances the penalties see between two moving bodies that are not both primitives:
   /// kExact FCL, kSpheres closed forms on the bodies' round covers (conservative), kRefined the
   /// covers as a cull and FCL inside the activation band (docs/design.md, "Moving pairs through
