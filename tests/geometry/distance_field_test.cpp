@@ -458,6 +458,49 @@ TEST(FieldWorld, ActivationBeyondTheFieldIsAClearError) {
   }
 }
 
+// kObstacleField (`static_distance: auto`): an obstacle's pair reads the same 2 cm field as kField
+// while the obstacles' grids fit kAutoFieldCells, and every pair reads the exact engine once they
+// do not. Posts of 0.1 x 0.1 x 1 m: about 2.5 M nodes each at 2 cm (1.17 m of margin around
+// them), so one fits and 20 (about 50 M) do not. Equality is exact: the same field or the same
+// FCL query.
+TEST(FieldWorld, AutoGivesObstaclesFieldsWithinTheBudgetAndExactBeyondIt) {
+  const auto distances = [](const SceneModel& scene, const std::vector<std::pair<BodyId, BodyId>>& pairs,
+                            FclWorldOptions::StaticDistance mode) {
+    FclWorldOptions o;
+    o.static_distance = mode;
+    DistanceRequest request;
+    request.activation_distance_m = 0.5;
+    DistanceResult r;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(0.4, 0.05, 0.5);
+    make_fcl_world(scene, pairs, o)->distances(two_poses(X, X), request, r);
+    std::vector<double> d;
+    for (const PairDistance& p : r.pairs) d.push_back(p.distance_m);
+    return d;
+  };
+  for (const int posts : {1, 20}) {
+    SceneModel scene = two_platforms(sphere(0.2), sphere(0.2));
+    std::vector<std::pair<BodyId, BodyId>> pairs;
+    for (int k = 0; k < posts; ++k) {
+      ObstacleSpec post;
+      post.name = "post" + std::to_string(k);
+      post.geometry = box(0.1, 0.1, 1.0);
+      post.geometry.X_BG.translation() = Eigen::Vector3d(0.0, 3.0 * k, 0.5);
+      scene.obstacles.push_back(post);
+      pairs.push_back({platform(0), obstacle_body(k)});
+    }
+    const auto automatic = distances(scene, pairs, FclWorldOptions::StaticDistance::kObstacleField);
+    const auto exact = distances(scene, pairs, FclWorldOptions::StaticDistance::kExact);
+    ASSERT_FALSE(automatic.empty()) << posts;
+    if (posts == 1) {
+      EXPECT_EQ(automatic, distances(scene, pairs, FclWorldOptions::StaticDistance::kField));
+      EXPECT_NE(automatic, exact);  // the field is conservative, not exact
+    } else {
+      EXPECT_EQ(automatic, exact);
+    }
+  }
+}
+
 // scenes/geb079-corridor.yaml with `collision.static_distance: field`: the penalties see the field
 // (make_planning_world), the plan converges and the exact clearance (make_scene_world, FCL and the
 // closed-form map queries) keeps delta. Measured (docs/PERFORMANCE.md): min clearance 0.136 m
