@@ -455,23 +455,28 @@ std::vector<geometry_detail::OccupiedShape> obstacle_shapes(const BodyGeometry& 
   return shapes;
 }
 
-/// An obstacle's field resolution: field_resolution_m when set; else, under kField, the first
-/// map's (one grid for a map and the shapes on it), else 0.02 m.
-double obstacle_field_resolution(const SceneModel& scene, const FclWorldOptions& options) {
-  if (options.field_resolution_m > 0.0) return options.field_resolution_m;
-  if (options.static_distance == FclWorldOptions::StaticDistance::kField)
+/// An obstacle's field options: the world's max distance; field_resolution_m when set, else,
+/// under kField, the first map's (one grid for a map and the shapes on it), else 0.02 m.
+geometry_detail::DistanceFieldOptions obstacle_field_options(const SceneModel& scene, const FclWorldOptions& options) {
+  geometry_detail::DistanceFieldOptions o;
+  o.max_distance_m = options.field_max_distance_m;
+  o.resolution_m = 0.02;
+  if (options.field_resolution_m > 0.0) {
+    o.resolution_m = options.field_resolution_m;
+  } else if (options.static_distance == FclWorldOptions::StaticDistance::kField) {
     for (const ObstacleSpec& obstacle : scene.obstacles)
-      if (obstacle.type == ObstacleSpec::Type::kOctomap)
-        return geometry_detail::load_voxel_map(obstacle)->voxels().resolution_m;
-  return 0.02;
+      if (obstacle.type == ObstacleSpec::Type::kOctomap) {
+        o.resolution_m = geometry_detail::load_voxel_map(obstacle)->voxels().resolution_m;
+        break;
+      }
+  }
+  return o;
 }
 
 /// kObstacleField: whether the fields of the obstacles that a checked pair joins to a moving body
 /// have at most kAutoFieldCells nodes together (each obstacle counted once).
 bool FclWorld::obstacle_fields_fit(const SceneModel& scene) {
-  geometry_detail::DistanceFieldOptions o;
-  o.max_distance_m = options_.field_max_distance_m;
-  o.resolution_m = obstacle_field_resolution(scene, options_);
+  const geometry_detail::DistanceFieldOptions o = obstacle_field_options(scene, options_);
   std::vector<int> counted;
   double cells = 0.0;
   for (const auto& [a, b] : pairs_) {
@@ -494,14 +499,14 @@ void FclWorld::prepare_field_pair(const SceneModel& scene, PairState& pair) {
   Body& fixed = bodies_[pair.fixed];
   Body& moving = bodies_[pair.moving];
   if (!fixed.field) {
-    geometry_detail::DistanceFieldOptions o;
-    o.max_distance_m = options_.field_max_distance_m;
     if (fixed.map) {
+      geometry_detail::DistanceFieldOptions o;
+      o.max_distance_m = options_.field_max_distance_m;
       o.resolution_m = options_.field_resolution_m > 0.0 ? options_.field_resolution_m : fixed.map->voxels().resolution_m;
       fixed.field = map_field(scene.obstacles[fixed.id.index], *fixed.map, o);
     } else {
-      o.resolution_m = obstacle_field_resolution(scene, options_);
-      fixed.field = geometry_detail::cached_distance_field(obstacle_shapes(fixed.geometry), o);
+      fixed.field = geometry_detail::cached_distance_field(obstacle_shapes(fixed.geometry),
+                                                           obstacle_field_options(scene, options_));
     }
     fixed.X_FW = fixed.X_WG.inverse();
   }
