@@ -22,6 +22,49 @@ void gradient_taylor(const IndexJet& index, const Eigen::VectorXd& qdot, const s
   }
 }
 
+double smallest_symmetric_eigenvalue(const Eigen::MatrixXd& A) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (A + A.transpose()), Eigen::EigenvaluesOnly).eigenvalues()[0];
+}
+
+/// The smallest eigenvalue of the symmetric part of the exact reduced Hessian (the one exact
+/// tracking would use), from the Gauss-Newton one in out.reduced and the untracked shares:
+/// T_q(exact) - T_q(Gauss-Newton) = H_u(F, :) - X^T H_u(R, :) - [X.e(j)^T g_u(R)]_j.
+double smallest_exact_reduced_eigenvalue(const ColumnSplit& split, const IndexJet& index, Transversality& out) {
+  const int n = static_cast<int>(out.T_q.cols()), free = static_cast<int>(split.free.size());
+  const int related = static_cast<int>(split.related.size());
+  out.untracked_rows.resize(related, n);
+  out.untracked_gradient.resize(related);
+  for (int a = 0; a < related; ++a) {
+    out.untracked_rows.row(a) = index.hess_untracked.row(split.related[a]);
+    out.untracked_gradient[a] = index.grad_untracked[split.related[a]];
+  }
+  out.omitted.resize(free, n);
+  for (int a = 0; a < free; ++a) out.omitted.row(a) = index.hess_untracked.row(split.free[a]);
+  out.omitted.noalias() -= out.X.v.transpose() * out.untracked_rows;
+  const Eigen::VectorXd Xtg = out.X.E.transpose() * out.untracked_gradient;  // block j = X.e(j)^T g_u
+  out.omitted -= Eigen::Map<const Eigen::MatrixXd>(Xtg.data(), free, n);
+  out.exact_reduced = out.reduced;
+  out.exact_reduced.noalias() += out.omitted * out.Z;
+  return smallest_symmetric_eigenvalue(out.exact_reduced);
+}
+
+/// The level below which the floor lifts the reduced Hessian: the largest of the absolute floor,
+/// the penalties' share (penalty_relative |Z^T H_pen Z|) and the saddle's share (saddle_relative
+/// times the depth of the exact reduced Hessian's negative eigenvalue, which Gauss-Newton
+/// tracking leaves out of T_q).
+double floor_level(const ColumnSplit& split, const IndexJet& index, const HessianFloor& floor, Transversality& out) {
+  double level = floor.absolute;
+  if (floor.penalty_relative > 0.0 && index.has_penalty_curvature) {
+    out.reduced_penalty.noalias() = out.Z.transpose() * index.hess_penalty_curvature * out.Z;
+    level = std::max(level, floor.penalty_relative * out.reduced_penalty.norm());
+  }
+  if (floor.saddle_relative > 0.0 && index.has_untracked) {
+    const double exact_smallest = smallest_exact_reduced_eigenvalue(split, index, out);
+    if (exact_smallest < 0.0) level = std::max(level, -floor.saddle_relative * exact_smallest);
+  }
+  return level;
+}
+
 /// The floor of the reduced Hessian Hr = T_q Z, Z = [-X; I] the basis of null(JJ) (rows in
 /// block order): where the smallest eigenvalue of (Hr + Hr^T) / 2 is below the floor, adds the
 /// difference mu to T_q's free columns, which adds mu I to Hr. Returns mu (0: T_q untouched).
@@ -32,16 +75,12 @@ double lift_reduced_hessian(const ColumnSplit& split, const IndexJet& index, con
   for (int a = 0; a < static_cast<int>(split.related.size()); ++a) out.Z.row(split.related[a]) = -out.X.v.row(a);
   for (int a = 0; a < free; ++a) out.Z(split.free[a], a) = 1.0;
   out.reduced.noalias() = out.T_q * out.Z;
-  double level = floor.absolute;
-  if (floor.penalty_relative > 0.0 && index.has_penalty_curvature) {
-    out.reduced_penalty.noalias() = out.Z.transpose() * index.hess_penalty_curvature * out.Z;
-    level = std::max(level, floor.penalty_relative * out.reduced_penalty.norm());
-  }
+  const double level = floor_level(split, index, floor, out);
   if (!(level > 0.0)) return 0.0;
   const Eigen::MatrixXd symmetric = 0.5 * (out.reduced + out.reduced.transpose());
   if (Eigen::LLT<Eigen::MatrixXd>(symmetric - level * Eigen::MatrixXd::Identity(free, free)).info() == Eigen::Success)
     return 0.0;  // every eigenvalue is above the floor
-  const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(symmetric, Eigen::EigenvaluesOnly).eigenvalues()[0];
+  const double smallest = smallest_symmetric_eigenvalue(out.reduced);
   const double mu = level - smallest;
   if (!(mu > 0.0)) return 0.0;
   for (int a = 0; a < free; ++a) out.T_q(a, split.free[a]) += mu;

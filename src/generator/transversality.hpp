@@ -31,6 +31,8 @@ struct Transversality {
   Eigen::MatrixXd wide;      // taylor_solve's nonzero right-hand sides
   std::vector<int> nonzero;  // and their columns
   Eigen::MatrixXd Z, reduced, reduced_penalty;
+  Eigen::MatrixXd untracked_rows, omitted, exact_reduced;  // the floor's saddle share
+  Eigen::VectorXd untracked_gradient;
 };
 
 /// `JJ` (r x n Taylor matrix over the n block coordinates), `index` the index derivatives over the

@@ -195,6 +195,7 @@ GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
   if (std::optional<YamlReader> floor = generator->optional_map("hessian_floor")) {
     s.hessian_floor.absolute = floor->number_or("absolute", s.hessian_floor.absolute, kNonNegative);
     s.hessian_floor.penalty_relative = floor->number_or("penalty_relative", s.hessian_floor.penalty_relative, kNonNegative);
+    s.hessian_floor.saddle_relative = floor->number_or("saddle_relative", s.hessian_floor.saddle_relative, kNonNegative);
     floor->finish();
   }
   if (std::optional<YamlReader> steering = generator->optional_map("steering")) {

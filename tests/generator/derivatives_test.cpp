@@ -264,6 +264,68 @@ TEST(Derivatives, TheReducedHessianFloorFollowsThePenaltyCurvature) {
   EXPECT_EQ(none.floor_lift, 0.0);  // no penalty in the band: penalty_relative alone leaves T_q exact
 }
 
+// saddle_relative scales the floor by the depth of the exact reduced Hessian's negative eigenvalue,
+// which Gauss-Newton tracking leaves out of T_q. A made-up untracked share (Hessian U = W - k g g^T,
+// W random symmetric, g on the first free joint; gradient g_u on the related coordinates, whose
+// share enters through the constraints' curvature) is added to the index; the exact reduced Hessian is taken independently
+// from the same index with nothing untracked (exact tracking). Tolerance 1e-9 relative: 2 x 2
+// symmetric eigenvalue problems, entries below 1e3.
+TEST(Derivatives, TheReducedHessianFloorFollowsTheExactSaddle) {
+  const SceneModel scene = test::paper_scene();
+  gen::ColumnSplit split;
+  gen::append_split(scene.robots[0], scene.generator, 0, split);
+  std::mt19937 rng(13);
+  const State s = random_state(scene.robots[0], rng);
+  gen::RobotTaylor rt;
+  gen::evaluate_robot_taylor(scene.robots[0], s.q.data(), s.qd.data(), rt);
+  gen::TaylorMatrix JJ;
+  JJ.resize(6, 8, 8);
+  JJ.set_block(0, 0, rt.J, 0);
+  JJ.set_block(3, 0, rt.A, 0);
+  const gen::IndexJet plain = single_index(scene, 0, s.q, s.qd);
+  gen::Transversality reference;
+  gen::evaluate_transversality(JJ, plain, s.qd, split, reference, HessianFloor{1e-300, 0.0, 0.0});
+  const double gauss_newton_smallest = smallest_reduced_eigenvalue(reference);
+
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(8), g_u = Eigen::VectorXd::Zero(8);
+  g[split.free[0]] = 1.0;
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int c : split.related) g_u[c] = unit(rng);
+  Eigen::MatrixXd W(8, 8);  // a symmetric share on every coordinate, so the related rows count too
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j <= i; ++j) W(i, j) = W(j, i) = unit(rng);
+  const Eigen::MatrixXd U = W - (10.0 + 20.0 * gauss_newton_smallest) * g * g.transpose();
+  gen::IndexJet exact = plain, tracked = plain;
+  exact.grad += g_u;
+  exact.hess += U;
+  tracked.grad += g_u;
+  tracked.hess += U;
+  tracked.begin_untracked();
+  tracked.grad_untracked = g_u;
+  tracked.hess_untracked = U;
+
+  gen::Transversality exact_t, off, lifted;
+  gen::evaluate_transversality(JJ, exact, s.qd, split, exact_t);  // no floor: T_q exact, unlifted
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(8, static_cast<int>(split.free.size()));
+  for (int a = 0; a < static_cast<int>(split.related.size()); ++a) Z.row(split.related[a]) = -exact_t.X.v.row(a);
+  for (int a = 0; a < static_cast<int>(split.free.size()); ++a) Z(split.free[a], a) = 1.0;
+  const Eigen::MatrixXd exact_reduced = exact_t.T_q * Z;
+  const double exact_smallest =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (exact_reduced + exact_reduced.transpose())).eigenvalues()[0];
+  ASSERT_LT(exact_smallest, -1.0);  // the made-up share makes a saddle of the exact index
+  gen::evaluate_transversality(JJ, tracked, s.qd, split, off, HessianFloor{1e-300, 0.0, 0.0});
+  EXPECT_NEAR(smallest_reduced_eigenvalue(off), gauss_newton_smallest, 1e-9);  // Gauss-Newton omits it
+  EXPECT_EQ(off.floor_lift, 0.0);
+  const double relative = 2.0;
+  gen::evaluate_transversality(JJ, tracked, s.qd, split, lifted, HessianFloor{0.0, 0.0, relative});
+  EXPECT_NEAR(smallest_reduced_eigenvalue(lifted), -relative * exact_smallest, 1e-9 * std::abs(exact_smallest));
+  EXPECT_EQ(lifted.T, off.T);
+  for (int c : split.related) EXPECT_EQ(lifted.T_q.col(c), off.T_q.col(c)) << "related column " << c;
+  gen::Transversality none;
+  gen::evaluate_transversality(JJ, plain, s.qd, split, none, HessianFloor{0.0, 0.0, relative});
+  EXPECT_EQ(none.floor_lift, 0.0);  // nothing untracked: saddle_relative alone leaves T_q exact
+}
+
 TEST(Derivatives, TransversalityJacobianAndDirectionalTerm) {
   const SceneModel scene = test::paper_scene();
   std::mt19937 rng(5);

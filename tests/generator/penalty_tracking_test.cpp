@@ -54,7 +54,7 @@ TEST(PenaltyTracking, AMapTaskThatFoldedTheGeneratorConvergesClear) {
   // Exact tracking folds at once without the reduced Hessian's floor; the floor alone (its
   // absolute 0.05 lifts the follower's indefinite Hr) also lets it converge.
   SceneModel unfloored = scene;
-  unfloored.generator.hessian_floor = HessianFloor{0.0, 0.0};
+  unfloored.generator.hessian_floor = HessianFloor{0.0, 0.0, 0.0};
   const PlanResult exact = plan_task(unfloored, CollisionSettings::Tracking::kExact, *world);
   EXPECT_EQ(exact.status, PlanStatus::kDiverged) << exact.message;
   EXPECT_LT(exact.final_time_s, 1.0);

@@ -382,7 +382,7 @@ TEST(SceneValidation, RatesStopCriteriaAndTolerances) {
   expect_message(error_of(s), "generator.hessian_floor.absolute", "a non-negative number", "got -0.1");
   s = valid_scene();
   s["generator"]["hessian_floor"] = plain("{relative: 0.1}");
-  expect_message(error_of(s), "generator.hessian_floor.relative", "one of the keys absolute, penalty_relative",
+  expect_message(error_of(s), "generator.hessian_floor.relative", "one of the keys absolute, penalty_relative, saddle_relative",
                  "an unknown key 'relative'");
   s = valid_scene();
   s["generator"]["steering"] = plain("{heading: -1}");

@@ -39,7 +39,7 @@ TEST(LongBeam, CentralizedConvergesWithTheReducedHessianFloor) {
 
 TEST(LongBeam, CentralizedDivergesWithoutTheFloor) {
   SceneModel scene = long_beam();
-  scene.generator.hessian_floor = HessianFloor{0.0, 0.0};
+  scene.generator.hessian_floor = HessianFloor{0.0, 0.0, 0.0};
   const PlanResult r = plan_once(scene, {});
   EXPECT_EQ(r.status, PlanStatus::kDiverged) << r.message;
   EXPECT_EQ(r.metrics.hessian_floor_lift_max, 0.0);

@@ -24,7 +24,7 @@ static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new
 static_assert(sizeof(CollisionSettings) == 128, "CollisionSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(RouteSettings) == 224, "RouteSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(GeneratorSettings) == 216, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(GeneratorSettings) == 224, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(SceneModel) == 1120, "SceneModel changed: compare the new field in scene_compare.hpp");
@@ -189,6 +189,7 @@ class SceneComparison {
     field("generator.singular_condition", ga.singular_condition, gb.singular_condition);
     field("generator.hessian_floor.absolute", ga.hessian_floor.absolute, gb.hessian_floor.absolute);
     field("generator.hessian_floor.penalty_relative", ga.hessian_floor.penalty_relative, gb.hessian_floor.penalty_relative);
+    field("generator.hessian_floor.saddle_relative", ga.hessian_floor.saddle_relative, gb.hessian_floor.saddle_relative);
     field("generator.steering.heading", ga.steering.heading, gb.steering.heading);
     field("generator.steering.speed_scale_m_s", ga.steering.speed_scale_m_s, gb.steering.speed_scale_m_s);
     field("generator.steering.backing_length_m", ga.steering.backing_length_m, gb.steering.backing_length_m);

@@ -211,14 +211,19 @@ enum class ManipulabilityMeasure {
 
 /// The smallest eigenvalue that the posture tracking lets the reduced Hessian of the index have
 /// (docs/design.md, "The reduced Hessian's floor"): where the symmetric part of Hr = T_q Z falls
-/// below max(absolute, penalty_relative * |Z^T H_pen Z|), T_q's free columns are lifted by the
-/// difference (a Levenberg-Marquardt step), so EE stays regular where the index folds.
-/// H_pen = sum of kappa'' grad d grad d^T over the block's active penalty pairs, kappa'' counted up to
-/// 6 rho_c (the cubic's largest: a barrier's unbounded tail does not raise the level). Both 0: off.
+/// below max(absolute, penalty_relative * |Z^T H_pen Z|, saddle_relative * max(0, -lambda_min(Hr_exact))),
+/// T_q's free columns are lifted by the difference (a Levenberg-Marquardt step), so EE stays regular
+/// where the index folds. H_pen = sum of kappa'' grad d grad d^T over the block's active penalty
+/// pairs, kappa'' counted up to 6 rho_c (the cubic's largest: a barrier's unbounded tail does not
+/// raise the level); Hr_exact the reduced Hessian with the penalties' whole curvature. All 0: off.
 struct HessianFloor {
   double absolute = 0.0;
   double penalty_relative = 0.0;
-  bool enabled() const { return absolute > 0.0 || penalty_relative > 0.0; }
+  /// The floor as a multiple of the depth of the exact reduced Hessian's negative eigenvalue
+  /// (the saddle the penalties' gradient makes through the constraints' curvature, which
+  /// Gauss-Newton tracking leaves out of T_q): bounds the rate at which the posture leaves it.
+  double saddle_relative = 0.0;
+  bool enabled() const { return absolute > 0.0 || penalty_relative > 0.0 || saddle_relative > 0.0; }
 };
 
 /// The steering term of a platform that its arm pushes (docs/design.md, "The pushed platform
@@ -255,7 +260,7 @@ struct GeneratorSettings {
   double abs_tol = 1e-10;                ///< integrator absolute tolerance
   double max_step_s = 0.05;              ///< largest integrator step
   double singular_condition = 1e12;      ///< cond(E) above which E counts as singular
-  HessianFloor hessian_floor{0.05, 0.03};
+  HessianFloor hessian_floor{0.05, 0.03, 2.0};
   SteeringSettings steering;
 };
 
