@@ -248,19 +248,33 @@ TEST(CollisionPenalty, ModelHessianAndThirdDerivativeMatchFiniteDifferences) {
           EXPECT_TRUE(near(jet.hess(i, j), (up.grad[i] - down.grad[i]) / (2 * h), hess_scale))
               << penalty_shape_name(shape) << " robot " << robot << " H(" << i << ", " << j << ")";
       }
-      const gen::IndexJet ahead = jet_at(qi + h * qd), behind = jet_at(qi - h * qd);
-      const Eigen::VectorXd third_fd = (ahead.hess - behind.hess) * qd / (2 * h);
-      for (int k = 0; k < 8; ++k)
-        EXPECT_TRUE(near(jet.third[k], third_fd[k], third_fd.cwiseAbs().maxCoeff()))
-            << penalty_shape_name(shape) << " robot " << robot << " third " << k;
-      // Gauss-Newton tracking (the default): the whole penalty gradient is untracked, and what
-      // the Jacobian keeps of the Hessian is the rank-one kappa'' grad d grad d^T.
-      ASSERT_TRUE(jet.has_untracked);
-      EXPECT_LT((jet.grad_untracked - jet.grad).norm(), 1e-12 * (1.0 + jet.grad.norm()));
-      const Eigen::MatrixXd kept = jet.hess - jet.hess_untracked;
       double closest = std::numeric_limits<double>::infinity();  // the one pair within the band
       for (const PairDistance& p : penalty.active_pairs()) closest = std::min(closest, p.distance_m);
       const gen::PenaltyDerivatives k = gen::penalty_derivatives(s.collision, closest - s.collision.delta_m);
+      // D^3 against the differences of the Hessian along qd: whole under exact tracking; under
+      // Gauss-Newton tracking (the default) less kappa''' (grad d . qd)^2 grad d, grad d = grad / kappa'.
+      const gen::IndexJet ahead = jet_at(qi + h * qd), behind = jet_at(qi - h * qd);
+      const Eigen::VectorXd third_fd = (ahead.hess - behind.hess) * qd / (2 * h);
+      const Eigen::VectorXd grad_d = jet.grad / k.d1;
+      const Eigen::VectorXd gauss_newton_third = third_fd - k.d3 * std::pow(grad_d.dot(qd), 2) * grad_d;
+      SceneModel exact_scene = s;
+      exact_scene.collision.tracking = CollisionSettings::Tracking::kExact;
+      gen::CollisionPenalty exact_penalty(exact_scene, &world);
+      exact_penalty.update(q);
+      gen::IndexJet exact_jet;
+      exact_jet.reset(8);
+      exact_penalty.add_to_index(layout, robot, qi, qd, q, exact_jet);
+      for (int i = 0; i < 8; ++i) {
+        EXPECT_TRUE(near(exact_jet.third[i], third_fd[i], third_fd.cwiseAbs().maxCoeff()))
+            << penalty_shape_name(shape) << " robot " << robot << " exact third " << i;
+        EXPECT_TRUE(near(jet.third[i], gauss_newton_third[i], third_fd.cwiseAbs().maxCoeff()))
+            << penalty_shape_name(shape) << " robot " << robot << " Gauss-Newton third " << i;
+      }
+      // Gauss-Newton tracking: the whole penalty gradient is untracked, and what the Jacobian
+      // keeps of the Hessian is the rank-one kappa'' grad d grad d^T.
+      ASSERT_TRUE(jet.has_untracked);
+      EXPECT_LT((jet.grad_untracked - jet.grad).norm(), 1e-12 * (1.0 + jet.grad.norm()));
+      const Eigen::MatrixXd kept = jet.hess - jet.hess_untracked;
       const Eigen::MatrixXd rank_one = (k.d2 / (k.d1 * k.d1)) * jet.grad * jet.grad.transpose();
       EXPECT_LT((kept - rank_one).norm(), 1e-9 * (1.0 + kept.norm())) << penalty_shape_name(shape) << " robot " << robot;
     }
@@ -393,6 +407,7 @@ TEST(CollisionPenalty, ClosedFormPairJetsMatchTheTruePenaltyAndFiniteDifferences
   //   derivatives (FrozenWorld; h = 1e-5, truncation ~1e-10; 1e-6 relative to the largest entry).
   SceneModel s = scene_with_pillar_band(4.0);
   s.collision.shape = Shape::kCubic;
+  s.collision.tracking = CollisionSettings::Tracking::kExact;  // the whole D^3 (Gauss-Newton: above)
   // A grasp turned off the paper's 0 and pi and off the beam's axis, so that every term of the
   // object's placement counts (the penalty does not need the closed chain).
   s.robots[1].grasp.phi_rad = 2.8;
