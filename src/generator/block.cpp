@@ -74,8 +74,8 @@ GeneratorBlock::GeneratorBlock(const SceneModel& scene, const BlockSpec& spec)
   gains_ = block_gains(scene.generator, spec.lambda_L, spec.reading, n_ - nonholonomic, nonholonomic);
 }
 
-void GeneratorBlock::evaluate(const Eigen::VectorXd& q_all, const Eigen::VectorXd& qd_all, const TaskTarget& target,
-                              const CollisionPenalty& penalty) {
+void GeneratorBlock::evaluate(double t, const Eigen::VectorXd& q_all, const Eigen::VectorXd& qd_all,
+                              const TaskTarget& target, const CollisionPenalty& penalty) {
   q_ = q_all.segment(offset_, n_);
   qd_ = qd_all.segment(offset_, n_);
   const Eigen::VectorXd &q = q_, &qd = qd_;
@@ -83,7 +83,7 @@ void GeneratorBlock::evaluate(const Eigen::VectorXd& q_all, const Eigen::VectorX
     evaluate_robot_taylor(scene_.robots[spec_.first_robot + k], q.data() + robot_offset_[k],
                           qd.data() + robot_offset_[k], robot_taylor_[k]);
   fill_constraint_matrix();
-  evaluate_index(q_all, q, qd, target, penalty);
+  evaluate_index(t, q_all, q, qd, target, penalty);
   evaluate_transversality(JJ_, index_, qd, split_, tr_, scene_.generator.hessian_floor);
   fill_task_rows(qd, target);
   assemble(qd);
@@ -116,8 +116,9 @@ Eigen::Vector3d GeneratorBlock::steering_object_velocity(const TaskTarget& targe
   return -std::sqrt(spec_.lambda_L) * error;
 }
 
-void GeneratorBlock::evaluate_index(const Eigen::VectorXd& q_all, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                    const TaskTarget& target, const CollisionPenalty& penalty) {
+void GeneratorBlock::evaluate_index(double t, const Eigen::VectorXd& q_all, const Eigen::VectorXd& q,
+                                    const Eigen::VectorXd& qd, const TaskTarget& target,
+                                    const CollisionPenalty& penalty) {
   index_.reset(n_);
   const BlockLayout& layout = layout_;
   if (spec_.manipulability == BlockManipulability::kCooperative) {
@@ -134,7 +135,7 @@ void GeneratorBlock::evaluate_index(const Eigen::VectorXd& q_all, const Eigen::V
     const Eigen::Vector3d object_velocity = steering_object_velocity(target);
     for (int k = 0; k < spec_.robot_count; ++k)
       add_steering(scene_.robots[spec_.first_robot + k], robot_offset_[k], q, qd, scene_.generator.steering,
-                   object_velocity, index_);
+                   object_velocity, t, index_);
   }
   if (penalty.enabled()) penalty.add_to_index(layout, spec_.first_robot, q, qd, q_all, index_);
 }

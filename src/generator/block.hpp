@@ -54,9 +54,10 @@ class GeneratorBlock {
   GeneratorBlock(const SceneModel& scene, const BlockSpec& spec);
 
   /// Evaluates the block at the stacked state (q_all, qd_all) with `target` for the groups
-  /// that have one, and factorises EE. `penalty` was updated at q_all (or is disabled).
+  /// that have one, and factorises EE, at motion time `t` (s; index terms that depend on time read
+  /// it). `penalty` was updated at q_all (or is disabled).
   /// @throws PlanStop (singular EE, joint limit).
-  void evaluate(const Eigen::VectorXd& q_all, const Eigen::VectorXd& qd_all, const TaskTarget& target,
+  void evaluate(double t, const Eigen::VectorXd& q_all, const Eigen::VectorXd& qd_all, const TaskTarget& target,
                 const CollisionPenalty& penalty);
 
   /// qdd of the block's coordinates with its own gains (eq. 35, 42, 66).
@@ -80,7 +81,7 @@ class GeneratorBlock {
   double floor_lift() const { return tr_.floor_lift; }
 
  private:
-  void evaluate_index(const Eigen::VectorXd& q_all, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  void evaluate_index(double t, const Eigen::VectorXd& q_all, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                       const TaskTarget& target, const CollisionPenalty& penalty);
   Eigen::Vector3d steering_object_velocity(const TaskTarget& target) const;
   void fill_constraint_matrix();

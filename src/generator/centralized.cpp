@@ -46,7 +46,7 @@ class Centralized final : public Generator {
  private:
   void evaluate(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
     if (penalty_.enabled()) penalty_.update(q);
-    block_.evaluate(q, qd, leader_target(scene_, reference_, t), penalty_);
+    block_.evaluate(t, q, qd, leader_target(scene_, reference_, t), penalty_);
   }
 
   const SceneModel& scene_;

@@ -34,6 +34,11 @@ struct IndexJet {
   // (HessianFloor::penalty_relative). Only read when has_penalty_curvature.
   bool has_penalty_curvature = false;
   Eigen::MatrixXd hess_penalty_curvature;
+  // The explicit time derivative of the gradient, d/dt I_q at fixed q, of terms that depend on time
+  // (the steering term's fade-in): it adds to the gradient's rate along the motion (T', eq. 40).
+  // Its share of the second directional derivative is in `third`. Only read when has_rate.
+  bool has_rate = false;
+  Eigen::VectorXd grad_rate;
 
   void reset(int n) {
     value = 0.0;
@@ -42,6 +47,13 @@ struct IndexJet {
     third.setZero(n);
     has_untracked = false;
     has_penalty_curvature = false;
+    has_rate = false;
+  }
+  /// Sizes and zeroes the gradient's time derivative on first use in an evaluation.
+  void begin_rate() {
+    if (has_rate) return;
+    has_rate = true;
+    grad_rate.setZero(grad.size());
   }
   /// Sizes and zeroes the untracked parts on first use in an evaluation.
   void begin_untracked() {

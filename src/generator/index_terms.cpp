@@ -114,7 +114,7 @@ std::array<S, 3> base_in_object_frame(const kin::ChainFrames<S>& f, const S& the
   return {c * dx + s * dy, -s * dx + c * dy, theta - f.object.heading};
 }
 
-/// D, y and s of add_steering on any scalar type (x: the robot's coordinates).
+/// D, y, s and the start-heading parts of add_steering on any scalar type (x: the robot's coordinates).
 template <class S>
 SteeringTerms<S> steering_terms(const RobotModel& robot, const S* x, const SteeringSettings& steering,
                                 const Eigen::Vector3d& object_velocity) {
@@ -133,7 +133,44 @@ SteeringTerms<S> steering_terms(const RobotModel& robot, const S* x, const Steer
   const auto b0 = base_in_object_frame(f0, robot.initial_q[kin::kTheta]);
   const auto b = base_in_object_frame(f, x[kin::kTheta]);
   const S y = -std::sin(b0[2]) * (b[0] - b0[0]) + std::cos(b0[2]) * (b[1] - b0[1]);
-  return {across / scale, y, along / scale};
+  // h0: the start posture's heading on the object, carried with the object (its world angle phi + psi0).
+  const S start_heading = f.object.heading + b0[2];
+  const S start_along = (cos(start_heading) * wx + sin(start_heading) * wy) / scale;
+  const S start_across = (cos(start_heading) * wy - sin(start_heading) * wx) / scale;
+  return {across / scale, y, along / scale, start_along, start_across, b[2] - b0[2]};
+}
+
+/// The steering term without its ramp in time (docs/design.md, "Steering the pushed platform").
+/// reach 0: K/2 D^2 - C s^2 y D. reach R > 0: the target line is the base path's line turned towards
+/// h0, at tau = R g / sqrt(R^2 + g^2) from h0 (g = tan of the angle from h0 to the path's nearer
+/// direction, so |tau| < R), and the term is c0^4 [K/2 sin^2(Delta) + C s y sin(Delta)], Delta =
+/// the heading's turn on the object since the start minus tau, c0 = cos of the angle from h0 to the
+/// path (times |w| / sqrt(|w|^2 + eps^2)); c0^4 fades the pull out where the path crosses h0 (there
+/// g changes sign through infinity) and keeps the term C2 across it.
+template <class S>
+S steering_index(const RobotModel& robot, const S* x, const SteeringSettings& steering,
+                 const Eigen::Vector3d& object_velocity, double K, double C) {
+  using std::sin;
+  using std::sqrt;
+  const SteeringTerms<S> t = steering_terms(robot, x, steering, object_velocity);
+  if (!(steering.reach_rad > 0.0))
+    return 0.5 * K * t.deviation * t.deviation - C * t.direction * t.direction * t.lateral * t.deviation;
+  // Where the path runs across h0 the weight c0^4 and its first three derivatives vanish: the term is 0 there.
+  using ad::value_of;
+  if (std::abs(value_of(t.start_along)) < kSteeringCrossingCosine) return S(0.0);
+  const double R = steering.reach_rad;
+  const S g = t.start_across / t.start_along;
+  const S tau = R * g / sqrt(R * R + g * g);
+  const S sin_delta = sin(t.turn - tau);
+  const S c2 = t.start_along * t.start_along;
+  return c2 * c2 * (0.5 * K * sin_delta * sin_delta + C * t.direction * t.lateral * sin_delta);
+}
+
+/// A zeroed IndexJet over n coordinates for the ramped steering term, one per thread.
+IndexJet& steering_workspace(int n) {
+  thread_local IndexJet jet;
+  jet.reset(n);
+  return jet;
 }
 
 [[noreturn]] void throw_joint_limit(const RobotModel& robot, int joint, double value) {
@@ -201,18 +238,46 @@ double steering_coupling(const RobotModel& robot, const SteeringSettings& steeri
 }
 
 void add_steering(const RobotModel& robot, int offset, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-                  const SteeringSettings& steering, const Eigen::Vector3d& object_velocity, IndexJet& out) {
+                  const SteeringSettings& steering, const Eigen::Vector3d& object_velocity, double time_s,
+                  IndexJet& out) {
   // D, y and s depend on the heading and, through the arm base's place on the object, on the joints.
   TermVariables vars;
   vars.push_back(offset + kin::kTheta);
   for (int k = 0; k < robot.joint_count(); ++k) vars.push_back(offset + kin::kFirstJoint + k);
+  const SteeringRamp ramp = steering_ramp(steering, time_s);
+  if (ramp.value == 0.0) return;
   const double K = steering.heading, C = steering_coupling(robot, steering);
-  accumulate_jet(vars.span(), q, qdot,
-                 [&](const auto* x) {
-                   const auto t = steering_terms(robot, x + offset, steering, object_velocity);
-                   return 0.5 * K * t.deviation * t.deviation - C * t.direction * t.direction * t.lateral * t.deviation;
-                 },
-                 out);
+  auto term = [&](const auto* x) { return steering_index(robot, x + offset, steering, object_velocity, K, C); };
+  if (ramp.value == 1.0) {  // no ramp, or past it: the term's jet as it is
+    accumulate_jet(vars.span(), q, qdot, term, out);
+    return;
+  }
+  // r(t) I_s(q): gradient r g, Hessian r H; along the motion the gradient also changes at r' g
+  // (grad_rate) and its second directional derivative gains 2 r' H qd + r'' g (docs/design.md).
+  IndexJet& own = steering_workspace(static_cast<int>(q.size()));
+  accumulate_jet(vars.span(), q, qdot, term, own);
+  out.begin_rate();
+  out.value += ramp.value * own.value;
+  for (int v : vars.span()) {
+    double hessian_qdot = 0.0;
+    for (int u : vars.span()) {
+      out.hess(v, u) += ramp.value * own.hess(v, u);
+      hessian_qdot += own.hess(v, u) * qdot[u];
+    }
+    out.grad[v] += ramp.value * own.grad[v];
+    out.grad_rate[v] += ramp.rate * own.grad[v];
+    out.third[v] += ramp.value * own.third[v] + 2.0 * ramp.rate * hessian_qdot + ramp.second * own.grad[v];
+  }
+}
+
+SteeringRamp steering_ramp(const SteeringSettings& steering, double time_s) {
+  const double T = steering.fade_in_s;
+  if (!(T > 0.0) || time_s >= T) return {1.0, 0.0, 0.0};
+  if (time_s <= 0.0) return {0.0, 0.0, 0.0};
+  // r = 10 u^3 - 15 u^4 + 6 u^5, u = t / T: r, r', r'' vanish at u = 0, r', r'' at u = 1 (C2).
+  const double u = time_s / T;
+  return {u * u * u * (10.0 + u * (-15.0 + 6.0 * u)), 30.0 * u * u * (1.0 - u) * (1.0 - u) / T,
+          60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (T * T)};
 }
 
 SteeringTerms<double> steering_terms_at(const RobotModel& robot, const double* q, const SteeringSettings& steering,

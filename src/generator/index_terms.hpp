@@ -35,10 +35,24 @@ void add_joint_limit_penalties(const RobotModel& robot, int offset,
 /// the object-fixed point under the arm base; y, the arm base's offset in the object frame from
 /// the start posture's, along the start heading's left normal (m); s = h . w / sqrt(|w|^2 +
 /// speed_scale^2), +1 driven forward, -1 backward.
+/// start_along, start_across: the same as s and D for h0, the start posture's heading on the object
+/// carried with the object; turn: the platform's heading on the object minus the start's (rad).
 template <class S>
 struct SteeringTerms {
   S deviation, lateral, direction;
+  S start_along, start_across, turn;
 };
+
+/// |c0| below which the reach-limited term is 0 (docs/design.md): its weight c0^4 is below 1e-24.
+inline constexpr double kSteeringCrossingCosine = 1e-6;
+
+/// r(t) of the steering term's fade-in and its first two time derivatives.
+struct SteeringRamp {
+  double value, rate, second;
+};
+
+/// The quintic ramp r(t) over steering.fade_in_s (r = 1 without a ramp).
+SteeringRamp steering_ramp(const SteeringSettings& steering, double time_s);
 
 /// C = K / (2 b + backing_length) of robot `robot` (b its arm base offset).
 double steering_coupling(const RobotModel& robot, const SteeringSettings& steering);
@@ -47,8 +61,12 @@ double steering_coupling(const RobotModel& robot, const SteeringSettings& steeri
 /// platform turns around") for the object velocity `object_velocity` (x, y, phi rates), which the
 /// term holds constant (its time derivative is left out, as leader-follower leaves out the
 /// motion of the frozen robots); its variables are the heading and the joints. K = steering.heading.
+/// With steering.reach_rad > 0 the target line is limited to about that turn from the start posture's
+/// heading on the object, and with steering.fade_in_s > 0 the term is multiplied by the ramp r(t),
+/// t = `time_s` (its explicit time derivatives go to out.grad_rate and out.third).
 void add_steering(const RobotModel& robot, int offset, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-                  const SteeringSettings& steering, const Eigen::Vector3d& object_velocity, IndexJet& out);
+                  const SteeringSettings& steering, const Eigen::Vector3d& object_velocity, double time_s,
+                  IndexJet& out);
 
 /// D, y and s at q_i in double.
 SteeringTerms<double> steering_terms_at(const RobotModel& robot, const double* q, const SteeringSettings& steering,

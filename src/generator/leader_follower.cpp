@@ -34,7 +34,7 @@ class LeaderFollower final : public Generator {
     for (int i = 0; i < static_cast<int>(blocks_.size()); ++i) {
       GeneratorBlock& b = blocks_[i];
       if (i > 0) target = leader_end_effector(qd, &qdd);
-      b.evaluate(q, qd, target, penalty_);
+      b.evaluate(t, q, qd, target, penalty_);
       b.acceleration(qdd.segment(b.offset(), b.size()));
     }
     if (diag) *diag = block_diagnostics(blocks_, penalty_);
@@ -48,7 +48,7 @@ class LeaderFollower final : public Generator {
     Acal.setZero(n_, gains);
     b_out.setZero(n_);
     const TaskTarget reference = leader_target(scene_, reference_, t);
-    leader.evaluate(q, qd, reference, penalty_);
+    leader.evaluate(t, q, qd, reference, penalty_);
     Eigen::MatrixXd A0;
     Eigen::VectorXd b0;
     leader.linear_form(A0, b0);
@@ -61,7 +61,7 @@ class LeaderFollower final : public Generator {
       GeneratorBlock& b = blocks_[i];
       TaskTarget target = leader_end_effector(qd, nullptr);
       target.acceleration = reference.acceleration;
-      b.evaluate(q, qd, target, penalty_);
+      b.evaluate(t, q, qd, target, penalty_);
       Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(b.size(), gains);
       const int half = gains / 2;
       for (int r = 0; r < kTaskDimension; ++r) {

@@ -6,7 +6,8 @@
 namespace tandem::gen {
 namespace {
 
-/// The index gradient g = I_q as a Taylor vector: g + s H qdot + s^2 D^3 I[qdot,qdot,.]/2 + eps H.
+/// The index gradient g = I_q as a Taylor vector: g + s (H qdot + dg/dt) + s^2 D^3 I[qdot,qdot,.]/2 + eps H
+/// (dg/dt: the explicit time derivative of time-dependent terms, whose second one is in D^3 I).
 void gradient_taylor(const IndexJet& index, const Eigen::VectorXd& qdot, const std::vector<int>& rows, TaylorMatrix& g) {
   const int n = static_cast<int>(index.grad.size());
   g.resize(static_cast<int>(rows.size()), 1, n);
@@ -14,7 +15,7 @@ void gradient_taylor(const IndexJet& index, const Eigen::VectorXd& qdot, const s
   for (int a = 0; a < static_cast<int>(rows.size()); ++a) {
     const int i = rows[a];
     g.v(a, 0) = index.grad[i];
-    g.s1(a, 0) = Hqdot[i];
+    g.s1(a, 0) = index.has_rate ? Hqdot[i] + index.grad_rate[i] : Hqdot[i];
     g.s2(a, 0) = 0.5 * index.third[i];
     for (int j = 0; j < n; ++j) g.e(j)(a, 0) = index.hess(i, j);
     if (index.has_untracked)

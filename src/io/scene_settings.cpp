@@ -201,6 +201,8 @@ GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
     s.steering.heading = steering->number_or("heading", s.steering.heading, kNonNegative);
     s.steering.speed_scale_m_s = steering->number_or("speed_scale_m_s", s.steering.speed_scale_m_s, kPositive);
     s.steering.backing_length_m = steering->number_or("backing_length_m", s.steering.backing_length_m, kPositive);
+    s.steering.fade_in_s = steering->number_or("fade_in_s", s.steering.fade_in_s, kNonNegative);
+    s.steering.reach_rad = steering->number_or("reach_rad", s.steering.reach_rad, kNonNegative);
     steering->finish();
   }
   s.project_follower_start = generator->bool_or("project_follower_start", s.project_follower_start);

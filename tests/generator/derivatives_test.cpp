@@ -150,10 +150,111 @@ TEST(Derivatives, SteeringTermGradientHessianThird) {
       check_index_jet(
           [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
             gen::IndexJet jet = single_index(scene, r, q, qd);
-            gen::add_steering(scene.robots[r], 0, q, qd, scene.generator.steering, object_velocity, jet);
+            gen::add_steering(scene.robots[r], 0, q, qd, scene.generator.steering, object_velocity, 0.0, jet);
             return jet;
           },
           s.q, s.qd);
+    }
+}
+
+// The reach-limited form (steering.reach_rad > 0): the target line tau = R g / sqrt(R^2 + g^2) from
+// the start heading h0, weighted by c0^4. Object velocities that translate along, across and
+// obliquely to the platforms and turn, so that the angle from h0 to the path takes values from
+// near 0 to near pi/2 (where g = tan is large and the weight small) over the random states. The
+// quotient g = d0 / c0 has its derivatives grow like 1 / c0^2 and more (measured at c0 = -0.52, a
+// turn of 1.45 rad: a Hessian entry of 122.04 that central differences of step 1e-5 match to 1e-5
+// but those of the index's step 1e-4 miss by 1e-3 relative, truncation); the states checked keep
+// |c0| above 0.6 (the angle from h0 to the path below 53 degrees), where the index tolerances hold.
+TEST(Derivatives, SteeringTermReachLimitedGradientHessianThird) {
+  SceneModel scene = test::paper_scene();
+  scene.generator.steering.heading = 2.0;
+  scene.generator.steering.reach_rad = 0.4;
+  std::mt19937 rng(17);
+  int checked = 0;
+  for (const Eigen::Vector3d object_velocity :
+       {Eigen::Vector3d(0.3, -0.2, 0.4), Eigen::Vector3d(0.4, 0.05, -0.1), Eigen::Vector3d(0.1, 0.4, 0.2)})
+    for (int trial = 0; trial < 3; ++trial)
+      for (int r = 0; r < 2; ++r) {
+        const State s = random_state(scene.robots[r], rng);
+        const auto terms = gen::steering_terms_at(scene.robots[r], s.q.data(), scene.generator.steering, object_velocity);
+        if (std::abs(terms.start_along) < 0.6) continue;
+        ++checked;
+        check_index_jet(
+            [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+              gen::IndexJet jet = single_index(scene, r, q, qd);
+              gen::add_steering(scene.robots[r], 0, q, qd, scene.generator.steering, object_velocity, 0.0, jet);
+              return jet;
+            },
+            s.q, s.qd);
+      }
+  EXPECT_GE(checked, 8);  // of 18 drawn (10 measured)
+}
+
+// r(t) = 10 u^3 - 15 u^4 + 6 u^5 and its two derivatives against differences in t (steps 1e-6 and
+// 1e-4 s on a ramp of 0.8 s: truncation ~ r3 h^2 ~ 1e-10 and 1e-6, round-off 1e-10 and 1e-8).
+TEST(Derivatives, SteeringRampRateAndSecond) {
+  SteeringSettings st;
+  st.heading = 1.0;
+  st.fade_in_s = 0.8;
+  for (double t : {0.05, 0.2, 0.4, 0.61, 0.79}) {
+    const auto r = gen::steering_ramp(st, t);
+    const auto p = gen::steering_ramp(st, t + 1e-6), m = gen::steering_ramp(st, t - 1e-6);
+    EXPECT_NEAR(r.rate, (p.value - m.value) / 2e-6, 1e-7) << t;
+    const auto p2 = gen::steering_ramp(st, t + 1e-4), m2 = gen::steering_ramp(st, t - 1e-4);
+    EXPECT_NEAR(r.second, (p2.rate - m2.rate) / 2e-4, 1e-5) << t;
+  }
+  EXPECT_EQ(gen::steering_ramp(st, 0.0).value, 0.0);
+  EXPECT_EQ(gen::steering_ramp(st, 0.8).value, 1.0);
+  EXPECT_EQ(gen::steering_ramp(st, 3.0).rate, 0.0);
+  st.fade_in_s = 0.0;  // no ramp
+  EXPECT_EQ(gen::steering_ramp(st, 0.0).value, 1.0);
+}
+
+// The term faded in over time, r(t) I_s(q): its gradient and Hessian at fixed t against value and
+// gradient differences, and along the motion (q + h qd, t + h) the gradient's first difference
+// against H qd + grad_rate and its second difference against `third` (which carries 2 r' H qd +
+// r'' g). Both forms, times inside the ramp; steps and tolerances as for the index above.
+TEST(Derivatives, SteeringTermFadedInTime) {
+  SceneModel scene = test::paper_scene();
+  scene.generator.steering.heading = 2.0;
+  scene.generator.steering.fade_in_s = 1.0;
+  const Eigen::Vector3d object_velocity(0.3, -0.2, 0.4);
+  std::mt19937 rng(19);
+  for (double reach : {0.0, 0.5})
+    for (double t : {0.15, 0.5, 0.85}) {
+      scene.generator.steering.reach_rad = reach;
+      const int r = t < 0.4 ? 0 : 1;
+      const State s = random_state(scene.robots[r], rng);
+      auto index_at = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double time) {
+        gen::IndexJet jet = single_index(scene, r, q, qd);
+        gen::add_steering(scene.robots[r], 0, q, qd, scene.generator.steering, object_velocity, time, jet);
+        return jet;
+      };
+      const gen::IndexJet jet = index_at(s.q, s.qd, t);
+      ASSERT_TRUE(jet.has_rate);
+      const int n = static_cast<int>(s.q.size());
+      for (int j = 0; j < n; ++j) {
+        Eigen::VectorXd dq = Eigen::VectorXd::Zero(n);
+        dq[j] = kIndexStep0;
+        EXPECT_NEAR(jet.grad[j], (index_at(s.q + dq, s.qd, t).value - index_at(s.q - dq, s.qd, t).value) / (2 * kIndexStep0),
+                    kIndexTol1 * (1 + std::abs(jet.grad[j])))
+            << "grad " << j;
+        dq[j] = kIndexStep1;
+        const Eigen::VectorXd hess_fd = (index_at(s.q + dq, s.qd, t).grad - index_at(s.q - dq, s.qd, t).grad) / (2 * kIndexStep1);
+        for (int i = 0; i < n; ++i)
+          EXPECT_NEAR(jet.hess(i, j), hess_fd[i], kIndexTol1 * (1 + std::abs(hess_fd[i]))) << "hess " << i << "," << j;
+      }
+      const double h1 = kIndexStep1, h2 = kIndexStep2;
+      const Eigen::VectorXd rate_fd =
+          (index_at(s.q + h1 * s.qd, s.qd, t + h1).grad - index_at(s.q - h1 * s.qd, s.qd, t - h1).grad) / (2 * h1);
+      const Eigen::VectorXd rate = jet.hess * s.qd + jet.grad_rate;
+      const gen::IndexJet p = index_at(s.q + h2 * s.qd, s.qd, t + h2), m = index_at(s.q - h2 * s.qd, s.qd, t - h2);
+      const Eigen::VectorXd third_fd = (p.grad - 2 * jet.grad + m.grad) / (h2 * h2);
+      for (int i = 0; i < n; ++i) {
+        EXPECT_NEAR(rate[i], rate_fd[i], kIndexTol1 * (1 + std::abs(rate_fd[i]))) << "rate " << i << " t " << t;
+        EXPECT_NEAR(jet.third[i], third_fd[i], kIndexTol2 * (1 + std::abs(third_fd[i]))) << "third " << i << " t " << t;
+      }
+      EXPECT_GT(jet.grad_rate.norm(), 1e-3);  // the ramp is active
     }
 }
 

@@ -192,6 +192,8 @@ class SceneComparison {
     field("generator.steering.heading", ga.steering.heading, gb.steering.heading);
     field("generator.steering.speed_scale_m_s", ga.steering.speed_scale_m_s, gb.steering.speed_scale_m_s);
     field("generator.steering.backing_length_m", ga.steering.backing_length_m, gb.steering.backing_length_m);
+    field("generator.steering.fade_in_s", ga.steering.fade_in_s, gb.steering.fade_in_s);
+    field("generator.steering.reach_rad", ga.steering.reach_rad, gb.steering.reach_rad);
     field("timing.mode", static_cast<int>(a.timing.mode), static_cast<int>(b.timing.mode));
     field("timing.torque_split", static_cast<int>(a.timing.torque_split), static_cast<int>(b.timing.torque_split));
     field("timing.grid_tolerance", a.timing.grid_tolerance, b.timing.grid_tolerance);

@@ -228,6 +228,13 @@ struct SteeringSettings {
   double heading = 0.0;              ///< K, index units (D is dimensionless)
   double speed_scale_m_s = 1e-4;     ///< D = (h x w) / sqrt(|w|^2 + speed_scale^2)
   double backing_length_m = 0.1;     ///< the coupling C = heading / (2 b + this), b the arm base offset
+  /// The term is multiplied by a quintic ramp r(t) from 0 at t = 0 to 1 at t = fade_in_s (0: no
+  /// ramp, r = 1), so that a start misaligned with the object's first motion does not jump T.
+  double fade_in_s = 0.0;
+  /// The arm's reach (rad): the target line is the base path's line turned towards the start
+  /// posture's heading on the object until it is at most about this far from it; 0: the base
+  /// path's line itself (no limit).
+  double reach_rad = 0.0;
   bool enabled() const { return heading > 0.0; }
 };
 
