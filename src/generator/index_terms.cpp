@@ -158,12 +158,15 @@ S steering_index(const RobotModel& robot, const S* x, const SteeringSettings& st
   // Where the path runs across h0 the weight c0^4 and its first three derivatives vanish: the term is 0 there.
   using ad::value_of;
   if (std::abs(value_of(t.start_along)) < kSteeringCrossingCosine) return S(0.0);
+  if (steering.backing_only && value_of(t.start_along) > 0.0) return S(0.0);  // c0^4 for c0 < 0: C3 at 0
   const double R = steering.reach_rad;
   const S g = t.start_across / t.start_along;
   const S tau = R * g / sqrt(R * R + g * g);
   const S sin_delta = sin(t.turn - tau);
   const S c2 = t.start_along * t.start_along;
-  return c2 * c2 * (0.5 * K * sin_delta * sin_delta + C * t.direction * t.lateral * sin_delta);
+  const double y0 = steering.lateral_scale_m;
+  const S y = y0 > 0.0 ? t.lateral / sqrt(1.0 + t.lateral * t.lateral / (y0 * y0)) : t.lateral;
+  return c2 * c2 * (0.5 * K * sin_delta * sin_delta + C * t.direction * y * sin_delta);
 }
 
 /// A zeroed IndexJet over n coordinates for the ramped steering term, one per thread.

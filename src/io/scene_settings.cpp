@@ -203,6 +203,8 @@ GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
     s.steering.backing_length_m = steering->number_or("backing_length_m", s.steering.backing_length_m, kPositive);
     s.steering.fade_in_s = steering->number_or("fade_in_s", s.steering.fade_in_s, kNonNegative);
     s.steering.reach_rad = steering->number_or("reach_rad", s.steering.reach_rad, kNonNegative);
+    s.steering.backing_only = steering->bool_or("backing_only", s.steering.backing_only);
+    s.steering.lateral_scale_m = steering->number_or("lateral_scale_m", s.steering.lateral_scale_m, kNonNegative);
     steering->finish();
   }
   s.project_follower_start = generator->bool_or("project_follower_start", s.project_follower_start);

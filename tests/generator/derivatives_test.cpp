@@ -165,20 +165,26 @@ TEST(Derivatives, SteeringTermGradientHessianThird) {
 // turn of 1.45 rad: a Hessian entry of 122.04 that central differences of step 1e-5 match to 1e-5
 // but those of the index's step 1e-4 miss by 1e-3 relative, truncation); the states checked keep
 // |c0| above 0.6 (the angle from h0 to the path below 53 degrees), where the index tolerances hold.
+// The same with the lateral offset saturated (lateral_scale_m 0.03 m, below the states' offsets,
+// so that the saturation's curvature is exercised) and the backing-only weight.
 TEST(Derivatives, SteeringTermReachLimitedGradientHessianThird) {
   SceneModel scene = test::paper_scene();
   scene.generator.steering.heading = 2.0;
   scene.generator.steering.reach_rad = 0.4;
   std::mt19937 rng(17);
-  int checked = 0;
+  int checked = 0, backed = 0;
   for (const Eigen::Vector3d object_velocity :
        {Eigen::Vector3d(0.3, -0.2, 0.4), Eigen::Vector3d(0.4, 0.05, -0.1), Eigen::Vector3d(0.1, 0.4, 0.2)})
     for (int trial = 0; trial < 3; ++trial)
       for (int r = 0; r < 2; ++r) {
+        const bool variant = trial == 1;  // one draw in three with both options
+        scene.generator.steering.lateral_scale_m = variant ? 0.03 : 0.0;
+        scene.generator.steering.backing_only = variant;
         const State s = random_state(scene.robots[r], rng);
         const auto terms = gen::steering_terms_at(scene.robots[r], s.q.data(), scene.generator.steering, object_velocity);
         if (std::abs(terms.start_along) < 0.6) continue;
         ++checked;
+        if (variant && terms.start_along < 0.0) ++backed;
         check_index_jet(
             [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
               gen::IndexJet jet = single_index(scene, r, q, qd);
@@ -187,7 +193,8 @@ TEST(Derivatives, SteeringTermReachLimitedGradientHessianThird) {
             },
             s.q, s.qd);
       }
-  EXPECT_GE(checked, 8);  // of 18 drawn (10 measured)
+  EXPECT_GE(checked, 8);  // of 18 drawn
+  EXPECT_GE(backed, 1);    // the backing-only weight was checked where it is not 0
 }
 
 // r(t) = 10 u^3 - 15 u^4 + 6 u^5 and its two derivatives against differences in t (steps 1e-6 and

@@ -393,6 +393,18 @@ TEST(SceneValidation, RatesStopCriteriaAndTolerances) {
   s = valid_scene();
   s["generator"]["steering"] = plain("{heading: 1, speed_scale_m_s: -0.1}");
   expect_message(error_of(s), "generator.steering.speed_scale_m_s", "a positive number", "got -0.1");
+  s = valid_scene();
+  s["generator"]["steering"] = plain("{heading: 1, fade_in_s: -1}");
+  expect_message(error_of(s), "generator.steering.fade_in_s", "a non-negative number", "got -1");
+  s = valid_scene();
+  s["generator"]["steering"] = plain("{heading: 1, reach_rad: -0.5}");
+  expect_message(error_of(s), "generator.steering.reach_rad", "a non-negative number", "got -0.5");
+  s = valid_scene();
+  s["generator"]["steering"] = plain("{heading: 1, lateral_scale_m: -0.03}");
+  expect_message(error_of(s), "generator.steering.lateral_scale_m", "a non-negative number", "got -0.03");
+  s = valid_scene();
+  s["generator"]["steering"] = plain("{heading: 1, backing_only: 2}");
+  expect_message(error_of(s), "generator.steering.backing_only", "true or false", "got 2");
 }
 
 TEST(SceneValidation, Geometry) {

@@ -24,10 +24,10 @@ static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new
 static_assert(sizeof(CollisionSettings) == 128, "CollisionSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(RouteSettings) == 224, "RouteSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(GeneratorSettings) == 216, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(GeneratorSettings) == 248, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(SceneModel) == 1120, "SceneModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(SceneModel) == 1152, "SceneModel changed: compare the new field in scene_compare.hpp");
 
 class SceneComparison {
  public:
@@ -194,6 +194,8 @@ class SceneComparison {
     field("generator.steering.backing_length_m", ga.steering.backing_length_m, gb.steering.backing_length_m);
     field("generator.steering.fade_in_s", ga.steering.fade_in_s, gb.steering.fade_in_s);
     field("generator.steering.reach_rad", ga.steering.reach_rad, gb.steering.reach_rad);
+    field("generator.steering.backing_only", ga.steering.backing_only, gb.steering.backing_only);
+    field("generator.steering.lateral_scale_m", ga.steering.lateral_scale_m, gb.steering.lateral_scale_m);
     field("timing.mode", static_cast<int>(a.timing.mode), static_cast<int>(b.timing.mode));
     field("timing.torque_split", static_cast<int>(a.timing.torque_split), static_cast<int>(b.timing.torque_split));
     field("timing.grid_tolerance", a.timing.grid_tolerance, b.timing.grid_tolerance);

@@ -235,6 +235,13 @@ struct SteeringSettings {
   /// posture's heading on the object until it is at most about this far from it; 0: the base
   /// path's line itself (no limit).
   double reach_rad = 0.0;
+  /// With reach_rad > 0: the term acts only on a platform whose start heading on the object points
+  /// against the base's path (c0 < 0: it is driven backward), with the weight c0^4 for c0 < 0, 0 else.
+  bool backing_only = false;
+  /// With reach_rad > 0: y in the coupling is saturated, y / sqrt(1 + (y / this)^2), so that the
+  /// offset a long route builds up on the object pulls the heading by at most C times this (m;
+  /// 0: y as it is).
+  double lateral_scale_m = 0.0;
   bool enabled() const { return heading > 0.0; }
 };
 
