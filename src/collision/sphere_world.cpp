@@ -34,6 +34,7 @@ const SphereSet& SphereCollisionWorld::set_of(const BodyId& body) const {
 
 void SphereCollisionWorld::distances(const BodyPoses& poses, const DistanceRequest& request, DistanceResult& result) {
   result.pairs.clear();
+  result.terms.clear();
   for (const auto& [a, b] : pairs_) {
     const SphereSet &sa = set_of(a), &sb = set_of(b);
     PairDistance best;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "generator/chain_linear_form.hpp"
+#include "generator/soft_min_jet.hpp"
 #include "kinematics/planar_kinematics.hpp"
 #include <tandem/planning/plan_status.hpp>
 
@@ -36,6 +37,22 @@ PenaltyDerivatives barrier_penalty(double rho, double eps, double psi) {
   return k;
 }
 
+/// The cubic made C3 at eps: rho g(u) / eps with u = eps - psi, g(u) = u^3 for u >= w and
+/// w^3 G(u / w) below, G(t) = 4 t^4 - 6 t^5 + 4 t^6 - t^7, w = kC3Blend eps. G'''(t) = 6 p(t) with
+/// p(t) = 16 t - 60 t^2 + 80 t^3 - 35 t^4: p(0) = 0 (kappa''' = 0 at eps), p(1) = 1 and p has the
+/// moments of 1 of orders 0 to 2 over [0, 1], so G and its first three derivatives meet u^3's at
+/// t = 1 and the penalty is the cubic itself for psi <= eps - w (docs/design.md).
+PenaltyDerivatives cubic_c3_penalty(double rho, double eps, double psi) {
+  const double w = kC3Blend * eps, u = eps - psi;
+  if (u >= w) return cubic_penalty(rho, eps, psi);
+  const double t = u / w, r = rho / eps;
+  const double G = t * t * t * t * (4.0 + t * (-6.0 + t * (4.0 - t)));
+  const double G1 = t * t * t * (16.0 + t * (-30.0 + t * (24.0 - 7.0 * t)));
+  const double G2 = t * t * (48.0 + t * (-120.0 + t * (120.0 - 42.0 * t)));
+  const double G3 = t * (96.0 + t * (-360.0 + t * (480.0 - 210.0 * t)));
+  return {r * w * w * w * G, -r * w * w * G1, r * w * G2, -r * G3};  // d/dpsi = -d/du
+}
+
 }  // namespace
 
 PenaltyDerivatives penalty_derivatives(const CollisionSettings& c, double psi) {
@@ -46,6 +63,7 @@ PenaltyDerivatives penalty_derivatives(const CollisionSettings& c, double psi) {
       return {rho * (psi - eps) * (psi - eps), 2.0 * rho * (psi - eps), 2.0 * rho, 0.0};
     case CollisionSettings::Shape::kCubic: return cubic_penalty(rho, eps, psi);
     case CollisionSettings::Shape::kBarrier: return barrier_penalty(rho, eps, psi);
+    case CollisionSettings::Shape::kCubicC3: return cubic_c3_penalty(rho, eps, psi);
     case CollisionSettings::Shape::kCubicBarrier: {
       PenaltyDerivatives k = cubic_penalty(rho, eps, psi);
       const double tail = kBarrierTail * eps;
@@ -62,8 +80,10 @@ PenaltyDerivatives penalty_derivatives(const CollisionSettings& c, double psi) {
 namespace {
 
 /// Adds kappa(d(q) - delta) to `out` from the jet of d (chain rule); under Gauss-Newton tracking
-/// the kappa' terms (kappa' grad d in the constraint curvature, kappa' Hess d) are marked untracked.
-void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const Eigen::VectorXd& qd, IndexJet& out) {
+/// the kappa' terms (kappa' grad d in the constraint curvature, kappa' Hess d) are marked untracked,
+/// except kappa' times `tracked_hess` (a soft minimum's mixing part: positive semi-definite then).
+void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const Eigen::VectorXd& qd, IndexJet& out,
+                          const Eigen::MatrixXd* tracked_hess = nullptr) {
   const PenaltyDerivatives k = penalty_derivatives(c, d.value);
   const double g_qd = d.grad.dot(qd);
   out.value += k.value;
@@ -85,6 +105,7 @@ void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const E
   out.begin_untracked();
   out.grad_untracked += k.d1 * d.grad;
   out.hess_untracked += k.d1 * d.hess;
+  if (tracked_hess) out.hess_untracked.noalias() -= k.d1 * *tracked_hess;
 }
 
 }  // namespace
@@ -126,30 +147,46 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
     return r >= 0 && layout[r] >= 0 ? r : -1;
   };
   auto own = [&](const BodyId& b) { return b.kind != BodyId::Kind::kObject && mover(b) >= 0; };
-  for (const PairDistance& pair : result_.pairs) {
-    if (!own(pair.a) && !own(pair.b)) continue;
-    if (pair.distance_m - settings_.delta_m > settings_.epsilon_m) continue;
-    IndexJet& psi = psi_;
-    psi.reset(static_cast<int>(q_block.size()));
-    psi.value = -(pair.round_a_m + pair.round_b_m + settings_.delta_m);  // psi = d - delta
-    // Witness points in their body frames (fixed during this evaluation); on a rounded body its
-    // core point under the witness, so that turning a sphere about its centre leaves d unchanged.
-    const BodyId bodies[2] = {pair.a, pair.b};
-    const Eigen::Vector3d points_W[2] = {pair.p_WA - pair.round_a_m * pair.nhat_AB_W,
-                                         pair.p_WB + pair.round_b_m * pair.nhat_AB_W};
-    const Eigen::Vector3d& n = pair.nhat_AB_W;
+  // d(q) of one witness pair (docs/design.md, "Collision penalties"): the witness points in their
+  // body frames, fixed during this evaluation; on a rounded body its core point under the
+  // witness, so that turning a sphere about its centre leaves d unchanged.
+  const auto witness_jet = [&](const BodyId& a, const BodyId& b, const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB,
+                               const Eigen::Vector3d& n, double round_a, double round_b, double shift, IndexJet& d) {
+    d.reset(static_cast<int>(q_block.size()));
+    d.value = -(round_a + round_b + shift);  // d - shift
+    const BodyId bodies[2] = {a, b};
+    const Eigen::Vector3d points_W[2] = {p_WA - round_a * n, p_WB + round_b * n};
     for (int s = 0; s < 2; ++s) {
       const double sign = s == 0 ? -1.0 : 1.0;  // d = nhat . (core_B - core_A) - r_a - r_b
       const int r = mover(bodies[s]);
       if (r < 0) {
-        psi.value += sign * n.dot(points_W[s]);
+        d.value += sign * n.dot(points_W[s]);
         continue;
       }
-      psi.value += sign * n.z() * points_W[s].z();  // the bodies move in horizontal planes
+      d.value += sign * n.z() * points_W[s].z();  // the bodies move in horizontal planes
       const Eigen::Vector3d p_B = poses.pose(bodies[s]).inverse() * points_W[s];
       const ChainLinearForm form = chain_linear_form(scene_.robots[r], bodies[s], p_B, sign * n.x(), sign * n.y());
-      add_chain_form_jet(form, layout[r], q_block.data() + layout[r], qd_block.data() + layout[r], psi);
+      add_chain_form_jet(form, layout[r], q_block.data() + layout[r], qd_block.data() + layout[r], d);
     }
+  };
+  for (const PairDistance& pair : result_.pairs) {
+    if (!own(pair.a) && !own(pair.b)) continue;
+    if (pair.distance_m - settings_.delta_m > settings_.epsilon_m) continue;
+    IndexJet& psi = psi_;
+    if (pair.term_count > 0) {  // a soft minimum over cover spheres: every term's jet, then D's
+      if (static_cast<int>(terms_.size()) < pair.term_count) terms_.resize(pair.term_count);
+      for (int i = 0; i < pair.term_count; ++i) {
+        const WitnessTerm& t = result_.terms[pair.first_term + i];
+        witness_jet(pair.a, pair.b, t.p_WA, t.p_WB, t.nhat_AB_W, t.round_a_m, t.round_b_m, 0.0, terms_[i]);
+      }
+      soft_min_jet(std::span<const IndexJet>(terms_.data(), pair.term_count), pair.soft_min_temperature_m, qd_block, psi,
+                   &mixing_);
+      psi.value -= settings_.delta_m;  // psi = D - delta
+      add_composed_penalty(settings_, psi, qd_block, out, &mixing_);
+      continue;
+    }
+    witness_jet(pair.a, pair.b, pair.p_WA, pair.p_WB, pair.nhat_AB_W, pair.round_a_m, pair.round_b_m, settings_.delta_m,
+                psi);  // psi = d - delta
     add_composed_penalty(settings_, psi, qd_block, out);
   }
 }

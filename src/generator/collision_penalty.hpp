@@ -1,7 +1,7 @@
 #pragma once
 // Collision penalties (docs/design.md, "Collision penalties"): for each checked pair within the activation distance,
 // psi = d - delta and, for psi <= eps, kappa(psi) = rho_c (psi - eps)^2 (paper), rho_c (eps - psi)^3 / eps
-// (C2), rho_c (eps - psi)^3 / psi (C2 barrier) or the cubic plus that barrier over psi <= eps / 4. Derivatives by the witness-point model: the
+// (C2), rho_c (eps - psi)^3 / psi (C2 barrier), the cubic plus that barrier over psi <= eps / 4, or the cubic made C3 at eps. Derivatives by the witness-point model: the
 // witness points are fixed in their bodies at the query, and d(q) ~ nhat . (p_B(q) - p_A(q))
 // (surface curvature neglected); kappa(d(q)) by the chain rule on the jet of d.
 
@@ -22,6 +22,8 @@ struct PenaltyDerivatives {
 inline constexpr double kBarrierContinuation = 0.01;
 /// cubic-barrier: the cubic plus the barrier over the inner kBarrierTail of the band.
 inline constexpr double kBarrierTail = 0.25;
+/// cubic-c3: the outer fraction of the band over which the cubic's third derivative ramps in.
+inline constexpr double kC3Blend = 0.2;
 /// The reduced Hessian's floor scales with the pairs' kappa'' counted up to this many rho_c: the
 /// cubic's largest curvature (6 rho_c at contact), so the quadratic and the cubic are counted
 /// whole and a barrier's unbounded tail is not.
@@ -55,6 +57,8 @@ class CollisionPenalty {
   DistanceResult result_;
   // Workspace of add_to_index (one pair at a time), kept between evaluations.
   mutable IndexJet psi_;
+  mutable std::vector<IndexJet> terms_;  // a soft-minimum pair's term jets
+  mutable Eigen::MatrixXd mixing_;       // and the mixing part of its Hessian
 };
 
 }  // namespace tandem::gen

@@ -106,6 +106,7 @@ struct Body {
   std::vector<geometry_detail::CoverCluster> clusters;
   Eigen::Vector3d cover_centre_G = Eigen::Vector3d::Zero();
   double cover_radius = 0.0;
+  double cover_max_radius = 0.0;  // the largest sphere radius of the cover
   // MovingDistance::kSpheres / kRefined: the round cover of a moving body (geometry frame G).
   std::shared_ptr<const geometry_detail::RoundCover> round_cover;
 };
@@ -159,6 +160,14 @@ class FclWorld final : public CollisionWorld {
   FclWorldOptions options_;
   std::vector<Body> bodies_;
   std::vector<PairState> states_;
+  // Scratch of field_distance's soft minimum: the spheres within its window.
+  struct FieldCandidate {
+    const CoverSphere* sphere;
+    Eigen::Vector3d c_F;
+    geometry_detail::FieldSample sample;
+    double distance;
+  };
+  mutable std::vector<FieldCandidate> field_candidates_;
 };
 
 FclWorld::FclWorld(const SceneModel& scene, std::vector<std::pair<BodyId, BodyId>> checked_pairs,
@@ -236,6 +245,7 @@ void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
     throw Error("DistanceRequest.activation_distance_m: expected a finite number >= 0, got " +
                 std::to_string(request.activation_distance_m));
   result.pairs.clear();
+  result.terms.clear();
   result.narrow_phase_queries = 0;
   result.culled_pairs = 0;
   for (Body& body : bodies_)
@@ -515,8 +525,10 @@ void FclWorld::prepare_field_pair(const SceneModel& scene, PairState& pair) {
     Eigen::AlignedBox3d box;
     for (const CoverSphere& c : moving.spheres) box.extend(c.c_G);
     moving.cover_centre_G = box.center();
-    for (const CoverSphere& c : moving.spheres)
+    for (const CoverSphere& c : moving.spheres) {
       moving.cover_radius = std::max(moving.cover_radius, (c.c_G - moving.cover_centre_G).norm() + c.radius);
+      moving.cover_max_radius = std::max(moving.cover_max_radius, c.radius);
+    }
     // Clusters: the spheres grouped by the cell of a grid of 4 sphere cells that holds their
     // centre; one bounding sphere per cell culls its spheres together.
     moving.clusters = geometry_detail::cluster_by_cell(
@@ -535,53 +547,93 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
     ++result.culled_pairs;
     return std::nullopt;
   }
+  // The soft minimum's temperature and the window of terms it keeps (0: the minimum alone).
+  const double temperature = options_.cover_softness * moving.cover_max_radius;
+  const double window = FclWorldOptions::kSoftMinWindow * temperature;
   double best = seed;
   const CoverSphere* nearest = nullptr;
   Eigen::Vector3d c_F = Eigen::Vector3d::Zero();
   geometry_detail::FieldSample sample;
+  field_candidates_.clear();
   for (const geometry_detail::CoverCluster& cluster : moving.clusters) {
-   if (moving.clusters.size() > 1 && field.lower_bound(X_FG * cluster.centre_G) - cluster.radius >= best) continue;
+   if (moving.clusters.size() > 1 && field.lower_bound(X_FG * cluster.centre_G) - cluster.radius >= best + window) continue;
    for (int s_index = cluster.begin; s_index < cluster.end; ++s_index) {
     const CoverSphere& sphere = moving.spheres[s_index];
     const Eigen::Vector3d p_F = X_FG * sphere.c_G;
-    if (field.lower_bound(p_F) - sphere.radius >= best) continue;
+    if (field.lower_bound(p_F) - sphere.radius >= best + window) continue;
     if (!(seed + sphere.radius < field.covered_m()))  // (the message is built only when it is thrown)
       throw Error("collision.field_max_distance_m: the distance field resolves " + std::to_string(field.covered_m()) +
                   " m, but the activation distance " + std::to_string(seed) + " m plus a sphere radius of " +
                   std::to_string(sphere.radius) + " m needs more: raise it");
     geometry_detail::FieldSample s;
     if (!field.evaluate(p_F, s) || s.distance >= field.covered_m()) continue;
-    if (s.distance - sphere.radius < best) {
-      best = s.distance - sphere.radius;
+    const double d = s.distance - sphere.radius;
+    if (window > 0.0 && d < best + window) field_candidates_.push_back({&sphere, p_F, s, d});
+    if (d < best) {
+      best = d;
       nearest = &sphere;
       c_F = p_F;
       sample = s;
     }
    }
   }
-  if (!nearest) {
+  // The witness pair of one sphere: on the sphere (its radius the rounding) and at the field's
+  // distance along the normal (minus the normalised gradient, in W).
+  const auto witness = [&](const CoverSphere& sphere, const Eigen::Vector3d& centre_F,
+                           const geometry_detail::FieldSample& at, double distance, WitnessTerm& out) {
+    const Eigen::Vector3d c_W = fixed.X_WG * centre_F;
+    const double g = at.gradient.norm();
+    const Eigen::Vector3d n_W = g > 1e-12 ? Eigen::Vector3d(fixed.X_WG.linear() * (-at.gradient / g))
+                                          : Eigen::Vector3d::Zero();
+    out.distance_m = std::max(distance, 0.0);
+    Eigen::Vector3d p_moving = c_W, p_fixed = c_W;
+    double round_moving = 0.0;
+    if (out.distance_m > 0.0 && g > 1e-12) {
+      p_moving = c_W + sphere.radius * n_W;
+      p_fixed = c_W + at.distance * n_W;
+      round_moving = sphere.radius;
+    }
+    const bool moving_is_a = pair.moving_first;
+    out.p_WA = moving_is_a ? p_moving : p_fixed;
+    out.p_WB = moving_is_a ? p_fixed : p_moving;
+    out.round_a_m = moving_is_a ? round_moving : 0.0;
+    out.round_b_m = moving_is_a ? 0.0 : round_moving;
+    const double gap = (out.p_WB - out.p_WA).norm();
+    out.nhat_AB_W = out.distance_m > 0.0 && gap > 1e-12 ? Eigen::Vector3d((out.p_WB - out.p_WA) / gap)
+                                                        : Eigen::Vector3d::Zero();
+  };
+  double soft = best;
+  if (nearest && window > 0.0) {  // D = best - k log sum exp(-(d_i - best) / k) over the window
+    double sum = 0.0;
+    for (const FieldCandidate& c : field_candidates_)
+      if (c.distance < best + window) sum += std::exp(-(c.distance - best) / temperature);
+    soft = best - temperature * std::log(sum);
+  }
+  if (!nearest || soft >= seed) {
     ++result.culled_pairs;
     return std::nullopt;
   }
   ++result.narrow_phase_queries;
+  WitnessTerm w;
+  witness(*nearest, c_F, sample, best, w);
   PairDistance out;
-  const Eigen::Vector3d c_W = fixed.X_WG * c_F;
-  const double g = sample.gradient.norm();
-  const Eigen::Vector3d n_W = g > 1e-12 ? Eigen::Vector3d(fixed.X_WG.linear() * (-sample.gradient / g))
-                                        : Eigen::Vector3d::Zero();
-  out.distance_m = std::max(best, 0.0);
-  Eigen::Vector3d p_moving = c_W, p_fixed = c_W;
-  double round_moving = 0.0;
-  if (out.distance_m > 0.0 && g > 1e-12) {
-    p_moving = c_W + nearest->radius * n_W;
-    p_fixed = c_W + sample.distance * n_W;
-    round_moving = nearest->radius;
+  out.distance_m = std::max(soft, 0.0);
+  out.p_WA = w.p_WA;
+  out.p_WB = w.p_WB;
+  out.nhat_AB_W = out.distance_m > 0.0 ? w.nhat_AB_W : Eigen::Vector3d::Zero();
+  out.round_a_m = w.round_a_m;
+  out.round_b_m = w.round_b_m;
+  if (window > 0.0 && out.distance_m > 0.0) {
+    out.first_term = static_cast<int>(result.terms.size());
+    out.soft_min_temperature_m = temperature;
+    for (const FieldCandidate& c : field_candidates_) {
+      if (!(c.distance < best + window)) continue;
+      witness(*c.sphere, c.c_F, c.sample, c.distance, w);
+      if (!(w.distance_m > 0.0) || w.nhat_AB_W.isZero()) continue;  // (a sphere in contact stops the plan anyway)
+      result.terms.push_back(w);
+    }
+    out.term_count = static_cast<int>(result.terms.size()) - out.first_term;
   }
-  const bool moving_is_a = pair.moving_first;
-  out.p_WA = moving_is_a ? p_moving : p_fixed;
-  out.p_WB = moving_is_a ? p_fixed : p_moving;
-  (moving_is_a ? out.round_a_m : out.round_b_m) = round_moving;
-  set_normal_from_witnesses(out);
   return out;
 }
 
@@ -603,6 +655,7 @@ FclWorldOptions fcl_world_options(const SceneModel& scene) {
   o.field_resolution_m = c.field_resolution_m;
   o.field_max_distance_m = c.field_max_distance_m;
   o.sphere_cell_m = c.sphere_cell_m;
+  o.cover_softness = c.cover_softness;
   if (c.moving_distance == CollisionSettings::MovingDistance::kSpheres)
     o.moving_distance = FclWorldOptions::MovingDistance::kSpheres;
   if (c.moving_distance == CollisionSettings::MovingDistance::kRefined)

@@ -149,6 +149,7 @@ json collision(const CollisionSettings& c) {
   if (c.field_resolution_m != defaults.field_resolution_m) j["field_resolution_m"] = c.field_resolution_m;
   if (c.field_max_distance_m != defaults.field_max_distance_m) j["field_max_distance_m"] = c.field_max_distance_m;
   if (c.sphere_cell_m != defaults.sphere_cell_m) j["sphere_cell_m"] = c.sphere_cell_m;
+  if (c.cover_softness != defaults.cover_softness) j["cover_softness"] = c.cover_softness;
   if (c.moving_distance != defaults.moving_distance) j["moving_distance"] = moving_distance_name(c.moving_distance);
   return j;
 }

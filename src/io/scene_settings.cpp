@@ -167,6 +167,10 @@ CollisionSettings read_collision(YamlReader& root, const SceneModel& scene) {
     c.sphere_cell_m = cell->as_number();
     if (!(c.sphere_cell_m >= 0.005 && c.sphere_cell_m <= 1.0)) cell->fail("a number from 0.005 to 1 (m)");
   }
+  if (std::optional<YamlReader> soft = collision->optional("cover_softness")) {
+    c.cover_softness = soft->as_number();
+    if (!(c.cover_softness >= 0.0 && c.cover_softness <= 1.0)) soft->fail("a number from 0 to 1");
+  }
   const std::set<std::string> names = body_pair_names(scene);
   c.extra_pairs = read_pairs(*collision, "extra_pairs", names);
   c.skip_pairs = read_pairs(*collision, "skip_pairs", names);

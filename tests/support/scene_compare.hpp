@@ -157,6 +157,7 @@ class SceneComparison {
     field("collision.field_resolution_m", ca.field_resolution_m, cb.field_resolution_m);
     field("collision.field_max_distance_m", ca.field_max_distance_m, cb.field_max_distance_m);
     field("collision.sphere_cell_m", ca.sphere_cell_m, cb.sphere_cell_m);
+    field("collision.cover_softness", ca.cover_softness, cb.cover_softness);
     field("collision.moving_distance", static_cast<int>(ca.moving_distance), static_cast<int>(cb.moving_distance));
     pairs("collision.extra_pairs", ca.extra_pairs, cb.extra_pairs);
     pairs("collision.skip_pairs", ca.skip_pairs, cb.skip_pairs);

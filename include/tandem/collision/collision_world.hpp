@@ -61,6 +61,24 @@ struct PairDistance {
   /// out along the normal (p_WB + round_b_m nhat_AB_W on b). 0 for a witness on a mesh, box or voxel.
   double round_a_m = 0.0;
   double round_b_m = 0.0;
+  /// A soft minimum over sphere covers (docs/design.md, "A soft minimum over the cover spheres"):
+  /// when term_count > 0, distance_m is D = -k log sum_i exp(-d_i / k) over the witness pairs
+  /// DistanceResult::terms[first_term, first_term + term_count), k = soft_min_temperature_m
+  /// (D <= min d_i: conservative), and the witness fields above are the nearest term's. The
+  /// generator then differentiates D through every term's witness model.
+  int first_term = 0;
+  int term_count = 0;
+  double soft_min_temperature_m = 0.0;
+};
+
+/// One witness pair of a soft-minimum pair, in the fields' meaning of PairDistance.
+struct WitnessTerm {
+  double distance_m = 0.0;
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Vector3d nhat_AB_W = Eigen::Vector3d::Zero();
+  double round_a_m = 0.0;
+  double round_b_m = 0.0;
 };
 
 struct DistanceRequest {
@@ -72,6 +90,7 @@ struct DistanceRequest {
 
 struct DistanceResult {
   std::vector<PairDistance> pairs;  ///< reported pairs, in checked_pairs() order
+  std::vector<WitnessTerm> terms;   ///< the soft-minimum pairs' terms (PairDistance::first_term)
   long narrow_phase_queries = 0;    ///< pairs that needed an exact distance
   long culled_pairs = 0;            ///< pairs dismissed by bounding volumes
 };

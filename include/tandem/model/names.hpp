@@ -31,11 +31,12 @@ inline constexpr std::array<EnumName<IntegratorMethod>, 2> kIntegratorMethodName
     {{IntegratorMethod::kDormandPrince54, "dopri5"}, {IntegratorMethod::kFehlberg78, "rkf78"}}};
 inline constexpr std::array<EnumName<ManipulabilityMeasure>, 2> kManipulabilityNames{
     {{ManipulabilityMeasure::kFull, "full"}, {ManipulabilityMeasure::kArmOnly, "arm"}}};
-inline constexpr std::array<EnumName<CollisionSettings::Shape>, 4> kPenaltyShapeNames{
+inline constexpr std::array<EnumName<CollisionSettings::Shape>, 5> kPenaltyShapeNames{
     {{CollisionSettings::Shape::kQuadratic, "quadratic"},
      {CollisionSettings::Shape::kCubic, "cubic"},
      {CollisionSettings::Shape::kBarrier, "barrier"},
-     {CollisionSettings::Shape::kCubicBarrier, "cubic-barrier"}}};
+     {CollisionSettings::Shape::kCubicBarrier, "cubic-barrier"},
+     {CollisionSettings::Shape::kCubicC3, "cubic-c3"}}};
 inline constexpr std::array<EnumName<CollisionSettings::Tracking>, 2> kPenaltyTrackingNames{
     {{CollisionSettings::Tracking::kGaussNewton, "gauss-newton"}, {CollisionSettings::Tracking::kExact, "exact"}}};
 inline constexpr std::array<EnumName<CollisionSettings::StaticDistance>, 3> kStaticDistanceNames{

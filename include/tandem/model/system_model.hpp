@@ -104,8 +104,9 @@ struct CollisionSettings {
   double rho_c = 100.0;                  ///< penalty strength rho_c
   /// paper's rho_c (psi-eps)^2 (C1), rho_c (eps-psi)^3/eps (C2, bounded slope), the C2 barrier
   /// rho_c (eps-psi)^3/psi (unbounded as psi -> 0), or the cubic plus the barrier of the band
-  /// eps/4 (docs/design.md, "Why penalties folded the generator").
-  enum class Shape { kQuadratic, kCubic, kBarrier, kCubicBarrier };
+  /// eps/4 (docs/design.md, "Why penalties folded the generator"), or the cubic made C3 at eps
+  /// (its third derivative ramps in over the outer kC3Blend of the band; the cubic itself below).
+  enum class Shape { kQuadratic, kCubic, kBarrier, kCubicBarrier, kCubicC3 };
   Shape shape = Shape::kQuadratic;
   std::vector<BodyPairSpec> extra_pairs; ///< checked in addition to the defaults
   std::vector<BodyPairSpec> skip_pairs;  ///< removed from the checked set
@@ -134,6 +135,10 @@ struct CollisionSettings {
   double field_resolution_m = 0.0;    ///< 0: the first map's resolution, or 0.02 m without a map
   double field_max_distance_m = 1.0;  ///< the field resolves distances up to this
   double sphere_cell_m = 0.05;        ///< cell of the sphere covers of boxes and meshes
+  /// The temperature of the soft minimum over cover spheres, in units of the moving body's
+  /// largest cover sphere radius (0: the exact minimum; docs/design.md, "A soft minimum over the
+  /// cover spheres").
+  double cover_softness = 0.0;
   /// The penalties read exact distances (the verdict's own world) rather than fields or covers.
   bool exact_distances() const {
     return static_distance == StaticDistance::kExact && moving_distance == MovingDistance::kExact;

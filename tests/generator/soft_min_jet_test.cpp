@@ -1,0 +1,95 @@
+// The soft minimum's jet (generator/soft_min_jet.hpp) against finite differences of its own
+// lower orders, on seeded random cubic terms d_i(q) = a_i + b_i . q + q^T C_i q / 2 + e_i (c_i . q)^3,
+// whose jets are exact: the gradient against central differences of the value, the Hessian
+// against central differences of the gradient, D^3 D[qd, qd, .] against central differences of
+// qd^T Hess D qd. Step h = 1e-5 (central differences' truncation ~h^2 |D'''| ~ 1e-9 with these
+// O(1) coefficients and k = 0.05, the terms' weights moving by exp(O(h / k))), tolerance 1e-6
+// relative to max(1, |value|) (the 1 / k^2 terms make D''' up to a few hundred here).
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "generator/soft_min_jet.hpp"
+
+namespace tandem::gen {
+namespace {
+
+struct CubicTerm {
+  double a, e;
+  Eigen::VectorXd b, c;
+  Eigen::MatrixXd C;
+  void jet(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, IndexJet& out) const {
+    const int n = static_cast<int>(q.size());
+    out.reset(n);
+    const double cq = c.dot(q), cqd = c.dot(qd);
+    out.value = a + b.dot(q) + 0.5 * q.dot(C * q) + e * cq * cq * cq;
+    out.grad = b + C * q + 3.0 * e * cq * cq * c;
+    out.hess = C + 6.0 * e * cq * c * c.transpose();
+    out.third = 6.0 * e * cqd * cqd * c;
+  }
+};
+
+struct SoftMinCase {
+  std::vector<CubicTerm> terms;
+  double k;
+  Eigen::VectorXd qd;
+  IndexJet at(const Eigen::VectorXd& q) const {
+    std::vector<IndexJet> jets(terms.size());
+    for (std::size_t i = 0; i < terms.size(); ++i) terms[i].jet(q, qd, jets[i]);
+    IndexJet out;
+    soft_min_jet(jets, k, qd, out);
+    return out;
+  }
+};
+
+TEST(SoftMinJet, DerivativesAgreeWithFiniteDifferences) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  constexpr int kN = 5;
+  constexpr double kH = 1e-5, kTol = 1e-6;
+  for (int trial = 0; trial < 20; ++trial) {
+    SoftMinCase c;
+    c.k = 0.05;
+    c.qd = Eigen::VectorXd::NullaryExpr(kN, [&] { return u(rng); });
+    const int terms = 1 + trial % 5;
+    for (int i = 0; i < terms; ++i) {
+      CubicTerm t;
+      t.a = 0.3 + 0.05 * u(rng);  // within a few k of each other: every weight matters
+      t.e = u(rng);
+      t.b = Eigen::VectorXd::NullaryExpr(kN, [&] { return u(rng); });
+      t.c = Eigen::VectorXd::NullaryExpr(kN, [&] { return u(rng); });
+      const Eigen::MatrixXd M = Eigen::MatrixXd::NullaryExpr(kN, kN, [&] { return u(rng); });
+      t.C = M + M.transpose();
+      c.terms.push_back(t);
+    }
+    const Eigen::VectorXd q = Eigen::VectorXd::NullaryExpr(kN, [&] { return 0.2 * u(rng); });
+    const IndexJet j = c.at(q);
+    // The value is the soft minimum itself, below the minimum by at most k ln(n).
+    double lowest = 1e9, sum = 0.0;
+    for (const CubicTerm& t : c.terms) {
+      IndexJet d;
+      t.jet(q, c.qd, d);
+      lowest = std::min(lowest, d.value);
+      sum += std::exp(-d.value / c.k);
+    }
+    EXPECT_NEAR(j.value, -c.k * std::log(sum), 1e-12);
+    EXPECT_LE(j.value, lowest + 1e-15);
+    EXPECT_GE(j.value, lowest - c.k * std::log(static_cast<double>(terms)) - 1e-12);
+    for (int v = 0; v < kN; ++v) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[v] += kH;
+      qm[v] -= kH;
+      const IndexJet jp = c.at(qp), jm = c.at(qm);
+      EXPECT_NEAR(j.grad[v], (jp.value - jm.value) / (2 * kH), kTol) << "trial " << trial << " var " << v;
+      for (int w = 0; w < kN; ++w)
+        EXPECT_NEAR(j.hess(w, v), (jp.grad[w] - jm.grad[w]) / (2 * kH), kTol * std::max(1.0, std::abs(j.hess(w, v)))) << "trial " << trial;
+      const double Qp = c.qd.dot(jp.hess * c.qd), Qm = c.qd.dot(jm.hess * c.qd);
+      EXPECT_NEAR(j.third[v], (Qp - Qm) / (2 * kH), kTol * std::max(1.0, std::abs(j.third[v]))) << "trial " << trial << " var " << v;
+    }
+    EXPECT_LT((j.hess - j.hess.transpose()).norm(), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace tandem::gen
