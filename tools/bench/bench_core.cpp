@@ -74,13 +74,15 @@ BENCHMARK(BM_RightHandSideMeshesMap)->Arg(0)->Arg(1)->Unit(benchmark::kMicroseco
 
 /// Plans `scene` once per iteration; counters: the motion time and the real-time factor.
 void time_whole_plans(benchmark::State& state, const tandem::SceneModel& scene, const tandem::PlanOptions& options) {
-  double motion = 0.0;
+  double motion = 0.0, rhs = 0.0;
   for (auto _ : state) {
     const tandem::PlanResult r = tandem::plan(scene, options);
     motion = r.final_time_s;
+    rhs = static_cast<double>(r.rhs_evaluations);
     benchmark::DoNotOptimize(r.steps);
   }
   state.counters["motion_s"] = motion;
+  state.counters["rhs"] = rhs;
   state.counters["realtime_factor"] = benchmark::Counter(motion * state.iterations(), benchmark::Counter::kIsRate);
 }
 
@@ -141,6 +143,26 @@ BENCHMARK_CAPTURE(BM_WholePlanDistances, paper_meshes, std::string("scenes/paper
     ->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_WholePlanDistances, static_meshes, std::string("tools/bench/scenes/static-meshes.yaml"))
     ->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+
+/// The defaults (variant 4 above) with `collision.cover_softness` = range(0) / 100 and, for
+/// range(1) = 1, `collision.penalty: cubic-c3` (docs/PERFORMANCE.md, "A soft minimum over the
+/// cover spheres").
+void BM_WholePlanSoftCovers(benchmark::State& state, const std::string& scene_path) {
+  tandem::SceneModel scene = tandem::load_scene(std::string(TANDEM_SOURCE_DIR) + "/" + scene_path);
+  scene.collision.cover_softness = static_cast<double>(state.range(0)) / 100.0;
+  if (state.range(1) == 1) scene.collision.shape = tandem::CollisionSettings::Shape::kCubicC3;
+  CountingWorld world(tandem::make_planning_world(scene));
+  tandem::PlanOptions options;
+  options.world = &world;
+  time_whole_plans(state, scene, options);
+  state.counters["pairs_in_band"] = static_cast<double>(world.reported) / static_cast<double>(world.calls);
+  state.SetLabel("cover_softness " + std::to_string(scene.collision.cover_softness) +
+                 (state.range(1) == 1 ? ", cubic-c3" : ""));
+}
+BENCHMARK_CAPTURE(BM_WholePlanSoftCovers, paper_meshes, std::string("scenes/paper-meshes.yaml"))
+    ->ArgsProduct({{0, 5, 10, 20, 40}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_WholePlanSoftCovers, static_meshes, std::string("tools/bench/scenes/static-meshes.yaml"))
+    ->ArgsProduct({{0, 5, 10, 20, 40}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 void BM_WholePlanCase1(benchmark::State& state) {
   const auto method = static_cast<tandem::Method>(state.range(0));
