@@ -12,8 +12,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <span>
 
 #include "generator/index_jet.hpp"
+#include "generator/soft_min_jet.hpp"
 #include "kinematics/planar_kinematics.hpp"
 #include <tandem/collision/collision_world.hpp>
 
@@ -92,6 +94,124 @@ inline void add_chain_form_jet(const ChainLinearForm& f, int offset, const doubl
     out.third[index(a)] += t[a];
     for (int b = 0; b < M; ++b) out.hess(index(a), index(b)) += h[std::max(a, b)];
   }
+}
+
+/// A soft minimum's term (generator/soft_min_jet.hpp) in closed form: d_i(q) = constant + the
+/// forms of its two sides (a side whose robot is not in the block has no form: offsets < 0).
+struct SoftMinTerm {
+  double constant = 0.0;
+  std::array<ChainLinearForm, 2> forms;
+};
+
+/// The cos, sin and rate of a chain's headings phi_0 .. phi_{M-1} at (q, qd) (a robot's coordinates).
+struct ChainHeadings {
+  int M = 0;
+  std::array<double, kin::kMaxJoints + 1> c{}, s{}, rate{};
+  ChainHeadings(const double* q, const double* qd, int headings) : M(headings) {
+    double phi = q[kin::kTheta], r = qd[kin::kTheta];
+    for (int m = 0; m < M; ++m) {
+      if (m > 0) {
+        phi += q[kin::kFirstJoint + m - 1];
+        r += qd[kin::kFirstJoint + m - 1];
+      }
+      c[m] = std::cos(phi);
+      s[m] = std::sin(phi);
+      rate[m] = r;
+    }
+  }
+};
+
+/// The jet of D = -k log sum_i exp(-d_i / k) over `terms` into `out` (reset to qd's size), the
+/// same function as soft_min_jet over the terms' add_chain_form_jet jets, at a fraction of its
+/// cost: every term's form shares its side's headings, so sum w_i (grad, Hess, D^3) d_i is the jet
+/// of the weighted form sum w_i f_i (the forms are linear in their coefficients), and of each term
+/// only grad d_i, Hess d_i qd and qd^T Hess d_i qd enter the mixing terms (suffix sums over the
+/// headings, no Hessian per term). ws.mixing: as soft_min_jet's.
+inline void add_soft_min_chain_jet(std::span<const SoftMinTerm> terms, const std::array<int, 2>& offsets, double k,
+                                   const Eigen::VectorXd& q, const Eigen::VectorXd& qd, IndexJet& out,
+                                   SoftMinWorkspace& ws) {
+  const int n = static_cast<int>(qd.size()), T = static_cast<int>(terms.size());
+  out.reset(n);
+  ws.mixing.setZero(n, n);
+  std::array<int, 2> M{0, 0};
+  for (const SoftMinTerm& t : terms)
+    for (int side = 0; side < 2; ++side) M[side] = std::max(M[side], t.forms[side].headings);
+  const ChainHeadings h0(offsets[0] >= 0 ? q.data() + offsets[0] : q.data(), offsets[0] >= 0 ? qd.data() + offsets[0] : qd.data(),
+                         offsets[0] >= 0 ? M[0] : 0);
+  const ChainHeadings h1(offsets[1] >= 0 ? q.data() + offsets[1] : q.data(), offsets[1] >= 0 ? qd.data() + offsets[1] : qd.data(),
+                         offsets[1] >= 0 ? M[1] : 0);
+  const ChainHeadings* headings[2] = {&h0, &h1};
+  // Per term: its value, gradient (column i of G) and Hess d_i qd (column i of U), qd^T Hess d_i qd.
+  ws.weights.resize(T);
+  ws.G.setZero(n, T);
+  ws.U.setZero(n, T);
+  ws.Q.resize(T);
+  const auto index = [](int offset, int v) { return offset + (v == 0 ? kin::kTheta : kin::kFirstJoint + v - 1); };
+  double lowest = 0.0;
+  for (int i = 0; i < T; ++i) {
+    double value = terms[i].constant, Q = 0.0;
+    for (int side = 0; side < 2; ++side) {
+      if (offsets[side] < 0) continue;
+      const ChainLinearForm& f = terms[i].forms[side];
+      const ChainHeadings& hd = *headings[side];
+      const double* qs = q.data() + offsets[side];
+      value += f.n_x * qs[kin::kX] + f.n_y * qs[kin::kY];
+      ws.G(offsets[side] + kin::kX, i) += f.n_x;
+      ws.G(offsets[side] + kin::kY, i) += f.n_y;
+      double g_suffix = 0.0, u_suffix = 0.0;
+      for (int m = f.headings - 1; m >= 0; --m) {
+        value += f.alpha[m] * hd.c[m] + f.beta[m] * hd.s[m];
+        const double g = -f.alpha[m] * hd.s[m] + f.beta[m] * hd.c[m];
+        const double hh = -(f.alpha[m] * hd.c[m] + f.beta[m] * hd.s[m]);
+        g_suffix += g;
+        u_suffix += hh * hd.rate[m];
+        Q += hh * hd.rate[m] * hd.rate[m];
+        ws.G(index(offsets[side], m), i) += g_suffix;
+        ws.U(index(offsets[side], m), i) += u_suffix;
+      }
+    }
+    ws.weights[i] = value;
+    ws.Q[i] = Q;
+    lowest = i == 0 ? value : std::min(lowest, value);
+  }
+  double sum = 0.0;
+  for (double& w : ws.weights) sum += w = std::exp(-(w - lowest) / k);
+  for (double& w : ws.weights) w /= sum;
+  // sum w_i (grad, Hess, D^3) d_i: the jet of the weighted forms.
+  for (int side = 0; side < 2; ++side) {
+    if (offsets[side] < 0) continue;
+    ChainLinearForm weighted;
+    for (int i = 0; i < T; ++i) {
+      const ChainLinearForm& f = terms[i].forms[side];
+      const double w = ws.weights[i];
+      weighted.n_x += w * f.n_x;
+      weighted.n_y += w * f.n_y;
+      for (int m = 0; m < f.headings; ++m) {
+        weighted.alpha[m] += w * f.alpha[m];
+        weighted.beta[m] += w * f.beta[m];
+      }
+      weighted.headings = std::max(weighted.headings, f.headings);
+    }
+    add_chain_form_jet(weighted, offsets[side], q.data() + offsets[side], qd.data() + offsets[side], out);
+  }
+  out.value = lowest - k * std::log(sum);
+  // The mixing terms (soft_min_jet's formulas with delta_i = g_i - g, s_i = delta_i . qd).
+  const double g_qd = out.grad.dot(qd);
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBlockCoordinates, 1>;
+  Small delta(n);
+  double* Mx = ws.mixing.data();
+  for (int i = 0; i < T; ++i) {
+    const double w = ws.weights[i], wk = w / k;
+    delta = ws.G.col(i) - out.grad;
+    const double s = ws.G.col(i).dot(qd) - g_qd;
+    for (int b = 0; b < n; ++b) {
+      if (delta[b] == 0.0) continue;
+      const double c = wk * delta[b];
+      for (int a = 0; a < n; ++a) Mx[a + b * n] -= c * delta[a];
+    }
+    out.third += (-2.0 * wk * s) * ws.U.col(i) + (wk * (s * s / k - ws.Q[i])) * delta;
+  }
+  out.hess += ws.mixing;
 }
 
 }  // namespace tandem::gen

@@ -173,16 +173,34 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
     if (!own(pair.a) && !own(pair.b)) continue;
     if (pair.distance_m - settings_.delta_m > settings_.epsilon_m) continue;
     IndexJet& psi = psi_;
-    if (pair.term_count > 0) {  // a soft minimum over cover spheres: every term's jet, then D's
-      if (static_cast<int>(terms_.size()) < pair.term_count) terms_.resize(pair.term_count);
+    if (pair.term_count > 0) {  // a soft minimum over cover spheres, in closed form
+      if (static_cast<int>(soft_terms_.size()) < pair.term_count) soft_terms_.resize(pair.term_count);
+      const BodyId bodies[2] = {pair.a, pair.b};
+      const int robots[2] = {mover(pair.a), mover(pair.b)};
+      const std::array<int, 2> offsets = {robots[0] >= 0 ? layout[robots[0]] : -1, robots[1] >= 0 ? layout[robots[1]] : -1};
+      const Eigen::Isometry3d X_BW[2] = {robots[0] >= 0 ? poses.pose(pair.a).inverse() : Eigen::Isometry3d::Identity(),
+                                         robots[1] >= 0 ? poses.pose(pair.b).inverse() : Eigen::Isometry3d::Identity()};
       for (int i = 0; i < pair.term_count; ++i) {
         const WitnessTerm& t = result_.terms[pair.first_term + i];
-        witness_jet(pair.a, pair.b, t.p_WA, t.p_WB, t.nhat_AB_W, t.round_a_m, t.round_b_m, 0.0, terms_[i]);
+        SoftMinTerm& term = soft_terms_[i];
+        term.constant = -(t.round_a_m + t.round_b_m);
+        const Eigen::Vector3d& n = t.nhat_AB_W;
+        const Eigen::Vector3d points_W[2] = {t.p_WA - t.round_a_m * n, t.p_WB + t.round_b_m * n};
+        for (int side = 0; side < 2; ++side) {
+          const double sign = side == 0 ? -1.0 : 1.0;
+          if (robots[side] < 0) {
+            term.constant += sign * n.dot(points_W[side]);
+            continue;
+          }
+          term.constant += sign * n.z() * points_W[side].z();
+          term.forms[side] = chain_linear_form(scene_.robots[robots[side]], bodies[side], X_BW[side] * points_W[side],
+                                               sign * n.x(), sign * n.y());
+        }
       }
-      soft_min_jet(std::span<const IndexJet>(terms_.data(), pair.term_count), pair.soft_min_temperature_m, qd_block, psi,
-                   &mixing_);
+      add_soft_min_chain_jet(std::span<const SoftMinTerm>(soft_terms_.data(), pair.term_count), offsets,
+                             pair.soft_min_temperature_m, q_block, qd_block, psi, soft_min_);
       psi.value -= settings_.delta_m;  // psi = D - delta
-      add_composed_penalty(settings_, psi, qd_block, out, &mixing_);
+      add_composed_penalty(settings_, psi, qd_block, out, &soft_min_.mixing);
       continue;
     }
     witness_jet(pair.a, pair.b, pair.p_WA, pair.p_WB, pair.nhat_AB_W, pair.round_a_m, pair.round_b_m, settings_.delta_m,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "generator/index_terms.hpp"
+#include "generator/chain_linear_form.hpp"
 #include <tandem/collision/collision_world.hpp>
 #include <tandem/model/system_model.hpp>
 
@@ -57,8 +58,8 @@ class CollisionPenalty {
   DistanceResult result_;
   // Workspace of add_to_index (one pair at a time), kept between evaluations.
   mutable IndexJet psi_;
-  mutable std::vector<IndexJet> terms_;  // a soft-minimum pair's term jets
-  mutable Eigen::MatrixXd mixing_;       // and the mixing part of its Hessian
+  mutable std::vector<SoftMinTerm> soft_terms_;  // a soft-minimum pair's terms
+  mutable SoftMinWorkspace soft_min_;    // and the soft minimum's scratch
 };
 
 }  // namespace tandem::gen

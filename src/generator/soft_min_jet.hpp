@@ -13,41 +13,64 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <vector>
 
 #include "generator/index_jet.hpp"
 #include "generator/limits.hpp"
 
 namespace tandem::gen {
 
+/// Scratch space of soft_min_jet (no allocation once grown). `mixing` receives Hess D's mixing
+/// part -(1/k) sum w_i delta_i delta_i^T (negative semi-definite: a decreasing penalty kappa(D)
+/// turns it into a positive semi-definite curvature, which Gauss-Newton tracking keeps;
+/// docs/design.md, "A soft minimum over the cover spheres").
+struct SoftMinWorkspace {
+  std::vector<double> weights, Q;
+  Eigen::MatrixXd mixing, G, U;  // (add_soft_min_chain_jet: the terms' gradients and Hess d_i qd)
+};
+
 /// Writes the jet (value, grad, hess, third) of the soft minimum of `terms` at temperature k > 0
 /// into `out` (reset to the terms' size). `qd`: the rate of the third derivative's direction.
-/// `mixing`, when given, receives Hess D's mixing part -(1/k) sum w_i delta_i delta_i^T (negative
-/// semi-definite: a decreasing penalty kappa(D) turns it into a positive semi-definite curvature,
-/// which Gauss-Newton tracking keeps; docs/design.md).
 inline void soft_min_jet(std::span<const IndexJet> terms, double k, const Eigen::VectorXd& qd, IndexJet& out,
-                         Eigen::MatrixXd* mixing = nullptr) {
+                         SoftMinWorkspace& ws) {
   const int n = static_cast<int>(qd.size());
   out.reset(n);
-  if (mixing) mixing->setZero(n, n);
+  ws.mixing.setZero(n, n);
   double lowest = terms[0].value;
   for (const IndexJet& t : terms) lowest = std::min(lowest, t.value);
+  ws.weights.resize(terms.size());
   double sum = 0.0;
-  for (const IndexJet& t : terms) sum += std::exp(-(t.value - lowest) / k);
+  for (std::size_t i = 0; i < terms.size(); ++i) sum += ws.weights[i] = std::exp(-(terms[i].value - lowest) / k);
   out.value = lowest - k * std::log(sum);
-  const auto weight = [&](const IndexJet& t) { return std::exp(-(t.value - lowest) / k) / sum; };
-  for (const IndexJet& t : terms) out.grad += weight(t) * t.grad;
+  for (double& w : ws.weights) w /= sum;
+  for (std::size_t i = 0; i < terms.size(); ++i) out.grad += ws.weights[i] * terms[i].grad;
+  const double g_qd = out.grad.dot(qd);
   using Small = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBlockCoordinates, 1>;  // no allocation
   Small delta(n), u(n);
-  for (const IndexJet& t : terms) {
-    const double w = weight(t);
-    delta = t.grad - out.grad;
-    u.noalias() = t.hess * qd;
-    const double s = delta.dot(qd);
-    out.hess += w * t.hess;
-    out.hess.noalias() -= (w / k) * delta * delta.transpose();
-    if (mixing) mixing->noalias() -= (w / k) * delta * delta.transpose();
-    out.third += w * t.third - (2.0 * w / k * s) * u + (w / k * (s * s / k - qd.dot(u))) * delta;
+  double* M = ws.mixing.data();
+  double* H = out.hess.data();
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    const IndexJet& t = terms[i];
+    const double w = ws.weights[i];
+    const double* Hi = t.hess.data();
+    for (int a = 0; a < n; ++a) delta[a] = t.grad[a] - out.grad[a];
+    u.setZero();
+    for (int b = 0; b < n; ++b) {  // column by column (column-major): u = H_i qd, hess += w H_i
+      const double qb = qd[b];
+      for (int a = 0; a < n; ++a) {
+        u[a] += Hi[a + b * n] * qb;
+        H[a + b * n] += w * Hi[a + b * n];
+      }
+    }
+    const double s = t.grad.dot(qd) - g_qd, wk = w / k;
+    for (int b = 0; b < n; ++b) {
+      const double c = wk * delta[b];
+      for (int a = 0; a < n; ++a) M[a + b * n] -= c * delta[a];
+    }
+    const double c_u = -2.0 * wk * s, c_delta = wk * (s * s / k - qd.dot(u));
+    for (int a = 0; a < n; ++a) out.third[a] += w * t.third[a] + c_u * u[a] + c_delta * delta[a];
   }
+  out.hess += ws.mixing;
 }
 
 }  // namespace tandem::gen

@@ -8,8 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <random>
 
+#include "generator/chain_linear_form.hpp"
 #include "generator/soft_min_jet.hpp"
 
 namespace tandem::gen {
@@ -38,7 +40,11 @@ struct SoftMinCase {
     std::vector<IndexJet> jets(terms.size());
     for (std::size_t i = 0; i < terms.size(); ++i) terms[i].jet(q, qd, jets[i]);
     IndexJet out;
-    soft_min_jet(jets, k, qd, out);
+    SoftMinWorkspace ws;
+    soft_min_jet(jets, k, qd, out, ws);
+    // The mixing part is -(1/k) sum w_i delta_i delta_i^T: symmetric and negative semi-definite.
+    EXPECT_LT((ws.mixing - ws.mixing.transpose()).norm(), 1e-12);
+    EXPECT_LE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(ws.mixing).eigenvalues().maxCoeff(), 1e-10);
     return out;
   }
 };
@@ -88,6 +94,49 @@ TEST(SoftMinJet, DerivativesAgreeWithFiniteDifferences) {
       EXPECT_NEAR(j.third[v], (Qp - Qm) / (2 * kH), kTol * std::max(1.0, std::abs(j.third[v]))) << "trial " << trial << " var " << v;
     }
     EXPECT_LT((j.hess - j.hess.transpose()).norm(), 1e-12);
+  }
+}
+
+// add_soft_min_chain_jet (the penalties' closed form) is the same function as soft_min_jet over
+// the terms' add_chain_form_jet jets: seeded random forms on two robots of a 16-coordinate block,
+// both sides on one robot (a self pair) and one side static; agreement to rounding (1e-9
+// relative: the two sum the same terms in other orders).
+TEST(SoftMinJet, ClosedFormOfChainTermsMatchesTheGenericJet) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  constexpr int kN = 16;
+  const std::array<std::array<int, 2>, 3> layouts = {{{0, 8}, {8, 8}, {-1, 0}}};
+  for (int trial = 0; trial < 30; ++trial) {
+    const std::array<int, 2> offsets = layouts[trial % 3];
+    const Eigen::VectorXd q = Eigen::VectorXd::NullaryExpr(kN, [&] { return 2.0 * u(rng); });
+    const Eigen::VectorXd qd = Eigen::VectorXd::NullaryExpr(kN, [&] { return u(rng); });
+    std::vector<SoftMinTerm> terms(1 + trial % 6);
+    std::vector<IndexJet> jets(terms.size());
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      terms[i].constant = 0.3 + 0.02 * u(rng);
+      jets[i].reset(kN);
+      jets[i].value = terms[i].constant;
+      for (int side = 0; side < 2; ++side) {
+        if (offsets[side] < 0) continue;
+        ChainLinearForm& f = terms[i].forms[side];
+        f.n_x = 0.1 * u(rng);
+        f.n_y = 0.1 * u(rng);
+        for (int m = 0; m < 1 + (trial + static_cast<int>(i)) % 4; ++m) f.add_turned(m, f.n_x, f.n_y, 0.3 * u(rng), 0.3 * u(rng));
+        add_chain_form_jet(f, offsets[side], q.data() + offsets[side], qd.data() + offsets[side], jets[i]);
+      }
+    }
+    const double k = 0.01;
+    IndexJet generic, closed;
+    SoftMinWorkspace ws_generic, ws_closed;
+    soft_min_jet(jets, k, qd, generic, ws_generic);
+    add_soft_min_chain_jet(terms, offsets, k, q, qd, closed, ws_closed);
+    const auto close = [](const auto& a, const auto& b) { return (a - b).norm() <= 1e-9 * (1.0 + a.norm()); };
+    EXPECT_NEAR(closed.value, generic.value, 1e-12) << "trial " << trial;
+    EXPECT_TRUE(close(closed.grad, generic.grad)) << "trial " << trial;
+    EXPECT_TRUE(close(closed.hess, generic.hess)) << "trial " << trial;
+    EXPECT_TRUE(close(closed.third, generic.third)) << "trial " << trial;
+    EXPECT_TRUE(close(ws_closed.mixing, ws_generic.mixing)) << "trial " << trial;
+    if (terms.size() > 1) EXPECT_GT(ws_closed.mixing.norm(), 0.0);  // (one term: D is that term)
   }
 }
 
