@@ -142,11 +142,14 @@ TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
   // (h = 1e-4 psi: truncation ~(h / psi)^2 = 1e-8 relative for the barrier's powers of 1/psi,
   // rounding ~1e-16 kappa / h; tolerance 1e-6 relative). psi from below the barrier's
   // continuation (0.002) to epsilon; above epsilon all is zero.
-  for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier, Shape::kCubicBarrier}) {
+  for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier, Shape::kCubicBarrier, Shape::kCubicC3}) {
     const CollisionSettings c = penalty_settings(shape);
-    // (cubic-barrier: 0.049 and 0.051 on either side of its tail's start at eps / 4.)
-    for (double psi : {0.001, 0.0015, 0.02, 0.049, 0.051, 0.1, 0.15, 0.199}) {
-      const double h = 1e-4 * psi;  // relative: the barrier's derivatives scale with powers of 1/psi
+    // (cubic-barrier: 0.049 and 0.051 on either side of its tail's start at eps / 4; cubic-c3:
+    // 0.165 to 0.199 inside its blend over the outer 0.04.)
+    for (double psi : {0.001, 0.0015, 0.02, 0.049, 0.051, 0.1, 0.15, 0.165, 0.18, 0.195, 0.199}) {
+      // Relative: the barrier's derivatives scale with powers of 1/psi. cubic-c3: 1e-6, as its blend's
+      // derivatives scale with powers of 1/w (kappa^(5) up to ~1e7 here: truncation ~h^2 / 6 of it).
+      const double h = shape == Shape::kCubicC3 ? 1e-6 : 1e-4 * psi;
       const gen::PenaltyDerivatives k = gen::penalty_derivatives(c, psi), up = gen::penalty_derivatives(c, psi + h),
                                     down = gen::penalty_derivatives(c, psi - h);
       const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-6 * (1.0 + std::abs(b)); };
@@ -165,6 +168,24 @@ TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
     EXPECT_NEAR(on.d1, 0.0, 1e-7);
     EXPECT_NEAR(on.d2, shape == Shape::kQuadratic ? 2.0 * c.rho_c : 0.0, 1e-6);
   }
+  // cubic-c3: C3 at epsilon (the third derivative goes to 0 there, the cubic's is -6 rho / eps),
+  // the cubic itself below eps - w (w = kC3Blend eps = 0.04 here) and C3 where the blend starts
+  // (2e-9 apart: each difference ~2e-9 times the next derivative, the fourth at most
+  // 16 * 6 rho / (eps w) = 6e4 here).
+  const CollisionSettings c3 = penalty_settings(Shape::kCubicC3), cubic3 = penalty_settings(Shape::kCubic);
+  EXPECT_NEAR(gen::penalty_derivatives(c3, 0.2 - 1e-9).d3, 0.0, 1e-3);
+  EXPECT_NEAR(gen::penalty_derivatives(cubic3, 0.2 - 1e-9).d3, -6.0 * c3.rho_c / 0.2, 1e-6);
+  const double start = 0.2 - gen::kC3Blend * 0.2;
+  for (double psi : {0.0, 0.05, 0.1, start - 1e-9}) {
+    const gen::PenaltyDerivatives a = gen::penalty_derivatives(c3, psi), b = gen::penalty_derivatives(cubic3, psi);
+    EXPECT_EQ(a.value, b.value);
+    EXPECT_EQ(a.d3, b.d3);
+  }
+  const gen::PenaltyDerivatives in = gen::penalty_derivatives(c3, start + 1e-9), out = gen::penalty_derivatives(c3, start - 1e-9);
+  EXPECT_NEAR(in.value, out.value, 1e-9);  // |kappa^(1)| 0.12, kappa^(2) 6, |kappa^(3)| 150 there
+  EXPECT_NEAR(in.d1, out.d1, 5e-8);
+  EXPECT_NEAR(in.d2, out.d2, 1e-6);
+  EXPECT_NEAR(in.d3, out.d3, 1e-3);
   // The barrier's slope grows without bound towards contact (up to its continuation at
   // 0.01 epsilon); the cubic's stays below 3 rho epsilon.
   const CollisionSettings b = penalty_settings(Shape::kBarrier), cubic = penalty_settings(Shape::kCubic),
@@ -217,7 +238,7 @@ TEST(CollisionPenalty, ModelHessianAndThirdDerivativeMatchFiniteDifferences) {
   const Eigen::Vector3d pillars[2] = {{1.224, -1.07, 0.5}, {0.6, 2.0, 0.5}};
   Eigen::VectorXd qd(8);
   qd << 0.1, -0.05, 0.3, 0.2, -0.1, 0.4, -0.3, 0.2;
-  for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier, Shape::kCubicBarrier}) {
+  for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier, Shape::kCubicBarrier, Shape::kCubicC3}) {
     s.collision.shape = shape;
     for (int robot = 0; robot < 2; ++robot) {
       SphereCollisionWorld spheres = make_world(pillars[robot]);

@@ -30,7 +30,7 @@ TEST(Names, EveryEnumerationHasOneNamePerValue) {
   expect_a_bijection(kGainReadingNames, 2);
   expect_a_bijection(kGainModeNames, 2);
   expect_a_bijection(kManipulabilityNames, 2);
-  expect_a_bijection(kPenaltyShapeNames, 4);
+  expect_a_bijection(kPenaltyShapeNames, 5);
   expect_a_bijection(kPenaltyTrackingNames, 2);
   expect_a_bijection(kTimingModeNames, 2);
   expect_a_bijection(kTorqueSplitNames, 2);

@@ -526,3 +526,108 @@ TEST(FieldWorld, Geb079CorridorPlansWithTheFieldAndKeepsDeltaInTheExactReport) {
 
 }  // namespace
 }  // namespace tandem
+
+namespace tandem {
+namespace {
+
+// collision.cover_softness (docs/design.md, "A soft minimum over the cover spheres"): a field
+// pair's distance is D = -k log sum exp(-d_i / k) over its spheres' distances d_i within the
+// window of the minimum, k = softness * the cover's largest sphere radius. Checked at seeded
+// random poses of a PMB2 hull and a capsule beside a meshed post: D <= the minimum (the world
+// without softness) <= D + k ln(n); the terms hold the minimum and lie within the window; D is
+// the soft minimum of the terms; and D's derivative along a translation of the moving body
+// (central differences, h = 1e-6) is the softmax-weighted sum of the terms' witness-model
+// derivatives nhat_i . v. The model takes the field's gradient as unit, which it is up to the
+// spline's smoothing of the transform (|grad f| within a few per cent off features): tolerance
+// 0.05 |v|, and the median error must be far smaller (2e-3 |v|; measured 6.3e-4, worst 8.2e-3).
+TEST(FieldWorld, SoftMinimumBoundsAndItsDerivativeAlongAMotion) {
+  SceneModel scene = two_platforms(mesh("meshes/pmb2/base_collision.stl"), capsule(0.03, 0.44));
+  ObstacleSpec post;
+  post.name = "post";
+  post.geometry = mesh("meshes/objects/2x4x48.dae");
+  post.geometry.X_BG.translation() = Eigen::Vector3d(0.0, 0.3, 0.5);
+  scene.obstacles.push_back(post);
+  const std::vector<std::pair<BodyId, BodyId>> pairs = {{platform(0), obstacle_body(0)}, {obstacle_body(0), platform(1)}};
+  FclWorldOptions hard_options;
+  hard_options.static_distance = FclWorldOptions::StaticDistance::kObstacleField;
+  FclWorldOptions soft_options = hard_options;
+  soft_options.cover_softness = 0.2;
+  auto hard = make_fcl_world(scene, pairs, hard_options);
+  auto soft = make_fcl_world(scene, pairs, soft_options);
+  std::mt19937 rng(41);
+  DistanceRequest request;
+  request.activation_distance_m = 0.4;
+  DistanceResult rh, rs;
+  int compared = 0, differentiated = 0;
+  std::vector<double> errors;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Eigen::Isometry3d X0 = random_pose(rng, Eigen::Vector3d(0.0, 0.3, 0.3), 0.4);
+    const Eigen::Isometry3d X1 = random_pose(rng, Eigen::Vector3d(0.0, 0.3, 0.5), 0.4);
+    hard->distances(two_poses(X0, X1), request, rh);
+    soft->distances(two_poses(X0, X1), request, rs);
+    for (const PairDistance& h : rh.pairs) {
+      if (!(h.distance_m > 1e-3)) continue;
+      const auto it = std::find_if(rs.pairs.begin(), rs.pairs.end(), [&](const PairDistance& s) { return s.a == h.a && s.b == h.b; });
+      ASSERT_NE(it, rs.pairs.end()) << "a pair within the band without softness is within it with softness";
+      const PairDistance s = *it;
+      if (!(s.distance_m > 0.0)) {  // contact: the soft minimum reached 0 (k ln n above the minimum)
+        EXPECT_LT(h.distance_m, 0.2 * 0.05 * std::log(1000.0));
+        continue;
+      }
+      ASSERT_GT(s.term_count, 0);
+      const double k = s.soft_min_temperature_m;
+      EXPECT_GT(k, 0.0);
+      EXPECT_LE(k, 0.2 * 0.05 * std::sqrt(3.0) / 2.0 + 1e-12) << "k = softness * a sphere radius (<= cell sqrt(3) / 2)";
+      double lowest = 1e9, sum = 0.0;
+      for (int i = 0; i < s.term_count; ++i) {
+        const WitnessTerm& t = rs.terms[s.first_term + i];
+        lowest = std::min(lowest, t.distance_m);
+        EXPECT_LT(t.distance_m, h.distance_m + FclWorldOptions::kSoftMinWindow * k + 1e-12);
+        EXPECT_NEAR(t.nhat_AB_W.norm(), 1.0, 1e-9);
+        sum += std::exp(-(t.distance_m - h.distance_m) / k);
+      }
+      EXPECT_NEAR(lowest, h.distance_m, 1e-12) << "the nearest sphere is a term";
+      EXPECT_NEAR(s.distance_m, h.distance_m - k * std::log(sum), 1e-12);
+      EXPECT_LE(s.distance_m, h.distance_m + 1e-15);
+      EXPECT_GE(s.distance_m, h.distance_m - k * std::log(static_cast<double>(s.term_count)) - 1e-12);
+      ++compared;
+      // D along a translation v of the moving body against sum w_i nhat_i . (dp_moving / ds).
+      const bool first_moves = h.a.kind == BodyId::Kind::kPlatform;
+      Eigen::Vector3d v;
+      for (int c = 0; c < 3; ++c) v[c] = std::normal_distribution<double>(0.0, 1.0)(rng);
+      double model = 0.0;
+      for (int i = 0; i < s.term_count; ++i) {
+        const WitnessTerm& t = rs.terms[s.first_term + i];
+        const double w = std::exp(-(t.distance_m - s.distance_m) / k);
+        model += w * (first_moves ? -1.0 : 1.0) * t.nhat_AB_W.dot(v);
+      }
+      constexpr double kH = 1e-6;
+      double d[2] = {0.0, 0.0};
+      bool found = true;
+      for (int side = 0; side < 2; ++side) {
+        Eigen::Isometry3d Y0 = X0, Y1 = X1;
+        (first_moves ? Y0 : Y1).translation() += (side == 0 ? kH : -kH) * v;
+        soft->distances(two_poses(Y0, Y1), request, rs);
+        const auto p = std::find_if(rs.pairs.begin(), rs.pairs.end(), [&](const PairDistance& x) { return x.a == h.a && x.b == h.b; });
+        found = found && p != rs.pairs.end();
+        if (p != rs.pairs.end()) d[side] = p->distance_m;
+      }
+      if (!found) continue;
+      const double error = std::abs((d[0] - d[1]) / (2 * kH) - model) / v.norm();
+      EXPECT_LT(error, 0.05);
+      errors.push_back(error);
+      ++differentiated;
+      soft->distances(two_poses(X0, X1), request, rs);  // (rs back at this trial's poses)
+    }
+  }
+  std::sort(errors.begin(), errors.end());
+  const double median = errors.empty() ? 1.0 : errors[errors.size() / 2];
+  std::printf("soft minimum: %d pairs compared, %d derivatives, median |fd - model| / |v| %.2e, worst %.2e\n", compared,
+              differentiated, median, errors.empty() ? 0.0 : errors.back());
+  EXPECT_GT(compared, 20);
+  EXPECT_GT(differentiated, 20);
+  EXPECT_LT(median, 2e-3);
+}
+
+}  // namespace
+}  // namespace tandem

@@ -310,7 +310,7 @@ TEST(SceneValidation, EnumStringsListTheAllowedOnes) {
   };
   const Case cases[] = {{"generator", "method", "one of leader-follower, centralized"},
                         {"generator", "manipulability", "one of full, arm"},
-                        {"collision", "penalty", "one of quadratic, cubic, barrier, cubic-barrier"},
+                        {"collision", "penalty", "one of quadratic, cubic, barrier, cubic-barrier, cubic-c3"},
                         {"collision", "tracking", "one of gauss-newton, exact"},
                         {"collision", "static_distance", "one of exact, field"},
                         {"collision", "moving_distance", "one of exact, spheres, refined"}};
@@ -327,7 +327,9 @@ TEST(SceneValidation, EnumStringsListTheAllowedOnes) {
   } numbers[] = {{"field_resolution_m", "0", "a number from 0.005 to 1 (m)"},
                  {"field_resolution_m", "2", "a number from 0.005 to 1 (m)"},
                  {"field_max_distance_m", "-1", "a number > 0 and <= 10 (m)"},
-                 {"sphere_cell_m", "0.001", "a number from 0.005 to 1 (m)"}};
+                 {"sphere_cell_m", "0.001", "a number from 0.005 to 1 (m)"},
+                 {"cover_softness", "-0.1", "a number from 0 to 1"},
+                 {"cover_softness", "1.5", "a number from 0 to 1"}};
   for (const auto& n : numbers) {
     YAML::Node s = valid_scene();
     s["collision"][n.key] = plain(n.value);

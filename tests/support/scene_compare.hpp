@@ -21,7 +21,7 @@ static_assert(sizeof(GraspModel) == 24, "GraspModel changed: compare the new fie
 static_assert(sizeof(RobotModel) == 480, "RobotModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(ObjectModel) == 320, "ObjectModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(CollisionSettings) == 128, "CollisionSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(CollisionSettings) == 136, "CollisionSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(RouteSettings) == 224, "RouteSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(GeneratorSettings) == 216, "GeneratorSettings changed: compare the new field in scene_compare.hpp");

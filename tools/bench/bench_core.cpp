@@ -160,9 +160,9 @@ void BM_WholePlanSoftCovers(benchmark::State& state, const std::string& scene_pa
                  (state.range(1) == 1 ? ", cubic-c3" : ""));
 }
 BENCHMARK_CAPTURE(BM_WholePlanSoftCovers, paper_meshes, std::string("scenes/paper-meshes.yaml"))
-    ->ArgsProduct({{0, 5, 10, 20, 40}, {0, 1}})->Unit(benchmark::kMillisecond);
+    ->ArgsProduct({{0, 2, 5, 10, 20}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_WholePlanSoftCovers, static_meshes, std::string("tools/bench/scenes/static-meshes.yaml"))
-    ->ArgsProduct({{0, 5, 10, 20, 40}, {0, 1}})->Unit(benchmark::kMillisecond);
+    ->ArgsProduct({{0, 2, 5, 10, 20}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 void BM_WholePlanCase1(benchmark::State& state) {
   const auto method = static_cast<tandem::Method>(state.range(0));
