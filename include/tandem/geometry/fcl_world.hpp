@@ -75,15 +75,15 @@ struct FclWorldOptions {
   double field_max_distance_m = 1.0;  ///< distances the fields resolve (an activation distance plus a
                                       ///< sphere radius beyond it is an error)
   double sphere_cell_m = 0.05;        ///< cell size of the sphere covers of boxes and meshes
-  /// Field pairs through covers (and kSpheres pairs of two covers): the pair's distance is the
-  /// soft minimum -k log sum exp(-d_i / k) over its spheres (sphere pairs) rather than their
-  /// minimum, k = cover_softness * the largest cover sphere radius of the moving body (of the two
-  /// bodies for a cover pair); 0 the minimum. Never above the minimum (so as conservative), at
-  /// most k ln(n) below it, n the terms within kSoftMinWindow k of the minimum, which it keeps
-  /// (docs/design.md, "A soft minimum over the cover spheres").
+  /// Field pairs: the pair's distance is the soft minimum -k log sum exp(-d_i / k) over its
+  /// spheres' distances d_i rather than their minimum, k = cover_softness * the largest cover
+  /// sphere radius of the moving body; 0 the minimum. Never above the minimum (so as
+  /// conservative), at most k ln(n) below it, n the terms within kSoftMinWindow k of the minimum,
+  /// which it keeps and reports (PairDistance::term_count; docs/design.md, "A soft minimum over
+  /// the cover spheres"). Pairs of two covers keep the minimum.
   double cover_softness = 0.0;
-  /// Terms farther than this many temperatures above the minimum are dropped (weight < e^-16).
-  static constexpr double kSoftMinWindow = 16.0;
+  /// Terms farther than this many temperatures above the minimum are dropped (weight < e^-12).
+  static constexpr double kSoftMinWindow = 12.0;
   /// Pairs of two moving bodies (platforms, links, the object) that are not both spheres,
   /// capsules or boxes (those keep their closed forms), outside all_pairs requests:
   /// kExact FCL as above; kSpheres the closed-form distance of the bodies' round covers (a sphere

@@ -135,10 +135,10 @@ struct CollisionSettings {
   double field_resolution_m = 0.0;    ///< 0: the first map's resolution, or 0.02 m without a map
   double field_max_distance_m = 1.0;  ///< the field resolves distances up to this
   double sphere_cell_m = 0.05;        ///< cell of the sphere covers of boxes and meshes
-  /// The temperature of the soft minimum over cover spheres, in units of the moving body's
-  /// largest cover sphere radius (0: the exact minimum; docs/design.md, "A soft minimum over the
-  /// cover spheres").
-  double cover_softness = 0.0;
+  /// The temperature of the soft minimum over the cover spheres of a field pair, in units of the
+  /// moving body's largest cover sphere radius (0: the exact minimum; docs/design.md, "A soft
+  /// minimum over the cover spheres").
+  double cover_softness = 0.1;
   /// The penalties read exact distances (the verdict's own world) rather than fields or covers.
   bool exact_distances() const {
     return static_distance == StaticDistance::kExact && moving_distance == MovingDistance::kExact;
