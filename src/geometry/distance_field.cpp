@@ -262,7 +262,9 @@ bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const
 }
 
 double DistanceField::lower_bound(const Eigen::Vector3d& p_F) const {
-  const Eigen::Array3d u = ((p_F - origin_).array() / res_).round();
+  // The nearest node: floor(u + 1/2), by truncation once u + 1/2 >= 0 is checked (std::round is a
+  // libm call: 2.4% of a meshed plan's instructions).
+  const Eigen::Array3d u = (p_F - origin_).array() / res_ + 0.5;
   if (!((u >= 0.0).all() && (u < n_.array().cast<double>()).all())) return covered_;
   const Eigen::Vector3i i = u.cast<int>().matrix();
   // E is 1-Lipschitz and f >= E - res - hd res (header): f(p) >= E(node) - |p - node| - (1 + hd) res.

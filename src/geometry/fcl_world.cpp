@@ -2,6 +2,7 @@
 
 #include <tandem/geometry/fcl_world.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -168,6 +169,7 @@ class FclWorld final : public CollisionWorld {
     double distance;
   };
   mutable std::vector<FieldCandidate> field_candidates_;
+  mutable std::vector<std::pair<double, int>> cluster_order_;  // (lower bound, cluster)
 };
 
 FclWorld::FclWorld(const SceneModel& scene, std::vector<std::pair<BodyId, BodyId>> checked_pairs,
@@ -555,8 +557,18 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
   Eigen::Vector3d c_F = Eigen::Vector3d::Zero();
   geometry_detail::FieldSample sample;
   field_candidates_.clear();
-  for (const geometry_detail::CoverCluster& cluster : moving.clusters) {
-   if (moving.clusters.size() > 1 && field.lower_bound(X_FG * cluster.centre_G) - cluster.radius >= best + window) continue;
+  // The clusters nearest first (by the field's lower bound), so that best tightens early and
+  // culls the rest.
+  cluster_order_.clear();
+  for (int c = 0; c < static_cast<int>(moving.clusters.size()); ++c) {
+    const geometry_detail::CoverCluster& cluster = moving.clusters[c];
+    cluster_order_.push_back(
+        {moving.clusters.size() > 1 ? field.lower_bound(X_FG * cluster.centre_G) - cluster.radius : -1e300, c});
+  }
+  std::sort(cluster_order_.begin(), cluster_order_.end());
+  for (const auto& [bound, c] : cluster_order_) {
+   if (bound >= best + window) break;
+   const geometry_detail::CoverCluster& cluster = moving.clusters[c];
    for (int s_index = cluster.begin; s_index < cluster.end; ++s_index) {
     const CoverSphere& sphere = moving.spheres[s_index];
     const Eigen::Vector3d p_F = X_FG * sphere.c_G;
