@@ -136,10 +136,11 @@ inline void add_soft_min_chain_jet(std::span<const SoftMinTerm> terms, const std
   std::array<int, 2> M{0, 0};
   for (const SoftMinTerm& t : terms)
     for (int side = 0; side < 2; ++side) M[side] = std::max(M[side], t.forms[side].headings);
-  const ChainHeadings h0(offsets[0] >= 0 ? q.data() + offsets[0] : q.data(), offsets[0] >= 0 ? qd.data() + offsets[0] : qd.data(),
-                         offsets[0] >= 0 ? M[0] : 0);
-  const ChainHeadings h1(offsets[1] >= 0 ? q.data() + offsets[1] : q.data(), offsets[1] >= 0 ? qd.data() + offsets[1] : qd.data(),
-                         offsets[1] >= 0 ? M[1] : 0);
+  const auto headings_of = [&](int side) {  // (none for a side without a form)
+    const int o = std::max(offsets[side], 0);
+    return ChainHeadings(q.data() + o, qd.data() + o, offsets[side] >= 0 ? M[side] : 0);
+  };
+  const ChainHeadings h0 = headings_of(0), h1 = headings_of(1);
   const ChainHeadings* headings[2] = {&h0, &h1};
   // Per term: its value, gradient (column i of G) and Hess d_i qd (column i of U), qd^T Hess d_i qd.
   ws.weights.resize(T);

@@ -150,8 +150,9 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
   // d(q) of one witness pair (docs/design.md, "Collision penalties"): the witness points in their
   // body frames, fixed during this evaluation; on a rounded body its core point under the
   // witness, so that turning a sphere about its centre leaves d unchanged.
-  const auto witness_jet = [&](const BodyId& a, const BodyId& b, const Eigen::Vector3d& p_WA, const Eigen::Vector3d& p_WB,
-                               const Eigen::Vector3d& n, double round_a, double round_b, double shift, IndexJet& d) {
+  const auto witness_jet = [&](const BodyId& a, const BodyId& b, const Eigen::Vector3d& p_WA,
+                               const Eigen::Vector3d& p_WB, const Eigen::Vector3d& n, double round_a, double round_b,
+                               double shift, IndexJet& d) {
     d.reset(static_cast<int>(q_block.size()));
     d.value = -(round_a + round_b + shift);  // d - shift
     const BodyId bodies[2] = {a, b};
@@ -177,7 +178,8 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
       if (static_cast<int>(soft_terms_.size()) < pair.term_count) soft_terms_.resize(pair.term_count);
       const BodyId bodies[2] = {pair.a, pair.b};
       const int robots[2] = {mover(pair.a), mover(pair.b)};
-      const std::array<int, 2> offsets = {robots[0] >= 0 ? layout[robots[0]] : -1, robots[1] >= 0 ? layout[robots[1]] : -1};
+      const std::array<int, 2> offsets = {robots[0] >= 0 ? layout[robots[0]] : -1,
+                                          robots[1] >= 0 ? layout[robots[1]] : -1};
       const Eigen::Isometry3d X_BW[2] = {robots[0] >= 0 ? poses.pose(pair.a).inverse() : Eigen::Isometry3d::Identity(),
                                          robots[1] >= 0 ? poses.pose(pair.b).inverse() : Eigen::Isometry3d::Identity()};
       for (int i = 0; i < pair.term_count; ++i) {

@@ -1,7 +1,8 @@
 #pragma once
 // Collision penalties (docs/design.md, "Collision penalties"): for each checked pair within the activation distance,
 // psi = d - delta and, for psi <= eps, kappa(psi) = rho_c (psi - eps)^2 (paper), rho_c (eps - psi)^3 / eps
-// (C2), rho_c (eps - psi)^3 / psi (C2 barrier), the cubic plus that barrier over psi <= eps / 4, or the cubic made C3 at eps. Derivatives by the witness-point model: the
+// (C2), rho_c (eps - psi)^3 / psi (C2 barrier), the cubic plus that barrier over psi <= eps / 4,
+// or the cubic made C3 at eps. Derivatives by the witness-point model: the
 // witness points are fixed in their bodies at the query, and d(q) ~ nhat . (p_B(q) - p_A(q))
 // (surface curvature neglected); kappa(d(q)) by the chain rule on the jet of d.
 
