@@ -81,8 +81,7 @@ namespace {
 
 /// Adds kappa(d(q) - delta) to `out` from the jet of d (chain rule); under Gauss-Newton tracking
 /// the kappa' terms (kappa' grad d in the constraint curvature, kappa' Hess d) are marked untracked,
-/// except kappa' times `tracked_hess` (a soft minimum's mixing part: positive semi-definite then),
-/// and the kappa''' term of the third derivative is left out.
+/// except kappa' times `tracked_hess` (a soft minimum's mixing part: positive semi-definite then).
 void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const Eigen::VectorXd& qd, IndexJet& out,
                           const Eigen::MatrixXd* tracked_hess = nullptr) {
   const PenaltyDerivatives k = penalty_derivatives(c, d.value);
@@ -100,14 +99,9 @@ void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const E
     out.hess_penalty_curvature.col(j) += floor_curvature * d.grad[j] * d.grad;
     qd_H_qd += qd[j] * d.hess.col(j).dot(qd);
   }
-  // Gauss-Newton tracking also leaves the rate of the penalty's curvature, kappa''' (grad d . qd)^2
-  // grad d, out of D^2 T: while a pair recedes it is a negative damping of 2 |kappa'''| (grad d . qd)
-  // in the transversality rows (docs/design.md, "The penalty's third derivative").
-  const bool gauss_newton = c.tracking == CollisionSettings::Tracking::kGaussNewton;
-  const double curvature_rate = gauss_newton ? 0.0 : k.d3 * g_qd * g_qd;
-  out.third += (curvature_rate + k.d2 * qd_H_qd) * d.grad + k.d1 * d.third;
+  out.third += (k.d3 * g_qd * g_qd + k.d2 * qd_H_qd) * d.grad + k.d1 * d.third;
   out.third.noalias() += (2.0 * k.d2 * g_qd) * d.hess * qd;
-  if (!gauss_newton) return;
+  if (c.tracking != CollisionSettings::Tracking::kGaussNewton) return;
   out.begin_untracked();
   out.grad_untracked += k.d1 * d.grad;
   out.hess_untracked += k.d1 * d.hess;

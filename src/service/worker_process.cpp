@@ -155,8 +155,8 @@ std::string read_whole_file(const std::string& file) {
 }
 
 struct Supervision {
-  pid_t pid;
-  int output_fd;
+  pid_t pid = -1;
+  int output_fd = -1;
   bool killed = false;
   WorkerOutcome::End kill_reason = WorkerOutcome::End::kKilledAtDeadline;
   Clock::time_point cancel_passed{};
@@ -287,7 +287,9 @@ WorkerOutcome run_in_worker_process(const WorkerTask& task, SharedWorkerPage& pa
     ::unlink(task_file.c_str());
     throw Error(std::string("cannot start a worker process (fork): ") + std::strerror(errno));
   }
-  Supervision s{pid, output[0]};
+  Supervision s;
+  s.pid = pid;
+  s.output_fd = output[0];
   rusage usage{};
   const int status = supervise(s, task, *page, cancel_requested, grace, usage);
   WorkerOutcome outcome;

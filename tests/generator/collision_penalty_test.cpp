@@ -272,12 +272,10 @@ TEST(CollisionPenalty, ModelHessianAndThirdDerivativeMatchFiniteDifferences) {
       double closest = std::numeric_limits<double>::infinity();  // the one pair within the band
       for (const PairDistance& p : penalty.active_pairs()) closest = std::min(closest, p.distance_m);
       const gen::PenaltyDerivatives k = gen::penalty_derivatives(s.collision, closest - s.collision.delta_m);
-      // D^3 against the differences of the Hessian along qd: whole under exact tracking; under
-      // Gauss-Newton tracking (the default) less kappa''' (grad d . qd)^2 grad d, grad d = grad / kappa'.
+      // D^3 against the differences of the Hessian along qd, under both trackings (Gauss-Newton
+      // changes the Jacobian of T, not D^2 T).
       const gen::IndexJet ahead = jet_at(qi + h * qd), behind = jet_at(qi - h * qd);
       const Eigen::VectorXd third_fd = (ahead.hess - behind.hess) * qd / (2 * h);
-      const Eigen::VectorXd grad_d = jet.grad / k.d1;
-      const Eigen::VectorXd gauss_newton_third = third_fd - k.d3 * std::pow(grad_d.dot(qd), 2) * grad_d;
       SceneModel exact_scene = s;
       exact_scene.collision.tracking = CollisionSettings::Tracking::kExact;
       gen::CollisionPenalty exact_penalty(exact_scene, &world);
@@ -288,7 +286,7 @@ TEST(CollisionPenalty, ModelHessianAndThirdDerivativeMatchFiniteDifferences) {
       for (int i = 0; i < 8; ++i) {
         EXPECT_TRUE(near(exact_jet.third[i], third_fd[i], third_fd.cwiseAbs().maxCoeff()))
             << penalty_shape_name(shape) << " robot " << robot << " exact third " << i;
-        EXPECT_TRUE(near(jet.third[i], gauss_newton_third[i], third_fd.cwiseAbs().maxCoeff()))
+        EXPECT_TRUE(near(jet.third[i], third_fd[i], third_fd.cwiseAbs().maxCoeff()))
             << penalty_shape_name(shape) << " robot " << robot << " Gauss-Newton third " << i;
       }
       // Gauss-Newton tracking: the whole penalty gradient is untracked, and what the Jacobian
@@ -428,7 +426,6 @@ TEST(CollisionPenalty, ClosedFormPairJetsMatchTheTruePenaltyAndFiniteDifferences
   //   derivatives (FrozenWorld; h = 1e-5, truncation ~1e-10; 1e-6 relative to the largest entry).
   SceneModel s = scene_with_pillar_band(4.0);
   s.collision.shape = Shape::kCubic;
-  s.collision.tracking = CollisionSettings::Tracking::kExact;  // the whole D^3 (Gauss-Newton: above)
   // A grasp turned off the paper's 0 and pi and off the beam's axis, so that every term of the
   // object's placement counts (the penalty does not need the closed chain).
   s.robots[1].grasp.phi_rad = 2.8;

@@ -134,6 +134,16 @@ TEST(Derivatives, CooperativeIndexGradientHessianThird) {
   }
 }
 
+/// Robot r's index with the steering term at a fixed object velocity, as check_index_jet takes it
+/// (the scene by reference: a test may change its steering settings between checks).
+auto steering_index(const SceneModel& scene, int r, const Eigen::Vector3d& object_velocity) {
+  return [&scene, r, object_velocity](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+    gen::IndexJet jet = single_index(scene, r, q, qd);
+    gen::add_steering(scene.robots[r], 0, q, qd, scene.generator.steering, object_velocity, 0.0, jet);
+    return jet;
+  };
+}
+
 // The steering term (docs/design.md, "The pushed platform turns around") over the heading and
 // the joints, with an object velocity that translates and turns (so that w depends on where the
 // arm base sits), on top of the index it is added to. Its deviation D is a quotient of smooth
@@ -147,13 +157,7 @@ TEST(Derivatives, SteeringTermGradientHessianThird) {
   for (int trial = 0; trial < 4; ++trial)
     for (int r = 0; r < 2; ++r) {
       const State s = random_state(scene.robots[r], rng);
-      check_index_jet(
-          [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
-            gen::IndexJet jet = single_index(scene, r, q, qd);
-            gen::add_steering(scene.robots[r], 0, q, qd, scene.generator.steering, object_velocity, 0.0, jet);
-            return jet;
-          },
-          s.q, s.qd);
+      check_index_jet(steering_index(scene, r, object_velocity), s.q, s.qd);
     }
 }
 
@@ -185,13 +189,7 @@ TEST(Derivatives, SteeringTermReachLimitedGradientHessianThird) {
         if (std::abs(terms.start_along) < 0.6) continue;
         ++checked;
         if (variant && terms.start_along < 0.0) ++backed;
-        check_index_jet(
-            [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
-              gen::IndexJet jet = single_index(scene, r, q, qd);
-              gen::add_steering(scene.robots[r], 0, q, qd, scene.generator.steering, object_velocity, 0.0, jet);
-              return jet;
-            },
-            s.q, s.qd);
+        check_index_jet(steering_index(scene, r, object_velocity), s.q, s.qd);
       }
   EXPECT_GE(checked, 8);  // of 18 drawn
   EXPECT_GE(backed, 1);    // the backing-only weight was checked where it is not 0
