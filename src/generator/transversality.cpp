@@ -23,30 +23,26 @@ void gradient_taylor(const IndexJet& index, const Eigen::VectorXd& qdot, const s
   }
 }
 
-double smallest_symmetric_eigenvalue(const Eigen::MatrixXd& A) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (A + A.transpose()), Eigen::EigenvaluesOnly).eigenvalues()[0];
+double smallest_eigenvalue_of_symmetric(const Eigen::MatrixXd& symmetric) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(symmetric, Eigen::EigenvaluesOnly).eigenvalues()[0];
 }
 
 /// The smallest eigenvalue of the symmetric part of the exact reduced Hessian (the one exact
 /// tracking would use), from the Gauss-Newton one in out.reduced and the untracked shares:
-/// T_q(exact) - T_q(Gauss-Newton) = H_u(F, :) - X^T H_u(R, :) - [X.e(j)^T g_u(R)]_j.
+/// T_q(exact) - T_q(Gauss-Newton) = H_u(F, :) - X^T H_u(R, :) - [X.e(j)^T g_u(R)]_j, the last
+/// term the one evaluate_transversality left out of T_q (out.untracked_curvature).
 double smallest_exact_reduced_eigenvalue(const ColumnSplit& split, const IndexJet& index, Transversality& out) {
   const int n = static_cast<int>(out.T_q.cols()), free = static_cast<int>(split.free.size());
   const int related = static_cast<int>(split.related.size());
   out.untracked_rows.resize(related, n);
-  out.untracked_gradient.resize(related);
-  for (int a = 0; a < related; ++a) {
-    out.untracked_rows.row(a) = index.hess_untracked.row(split.related[a]);
-    out.untracked_gradient[a] = index.grad_untracked[split.related[a]];
-  }
+  for (int a = 0; a < related; ++a) out.untracked_rows.row(a) = index.hess_untracked.row(split.related[a]);
   out.omitted.resize(free, n);
   for (int a = 0; a < free; ++a) out.omitted.row(a) = index.hess_untracked.row(split.free[a]);
   out.omitted.noalias() -= out.X.v.transpose() * out.untracked_rows;
-  const Eigen::VectorXd Xtg = out.X.E.transpose() * out.untracked_gradient;  // block j = X.e(j)^T g_u
-  out.omitted -= Eigen::Map<const Eigen::MatrixXd>(Xtg.data(), free, n);
+  out.omitted -= Eigen::Map<const Eigen::MatrixXd>(out.untracked_curvature.data(), free, n);
   out.exact_reduced = out.reduced;
   out.exact_reduced.noalias() += out.omitted * out.Z;
-  return smallest_symmetric_eigenvalue(out.exact_reduced);
+  return smallest_eigenvalue_of_symmetric(0.5 * (out.exact_reduced + out.exact_reduced.transpose()));
 }
 
 /// The level below which the floor lifts the reduced Hessian: the largest of the absolute floor,
@@ -81,7 +77,7 @@ double lift_reduced_hessian(const ColumnSplit& split, const IndexJet& index, con
   const Eigen::MatrixXd symmetric = 0.5 * (out.reduced + out.reduced.transpose());
   if (Eigen::LLT<Eigen::MatrixXd>(symmetric - level * Eigen::MatrixXd::Identity(free, free)).info() == Eigen::Success)
     return 0.0;  // every eigenvalue is above the floor
-  const double smallest = smallest_symmetric_eigenvalue(out.reduced);
+  const double smallest = smallest_eigenvalue_of_symmetric(symmetric);
   const double mu = level - smallest;
   if (!(mu > 0.0)) return 0.0;
   for (int a = 0; a < free; ++a) out.T_q(a, split.free[a]) += mu;
@@ -113,10 +109,11 @@ void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, cons
   out.T_q = gF.E - Eigen::Map<const Eigen::MatrixXd>(XtgR.data(), free, n);
   out.T_q.noalias() -= X.v.transpose() * gR.E;
   if (index.has_untracked) {  // leave the untracked gradient's share of the constraint curvature out
-    Eigen::VectorXd g_untracked(split.related.size());
-    for (int a = 0; a < static_cast<int>(split.related.size()); ++a) g_untracked[a] = index.grad_untracked[split.related[a]];
-    const Eigen::VectorXd Xtg = X.E.transpose() * g_untracked;
-    out.T_q += Eigen::Map<const Eigen::MatrixXd>(Xtg.data(), free, n);
+    out.untracked_gradient.resize(static_cast<int>(split.related.size()));
+    for (int a = 0; a < static_cast<int>(split.related.size()); ++a)
+      out.untracked_gradient[a] = index.grad_untracked[split.related[a]];
+    out.untracked_curvature.noalias() = X.E.transpose() * out.untracked_gradient;  // block j = X.e(j)^T g_u
+    out.T_q += Eigen::Map<const Eigen::MatrixXd>(out.untracked_curvature.data(), free, n);
   }
   out.floor_lift = floor.enabled() ? lift_reduced_hessian(split, index, floor, out) : 0.0;
 }

@@ -31,8 +31,8 @@ struct Transversality {
   Eigen::MatrixXd wide;      // taylor_solve's nonzero right-hand sides
   std::vector<int> nonzero;  // and their columns
   Eigen::MatrixXd Z, reduced, reduced_penalty;
-  Eigen::MatrixXd untracked_rows, omitted, exact_reduced;  // the floor's saddle share
-  Eigen::VectorXd untracked_gradient;
+  Eigen::VectorXd untracked_gradient, untracked_curvature;  // Gauss-Newton's share left out of T_q
+  Eigen::MatrixXd untracked_rows, omitted, exact_reduced;    // the floor's saddle share
 };
 
 /// `JJ` (r x n Taylor matrix over the n block coordinates), `index` the index derivatives over the

@@ -293,8 +293,9 @@ TEST(Derivatives, KinematicTaylorMatchesDifferences) {
 }
 
 /// T(q) of the leader's block with its derivatives (T_q lifted by `floor`, off by default).
-gen::Transversality leader_transversality(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                          const HessianFloor& floor = {}, const Eigen::MatrixXd& penalty_curvature = {}) {
+/// T(q) of the leader's block for a given index jet over its coordinates.
+gen::Transversality leader_transversality_of(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                             const gen::IndexJet& index, const HessianFloor& floor = {}) {
   gen::RobotTaylor rt;
   gen::evaluate_robot_taylor(scene.robots[0], q.data(), qd.data(), rt);
   gen::TaylorMatrix JJ;
@@ -303,14 +304,19 @@ gen::Transversality leader_transversality(const SceneModel& scene, const Eigen::
   JJ.set_block(3, 0, rt.A, 0);
   gen::ColumnSplit split;
   gen::append_split(scene.robots[0], scene.generator, 0, split);
+  gen::Transversality tr;
+  gen::evaluate_transversality(JJ, index, qd, split, tr, floor);
+  return tr;
+}
+
+gen::Transversality leader_transversality(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                          const HessianFloor& floor = {}, const Eigen::MatrixXd& penalty_curvature = {}) {
   gen::IndexJet index = single_index(scene, 0, q, qd);
   if (penalty_curvature.size() > 0) {
     index.begin_penalty_curvature();
     index.hess_penalty_curvature = penalty_curvature;
   }
-  gen::Transversality tr;
-  gen::evaluate_transversality(JJ, index, qd, split, tr, floor);
-  return tr;
+  return leader_transversality_of(scene, q, qd, index, floor);
 }
 
 /// Smallest eigenvalue of the symmetric part of the reduced Hessian T_q Z (Z = [-X; I]).
@@ -373,25 +379,18 @@ TEST(Derivatives, TheReducedHessianFloorFollowsThePenaltyCurvature) {
 // saddle_relative scales the floor by the depth of the exact reduced Hessian's negative eigenvalue,
 // which Gauss-Newton tracking leaves out of T_q. A made-up untracked share (Hessian U = W - k g g^T,
 // W random symmetric, g on the first free joint; gradient g_u on the related coordinates, whose
-// share enters through the constraints' curvature) is added to the index; the exact reduced Hessian is taken independently
-// from the same index with nothing untracked (exact tracking). Tolerance 1e-9 relative: 2 x 2
-// symmetric eigenvalue problems, entries below 1e3.
+// share enters through the constraints' curvature) is added to the index; the exact reduced
+// Hessian is taken independently from the same index with nothing untracked (exact tracking).
+// Tolerance 1e-9 relative: 2 x 2 symmetric eigenvalue problems, entries below 1e3.
 TEST(Derivatives, TheReducedHessianFloorFollowsTheExactSaddle) {
   const SceneModel scene = test::paper_scene();
   gen::ColumnSplit split;
   gen::append_split(scene.robots[0], scene.generator, 0, split);
   std::mt19937 rng(13);
   const State s = random_state(scene.robots[0], rng);
-  gen::RobotTaylor rt;
-  gen::evaluate_robot_taylor(scene.robots[0], s.q.data(), s.qd.data(), rt);
-  gen::TaylorMatrix JJ;
-  JJ.resize(6, 8, 8);
-  JJ.set_block(0, 0, rt.J, 0);
-  JJ.set_block(3, 0, rt.A, 0);
   const gen::IndexJet plain = single_index(scene, 0, s.q, s.qd);
-  gen::Transversality reference;
-  gen::evaluate_transversality(JJ, plain, s.qd, split, reference, HessianFloor{1e-300, 0.0, 0.0});
-  const double gauss_newton_smallest = smallest_reduced_eigenvalue(reference);
+  const double gauss_newton_smallest =
+      smallest_reduced_eigenvalue(leader_transversality_of(scene, s.q, s.qd, plain, HessianFloor{1e-300, 0.0, 0.0}));
 
   Eigen::VectorXd g = Eigen::VectorXd::Zero(8), g_u = Eigen::VectorXd::Zero(8);
   g[split.free[0]] = 1.0;
@@ -410,8 +409,7 @@ TEST(Derivatives, TheReducedHessianFloorFollowsTheExactSaddle) {
   tracked.grad_untracked = g_u;
   tracked.hess_untracked = U;
 
-  gen::Transversality exact_t, off, lifted;
-  gen::evaluate_transversality(JJ, exact, s.qd, split, exact_t);  // no floor: T_q exact, unlifted
+  const gen::Transversality exact_t = leader_transversality_of(scene, s.q, s.qd, exact);  // no floor: unlifted
   Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(8, static_cast<int>(split.free.size()));
   for (int a = 0; a < static_cast<int>(split.related.size()); ++a) Z.row(split.related[a]) = -exact_t.X.v.row(a);
   for (int a = 0; a < static_cast<int>(split.free.size()); ++a) Z(split.free[a], a) = 1.0;
@@ -419,16 +417,15 @@ TEST(Derivatives, TheReducedHessianFloorFollowsTheExactSaddle) {
   const double exact_smallest =
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (exact_reduced + exact_reduced.transpose())).eigenvalues()[0];
   ASSERT_LT(exact_smallest, -1.0);  // the made-up share makes a saddle of the exact index
-  gen::evaluate_transversality(JJ, tracked, s.qd, split, off, HessianFloor{1e-300, 0.0, 0.0});
+  const gen::Transversality off = leader_transversality_of(scene, s.q, s.qd, tracked, HessianFloor{1e-300, 0.0, 0.0});
   EXPECT_NEAR(smallest_reduced_eigenvalue(off), gauss_newton_smallest, 1e-9);  // Gauss-Newton omits it
   EXPECT_EQ(off.floor_lift, 0.0);
   const double relative = 2.0;
-  gen::evaluate_transversality(JJ, tracked, s.qd, split, lifted, HessianFloor{0.0, 0.0, relative});
+  const gen::Transversality lifted = leader_transversality_of(scene, s.q, s.qd, tracked, HessianFloor{0.0, 0.0, relative});
   EXPECT_NEAR(smallest_reduced_eigenvalue(lifted), -relative * exact_smallest, 1e-9 * std::abs(exact_smallest));
   EXPECT_EQ(lifted.T, off.T);
   for (int c : split.related) EXPECT_EQ(lifted.T_q.col(c), off.T_q.col(c)) << "related column " << c;
-  gen::Transversality none;
-  gen::evaluate_transversality(JJ, plain, s.qd, split, none, HessianFloor{0.0, 0.0, relative});
+  const gen::Transversality none = leader_transversality_of(scene, s.q, s.qd, plain, HessianFloor{0.0, 0.0, relative});
   EXPECT_EQ(none.floor_lift, 0.0);  // nothing untracked: saddle_relative alone leaves T_q exact
 }
 
