@@ -150,6 +150,19 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
   // d(q) of one witness pair (docs/design.md, "Collision penalties"): the witness points in their
   // body frames, fixed during this evaluation; on a rounded body its core point under the
   // witness, so that turning a sphere about its centre leaves d unchanged.
+  // One side of a witness's d = nhat . (core_B - core_A) - r_a - r_b (sign -1 for A, +1 for B):
+  // returns what it adds to d's constant and, for a body that `robot` moves (X_BW its inverse
+  // pose), sets `form` to the linear form of its core point. The bodies move in horizontal planes.
+  const auto witness_side = [&](const BodyId& body, int robot, const Eigen::Isometry3d& X_BW,
+                                const Eigen::Vector3d& point_W, const Eigen::Vector3d& n, double sign,
+                                ChainLinearForm& form) {
+    if (robot < 0) return sign * n.dot(point_W);
+    form = chain_linear_form(scene_.robots[robot], body, X_BW * point_W, sign * n.x(), sign * n.y());
+    return sign * n.z() * point_W.z();
+  };
+  const auto inverse_pose = [&](const BodyId& body, int robot) {
+    return robot >= 0 ? poses.pose(body).inverse() : Eigen::Isometry3d::Identity();
+  };
   const auto witness_jet = [&](const BodyId& a, const BodyId& b, const Eigen::Vector3d& p_WA,
                                const Eigen::Vector3d& p_WB, const Eigen::Vector3d& n, double round_a, double round_b,
                                double shift, IndexJet& d) {
@@ -158,16 +171,10 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
     const BodyId bodies[2] = {a, b};
     const Eigen::Vector3d points_W[2] = {p_WA - round_a * n, p_WB + round_b * n};
     for (int s = 0; s < 2; ++s) {
-      const double sign = s == 0 ? -1.0 : 1.0;  // d = nhat . (core_B - core_A) - r_a - r_b
       const int r = mover(bodies[s]);
-      if (r < 0) {
-        d.value += sign * n.dot(points_W[s]);
-        continue;
-      }
-      d.value += sign * n.z() * points_W[s].z();  // the bodies move in horizontal planes
-      const Eigen::Vector3d p_B = poses.pose(bodies[s]).inverse() * points_W[s];
-      const ChainLinearForm form = chain_linear_form(scene_.robots[r], bodies[s], p_B, sign * n.x(), sign * n.y());
-      add_chain_form_jet(form, layout[r], q_block.data() + layout[r], qd_block.data() + layout[r], d);
+      ChainLinearForm form;
+      d.value += witness_side(bodies[s], r, inverse_pose(bodies[s], r), points_W[s], n, s == 0 ? -1.0 : 1.0, form);
+      if (r >= 0) add_chain_form_jet(form, layout[r], q_block.data() + layout[r], qd_block.data() + layout[r], d);
     }
   };
   for (const PairDistance& pair : result_.pairs) {
@@ -180,24 +187,16 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
       const int robots[2] = {mover(pair.a), mover(pair.b)};
       const std::array<int, 2> offsets = {robots[0] >= 0 ? layout[robots[0]] : -1,
                                           robots[1] >= 0 ? layout[robots[1]] : -1};
-      const Eigen::Isometry3d X_BW[2] = {robots[0] >= 0 ? poses.pose(pair.a).inverse() : Eigen::Isometry3d::Identity(),
-                                         robots[1] >= 0 ? poses.pose(pair.b).inverse() : Eigen::Isometry3d::Identity()};
+      const Eigen::Isometry3d X_BW[2] = {inverse_pose(pair.a, robots[0]), inverse_pose(pair.b, robots[1])};
       for (int i = 0; i < pair.term_count; ++i) {
         const WitnessTerm& t = result_.terms[pair.first_term + i];
         SoftMinTerm& term = soft_terms_[i];
         term.constant = -(t.round_a_m + t.round_b_m);
         const Eigen::Vector3d& n = t.nhat_AB_W;
         const Eigen::Vector3d points_W[2] = {t.p_WA - t.round_a_m * n, t.p_WB + t.round_b_m * n};
-        for (int side = 0; side < 2; ++side) {
-          const double sign = side == 0 ? -1.0 : 1.0;
-          if (robots[side] < 0) {
-            term.constant += sign * n.dot(points_W[side]);
-            continue;
-          }
-          term.constant += sign * n.z() * points_W[side].z();
-          term.forms[side] = chain_linear_form(scene_.robots[robots[side]], bodies[side], X_BW[side] * points_W[side],
-                                               sign * n.x(), sign * n.y());
-        }
+        for (int side = 0; side < 2; ++side)
+          term.constant += witness_side(bodies[side], robots[side], X_BW[side], points_W[side], n,
+                                        side == 0 ? -1.0 : 1.0, term.forms[side]);
       }
       add_soft_min_chain_jet(std::span<const SoftMinTerm>(soft_terms_.data(), pair.term_count), offsets,
                              pair.soft_min_temperature_m, q_block, qd_block, psi, soft_min_);
