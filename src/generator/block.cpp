@@ -137,7 +137,7 @@ void GeneratorBlock::evaluate_index(double t, const Eigen::VectorXd& q_all, cons
       add_steering(scene_.robots[spec_.first_robot + k], robot_offset_[k], q, qd, scene_.generator.steering,
                    object_velocity, t, index_);
   }
-  if (penalty.enabled()) penalty.add_to_index(layout, spec_.first_robot, q, qd, q_all, index_);
+  if (penalty.enabled()) penalty.add_to_index(layout, spec_.first_robot, q, qd, q_all, t, index_);
 }
 
 void GeneratorBlock::fill_task_rows(const Eigen::VectorXd& qd, const TaskTarget& target) {

@@ -139,6 +139,22 @@ void CollisionPenalty::update(const Eigen::VectorXd& q_all) {
 }
 
 void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
+                                    const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all, double time_s,
+                                    IndexJet& out) const {
+  const TimeRamp ramp = quintic_ramp(settings_.fade_in_s, time_s);
+  if (ramp.value == 1.0) return add_to_index(layout, object_robot, q_block, qd_block, q_all, out);
+  if (ramp.value == 0.0) return;
+  const int n = static_cast<int>(q_block.size());
+  ramped_.reset(n);
+  add_to_index(layout, object_robot, q_block, qd_block, q_all, ramped_);
+  if (static_cast<int>(block_coordinates_.size()) != n) {
+    block_coordinates_.resize(n);
+    for (int i = 0; i < n; ++i) block_coordinates_[i] = i;
+  }
+  add_ramped_jet(ramped_, block_coordinates_, ramp, qd_block, out);
+}
+
+void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
                                     const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all,
                                     IndexJet& out) const {
   const BodyPoses poses = compute_body_poses(scene_, q_all, object_robot);

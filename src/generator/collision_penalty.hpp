@@ -51,6 +51,11 @@ class CollisionPenalty {
   /// closed form (generator/chain_linear_form.hpp).
   void add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
                     const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all, IndexJet& out) const;
+  /// The same at time `time_s` of the plan: within collision.fade_in_s of the start the penalties
+  /// are multiplied by the quintic ramp r(t), with its explicit time derivatives (add_ramped_jet).
+  void add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
+                    const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all, double time_s,
+                    IndexJet& out) const;
 
  private:
   const SceneModel& scene_;
@@ -59,6 +64,8 @@ class CollisionPenalty {
   DistanceResult result_;
   // Workspace of add_to_index (one pair at a time), kept between evaluations.
   mutable IndexJet psi_;
+  mutable IndexJet ramped_;               // the penalties at full strength, while they fade in
+  mutable std::vector<int> block_coordinates_;  // 0 .. n - 1 of the block
   mutable std::vector<SoftMinTerm> soft_terms_;  // a soft-minimum pair's terms
   mutable SoftMinWorkspace soft_min_;    // and the soft minimum's scratch
 };

@@ -70,6 +70,30 @@ struct IndexJet {
   }
 };
 
+/// r(t) of a quintic fade-in over `duration_s` and its first two time derivatives.
+struct TimeRamp {
+  double value, rate, second;
+};
+
+/// r = 10 u^3 - 15 u^4 + 6 u^5 with u = t / duration: r, r', r'' vanish at u = 0 and r', r'' at
+/// u = 1 (C2 at both ends); r = 1 for t >= duration and without a ramp (duration 0).
+inline TimeRamp quintic_ramp(double duration_s, double time_s) {
+  const double T = duration_s;
+  if (!(T > 0.0) || time_s >= T) return {1.0, 0.0, 0.0};
+  if (time_s <= 0.0) return {0.0, 0.0, 0.0};
+  const double u = time_s / T;
+  return {u * u * u * (10.0 + u * (-15.0 + 6.0 * u)), 30.0 * u * u * (1.0 - u) * (1.0 - u) / T,
+          60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (T * T)};
+}
+
+/// Adds r(t) h(q) to `out`, from the jet `own` of h over the coordinates `vars` (own holds nothing
+/// elsewhere): gradient r g and Hessian r H; along the motion the gradient also changes at r' g at
+/// fixed q (grad_rate, T' of eq. 40) and its second directional derivative gains 2 r' H qd + r'' g
+/// (docs/design.md, "Steering the pushed platform"). Gauss-Newton's untracked parts and the
+/// penalties' curvature scale with r.
+void add_ramped_jet(const IndexJet& own, std::span<const int> vars, const TimeRamp& ramp,
+                    const Eigen::VectorXd& qdot, IndexJet& out);
+
 /// Adds a term's jet r over `vars` (slot a = coordinate vars[a]) to `out`.
 template <int N>
 void scatter_jet(std::span<const int> vars, const ad::Jet3<N>& r, IndexJet& out) {

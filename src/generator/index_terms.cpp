@@ -247,7 +247,7 @@ void add_steering(const RobotModel& robot, int offset, const Eigen::VectorXd& q,
   TermVariables vars;
   vars.push_back(offset + kin::kTheta);
   for (int k = 0; k < robot.joint_count(); ++k) vars.push_back(offset + kin::kFirstJoint + k);
-  const SteeringRamp ramp = steering_ramp(steering, time_s);
+  const TimeRamp ramp = quintic_ramp(steering.fade_in_s, time_s);
   if (ramp.value == 0.0) return;
   const double K = steering.heading, C = steering_coupling(robot, steering);
   auto term = [&](const auto* x) { return steering_index(robot, x + offset, steering, object_velocity, K, C); };
@@ -255,15 +255,18 @@ void add_steering(const RobotModel& robot, int offset, const Eigen::VectorXd& q,
     accumulate_jet(vars.span(), q, qdot, term, out);
     return;
   }
-  // r(t) I_s(q): gradient r g, Hessian r H; along the motion the gradient also changes at r' g
-  // (grad_rate) and its second directional derivative gains 2 r' H qd + r'' g (docs/design.md).
   IndexJet& own = steering_workspace(static_cast<int>(q.size()));
   accumulate_jet(vars.span(), q, qdot, term, own);
+  add_ramped_jet(own, vars.span(), ramp, qdot, out);
+}
+
+void add_ramped_jet(const IndexJet& own, std::span<const int> vars, const TimeRamp& ramp,
+                    const Eigen::VectorXd& qdot, IndexJet& out) {
   out.begin_rate();
   out.value += ramp.value * own.value;
-  for (int v : vars.span()) {
+  for (int v : vars) {
     double hessian_qdot = 0.0;
-    for (int u : vars.span()) {
+    for (int u : vars) {
       out.hess(v, u) += ramp.value * own.hess(v, u);
       hessian_qdot += own.hess(v, u) * qdot[u];
     }
@@ -271,16 +274,18 @@ void add_steering(const RobotModel& robot, int offset, const Eigen::VectorXd& q,
     out.grad_rate[v] += ramp.rate * own.grad[v];
     out.third[v] += ramp.value * own.third[v] + 2.0 * ramp.rate * hessian_qdot + ramp.second * own.grad[v];
   }
-}
-
-SteeringRamp steering_ramp(const SteeringSettings& steering, double time_s) {
-  const double T = steering.fade_in_s;
-  if (!(T > 0.0) || time_s >= T) return {1.0, 0.0, 0.0};
-  if (time_s <= 0.0) return {0.0, 0.0, 0.0};
-  // r = 10 u^3 - 15 u^4 + 6 u^5, u = t / T: r, r', r'' vanish at u = 0, r', r'' at u = 1 (C2).
-  const double u = time_s / T;
-  return {u * u * u * (10.0 + u * (-15.0 + 6.0 * u)), 30.0 * u * u * (1.0 - u) * (1.0 - u) / T,
-          60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (T * T)};
+  if (own.has_untracked) {
+    out.begin_untracked();
+    for (int v : vars) {
+      out.grad_untracked[v] += ramp.value * own.grad_untracked[v];
+      for (int u : vars) out.hess_untracked(v, u) += ramp.value * own.hess_untracked(v, u);
+    }
+  }
+  if (own.has_penalty_curvature) {
+    out.begin_penalty_curvature();
+    for (int v : vars)
+      for (int u : vars) out.hess_penalty_curvature(v, u) += ramp.value * own.hess_penalty_curvature(v, u);
+  }
 }
 
 SteeringTerms<double> steering_terms_at(const RobotModel& robot, const double* q, const SteeringSettings& steering,

@@ -46,14 +46,6 @@ struct SteeringTerms {
 /// |c0| below which the reach-limited term is 0 (docs/design.md): its weight c0^4 is below 1e-24.
 inline constexpr double kSteeringCrossingCosine = 1e-6;
 
-/// r(t) of the steering term's fade-in and its first two time derivatives.
-struct SteeringRamp {
-  double value, rate, second;
-};
-
-/// The quintic ramp r(t) over steering.fade_in_s (r = 1 without a ramp).
-SteeringRamp steering_ramp(const SteeringSettings& steering, double time_s);
-
 /// C = K / (2 b + backing_length) of robot `robot` (b its arm base offset).
 double steering_coupling(const RobotModel& robot, const SteeringSettings& steering);
 

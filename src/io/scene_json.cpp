@@ -150,6 +150,7 @@ json collision(const CollisionSettings& c) {
   if (c.field_max_distance_m != defaults.field_max_distance_m) j["field_max_distance_m"] = c.field_max_distance_m;
   if (c.sphere_cell_m != defaults.sphere_cell_m) j["sphere_cell_m"] = c.sphere_cell_m;
   if (c.cover_softness != defaults.cover_softness) j["cover_softness"] = c.cover_softness;
+  if (c.fade_in_s != defaults.fade_in_s) j["fade_in_s"] = c.fade_in_s;
   if (c.moving_distance != defaults.moving_distance) j["moving_distance"] = moving_distance_name(c.moving_distance);
   return j;
 }

@@ -171,6 +171,10 @@ CollisionSettings read_collision(YamlReader& root, const SceneModel& scene) {
     c.cover_softness = soft->as_number();
     if (!(c.cover_softness >= 0.0 && c.cover_softness <= 1.0)) soft->fail("a number from 0 to 1");
   }
+  if (std::optional<YamlReader> fade = collision->optional("fade_in_s")) {
+    c.fade_in_s = fade->as_number();
+    if (!(c.fade_in_s >= 0.0 && c.fade_in_s <= 60.0)) fade->fail("a number from 0 to 60 (s)");
+  }
   const std::set<std::string> names = body_pair_names(scene);
   c.extra_pairs = read_pairs(*collision, "extra_pairs", names);
   c.skip_pairs = read_pairs(*collision, "skip_pairs", names);

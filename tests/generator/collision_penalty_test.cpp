@@ -314,6 +314,74 @@ TEST(CollisionPenalty, ModelHessianAndThirdDerivativeMatchFiniteDifferences) {
   EXPECT_NEAR(jet.hess(2, 2), 0.0, 1e-12);
 }
 
+// collision.fade_in_s: the penalties times the quintic ramp r(t) near the start. With the witness
+// fixed in its bodies (FrozenWorld) the ramped jet is a smooth function of (q, t): its gradient
+// and Hessian at fixed t against differences of the value and gradient (h = 1e-5, truncation
+// ~1e-10), and along the motion (q + h qd, t + h) the gradient's first difference against
+// H qd + grad_rate and its second difference (h = 1e-4: truncation ~1e-8, round-off ~1e-8)
+// against `third`, which carries 2 r' H qd + r'' g; tolerance 1e-6 relative to the largest entry.
+// The untracked parts and the floor's curvature scale with r; past the ramp the jet is the
+// unramped one bit for bit.
+TEST(CollisionPenalty, PenaltiesFadedInAtTheStartCarryTheRampsTimeDerivatives) {
+  SceneModel s = scene_with_pillar_band(0.2);
+  s.collision.shape = Shape::kCubic;
+  s.collision.fade_in_s = 1.5;
+  Eigen::VectorXd q(16);
+  q << s.robots[0].initial_q, s.robots[1].initial_q;
+  Eigen::VectorXd qd(8);
+  qd << 0.1, -0.05, 0.3, 0.2, -0.1, 0.4, -0.3, 0.2;
+  SphereCollisionWorld spheres = make_world({1.224, -1.07, 0.5});
+  FrozenWorld world(spheres, gen::compute_body_poses(s, q, 0));
+  gen::CollisionPenalty penalty(s, &world);
+  penalty.update(q);
+  const gen::BlockLayout layout = {0, -1};
+  const Eigen::VectorXd qi = q.segment(0, 8);
+  auto jet_at = [&](const Eigen::VectorXd& x, double t) {
+    gen::IndexJet jet;
+    jet.reset(8);
+    penalty.add_to_index(layout, 0, x, qd, q, t, jet);
+    return jet;
+  };
+  gen::IndexJet full;
+  full.reset(8);
+  penalty.add_to_index(layout, 0, qi, qd, q, full);
+  ASSERT_GT(full.value, 0.0) << "the pair is within the activation band";
+  const auto near = [](double a, double b, double scale) { return std::abs(a - b) <= 1e-6 * (1.0 + scale); };
+  for (double t : {0.2, 0.75, 1.3}) {
+    const gen::IndexJet jet = jet_at(qi, t);
+    const gen::TimeRamp r = gen::quintic_ramp(1.5, t);
+    ASSERT_TRUE(jet.has_rate && jet.has_untracked && jet.has_penalty_curvature);
+    EXPECT_NEAR(jet.value, r.value * full.value, 1e-15);
+    EXPECT_LT((jet.hess_untracked - r.value * full.hess_untracked).norm(), 1e-14 * (1.0 + full.hess_untracked.norm()));
+    EXPECT_LT((jet.hess_penalty_curvature - r.value * full.hess_penalty_curvature).norm(),
+              1e-14 * (1.0 + full.hess_penalty_curvature.norm()));
+    const double h = 1e-5, h2 = 1e-4;
+    const double hess_scale = jet.hess.cwiseAbs().maxCoeff();
+    for (int j = 0; j < 8; ++j) {
+      Eigen::VectorXd dq = Eigen::VectorXd::Zero(8);
+      dq[j] = h;
+      const gen::IndexJet up = jet_at(qi + dq, t), down = jet_at(qi - dq, t);
+      EXPECT_TRUE(near(jet.grad[j], (up.value - down.value) / (2 * h), jet.grad.cwiseAbs().maxCoeff())) << t << " " << j;
+      for (int i = 0; i < 8; ++i)
+        EXPECT_TRUE(near(jet.hess(i, j), (up.grad[i] - down.grad[i]) / (2 * h), hess_scale)) << t << " H " << i << j;
+    }
+    const Eigen::VectorXd rate_fd = (jet_at(qi + h * qd, t + h).grad - jet_at(qi - h * qd, t - h).grad) / (2 * h);
+    const Eigen::VectorXd rate = jet.hess * qd + jet.grad_rate;
+    const Eigen::VectorXd third_fd =
+        (jet_at(qi + h2 * qd, t + h2).grad - 2 * jet.grad + jet_at(qi - h2 * qd, t - h2).grad) / (h2 * h2);
+    for (int i = 0; i < 8; ++i) {
+      EXPECT_TRUE(near(rate[i], rate_fd[i], rate_fd.cwiseAbs().maxCoeff())) << t << " rate " << i;
+      EXPECT_TRUE(near(jet.third[i], third_fd[i], third_fd.cwiseAbs().maxCoeff())) << t << " third " << i;
+    }
+    EXPECT_GT(jet.grad_rate.norm(), 1e-3 * full.grad.norm()) << "the ramp is active at " << t;
+  }
+  const gen::IndexJet past = jet_at(qi, 1.5);
+  EXPECT_EQ(past.value, full.value);
+  EXPECT_EQ(past.grad, full.grad);
+  EXPECT_FALSE(past.has_rate);
+  EXPECT_EQ(jet_at(qi, 0.0).value, 0.0);  // nothing at the start
+}
+
 TEST(CollisionPenalty, ExactTrackingLeavesNothingUntracked) {
   SceneModel s = scene_with_pillar();
   s.collision.tracking = CollisionSettings::Tracking::kExact;

@@ -196,23 +196,20 @@ TEST(Derivatives, SteeringTermReachLimitedGradientHessianThird) {
 }
 
 // r(t) = 10 u^3 - 15 u^4 + 6 u^5 and its two derivatives against differences in t (steps 1e-6 and
-// 1e-4 s on a ramp of 0.8 s: truncation ~ r3 h^2 ~ 1e-10 and 1e-6, round-off 1e-10 and 1e-8).
-TEST(Derivatives, SteeringRampRateAndSecond) {
-  SteeringSettings st;
-  st.heading = 1.0;
-  st.fade_in_s = 0.8;
+// 1e-4 s on a ramp of 0.8 s, as steering.fade_in_s and collision.fade_in_s use it: truncation ~ r3 h^2 ~ 1e-10 and 1e-6, round-off 1e-10 and 1e-8).
+TEST(Derivatives, QuinticRampRateAndSecond) {
+  const double duration = 0.8;
   for (double t : {0.05, 0.2, 0.4, 0.61, 0.79}) {
-    const auto r = gen::steering_ramp(st, t);
-    const auto p = gen::steering_ramp(st, t + 1e-6), m = gen::steering_ramp(st, t - 1e-6);
+    const auto r = gen::quintic_ramp(duration, t);
+    const auto p = gen::quintic_ramp(duration, t + 1e-6), m = gen::quintic_ramp(duration, t - 1e-6);
     EXPECT_NEAR(r.rate, (p.value - m.value) / 2e-6, 1e-7) << t;
-    const auto p2 = gen::steering_ramp(st, t + 1e-4), m2 = gen::steering_ramp(st, t - 1e-4);
+    const auto p2 = gen::quintic_ramp(duration, t + 1e-4), m2 = gen::quintic_ramp(duration, t - 1e-4);
     EXPECT_NEAR(r.second, (p2.rate - m2.rate) / 2e-4, 1e-5) << t;
   }
-  EXPECT_EQ(gen::steering_ramp(st, 0.0).value, 0.0);
-  EXPECT_EQ(gen::steering_ramp(st, 0.8).value, 1.0);
-  EXPECT_EQ(gen::steering_ramp(st, 3.0).rate, 0.0);
-  st.fade_in_s = 0.0;  // no ramp
-  EXPECT_EQ(gen::steering_ramp(st, 0.0).value, 1.0);
+  EXPECT_EQ(gen::quintic_ramp(duration, 0.0).value, 0.0);
+  EXPECT_EQ(gen::quintic_ramp(duration, 0.8).value, 1.0);
+  EXPECT_EQ(gen::quintic_ramp(duration, 3.0).rate, 0.0);
+  EXPECT_EQ(gen::quintic_ramp(0.0, 0.0).value, 1.0);  // no ramp
 }
 
 // The term faded in over time, r(t) I_s(q): its gradient and Hessian at fixed t against value and

@@ -151,6 +151,7 @@ TEST(SceneEcho, EveryKindOfGeometryMapAndSettingSurvivesTheRoundTrip) {
   scene.collision.field_max_distance_m = 0.75;
   scene.collision.sphere_cell_m = 0.03;
   scene.collision.cover_softness = 0.15;
+  scene.collision.fade_in_s = 2.5;
   scene.collision.moving_distance = CollisionSettings::MovingDistance::kSpheres;
   scene.task.expected_start.reset();
   scene.task.route.mode = RouteSettings::Mode::kWaypoints;

@@ -329,7 +329,9 @@ TEST(SceneValidation, EnumStringsListTheAllowedOnes) {
                  {"field_max_distance_m", "-1", "a number > 0 and <= 10 (m)"},
                  {"sphere_cell_m", "0.001", "a number from 0.005 to 1 (m)"},
                  {"cover_softness", "-0.1", "a number from 0 to 1"},
-                 {"cover_softness", "1.5", "a number from 0 to 1"}};
+                 {"cover_softness", "1.5", "a number from 0 to 1"},
+                 {"fade_in_s", "-0.5", "a number from 0 to 60 (s)"},
+                 {"fade_in_s", "90", "a number from 0 to 60 (s)"}};
   for (const auto& n : numbers) {
     YAML::Node s = valid_scene();
     s["collision"][n.key] = plain(n.value);

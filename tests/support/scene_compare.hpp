@@ -21,13 +21,13 @@ static_assert(sizeof(GraspModel) == 24, "GraspModel changed: compare the new fie
 static_assert(sizeof(RobotModel) == 480, "RobotModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(ObjectModel) == 320, "ObjectModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(CollisionSettings) == 136, "CollisionSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(CollisionSettings) == 144, "CollisionSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(RouteSettings) == 224, "RouteSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(GeneratorSettings) == 256, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(SceneModel) == 1152, "SceneModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(SceneModel) == 1168, "SceneModel changed: compare the new field in scene_compare.hpp");
 
 class SceneComparison {
  public:
@@ -158,6 +158,7 @@ class SceneComparison {
     field("collision.field_max_distance_m", ca.field_max_distance_m, cb.field_max_distance_m);
     field("collision.sphere_cell_m", ca.sphere_cell_m, cb.sphere_cell_m);
     field("collision.cover_softness", ca.cover_softness, cb.cover_softness);
+    field("collision.fade_in_s", ca.fade_in_s, cb.fade_in_s);
     field("collision.moving_distance", static_cast<int>(ca.moving_distance), static_cast<int>(cb.moving_distance));
     pairs("collision.extra_pairs", ca.extra_pairs, cb.extra_pairs);
     pairs("collision.skip_pairs", ca.skip_pairs, cb.skip_pairs);

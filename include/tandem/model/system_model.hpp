@@ -139,6 +139,9 @@ struct CollisionSettings {
   /// moving body's largest cover sphere radius (0: the exact minimum; docs/design.md, "A soft
   /// minimum over the cover spheres").
   double cover_softness = 0.1;
+  /// The penalties enter over this time from the plan's start, multiplied by a quintic ramp r(t)
+  /// (0: at full strength from t = 0; docs/design.md, "Penalties that start in the band").
+  double fade_in_s = 0.0;
   /// The penalties read exact distances (the verdict's own world) rather than fields or covers.
   bool exact_distances() const {
     return static_distance == StaticDistance::kExact && moving_distance == MovingDistance::kExact;
