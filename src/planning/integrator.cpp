@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "planning/quintic_hermite.hpp"
+#include <tandem/planning/plan_status.hpp>
 
 namespace tandem::planning {
 
@@ -15,6 +16,13 @@ using Controlled78 = odeint::controlled_runge_kutta<odeint::runge_kutta_fehlberg
 
 /// Consecutive rejected steps after which a step gives up (odeint's own dense output: 500).
 constexpr int kMaxRejectedSteps = 500;
+/// A plan outcome raised at a trial stage (PlanStop: a contact, a joint at its limit, a singular
+/// EE) rejects the step, which is tried again with a quarter of its size, down to this; only then
+/// is the outcome the plan's. A stage state is a prediction, not a point of the solution: with the
+/// step at its cap (0.05 s) it can lie far beyond where the motion goes (docs/design.md,
+/// "Outcomes at trial stages").
+constexpr double kSmallestRetriedStep = 1e-9;
+constexpr double kRetriedStepShrink = 0.25;
 
 /// The first-order system x = (q, qd), dx/dt = (qd, g(t, q, qd)) for Boost.Odeint.
 struct System {
@@ -54,6 +62,25 @@ struct Integrator::Impl {
 
   int n() const { return system.n; }
 
+  /// The size to try again after a PlanStop at a trial stage of a step of size `dt`; rethrows
+  /// that PlanStop (the caller's current exception) when the step is already the smallest.
+  static double retried_step(double dt) {
+    if (dt * kRetriedStepShrink < kSmallestRetriedStep) throw;
+    return dt * kRetriedStepShrink;
+  }
+
+  std::pair<double, double> step54() {
+    for (;;) {
+      try {
+        return dense.do_step(std::ref(system));
+      } catch (const PlanStop&) {
+        // Restart from the last accepted state (the failed attempt left it as it was).
+        const State accepted = dense.current_state();
+        dense.initialize(accepted, dense.current_time(), retried_step(dense.current_time_step()));
+      }
+    }
+  }
+
   void store_end(double time, const State& state, const State& rate, HermiteEnd& e) const {
     e.t = time;
     e.q = Eigen::Map<const Eigen::VectorXd>(state.data(), n());
@@ -68,8 +95,14 @@ struct Integrator::Impl {
                                  " rejected steps in a row (step size " + std::to_string(dt) + " s)");
       dt = std::min(dt, settings.max_step);
       const double t0 = t;
-      if (controlled.try_step(std::ref(system), x, dxdt, t, x_new, dt) != odeint::success) continue;
-      system(x_new, dxdt_new, t);  // the next step's first stage, and the end's qdd for the output
+      try {
+        if (controlled.try_step(std::ref(system), x, dxdt, t, x_new, dt) != odeint::success) continue;
+        system(x_new, dxdt_new, t);  // the next step's first stage, and the end's qdd for the output
+      } catch (const PlanStop&) {
+        t = t0;
+        dt = retried_step(dt);
+        continue;
+      }
       std::swap(x, x_new);
       std::swap(dxdt, dxdt_new);
       std::swap(begin, end);
@@ -104,7 +137,7 @@ void Integrator::initialize(double t0, const Eigen::VectorXd& q0, const Eigen::V
 std::pair<double, double> Integrator::step() {
   Impl& impl = *impl_;
   if (impl.settings.scheme == IntegratorMethod::kFehlberg78) return impl.step78();
-  return impl.dense.do_step(std::ref(impl.system));
+  return impl.step54();
 }
 
 void Integrator::state_at(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd) const {

@@ -115,6 +115,46 @@ TEST(IntegratorScheme, BothSchemesFollowAnOscillatorInsideTheirSteps) {
   expect_oscillator(IntegratorMethod::kFehlberg78, 1e-8, 0.1, 1e-6);
 }
 
+// A PlanStop raised at a trial stage rejects the step (docs/design.md, "Outcomes at trial
+// stages"). The oscillator q'' = -omega^2 q (omega = 10, q(0) = 1) never has |q| above 1 nor |qd|
+// above omega, but the first step of 0.5 s predicts stage states of q = -7, qd = 160: a right-hand
+// side that stops the plan for |q| > 1.5 or |qd| > 2 omega must not end it there. The same
+// right-hand side stops for q < -0.5, which the solution reaches at t* = acos(-0.5) / omega: that
+// outcome is the plan's, raised once the steps have shrunk to it (the last accepted step ends
+// within 1e-6 s before t*; the smallest retried step is 1e-9 s).
+void expect_stage_outcomes_retried(IntegratorMethod scheme) {
+  const double omega = 10.0;
+  bool stage_stopped = false;
+  planning::Integrator integrator(
+      1,
+      [&](double, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd) {
+        if (std::abs(q[0]) > 1.5 || std::abs(qd[0]) > 2.0 * omega) {
+          stage_stopped = true;
+          throw PlanStop(PlanStatus::kJointLimitReached, "a stage beyond the motion");
+        }
+        if (q[0] < -0.5) throw PlanStop(PlanStatus::kContact, "the solution itself");
+        qdd.resize(1);
+        qdd[0] = -omega * omega * q[0];
+      },
+      {scheme, 1e-8, 1e-10, 0.5, 0.5});
+  integrator.initialize(0.0, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1));
+  const double t_star = std::acos(-0.5) / omega;
+  double t_end = 0.0;
+  try {
+    for (;;) t_end = integrator.step().second;
+  } catch (const PlanStop& stop) {
+    EXPECT_EQ(stop.status(), PlanStatus::kContact) << "scheme " << static_cast<int>(scheme);
+  }
+  EXPECT_TRUE(stage_stopped) << "the first step's stages went beyond the motion";
+  EXPECT_LE(t_end, t_star);
+  EXPECT_GT(t_end, t_star - 1e-6) << "scheme " << static_cast<int>(scheme);
+}
+
+TEST(IntegratorScheme, AnOutcomeAtATrialStageRejectsTheStep) {
+  expect_stage_outcomes_retried(IntegratorMethod::kDormandPrince54);
+  expect_stage_outcomes_retried(IntegratorMethod::kFehlberg78);
+}
+
 double max_difference(const PlanResult& a, const PlanResult& b, bool velocities) {
   double worst = 0.0;
   const std::size_t n = std::min(a.samples.size(), b.samples.size()) - 1;  // the last is the stop time
