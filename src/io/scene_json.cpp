@@ -171,6 +171,10 @@ json route(const RouteSettings& r) {
     j["waypoints"] = waypoints;
   }
   j["planner"] = {{"seed", r.seed}, {"max_iterations", r.max_iterations}, {"time_budget_s", r.time_budget_s}};
+  if (r.reeds_shepp != RouteSettings::ReedsShepp::kOff) {  // echoed when on (older echoes stay as they were)
+    j["planner"]["reeds_shepp"] = r.reeds_shepp == RouteSettings::ReedsShepp::kOnly ? "only" : "retry";
+    j["planner"]["turning_radius_m"] = r.turning_radius_m;
+  }
   j["footprint"] = {{"platform_slack_m", r.platform_slack_m},
                     {"arm_slack_m", r.arm_slack_m},
                     {"min_clearance_m", r.min_clearance_m},
@@ -198,7 +202,7 @@ json task(const TaskModel& t) {
 }
 
 json generator(const GeneratorSettings& g) {
-  return {{"method", method_name(g.method)},
+  json j = {{"method", method_name(g.method)},
           {"gains",
            {{"mode", gain_mode_name(g.gain_mode)},
             {"lambda_L", g.lambda_L},
@@ -221,6 +225,8 @@ json generator(const GeneratorSettings& g) {
           {"integrator",
            {{"method", integrator_method_name(g.integrator)}, {"rel_tol", g.rel_tol}, {"abs_tol", g.abs_tol}, {"max_step_s", g.max_step_s},
             {"singular_condition", g.singular_condition}}}};
+  if (g.steering.retry) j["steering"]["retry"] = true;  // echoed when on (older echoes stay as they were)
+  return j;
 }
 
 json timing(const TimingSettings& t) {

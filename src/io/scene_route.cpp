@@ -32,6 +32,11 @@ void read_planner(YamlReader& route, RouteSettings& s) {
     s.max_iterations = static_cast<long>(v);
   }
   s.time_budget_s = planner->number_or("time_budget_s", s.time_budget_s, kPositive);
+  if (std::optional<YamlReader> rs = planner->optional("reeds_shepp"))
+    s.reeds_shepp = rs->as_choice<RouteSettings::ReedsShepp>({{"off", RouteSettings::ReedsShepp::kOff},
+                                                              {"only", RouteSettings::ReedsShepp::kOnly},
+                                                              {"retry", RouteSettings::ReedsShepp::kRetry}});
+  s.turning_radius_m = planner->number_or("turning_radius_m", s.turning_radius_m, kPositive);
   planner->finish();
 }
 

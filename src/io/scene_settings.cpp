@@ -210,6 +210,7 @@ GeneratorSettings read_generator(YamlReader& root, const SceneModel& scene) {
     s.steering.reach_rad = steering->number_or("reach_rad", s.steering.reach_rad, kNonNegative);
     s.steering.backing_only = steering->bool_or("backing_only", s.steering.backing_only);
     s.steering.lateral_scale_m = steering->number_or("lateral_scale_m", s.steering.lateral_scale_m, kNonNegative);
+    s.steering.retry = steering->bool_or("retry", s.steering.retry);
     steering->finish();
   }
   s.project_follower_start = generator->bool_or("project_follower_start", s.project_follower_start);

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "planning/plan_stages.hpp"
 #include <tandem/model/names.hpp>
@@ -92,32 +94,90 @@ PlanResult track(const SceneModel& scene, const PlanOptions& options, std::share
   return r;
 }
 
+/// One way plan() tries a task: a route (plan_route's variant, free or Reeds-Shepp) and whether
+/// the generator's steering term is on.
+struct Attempt {
+  int variant = 0;
+  bool reeds_shepp = false;
+  bool steering = false;
+};
+
+/// The attempts in the order plan() makes them: the free routes' variants 0, 1, 2 (Reeds-Shepp
+/// ones instead with reeds_shepp: only); with reeds_shepp: retry, the Reeds-Shepp variants 0 and
+/// 1 after the free variants 0 and 1; with steering.retry, each route first without the term and
+/// then with it. Without either retry key: the variants alone, as before.
+std::vector<Attempt> attempts_of(const SceneModel& scene) {
+  const RouteSettings& s = scene.task.route;
+  const bool rs_only = s.reeds_shepp == RouteSettings::ReedsShepp::kOnly;
+  const bool rs_retry = s.mode == RouteSettings::Mode::kAuto && s.reeds_shepp == RouteSettings::ReedsShepp::kRetry;
+  const bool steer_retry = scene.generator.steering.retry && scene.generator.steering.enabled();
+  const bool steer = scene.generator.steering.enabled();
+  std::vector<Attempt> routes;
+  for (int v = 0; v < kRouteVariants; ++v) {
+    routes.push_back({v, rs_only, steer});
+    if (rs_retry && v < 2) routes.push_back({v, true, steer});
+  }
+  if (!steer_retry) return routes;
+  std::vector<Attempt> all;
+  for (const Attempt& a : routes) {
+    all.push_back({a.variant, a.reeds_shepp, false});
+    all.push_back({a.variant, a.reeds_shepp, true});
+  }
+  return all;
+}
+
+std::string attempt_name(const Attempt& a) {
+  return std::string(a.reeds_shepp ? "Reeds-Shepp " : "") + "variant " + std::to_string(a.variant) +
+         (a.steering ? " steered" : "");
+}
+
 }  // namespace
 
 PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options) {
   if (scene.timing.mode != TimingMode::kPaper) timing::check_timing_input(scene);  // before the route's cost
   PlanResult first;
+  bool have_first = false;
   std::string tried;
   double compute_s = 0.0;
-  for (int variant = 0; variant < kRouteVariants; ++variant) {
-    if (variant > 0 && compute_s >= scene.generator.wall_time_limit_s) break;  // the limit bounds them all
-    auto route = std::make_shared<const RouteResult>(plan_route(scene, variant));
-    compute_s += route->stats.planning_time_s;
-    if (route->status != RouteStatus::kFound) {
-      if (variant == 0) return no_route(scene, std::move(route));
-      break;  // no further alternative
+  const std::vector<Attempt> attempts = attempts_of(scene);
+  // A route per (variant, kind), planned once: the steered attempt tracks the same route again.
+  std::shared_ptr<const RouteResult> route;
+  Attempt planned{-1, false, false};
+  bool free_routes_left = true, rs_routes_left = true;
+  for (size_t k = 0; k < attempts.size(); ++k) {
+    const Attempt& a = attempts[k];
+    if (have_first && compute_s >= scene.generator.wall_time_limit_s) break;  // the limit bounds them all
+    if (!(a.reeds_shepp ? rs_routes_left : free_routes_left)) continue;
+    if (planned.variant != a.variant || planned.reeds_shepp != a.reeds_shepp) {
+      SceneModel kind = scene;
+      kind.task.route.reeds_shepp = a.reeds_shepp ? RouteSettings::ReedsShepp::kOnly : RouteSettings::ReedsShepp::kOff;
+      route = std::make_shared<const RouteResult>(plan_route(kind, a.variant));
+      planned = a;
+      compute_s += route->stats.planning_time_s;
+      if (route->status != RouteStatus::kFound) {
+        if (k == 0) return no_route(scene, std::move(route));
+        // No further alternative of this kind.
+        (a.reeds_shepp ? rs_routes_left : free_routes_left) = false;
+        continue;
+      }
     }
-    PlanResult r = track(scene, options, std::move(route), compute_s);
+    SceneModel steered = scene;
+    if (!a.steering) steered.generator.steering.heading = 0.0;
+    PlanResult r = track(steered, options, route, compute_s);
     compute_s += r.compute_time_s - r.route->stats.planning_time_s;
-    if (variant == 0 && !worth_another_route(r.status)) return r;
-    if (variant > 0 && r.status == PlanStatus::kConverged) {
-      r.message += "; route variant " + std::to_string(variant) + " (" + tried + ")";
+    if (k == 0 && !worth_another_route(r.status)) return r;
+    if (k > 0 && r.status == PlanStatus::kConverged) {
+      r.message += "; route " + attempt_name(a) + " (" + tried + ")";
       r.compute_time_s = compute_s;
       return r;
     }
-    tried += std::string(tried.empty() ? "" : ", ") + "variant " + std::to_string(variant) + ": " + status_name(r.status);
-    if (variant == 0) first = std::move(r);
-    else if (!worth_another_route(r.status)) break;
+    tried += std::string(tried.empty() ? "" : ", ") + attempt_name(a) + ": " + status_name(r.status);
+    if (!have_first) {
+      first = std::move(r);
+      have_first = true;
+    } else if (!worth_another_route(r.status)) {
+      break;
+    }
   }
   first.message += "; no other route helped (" + tried + ")";
   first.compute_time_s = compute_s;

@@ -111,19 +111,44 @@ RouteReference::RouteReference(RouteCurve curve, const ReferenceLimits& limits) 
     }
   }
   duration_s_ = duration_for(curve_, TimeLaw{ramp_share_}, limits, 4000 + 60 * n, peaks);
+  piece_duration_s_ = duration_s_;
   const double T = duration_s_;
   if (T > 0.0) peaks_ = {peaks[0] / T, peaks[1] / (T * T), peaks[2] / (T * T * T),
                          peaks[3] / T, peaks[4] / (T * T), peaks[5] / (T * T * T)};
 }
 
+RouteReference::RouteReference(std::vector<RouteCurve> pieces, const ReferenceLimits& limits) {
+  throw_unless(!pieces.empty(), "route reference: expected at least one piece");
+  *this = RouteReference(std::move(pieces.front()), limits);
+  for (size_t i = 1; i < pieces.size(); ++i) {
+    then_.emplace_back(std::move(pieces[i]), limits);
+    duration_s_ += then_.back().duration_s_;
+    for (int k = 0; k < 6; ++k) peaks_[k] = std::max(peaks_[k], then_.back().peaks_[k]);
+  }
+}
+
+std::vector<const RouteCurve*> RouteReference::curves() const {
+  std::vector<const RouteCurve*> all = {&curve_};
+  for (const RouteReference& p : then_) all.push_back(&p.curve_);
+  return all;
+}
+
 ReferenceState RouteReference::at(double t_s) const {
+  if (!then_.empty() && t_s >= piece_duration_s_) {
+    // A later piece: find it (each rests at its ends, so the pieces join C3 at rest).
+    double t0 = piece_duration_s_;
+    for (size_t i = 0; i < then_.size(); ++i) {
+      if (i + 1 == then_.size() || t_s < t0 + then_[i].piece_duration_s_) return then_[i].at(t_s - t0);
+      t0 += then_[i].piece_duration_s_;
+    }
+  }
   ReferenceState s;
   if (curve_.control_points().empty()) return s;
-  if (duration_s_ <= 0.0 || t_s >= duration_s_) {
+  if (piece_duration_s_ <= 0.0 || t_s >= piece_duration_s_) {
     s.p = curve_.control_points().back();
     return s;
   }
-  const double T = duration_s_;
+  const double T = piece_duration_s_;
   const std::array<double, 4> u = TimeLaw{ramp_share_}.at(t_s / T);
   const std::array<Eigen::Vector3d, 4> c = curve_.derivatives(u[0]);
   const std::array<Eigen::Vector3d, 3> d = chain_rule(c, u);

@@ -24,6 +24,10 @@ constexpr double kSmoothingAllowance_m = 0.02;
 constexpr double kOpenFieldMargin_m = 2.0;
 /// Seed offset of each further search variant (plan_route's `variant`).
 constexpr unsigned kVariantSeedStep = 1000;
+/// Waypoint spacing of a direct Reeds-Shepp route (as the searched ones, search.cpp).
+constexpr double kReedsSheppDirectSpacing_m = 0.05;
+/// Control point spacing of a Reeds-Shepp route's curves (along the object's (x, y) path).
+constexpr double kCuspPieceSpacing_m = 0.25;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -67,16 +71,29 @@ std::vector<Eigen::Vector3d> auto_polyline(const SceneModel& scene, const StateC
                                            const StateChecker& tight_checker, const Eigen::Vector4d& bounds,
                                            int variant, RouteResult& r) {
   const RouteSettings& s = scene.task.route;
+  const bool reeds_shepp = s.reeds_shepp == RouteSettings::ReedsShepp::kOnly;
+  // Reeds-Shepp routes: variant 0 is the shortest Reeds-Shepp path when it is clear; every other
+  // variant (and variant 0 when it is blocked) a search with its own seed.
+  if (reeds_shepp && variant == 0) {
+    std::vector<Eigen::Vector3d> direct =
+        route_detail::reeds_shepp_poses(r.start, scene.task.goal, s.turning_radius_m, kReedsSheppDirectSpacing_m);
+    if (route_detail::poses_clear(checker, direct)) {
+      r.stats.direct = true;
+      return direct;
+    }
+  }
   const Eigen::Vector3d shorter = route_detail::nearest_turn(r.start, scene.task.goal);
   Eigen::Vector3d longer = shorter;
   longer.z() += shorter.z() > r.start.z() ? -2.0 * M_PI : 2.0 * M_PI;
   // Variant 0: the first clear of the shorter and the longer turn; variant 1: the other one.
   int clear_seen = 0;
-  for (const Eigen::Vector3d& goal : {shorter, longer})
-    if (route_detail::motion_clear(checker, r.start, goal) && clear_seen++ == variant) {
-      r.stats.direct = true;
-      return {r.start, goal};
-    }
+  if (!reeds_shepp) {
+    for (const Eigen::Vector3d& goal : {shorter, longer})
+      if (route_detail::motion_clear(checker, r.start, goal) && clear_seen++ == variant) {
+        r.stats.direct = true;
+        return {r.start, goal};
+      }
+  }
   if (clear_seen > 0) {
     r.message = "no further variant: the straight motion is clear " + std::to_string(clear_seen) + " way(s) round";
     return {};
@@ -89,6 +106,7 @@ std::vector<Eigen::Vector3d> auto_polyline(const SceneModel& scene, const StateC
   q.seed = s.seed + static_cast<unsigned>(variant) * kVariantSeedStep;
   q.max_iterations = s.max_iterations;
   q.time_budget_s = s.time_budget_s;
+  q.turning_radius_m = reeds_shepp ? s.turning_radius_m : 0.0;
   route_detail::SearchResult found = route_detail::search_route(checker, q);
   r.stats.search_time_s = found.search_time_s;
   r.stats.iterations = found.iterations;
@@ -238,19 +256,34 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field, int
   if (r.waypoints.empty()) return finish(RouteStatus::kNoRoute);
 
   const auto t1 = std::chrono::steady_clock::now();
-  const route_detail::SmoothingResult smooth = route_detail::smooth_polyline(curve_checker, r.waypoints, s.corner_m);
-  r.stats.smoothing_rounds = smooth.rounds;
-  r.stats.min_clearance_m = field.layer_count() > 0 ? smooth.min_clearance_m : std::numeric_limits<double>::infinity();
-  if (!smooth.ok) {
-    r.message = "the route could not be smoothed: the curve comes to " + std::to_string(smooth.min_clearance_m) +
-                " m near " + pose_text(smooth.worst_pose);
-    return finish(RouteStatus::kNoRoute);
+  if (s.mode == RouteSettings::Mode::kAuto && s.reeds_shepp == RouteSettings::ReedsShepp::kOnly) {
+    // A Reeds-Shepp route: its dense poses are the control points, one curve per stretch between
+    // cusps, each timed from rest to rest.
+    route_detail::PiecewiseResult pieces = route_detail::cusp_pieces(curve_checker, r.waypoints, kCuspPieceSpacing_m);
+    r.stats.smoothing_rounds = 1;
+    r.stats.min_clearance_m = field.layer_count() > 0 ? pieces.min_clearance_m : std::numeric_limits<double>::infinity();
+    if (!pieces.ok) {
+      r.message = "the Reeds-Shepp route could not be smoothed: the curve comes to " +
+                  std::to_string(pieces.min_clearance_m) + " m near " + pose_text(pieces.worst_pose);
+      return finish(RouteStatus::kNoRoute);
+    }
+    for (const RouteCurve& c : pieces.curves) measure_curve(c, r.start, scene.task.goal, r.stats);
+    r.reference = RouteReference(std::move(pieces.curves), limits_of(s));
+  } else {
+    const route_detail::SmoothingResult smooth = route_detail::smooth_polyline(curve_checker, r.waypoints, s.corner_m);
+    r.stats.smoothing_rounds = smooth.rounds;
+    r.stats.min_clearance_m = field.layer_count() > 0 ? smooth.min_clearance_m : std::numeric_limits<double>::infinity();
+    if (!smooth.ok) {
+      r.message = "the route could not be smoothed: the curve comes to " + std::to_string(smooth.min_clearance_m) +
+                  " m near " + pose_text(smooth.worst_pose);
+      return finish(RouteStatus::kNoRoute);
+    }
+    r.reference = RouteReference(smooth.curve, limits_of(s));
+    measure_curve(smooth.curve, r.start, r.goal, r.stats);
   }
   r.goal = r.waypoints.back();
   r.turn = r.goal.z() > r.start.z() + 1e-12 ? 1 : (r.goal.z() < r.start.z() - 1e-12 ? -1 : 0);
-  r.reference = RouteReference(smooth.curve, limits_of(s));
   r.stats.reference_duration_s = r.reference->duration_s();
-  measure_curve(smooth.curve, r.start, r.goal, r.stats);
   r.stats.smoothing_time_s = seconds_since(t1);
   std::ostringstream m;
   m.precision(4);

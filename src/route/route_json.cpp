@@ -70,7 +70,8 @@ json reference_json(const SceneModel& scene, const RouteReference& ref, double r
       for (int c = 0; c < 3; ++c) samples[names[3 * p + c]].push_back((*parts[p])[c]);
   }
   json control = json::array();
-  for (const Eigen::Vector3d& c : ref.curve().control_points()) control.push_back(pose(c));
+  for (const RouteCurve* curve : ref.curves())
+    for (const Eigen::Vector3d& c : curve->control_points()) control.push_back(pose(c));
   const auto& pk = ref.peaks();
   return {{"duration_s", ref.duration_s()},
           {"ramp_share", ref.ramp_share()},

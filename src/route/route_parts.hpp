@@ -47,6 +47,9 @@ struct SearchRequest {
   unsigned seed = 1;
   long max_iterations = 20000;
   double time_budget_s = 10.0;
+  /// > 0: the object moves along its own x axis only (forward or backward), on Reeds-Shepp curves
+  /// of this turning radius (OMPL's ReedsSheppStateSpace); 0: free motion in SE(2).
+  double turning_radius_m = 0.0;
 };
 
 struct SearchResult {
@@ -58,6 +61,16 @@ struct SearchResult {
   double search_time_s = 0.0;
   double simplify_time_s = 0.0;
 };
+
+/// The Reeds-Shepp shortest path from a to b (turning radius rho_m > 0) as poses at most
+/// spacing_m of (x, y) travel apart, its cusps among them, from a (as given) to b (phi unwrapped
+/// along the path).
+std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m,
+                                               double spacing_m);
+
+/// Whether every straight piece between consecutive poses is clear (motion_clear); `clear_until`
+/// (optional) gets the index of the last pose known clear.
+bool poses_clear(const StateChecker& checker, const std::vector<Eigen::Vector3d>& poses, size_t* clear_until = nullptr);
 
 /// RRT-Connect (OMPL) in SE(2) from start to goal, then OMPL's path simplifier with a clearance
 /// term; seeded, with an iteration budget (search.cpp).
@@ -75,6 +88,19 @@ struct SmoothingResult {
 /// less where the curve would come closer than the checker's clearance (smoothing.cpp).
 SmoothingResult smooth_polyline(const StateChecker& checker, const std::vector<Eigen::Vector3d>& polyline,
                                 double corner_m);
+
+struct PiecewiseResult {
+  bool ok = false;
+  std::vector<RouteCurve> curves;       ///< the stretches between the cusps, in order
+  double min_clearance_m = 0.0;         ///< lower bound along every curve
+  Eigen::Vector3d worst_pose = Eigen::Vector3d::Zero();
+  int cusps = 0;
+};
+
+/// A Reeds-Shepp route's dense poses cut at its cusps (where the object's motion along its x
+/// axis changes sign), each stretch resampled evenly along its (x, y) length at most spacing_m
+/// apart and those samples taken as the control points of a curve (smoothing.cpp).
+PiecewiseResult cusp_pieces(const StateChecker& checker, const std::vector<Eigen::Vector3d>& poses, double spacing_m);
 
 /// Lower bound of the clearance along `curve`, and the pose where it is least.
 double curve_clearance(const StateChecker& checker, const RouteCurve& curve, Eigen::Vector3d& worst_pose,

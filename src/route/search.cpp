@@ -13,6 +13,7 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
@@ -123,18 +124,43 @@ class FootprintValidity : public ob::StateValidityChecker {
   const StateChecker& checker_;
 };
 
-/// The continuous check of motion_clear along OMPL's interpolation (the shorter turn).
+/// Spacing of the poses along a Reeds-Shepp motion between which the footprint is checked as a
+/// straight motion: a 0.05 m chord of an arc of radius rho leaves it by 0.05^2 / (8 rho), 0.3 mm
+/// for rho = 1 m, against the 4 cm cells of the field.
+constexpr double kReedsSheppCheckSpacing_m = 0.05;
+
+/// The poses the object passes through from s1 to s2 under the space's interpolation: the two
+/// states for SE(2) (a straight motion, the shorter turn), the dense Reeds-Shepp path otherwise.
+std::vector<Eigen::Vector3d> motion_poses(double rho_m, const ob::State* s1, const ob::State* s2, double spacing_m) {
+  const Eigen::Vector3d a = pose_of(s1);
+  if (rho_m <= 0.0) return {a, nearest_turn(a, pose_of(s2))};
+  return reeds_shepp_poses(a, pose_of(s2), rho_m, spacing_m);
+}
+
+/// The continuous check of motion_clear along OMPL's interpolation (the shorter turn; or along
+/// the Reeds-Shepp path, piece by piece).
 class FootprintMotion : public ob::MotionValidator {
  public:
-  FootprintMotion(const ob::SpaceInformationPtr& si, const StateChecker& checker)
-      : ob::MotionValidator(si), checker_(checker) {}
+  FootprintMotion(const ob::SpaceInformationPtr& si, const StateChecker& checker, double rho_m)
+      : ob::MotionValidator(si), checker_(checker), rho_m_(rho_m) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const Eigen::Vector3d a = pose_of(s1);
-    const bool ok = motion_clear(checker_, a, nearest_turn(a, pose_of(s2)));
+    const bool ok = poses_clear(checker_, motion_poses(rho_m_, s1, s2, kReedsSheppCheckSpacing_m));
     (ok ? valid_ : invalid_)++;
     return ok;
   }
   bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
+    if (rho_m_ > 0.0) {
+      const std::vector<Eigen::Vector3d> poses = motion_poses(rho_m_, s1, s2, kReedsSheppCheckSpacing_m);
+      size_t until = 0;
+      const bool ok = poses_clear(checker_, poses, &until);
+      if (!ok) {
+        const double fraction = poses.size() > 1 ? static_cast<double>(until) / (poses.size() - 1) : 0.0;
+        if (last.first) si_->getStateSpace()->interpolate(s1, s2, fraction, last.first);
+        last.second = fraction;
+      }
+      (ok ? valid_ : invalid_)++;
+      return ok;
+    }
     const Eigen::Vector3d a = pose_of(s1), b = nearest_turn(a, pose_of(s2));
     double fraction = 0.0;
     const bool ok = motion_clear(checker_, a, b, &fraction);
@@ -148,6 +174,7 @@ class FootprintMotion : public ob::MotionValidator {
 
  private:
   const StateChecker& checker_;
+  double rho_m_;
 };
 
 /// Path cost: its length in the footprint metric, each stretch weighted by 1 + w (1 - c / c_p)^2
@@ -155,19 +182,25 @@ class FootprintMotion : public ob::MotionValidator {
 class ClearanceObjective : public ob::OptimizationObjective {
  public:
   static constexpr double kWeight = 4.0;  ///< a stretch touching the margin costs 1 + 4 = 5 times its length
-  ClearanceObjective(const ob::SpaceInformationPtr& si, const StateChecker& checker, double preferred_m)
-      : ob::OptimizationObjective(si), checker_(checker), preferred_m_(preferred_m) {}
+  ClearanceObjective(const ob::SpaceInformationPtr& si, const StateChecker& checker, double preferred_m, double rho_m)
+      : ob::OptimizationObjective(si), checker_(checker), preferred_m_(preferred_m), rho_m_(rho_m) {}
   ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
   ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
-    const Eigen::Vector3d a = pose_of(s1), b = nearest_turn(a, pose_of(s2));
+    if (rho_m_ <= 0.0) return straight_cost(pose_of(s1), nearest_turn(pose_of(s1), pose_of(s2)));
+    const std::vector<Eigen::Vector3d> poses = motion_poses(rho_m_, s1, s2, kSampleSpacing_m);
+    double cost = 0.0;
+    for (size_t i = 0; i + 1 < poses.size(); ++i) cost += straight_cost(poses[i], poses[i + 1]).value();
+    return ob::Cost(cost);
+  }
+
+ private:
+  ob::Cost straight_cost(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
     const double length = footprint_displacement(checker_.field.footprint(), a, b);
     const int n = 1 + static_cast<int>(std::ceil(length / kSampleSpacing_m));
     double weight = 0.0;
     for (int i = 0; i < n; ++i) weight += factor(a + ((i + 0.5) / n) * (b - a));
     return ob::Cost(length * weight / n);
   }
-
- private:
   static constexpr double kSampleSpacing_m = 0.25;
   double factor(const Eigen::Vector3d& p) const {
     if (preferred_m_ <= checker_.min_clearance_m) return 1.0;
@@ -177,6 +210,7 @@ class ClearanceObjective : public ob::OptimizationObjective {
   }
   const StateChecker& checker_;
   double preferred_m_;
+  double rho_m_;
 };
 
 /// Longest RRT-Connect extension in the footprint metric: OMPL's default (a fifth of the space's
@@ -200,7 +234,8 @@ class SeededSimplifier : public og::PathSimplifier {
 };
 
 ob::SpaceInformationPtr space_information(const StateChecker& checker, const SearchRequest& q, long* samples) {
-  auto space = std::make_shared<ob::SE2StateSpace>();
+  auto space = q.turning_radius_m > 0.0 ? std::make_shared<ob::ReedsSheppStateSpace>(q.turning_radius_m)
+                                        : std::make_shared<ob::SE2StateSpace>();
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, q.bounds_m[0]);
   bounds.setHigh(0, q.bounds_m[1]);
@@ -218,20 +253,71 @@ ob::SpaceInformationPtr space_information(const StateChecker& checker, const Sea
   });
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<FootprintValidity>(si, checker));
-  si->setMotionValidator(std::make_shared<FootprintMotion>(si, checker));
+  si->setMotionValidator(std::make_shared<FootprintMotion>(si, checker, q.turning_radius_m));
   si->setup();
   return si;
 }
 
+/// Spacing of the waypoints a Reeds-Shepp route hands to the smoothing: its corners are then
+/// short (5 cm of travel) and the curve stays within millimetres of the path.
+constexpr double kReedsSheppWaypointSpacing_m = 0.05;
+
 /// The OMPL path as poses from `start` on (as given, not wrapped), phi unwrapped along it (each
-/// step the shorter turn, as OMPL moves).
-std::vector<Eigen::Vector3d> unwrapped(const og::PathGeometric& path, const Eigen::Vector3d& start) {
+/// step the shorter turn, as OMPL moves; a Reeds-Shepp path densely, cusps included).
+std::vector<Eigen::Vector3d> unwrapped(const og::PathGeometric& path, const Eigen::Vector3d& start, double rho_m) {
   std::vector<Eigen::Vector3d> poses = {start};
-  for (size_t i = 1; i < path.getStateCount(); ++i) poses.push_back(nearest_turn(poses.back(), pose_of(path.getState(i))));
+  for (size_t i = 1; i < path.getStateCount(); ++i) {
+    if (rho_m <= 0.0) {
+      poses.push_back(nearest_turn(poses.back(), pose_of(path.getState(i))));
+      continue;
+    }
+    const std::vector<Eigen::Vector3d> piece =
+        reeds_shepp_poses(poses.back(), pose_of(path.getState(i)), rho_m, kReedsSheppWaypointSpacing_m);
+    poses.insert(poses.end(), piece.begin() + 1, piece.end());
+  }
   return poses;
 }
 
 }  // namespace
+
+std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m,
+                                               double spacing_m) {
+  const auto space = std::make_shared<ob::ReedsSheppStateSpace>(rho_m);
+  ob::ScopedState<ob::SE2StateSpace> from(space), to(space), at(space);
+  set_pose(from.get(), a);
+  set_pose(to.get(), b);
+  ob::ReedsSheppStateSpace::ReedsSheppPath path = space->reedsShepp(from.get(), to.get());
+  const double total = path.length();  // in turning radii
+  // Fractions of the path: each segment's ends (its cusps among them) and points between them.
+  std::vector<double> fractions = {0.0};
+  double done = 0.0;
+  for (double segment : path.length_) {
+    const double len = std::fabs(segment);
+    if (len <= 0.0 || total <= 0.0) continue;
+    const int pieces = std::max(1, static_cast<int>(std::ceil(len * rho_m / spacing_m)));
+    for (int i = 1; i <= pieces; ++i) fractions.push_back((done + len * i / pieces) / total);
+    done += len;
+  }
+  std::vector<Eigen::Vector3d> poses = {a};
+  bool first = true;
+  for (size_t i = 1; i < fractions.size(); ++i) {
+    space->interpolate(from.get(), to.get(), std::min(1.0, fractions[i]), first, path, at.get());
+    poses.push_back(nearest_turn(poses.back(), pose_of(at.get())));
+  }
+  if (poses.size() == 1) poses.push_back(nearest_turn(a, b));
+  // The last pose is b itself (x, y exact), its phi unwrapped along the path.
+  poses.back() = nearest_turn(poses[poses.size() - 2], b);
+  return poses;
+}
+
+bool poses_clear(const StateChecker& checker, const std::vector<Eigen::Vector3d>& poses, size_t* clear_until) {
+  if (clear_until) *clear_until = 0;
+  for (size_t i = 0; i + 1 < poses.size(); ++i) {
+    if (!motion_clear(checker, poses[i], poses[i + 1])) return false;
+    if (clear_until) *clear_until = i + 1;
+  }
+  return poses.size() > 1 || (!poses.empty() && checker.valid(poses[0]));
+}
 
 SearchResult search_route(const StateChecker& checker, const SearchRequest& q) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
@@ -246,7 +332,7 @@ SearchResult search_route(const StateChecker& checker, const SearchRequest& q) {
   set_pose(start.get(), q.start);
   set_pose(goal.get(), q.goal);
   pdef->setStartAndGoalStates(start, goal, 1e-9);
-  auto objective = std::make_shared<ClearanceObjective>(si, checker, q.preferred_clearance_m);
+  auto objective = std::make_shared<ClearanceObjective>(si, checker, q.preferred_clearance_m, q.turning_radius_m);
   pdef->setOptimizationObjective(objective);
 
   auto planner = std::make_shared<SeededRRTConnect>(si, q.seed + 1);
@@ -276,7 +362,7 @@ SearchResult search_route(const StateChecker& checker, const SearchRequest& q) {
   simplifier.shortcutPath(path);            // then the clearance term decides
   for (int round = 0; round < 3; ++round) simplifier.perturbPath(path, 0.5);
   simplifier.shortcutPath(path);
-  result.path = unwrapped(path, q.start);
+  result.path = unwrapped(path, q.start, q.turning_radius_m);
   result.simplify_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   result.found = true;
   return result;

@@ -178,4 +178,67 @@ SmoothingResult smooth_polyline(const StateChecker& checker, const std::vector<E
   return r;
 }
 
+namespace {
+
+/// +1 when a -> b moves the object forward along its x axis (at the middle heading), -1 backward,
+/// 0 when it does not move in (x, y).
+int travel_sign(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector2d d = (b - a).head<2>();
+  if (d.norm() < 1e-9) return 0;
+  const double phi = 0.5 * (a.z() + b.z());
+  return d.dot(Eigen::Vector2d(std::cos(phi), std::sin(phi))) >= 0.0 ? 1 : -1;
+}
+
+/// Poses evenly spaced along the (x, y) length of the polyline w (linear in between), at least
+/// RouteCurve::kDegree + 1 of them, the first and last w's.
+std::vector<Eigen::Vector3d> even_samples(const std::vector<Eigen::Vector3d>& w, double spacing_m) {
+  std::vector<double> at = {0.0};
+  for (size_t i = 1; i < w.size(); ++i) at.push_back(at.back() + (w[i] - w[i - 1]).head<2>().norm());
+  const double length = at.back();
+  const int pieces = std::max(RouteCurve::kDegree, static_cast<int>(std::ceil(length / spacing_m)));
+  std::vector<Eigen::Vector3d> out;
+  size_t j = 1;
+  for (int k = 0; k <= pieces; ++k) {
+    const double s = length * k / pieces;
+    while (j + 1 < w.size() && at[j] < s) ++j;
+    const double span = at[j] - at[j - 1];
+    const double f = span > 0.0 ? std::clamp((s - at[j - 1]) / span, 0.0, 1.0) : 1.0;
+    out.push_back(w[j - 1] + f * (w[j] - w[j - 1]));
+  }
+  out.front() = w.front();
+  out.back() = w.back();
+  return out;
+}
+
+}  // namespace
+
+PiecewiseResult cusp_pieces(const StateChecker& checker, const std::vector<Eigen::Vector3d>& poses, double spacing_m) {
+  PiecewiseResult r;
+  r.min_clearance_m = std::numeric_limits<double>::infinity();
+  const std::vector<Eigen::Vector3d> w = without_repeats(poses);
+  std::vector<std::vector<Eigen::Vector3d>> stretches = {{w.front()}};
+  int sign = 0;
+  for (size_t i = 1; i < w.size(); ++i) {
+    const int s = travel_sign(w[i - 1], w[i]);
+    if (s != 0 && sign != 0 && s != sign) {  // a cusp at w[i - 1]
+      stretches.push_back({w[i - 1]});
+      ++r.cusps;
+    }
+    if (s != 0) sign = s;
+    stretches.back().push_back(w[i]);
+  }
+  for (const std::vector<Eigen::Vector3d>& stretch : stretches) {
+    r.curves.emplace_back(even_samples(stretch, spacing_m));
+    Eigen::Vector3d worst;
+    double u = 0.0;
+    const double c = curve_clearance(checker, r.curves.back(), worst, u);
+    if (c < r.min_clearance_m) {
+      r.min_clearance_m = c;
+      r.worst_pose = worst;
+    }
+  }
+  r.ok = r.min_clearance_m >= checker.min_clearance_m;
+  return r;
+}
+
 }  // namespace tandem::route_detail

@@ -163,6 +163,14 @@ struct RouteSettings {
   unsigned seed = 1;                     ///< seed of the route's random numbers (OMPL local seeds)
   long max_iterations = 20000;           ///< RRT-Connect samples: the deterministic budget
   double time_budget_s = 10.0;           ///< wall-clock safety net over the search, s
+  /// Reeds-Shepp routes (design.md "Routes along the object's axis"): the object moves along its
+  /// own x axis only (forward or backward, cusps between), turning at most 1 / turning_radius_m
+  /// per metre. kOff: free motion in SE(2) only (straight motions may rotate and slide); kOnly:
+  /// every route is a Reeds-Shepp route; kRetry: free routes first, and when the generator cannot
+  /// track one, a Reeds-Shepp route too (plan()'s alternatives).
+  enum class ReedsShepp { kOff, kOnly, kRetry };
+  ReedsShepp reeds_shepp = ReedsShepp::kOff;
+  double turning_radius_m = 1.0;
 
   // ---- footprint ----
   double platform_slack_m = 0.15;        ///< platform disc radius beyond its geometry: the arm's give
@@ -252,6 +260,9 @@ struct SteeringSettings {
   /// offset a long route builds up on the object pulls the heading by at most C times this (m;
   /// 0: y as it is).
   double lateral_scale_m = 0.0;
+  /// Route modes: the generator tracks each route first without the term and, when that fails,
+  /// once more with it (plan()'s alternatives); straight mode: the term as without retry.
+  bool retry = false;
   bool enabled() const { return heading > 0.0; }
 };
 

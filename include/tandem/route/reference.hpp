@@ -64,21 +64,33 @@ class RouteReference {
   RouteReference() = default;
   /// @throws Error when a limit is not positive.
   RouteReference(RouteCurve curve, const ReferenceLimits& limits);
+  /// Pieces traversed one after the other, each timed as above from rest to rest (a Reeds-Shepp
+  /// route's stretches between its cusps, where the object reverses). Each piece must start where
+  /// the one before it ends.
+  /// @throws Error when there is no piece or a limit is not positive.
+  RouteReference(std::vector<RouteCurve> pieces, const ReferenceLimits& limits);
 
   /// The reference at time t (s): the start at rest for t <= 0, the goal at rest for t >= T.
   ReferenceState at(double t_s) const;
+  /// T: the whole reference (every piece).
   double duration_s() const { return duration_s_; }
+  /// The first piece's curve (the only one unless built from pieces).
   const RouteCurve& curve() const { return curve_; }
-  /// Share of T spent speeding up (and as much slowing down).
+  /// Every piece's curve, in order.
+  std::vector<const RouteCurve*> curves() const;
+  /// Share of the first piece's time spent speeding up (and as much slowing down).
   double ramp_share() const { return ramp_share_; }
-  /// Largest (x, y) speed, acceleration, jerk and phi rate, acceleration, jerk at the samples.
+  /// Largest (x, y) speed, acceleration, jerk and phi rate, acceleration, jerk at the samples
+  /// (over every piece).
   const std::array<double, 6>& peaks() const { return peaks_; }
 
  private:
   RouteCurve curve_;
-  double duration_s_ = 0.0;
+  double duration_s_ = 0.0;        ///< all pieces
+  double piece_duration_s_ = 0.0;  ///< this piece
   double ramp_share_ = 0.25;
   std::array<double, 6> peaks_{};
+  std::vector<RouteReference> then_;  ///< the pieces after this one
 };
 
 }  // namespace tandem
