@@ -396,6 +396,9 @@ TEST(SceneValidation, RatesStopCriteriaAndTolerances) {
   s["generator"]["steering"] = plain("{heading: 1, speed_scale_m_s: -0.1}");
   expect_message(error_of(s), "generator.steering.speed_scale_m_s", "a positive number", "got -0.1");
   s = valid_scene();
+  s["generator"]["steering"] = plain("{heading: 1, retry: maybe}");
+  expect_message(error_of(s), "generator.steering.retry", "true or false", "maybe");
+  s = valid_scene();
   s["generator"]["steering"] = plain("{heading: 1, fade_in_s: -1}");
   expect_message(error_of(s), "generator.steering.fade_in_s", "a non-negative number", "got -1");
   s = valid_scene();

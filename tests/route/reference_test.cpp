@@ -96,6 +96,41 @@ TEST(RouteReference, LimitsHold) {
   EXPECT_GT(used, 0.99);
 }
 
+// Pieces (a Reeds-Shepp route's stretches between cusps): the second runs back over part of the
+// first. T is the sum of the pieces' own durations, the reference rests at the join (v, a and
+// jerk below 1e-12: each piece's time law rests there), and p, v, a against central differences
+// as above (1e-6) over the whole reference, the join included (C3 at rest on both sides).
+TEST(RouteReference, PiecesJoinAtRestAndMatchFiniteDifferences) {
+  const RouteCurve out = bent_curve();
+  const RouteCurve back({{2, 2, 1}, {2.0, 1.8, 0.95}, {2.0, 1.5, 0.9}, {1.9, 1.2, 0.8}, {1.7, 1.0, 0.75}, {1.5, 0.9, 0.7}});
+  const ReferenceLimits lim;
+  const RouteReference whole(std::vector<RouteCurve>{out, back}, lim);
+  const RouteReference first(out, lim), second(back, lim);
+  EXPECT_NEAR(whole.duration_s(), first.duration_s() + second.duration_s(), 1e-12);
+  ASSERT_EQ(whole.curves().size(), 2u);
+  const double join = first.duration_s();
+  const ReferenceState at_join = whole.at(join);
+  EXPECT_LT((at_join.p - Eigen::Vector3d(2, 2, 1)).norm(), 1e-12);
+  EXPECT_LT(at_join.v.norm() + at_join.a.norm() + at_join.jerk.norm(), 1e-12);
+  // The second piece as on its own, shifted by the first's duration.
+  for (double t : {0.1, 0.5, 0.9}) {
+    const double ts = t * second.duration_s();
+    EXPECT_LT((whole.at(join + ts).p - second.at(ts).p).norm(), 1e-12);
+    EXPECT_LT((whole.at(join + ts).v - second.at(ts).v).norm(), 1e-12);
+  }
+  EXPECT_LT((whole.at(whole.duration_s() + 1.0).p - Eigen::Vector3d(1.5, 0.9, 0.7)).norm(), 1e-12);
+  const double h = 1e-5, T = whole.duration_s();
+  for (int k = 1; k < 400; ++k) {
+    const double t = T * k / 400.0;
+    const ReferenceState s = whole.at(t), plus = whole.at(t + h), minus = whole.at(t - h);
+    EXPECT_LT((s.v - (plus.p - minus.p) / (2 * h)).norm(), 1e-6) << t;
+    EXPECT_LT((s.a - (plus.v - minus.v) / (2 * h)).norm(), 1e-6) << t;
+    EXPECT_LT((s.jerk - (plus.a - minus.a) / (2 * h)).norm(), 1e-6) << t;
+  }
+  // Peaks are the larger of the pieces'.
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(whole.peaks()[i], std::max(first.peaks()[i], second.peaks()[i]));
+}
+
 TEST(RouteCurve, CollinearControlPointsGiveTheLine) {
   const RouteCurve line({{0, 0, 0}, {1, 1, 0.1}, {2, 2, 0.2}, {3, 3, 0.3}, {4, 4, 0.4}, {5, 5, 0.5}});
   for (int k = 0; k <= 100; ++k) {

@@ -8,6 +8,7 @@
 #include <tandem/core/error.hpp>
 #include <tandem/io/scene.hpp>
 
+#include "io/scene_json.hpp"
 #include "route/route_fixtures.hpp"
 
 namespace tandem {
@@ -75,6 +76,27 @@ TEST(SceneRoute, EveryKey) {
   EXPECT_EQ(r.max_angular_speed_radps, 0.7);
   EXPECT_EQ(r.max_angular_acceleration_radps2, 0.8);
   EXPECT_EQ(r.max_angular_jerk_radps3, 3.0);
+}
+
+// The Reeds-Shepp keys: off by default (radius 1 m), `only` and `retry` read, and echoed in the
+// scene echo only when on (an echo without them reads back as off).
+TEST(SceneRoute, ReedsSheppKeys) {
+  EXPECT_EQ(with_route("    mode: auto\n").task.route.reeds_shepp, RouteSettings::ReedsShepp::kOff);
+  EXPECT_EQ(with_route("    mode: auto\n").task.route.turning_radius_m, 1.0);
+  const SceneModel only = with_route("    mode: auto\n    planner: {reeds_shepp: only, turning_radius_m: 2.5}\n");
+  EXPECT_EQ(only.task.route.reeds_shepp, RouteSettings::ReedsShepp::kOnly);
+  EXPECT_EQ(only.task.route.turning_radius_m, 2.5);
+  EXPECT_EQ(with_route("    mode: auto\n    planner: {reeds_shepp: retry}\n").task.route.reeds_shepp,
+            RouteSettings::ReedsShepp::kRetry);
+  const SceneModel echoed = parse_scene(io::scene_to_json(only).dump(2), "echo", "/");
+  EXPECT_EQ(echoed.task.route.reeds_shepp, RouteSettings::ReedsShepp::kOnly);
+  EXPECT_EQ(echoed.task.route.turning_radius_m, 2.5);
+  EXPECT_EQ(io::scene_to_json(with_route("    mode: auto\n")).dump().find("reeds_shepp"), std::string::npos);
+  EXPECT_NE(error_of("    planner: {reeds_shepp: sometimes}\n")
+                .find("task.route.planner.reeds_shepp: expected one of off, only, retry, got sometimes"),
+            std::string::npos);
+  EXPECT_NE(error_of("    planner: {turning_radius_m: 0}\n").find("task.route.planner.turning_radius_m: expected a positive number"),
+            std::string::npos);
 }
 
 TEST(SceneRoute, Waypoints) {

@@ -1,0 +1,115 @@
+// Reeds-Shepp routes (task.route.planner.reeds_shepp): the dense poses of a Reeds-Shepp path move
+// the object along its own x axis within the turning radius, the cusp pieces each move one way,
+// and a route planned in this mode gives a reference whose velocity stays along the object's axis.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <tandem/route/route.hpp>
+
+#include "route/route_fixtures.hpp"
+#include "route/route_parts.hpp"
+
+namespace tandem {
+namespace {
+
+/// Sideways share of a step a -> b: |d x h| / |d| with h the middle heading (0: along the axis).
+double sideways_share(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector2d d = (b - a).head<2>();
+  const double phi = 0.5 * (a.z() + b.z());
+  return std::fabs(d.x() * std::sin(phi) - d.y() * std::cos(phi)) / d.norm();
+}
+
+// From a pose to one 0.6 m to its side (a parallel shift: the shortest path has cusps), and to one
+// turned round behind it. Every step of at most 5 cm moves along the heading: a chord of an arc
+// of radius rho leaves the heading by half its angle, |dphi| / 2 <= spacing / (2 rho) (0.025 for
+// rho = 1 m); the heading turns by at most spacing / rho per step (+1e-9 for rounding); the ends
+// are the given poses (phi modulo 2 pi) and the steps are no longer than the spacing.
+TEST(ReedsSheppPoses, MoveAlongTheAxisWithinTheTurningRadius) {
+  const double rho = 1.0, spacing = 0.05;
+  for (const Eigen::Vector3d& b : {Eigen::Vector3d(0.0, 0.6, 0.0), Eigen::Vector3d(-1.0, 0.5, 3.0)}) {
+    const Eigen::Vector3d a(2.0, -1.0, 0.3);
+    const Eigen::Vector3d goal = a + Eigen::Vector3d(std::cos(a.z()) * b.x() - std::sin(a.z()) * b.y(),
+                                                     std::sin(a.z()) * b.x() + std::cos(a.z()) * b.y(), b.z());
+    const std::vector<Eigen::Vector3d> p = route_detail::reeds_shepp_poses(a, goal, rho, spacing);
+    ASSERT_GE(p.size(), 3u);
+    EXPECT_EQ(p.front(), a);
+    EXPECT_LT((p.back().head<2>() - goal.head<2>()).norm(), 1e-9);
+    EXPECT_NEAR(std::remainder(p.back().z() - goal.z(), 2 * M_PI), 0.0, 1e-9);
+    int reversals = 0, last_sign = 0;
+    for (size_t i = 1; i < p.size(); ++i) {
+      const Eigen::Vector2d d = (p[i] - p[i - 1]).head<2>();
+      EXPECT_LE(d.norm(), spacing + 1e-9) << i;
+      EXPECT_LE(std::fabs(p[i].z() - p[i - 1].z()), spacing / rho + 1e-9) << i;
+      if (d.norm() < 1e-9) continue;
+      EXPECT_LE(sideways_share(p[i - 1], p[i]), 0.5 * spacing / rho + 1e-9) << i;
+      const double phi = 0.5 * (p[i].z() + p[i - 1].z());
+      const int sign = d.dot(Eigen::Vector2d(std::cos(phi), std::sin(phi))) >= 0 ? 1 : -1;
+      if (last_sign != 0 && sign != last_sign) ++reversals;
+      last_sign = sign;
+    }
+    // A sideways shift of 0.6 m at rho = 1 m needs the object to reverse at least once.
+    if (b.z() == 0.0) EXPECT_GE(reversals, 1);
+  }
+}
+
+// The cusp pieces of a path with reversals: each piece's curve starts and ends on the poses it
+// was cut at (the cusps), moves one way only (forward or backward along the heading, sampled at
+// 2000 points), and the pieces join end to start.
+TEST(ReedsSheppPoses, CuspPiecesEachMoveOneWay) {
+  const SceneModel scene = test::paper_scene_file();  // no obstacles: every pose is clear
+  const FootprintField field(scene, formation_footprint(scene));
+  const route_detail::StateChecker checker{field, 0.0};
+  const Eigen::Vector3d a(0.0, 0.0, 0.0), b(0.0, 0.8, 0.0);
+  const std::vector<Eigen::Vector3d> p = route_detail::reeds_shepp_poses(a, b, 1.0, 0.05);
+  const route_detail::PiecewiseResult r = route_detail::cusp_pieces(checker, p, 0.25);
+  ASSERT_TRUE(r.ok);
+  ASSERT_GE(r.cusps, 1);
+  ASSERT_EQ(r.curves.size(), static_cast<size_t>(r.cusps + 1));
+  EXPECT_LT((r.curves.front().point(0.0) - a).norm(), 1e-12);
+  EXPECT_LT((r.curves.back().point(1.0).head<2>() - b.head<2>()).norm(), 1e-9);
+  for (size_t k = 0; k < r.curves.size(); ++k) {
+    if (k > 0) EXPECT_LT((r.curves[k].point(0.0) - r.curves[k - 1].point(1.0)).norm(), 1e-12);
+    int sign = 0;
+    for (int i = 1; i < 2000; ++i) {
+      const std::array<Eigen::Vector3d, 4> d = r.curves[k].derivatives(i / 2000.0);
+      const double along = d[1].x() * std::cos(d[0].z()) + d[1].y() * std::sin(d[0].z());
+      if (std::fabs(along) < 1e-9) continue;
+      const int s = along > 0 ? 1 : -1;
+      if (sign == 0) sign = s;
+      EXPECT_EQ(s, sign) << "piece " << k << " at u = " << i / 2000.0;
+    }
+  }
+}
+
+// A Reeds-Shepp route around a crate in the open field (the paper's formation, crate across the
+// straight line): found, and wherever the reference moves faster than 1 cm/s its (x, y) velocity
+// is within 0.1 rad of the object's axis (the curve through control points 0.25 m apart on the
+// path; measured: below 0.03 rad); each piece ends at rest.
+TEST(ReedsSheppRoute, TheReferenceMovesAlongTheObjectsAxis) {
+  SceneModel scene = test::paper_scene_at({0.0, 0.0, 0.0}, {8.0, 0.5, 0.0});
+  scene.obstacles.push_back(test::box_obstacle("crate", 4.0, 0.2, 0.8, 0.8));
+  scene.task.route.mode = RouteSettings::Mode::kAuto;
+  scene.task.route.reeds_shepp = RouteSettings::ReedsShepp::kOnly;
+  scene.task.route.turning_radius_m = 2.0;
+  const RouteResult r = plan_route(scene);
+  ASSERT_EQ(r.status, RouteStatus::kFound) << r.message;
+  EXPECT_GE(r.stats.min_clearance_m, scene.task.route.min_clearance_m);
+  EXPECT_GE(r.stats.max_deviation_m, 0.5);
+  const double T = r.reference->duration_s();
+  int moving = 0;
+  for (int k = 0; k <= 4000; ++k) {
+    const ReferenceState s = r.reference->at(T * k / 4000.0);
+    const Eigen::Vector2d v = s.v.head<2>();
+    if (v.norm() < 0.01) continue;
+    ++moving;
+    const double off = std::fabs(v.x() * std::sin(s.p.z()) - v.y() * std::cos(s.p.z())) / v.norm();
+    EXPECT_LT(off, std::sin(0.1)) << "t = " << T * k / 4000.0;
+  }
+  EXPECT_GT(moving, 2000);
+  EXPECT_LT((r.reference->at(T).p.head<2>() - scene.task.goal.head<2>()).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace tandem
