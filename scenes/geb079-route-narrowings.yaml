@@ -86,6 +86,9 @@ task:
   goal: [14.0, 0.75, pi]
   route:
     mode: auto
+    # When the generator cannot track the free route, Reeds-Shepp routes too (the object moves
+    # along its axis, turning radius 2 m): docs/design.md "Routes along the object's axis".
+    planner: {reeds_shepp: retry, turning_radius_m: 2.0}
     footprint: {platform_slack_m: 0.06, arm_slack_m: 0.02}
 
 generator:
@@ -95,5 +98,9 @@ generator:
   rho_m: 0.01
   manipulability: full
   free_joints: [1, 2]
+  # The reach-limited steering term, on the second try of each route (retry): docs/design.md
+  # "Steering the pushed platform"; without it every route the leader is driven back along ends
+  # with its arm pinned.
+  steering: {heading: 1, fade_in_s: 1, reach_rad: 0.8, backing_only: true, retry: true}
   project_follower_start: true
   stop: {e_p: 0.01, e_v: 0.01, time_limit_s: 120, wall_time_limit_s: 60}

@@ -102,5 +102,10 @@ generator:
   rho_m: 0.01
   manipulability: full
   free_joints: [1, 2]
+  # The steering term on the second try of each route (retry): docs/design.md "Steering the
+  # pushed platform"; the plan converges on route variant 1 with it.
+  steering: {heading: 1, retry: true}
   project_follower_start: true
-  stop: {e_p: 0.01, e_v: 0.01, time_limit_s: 120, wall_time_limit_s: 60}
+  # 600 s of compute: the exact clearance of the converged plan's 7055 samples against the stack
+  # and pallet meshes takes about 2.5 min on a loaded 2-core machine (60 s stopped it half way).
+  stop: {e_p: 0.01, e_v: 0.01, time_limit_s: 120, wall_time_limit_s: 600}

@@ -1,0 +1,76 @@
+// The bundled route scenes on the real geb079 map (issue 11: "every bundled route scene converges
+// with both methods, clearance >= delta in the exact FCL clearance report, with the object's path
+// visibly bent"): the scene as bundled (its route and steering keys, penalties on), each method,
+// converged, within the limits, every checked pair at least delta apart over all output samples,
+// and the route off the straight start-goal line by 0.5 m or more.
+//
+// No tolerance beyond the acceptance conditions: the measured margins (docs/scenes.md) are
+// 0.064 m above delta for narrowings (0.0941 m, delta 0.03 m) and 0.133 m for pallets (0.1729 m,
+// delta 0.04 m), far above the distance engine's error (include/tandem/geometry/fcl_world.hpp).
+//
+// Cost (release, this machine): narrowings about 4-6 s a method (the plan tries the free route
+// without and then with the steering term; the map's clearance ~1 s). Pallets needs about 170 s
+// a method, nearly all of it the exact clearance of its 7055 samples against the pallet and
+// stack meshes, so it is DISABLED_ (run it with --gtest_also_run_disabled_tests). The doorway
+// scene does not converge yet (docs/scenes.md) and has no test here.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include <tandem/io/scene.hpp>
+#include <tandem/planning/clearance.hpp>
+#include <tandem/planning/plan.hpp>
+#include <tandem/route/route.hpp>
+
+namespace tandem {
+namespace {
+
+struct RouteSceneCase {
+  const char* scene;
+  Method method;
+};
+
+void expect_converged_clear_and_bent(const RouteSceneCase& c) {
+  SceneModel scene = load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/" + c.scene + ".yaml");
+  ASSERT_NE(scene.task.route.mode, RouteSettings::Mode::kStraight);
+  ASSERT_TRUE(scene.collision.enabled) << "a bundled scene plans with its penalties on";
+  scene.generator.method = c.method;
+  // Sanitizer builds run about 10x slower: the scene's compute-time limit is a guard for users.
+  scene.generator.wall_time_limit_s = std::max(scene.generator.wall_time_limit_s, 900.0);
+  std::unique_ptr<CollisionWorld> world = make_scene_world(scene);
+  ASSERT_TRUE(world);
+  PlanOptions options;
+  options.world = world.get();
+  const PlanResult r = plan(scene, options);
+  ASSERT_TRUE(r.converged) << c.scene << ", " << method_name(c.method) << ": " << r.message;
+  EXPECT_TRUE(r.limits_satisfied);
+  ASSERT_TRUE(r.route);
+  EXPECT_GE(r.route->stats.max_deviation_m, 0.5);
+  const ClearanceReport report = compute_clearance(scene, *world, r.samples);
+  EXPECT_GE(report.min_clearance_m, scene.collision.delta_m);
+  EXPECT_EQ(report.violations(), 0);
+  std::printf("%s, %s: converged, T %.2f s, min clearance %.4f m (delta %.3f m); %s\n", c.scene,
+              method_name(c.method), r.final_time_s, report.min_clearance_m, scene.collision.delta_m, r.message.c_str());
+}
+
+class BundledRouteScene : public ::testing::TestWithParam<RouteSceneCase> {};
+
+TEST_P(BundledRouteScene, ConvergesClearAndBent) { expect_converged_clear_and_bent(GetParam()); }
+
+INSTANTIATE_TEST_SUITE_P(Geb079, BundledRouteScene,
+                         ::testing::Values(RouteSceneCase{"geb079-route-narrowings", Method::kLeaderFollower},
+                                           RouteSceneCase{"geb079-route-narrowings", Method::kCentralized}),
+                         [](const auto& info) {
+                           return std::string(info.param.method == Method::kLeaderFollower ? "narrowings_lf"
+                                                                                           : "narrowings_c");
+                         });
+
+TEST(BundledRouteSceneSlow, DISABLED_PalletsBothMethods) {
+  expect_converged_clear_and_bent({"geb079-route-pallets", Method::kLeaderFollower});
+  expect_converged_clear_and_bent({"geb079-route-pallets", Method::kCentralized});
+}
+
+}  // namespace
+}  // namespace tandem
