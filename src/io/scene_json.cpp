@@ -174,6 +174,7 @@ json route(const RouteSettings& r) {
   if (r.reeds_shepp != RouteSettings::ReedsShepp::kOff) {  // echoed when on (older echoes stay as they were)
     j["planner"]["reeds_shepp"] = r.reeds_shepp == RouteSettings::ReedsShepp::kOnly ? "only" : "retry";
     j["planner"]["turning_radius_m"] = r.turning_radius_m;
+    if (!r.retry_radii_m.empty()) j["planner"]["retry_radii_m"] = r.retry_radii_m;
   }
   j["footprint"] = {{"platform_slack_m", r.platform_slack_m},
                     {"arm_slack_m", r.arm_slack_m},

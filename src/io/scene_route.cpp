@@ -17,6 +17,8 @@ constexpr size_t kMaxWaypoints = 1000;
 constexpr long long kMaxIterations = 10000000;
 /// The distance fields hold 5 bytes a cell per layer; below 5 mm a building is gigabytes.
 constexpr double kMinCell_m = 0.005;
+/// Each further radius is up to two more routes for plan() to track.
+constexpr size_t kMaxRetryRadii = 4;
 
 void read_planner(YamlReader& route, RouteSettings& s) {
   std::optional<YamlReader> planner = route.optional_map("planner");
@@ -37,6 +39,9 @@ void read_planner(YamlReader& route, RouteSettings& s) {
                                                               {"only", RouteSettings::ReedsShepp::kOnly},
                                                               {"retry", RouteSettings::ReedsShepp::kRetry}});
   s.turning_radius_m = planner->number_or("turning_radius_m", s.turning_radius_m, kPositive);
+  if (std::optional<YamlReader> radii = planner->optional("retry_radii_m")) {
+    for (const YamlReader& entry : radii->as_list(1, kMaxRetryRadii)) s.retry_radii_m.push_back(entry.as_number(kPositive));
+  }
   planner->finish();
 }
 

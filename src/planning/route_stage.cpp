@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -94,41 +95,53 @@ PlanResult track(const SceneModel& scene, const PlanOptions& options, std::share
   return r;
 }
 
-/// One way plan() tries a task: a route (plan_route's variant, free or Reeds-Shepp) and whether
-/// the generator's steering term is on.
+/// One way plan() tries a task: a route (plan_route's variant; free, or Reeds-Shepp with a
+/// turning radius) and whether the generator's steering term is on.
 struct Attempt {
   int variant = 0;
-  bool reeds_shepp = false;
+  double radius_m = 0.0;  ///< 0: a free route; > 0: a Reeds-Shepp route of this turning radius
   bool steering = false;
 };
 
 /// The attempts in the order plan() makes them: the free routes' variants 0, 1, 2 (Reeds-Shepp
 /// ones instead with reeds_shepp: only); with reeds_shepp: retry, the Reeds-Shepp variants 0 and
-/// 1 after the free variants 0 and 1; with steering.retry, each route first without the term and
-/// then with it. Without either retry key: the variants alone, as before.
+/// 1 of turning_radius_m after the free variants 0 and 1, then variants 0 and 1 of each of
+/// retry_radii_m; with steering.retry, each route first without the term and then with it.
+/// Without either retry key: the variants alone, as before.
 std::vector<Attempt> attempts_of(const SceneModel& scene) {
   const RouteSettings& s = scene.task.route;
   const bool rs_only = s.reeds_shepp == RouteSettings::ReedsShepp::kOnly;
   const bool rs_retry = s.mode == RouteSettings::Mode::kAuto && s.reeds_shepp == RouteSettings::ReedsShepp::kRetry;
-  const bool steer_retry = scene.generator.steering.retry && scene.generator.steering.enabled();
   const bool steer = scene.generator.steering.enabled();
+  const bool steer_retry = scene.generator.steering.retry && steer;
   std::vector<Attempt> routes;
   for (int v = 0; v < kRouteVariants; ++v) {
-    routes.push_back({v, rs_only, steer});
-    if (rs_retry && v < 2) routes.push_back({v, true, steer});
+    routes.push_back({v, rs_only ? s.turning_radius_m : 0.0, steer});
+    if (rs_retry && v < 2) routes.push_back({v, s.turning_radius_m, steer});
   }
+  if (rs_retry)
+    for (double radius : s.retry_radii_m)
+      for (int v = 0; v < 2; ++v) routes.push_back({v, radius, steer});
   if (!steer_retry) return routes;
   std::vector<Attempt> all;
   for (const Attempt& a : routes) {
-    all.push_back({a.variant, a.reeds_shepp, false});
-    all.push_back({a.variant, a.reeds_shepp, true});
+    all.push_back({a.variant, a.radius_m, false});
+    all.push_back({a.variant, a.radius_m, true});
   }
   return all;
 }
 
-std::string attempt_name(const Attempt& a) {
-  return std::string(a.reeds_shepp ? "Reeds-Shepp " : "") + "variant " + std::to_string(a.variant) +
-         (a.steering ? " steered" : "");
+std::string attempt_name(const Attempt& a, const RouteSettings& s) {
+  std::string name;
+  if (a.radius_m > 0.0 && s.reeds_shepp == RouteSettings::ReedsShepp::kRetry) {
+    name = "Reeds-Shepp ";
+    if (a.radius_m != s.turning_radius_m) {
+      std::ostringstream r;
+      r << "(" << a.radius_m << " m) ";
+      name += r.str();
+    }
+  }
+  return name + "variant " + std::to_string(a.variant) + (a.steering ? " steered" : "");
 }
 
 }  // namespace
@@ -140,24 +153,27 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
   std::string tried;
   double compute_s = 0.0;
   const std::vector<Attempt> attempts = attempts_of(scene);
-  // A route per (variant, kind), planned once: the steered attempt tracks the same route again.
+  // A route per (variant, radius), planned once: the steered attempt tracks the same route again.
   std::shared_ptr<const RouteResult> route;
-  Attempt planned{-1, false, false};
-  bool free_routes_left = true, rs_routes_left = true;
+  Attempt planned{-1, -1.0, false};
+  std::vector<double> exhausted;  // radii (0: free) whose variants have run out
+  const auto is_exhausted = [&](double radius) {
+    return std::find(exhausted.begin(), exhausted.end(), radius) != exhausted.end();
+  };
   for (size_t k = 0; k < attempts.size(); ++k) {
     const Attempt& a = attempts[k];
     if (have_first && compute_s >= scene.generator.wall_time_limit_s) break;  // the limit bounds them all
-    if (!(a.reeds_shepp ? rs_routes_left : free_routes_left)) continue;
-    if (planned.variant != a.variant || planned.reeds_shepp != a.reeds_shepp) {
+    if (is_exhausted(a.radius_m)) continue;
+    if (planned.variant != a.variant || planned.radius_m != a.radius_m) {
       SceneModel kind = scene;
-      kind.task.route.reeds_shepp = a.reeds_shepp ? RouteSettings::ReedsShepp::kOnly : RouteSettings::ReedsShepp::kOff;
+      kind.task.route.reeds_shepp = a.radius_m > 0.0 ? RouteSettings::ReedsShepp::kOnly : RouteSettings::ReedsShepp::kOff;
+      if (a.radius_m > 0.0) kind.task.route.turning_radius_m = a.radius_m;
       route = std::make_shared<const RouteResult>(plan_route(kind, a.variant));
       planned = a;
       compute_s += route->stats.planning_time_s;
       if (route->status != RouteStatus::kFound) {
         if (k == 0) return no_route(scene, std::move(route));
-        // No further alternative of this kind.
-        (a.reeds_shepp ? rs_routes_left : free_routes_left) = false;
+        exhausted.push_back(a.radius_m);  // no further alternative of this kind
         continue;
       }
     }
@@ -167,11 +183,11 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
     compute_s += r.compute_time_s - r.route->stats.planning_time_s;
     if (k == 0 && !worth_another_route(r.status)) return r;
     if (k > 0 && r.status == PlanStatus::kConverged) {
-      r.message += "; route " + attempt_name(a) + " (" + tried + ")";
+      r.message += "; route " + attempt_name(a, scene.task.route) + " (" + tried + ")";
       r.compute_time_s = compute_s;
       return r;
     }
-    tried += std::string(tried.empty() ? "" : ", ") + attempt_name(a) + ": " + status_name(r.status);
+    tried += std::string(tried.empty() ? "" : ", ") + attempt_name(a, scene.task.route) + ": " + status_name(r.status);
     if (!have_first) {
       first = std::move(r);
       have_first = true;

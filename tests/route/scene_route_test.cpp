@@ -88,6 +88,12 @@ TEST(SceneRoute, ReedsSheppKeys) {
   EXPECT_EQ(only.task.route.turning_radius_m, 2.5);
   EXPECT_EQ(with_route("    mode: auto\n    planner: {reeds_shepp: retry}\n").task.route.reeds_shepp,
             RouteSettings::ReedsShepp::kRetry);
+  const SceneModel radii = with_route("    mode: auto\n    planner: {reeds_shepp: retry, retry_radii_m: [1, 0.5]}\n");
+  EXPECT_EQ(radii.task.route.retry_radii_m, (std::vector<double>{1.0, 0.5}));
+  EXPECT_EQ(parse_scene(io::scene_to_json(radii).dump(2), "echo", "/").task.route.retry_radii_m, radii.task.route.retry_radii_m);
+  EXPECT_NE(error_of("    planner: {retry_radii_m: [1, 0]}\n").find("task.route.planner.retry_radii_m[1]: expected a positive number"),
+            std::string::npos)
+      << error_of("    planner: {retry_radii_m: [1, 0]}\n");
   const SceneModel echoed = parse_scene(io::scene_to_json(only).dump(2), "echo", "/");
   EXPECT_EQ(echoed.task.route.reeds_shepp, RouteSettings::ReedsShepp::kOnly);
   EXPECT_EQ(echoed.task.route.turning_radius_m, 2.5);

@@ -171,6 +171,9 @@ struct RouteSettings {
   enum class ReedsShepp { kOff, kOnly, kRetry };
   ReedsShepp reeds_shepp = ReedsShepp::kOff;
   double turning_radius_m = 1.0;
+  /// kRetry: further turning radii whose Reeds-Shepp routes plan() tries after those of
+  /// turning_radius_m (variants 0 and 1 of each, in order).
+  std::vector<double> retry_radii_m;
 
   // ---- footprint ----
   double platform_slack_m = 0.15;        ///< platform disc radius beyond its geometry: the arm's give

@@ -13,6 +13,12 @@
 ///   way round), else OMPL's RRT-Connect with an iteration budget, the path simplified with a
 ///   clearance term, smoothed and timed. The turning direction is the route's.
 /// - waypoints: start, the scene's waypoints, goal, checked, smoothed and timed.
+///
+/// With task.route.planner.reeds_shepp `only`, an auto route is a Reeds-Shepp route instead: the
+/// object moves along its own x axis (forward or backward) on arcs of at least turning_radius_m,
+/// the shortest such path if clear, else RRT-Connect in OMPL's Reeds-Shepp space; the reference
+/// is one curve per stretch between cusps, each timed from rest to rest. (`retry` leaves
+/// plan_route's routes free: plan() then asks for Reeds-Shepp ones itself, with `only`.)
 
 #include <Eigen/Core>
 #include <optional>
