@@ -22,12 +22,12 @@ static_assert(sizeof(RobotModel) == 480, "RobotModel changed: compare the new fi
 static_assert(sizeof(ObjectModel) == 320, "ObjectModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(CollisionSettings) == 136, "CollisionSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(RouteSettings) == 224, "RouteSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(TaskModel) == 288, "TaskModel changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(GeneratorSettings) == 256, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(RouteSettings) == 256, "RouteSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(TaskModel) == 320, "TaskModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(GeneratorSettings) == 264, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(SceneModel) == 1152, "SceneModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(SceneModel) == 1200, "SceneModel changed: compare the new field in scene_compare.hpp");
 
 class SceneComparison {
  public:
@@ -128,6 +128,13 @@ class SceneComparison {
     field("task.route.seed", a.seed, b.seed);
     field("task.route.max_iterations", a.max_iterations, b.max_iterations);
     field("task.route.time_budget_s", a.time_budget_s, b.time_budget_s);
+    field("task.route.reeds_shepp", static_cast<int>(a.reeds_shepp), static_cast<int>(b.reeds_shepp));
+    if (a.reeds_shepp != RouteSettings::ReedsShepp::kOff) {  // no effect (and not echoed) when off
+      field("task.route.turning_radius_m", a.turning_radius_m, b.turning_radius_m);
+      field("task.route.retry_radii_m.size", a.retry_radii_m.size(), b.retry_radii_m.size());
+      for (size_t k = 0; k < std::min(a.retry_radii_m.size(), b.retry_radii_m.size()); ++k)
+        field("task.route.retry_radii_m[" + std::to_string(k) + "]", a.retry_radii_m[k], b.retry_radii_m[k]);
+    }
     field("task.route.platform_slack_m", a.platform_slack_m, b.platform_slack_m);
     field("task.route.arm_slack_m", a.arm_slack_m, b.arm_slack_m);
     field("task.route.min_clearance_m", a.min_clearance_m, b.min_clearance_m);
@@ -198,6 +205,7 @@ class SceneComparison {
     field("generator.steering.reach_rad", ga.steering.reach_rad, gb.steering.reach_rad);
     field("generator.steering.backing_only", ga.steering.backing_only, gb.steering.backing_only);
     field("generator.steering.lateral_scale_m", ga.steering.lateral_scale_m, gb.steering.lateral_scale_m);
+    field("generator.steering.retry", ga.steering.retry, gb.steering.retry);
     field("timing.mode", static_cast<int>(a.timing.mode), static_cast<int>(b.timing.mode));
     field("timing.torque_split", static_cast<int>(a.timing.torque_split), static_cast<int>(b.timing.torque_split));
     field("timing.grid_tolerance", a.timing.grid_tolerance, b.timing.grid_tolerance);
