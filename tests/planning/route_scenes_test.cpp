@@ -8,8 +8,10 @@
 // 0.064 m above delta for narrowings (0.0941 m, delta 0.03 m) and 0.133 m for pallets (0.1729 m,
 // delta 0.04 m), far above the distance engine's error (include/tandem/geometry/fcl_world.hpp).
 //
-// Cost (release, this machine): narrowings about 4-6 s a method (the plan tries the free route
-// without and then with the steering term; the map's clearance ~1 s). Pallets needs about 170 s
+// Cost (release, this 2-core machine under load): narrowings about 12 s of CPU a method (the plan
+// tracks the free route without and then with the steering term, then the exact clearance of
+// ~8600 samples against the map): 27 / 38 s wall alone, 32 / 43 s in the suite at -j2, over the
+// 10 s a test should take; they are the acceptance check. Pallets needs about 170 s
 // a method, nearly all of it the exact clearance of its 7055 samples against the pallet and
 // stack meshes, so it is DISABLED_ (run it with --gtest_also_run_disabled_tests). The doorway
 // scene does not converge yet (docs/scenes.md) and has no test here.
