@@ -78,4 +78,40 @@ void reduced_dynamics(const SceneModel& scene, const Eigen::VectorXd& q, const E
   out.FF = BB_pinv * projector * out.F;
 }
 
+Eigen::VectorXd reduced_torques(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                                const Eigen::VectorXd& qdd) {
+  const int robots = scene.robot_count();
+  const int np = scene.coordinate_count() - kPlatformConstraints * robots;
+  Eigen::VectorXd w(np);                                            // N_p^T (M qdd + F)
+  Eigen::MatrixXd JNp = Eigen::MatrixXd::Zero(kTaskDimension * (robots - 1), np);  // J_cc N_p
+  RobotDynamics rd;
+  Eigen::Matrix<double, kTaskDimension, Eigen::Dynamic> J0Np;
+  for (int i = 0; i < robots; ++i) {
+    const RobotModel& robot = scene.robots[i];
+    const int ni = robot.coordinate_count(), offset = scene.coordinate_offset(i);
+    const int offset_p = offset - kPlatformConstraints * i;
+    const double* qi = q.data() + offset;
+    robot_dynamics(robot, scene.object, 1.0 / robots, qi, qdot.data() + offset, rd);
+    const Eigen::MatrixXd Npi = platform_null_space(robot, qi);
+    Eigen::VectorXd force = rd.F;
+    force.noalias() += rd.M * qdd.segment(offset, ni);
+    w.segment(offset_p, ni - kPlatformConstraints).noalias() = Npi.transpose() * force;
+    if (robots == 1) break;
+    const Eigen::Matrix<double, kTaskDimension, Eigen::Dynamic> JiNp = end_effector_jacobian(robot, qi) * Npi;
+    if (i == 0) {
+      J0Np = JiNp;
+    } else {
+      JNp.block(kTaskDimension * (i - 1), 0, kTaskDimension, J0Np.cols()) = J0Np;
+      JNp.block(kTaskDimension * (i - 1), offset_p, kTaskDimension, JiNp.cols()) = -JiNp;
+    }
+  }
+  if (JNp.rows() == 0) return w;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(JNp, Eigen::ComputeThinV);
+  svd.setThreshold(1e-10);
+  const auto Vr = svd.matrixV().leftCols(svd.rank());
+  const Eigen::VectorXd coefficients = Vr.transpose() * w;
+  w.noalias() -= Vr * coefficients;
+  return w;
+}
+
 }  // namespace tandem::dyn

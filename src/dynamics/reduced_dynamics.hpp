@@ -26,4 +26,14 @@ void reduced_dynamics(const SceneModel& scene, const Eigen::VectorXd& q, const E
 /// Torques u = MM qdd + FF.
 inline Eigen::VectorXd torques(const ReducedDynamics& d, const Eigen::VectorXd& qdd) { return d.MM * qdd + d.FF; }
 
+/// The same torques without forming MM and FF: N_p^T B = I (B drives exactly the coordinates
+/// N_p's identity block spans: the wheels and the joints), so BB = N_c^T and BB^+ = N_c, and
+///   u = N_c N_c^T N_p^T (M qdd + F),
+/// the orthogonal projection of the generalised forces on the platforms' free motions onto
+/// null(J_cc N_p), taken as w - V_r V_r^T w with V_r the row space of J_cc N_p (the rank with the
+/// same SVD threshold as reduced_dynamics). Equal to torques(reduced_dynamics(...), qdd) up to
+/// rounding (tests/dynamics/reduced_torques_test.cpp); about a tenth of its cost.
+Eigen::VectorXd reduced_torques(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                                const Eigen::VectorXd& qdd);
+
 }  // namespace tandem::dyn

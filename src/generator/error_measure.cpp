@@ -22,8 +22,8 @@ Eigen::VectorXd BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g)
 void BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g, Eigen::Ref<Eigen::VectorXd> qdd) const {
   rhs_.resize(e.E1.size() + e.E2.size());
   rhs_ << e.E1_bias + g.V.cwiseProduct(e.E1_dot) + g.L.cwiseProduct(e.E1), e.E2_bias + g.II.cwiseProduct(e.E2);
-  qdd = lu_.solve(rhs_);
-  qdd = -qdd;
+  lu_.solve_in_place(rhs_.data());
+  qdd = -rhs_;
 }
 
 void BlockSolver::linear_form(const ErrorMeasure& e, const Gains& g, Eigen::MatrixXd& Acal,
@@ -32,10 +32,12 @@ void BlockSolver::linear_form(const ErrorMeasure& e, const Gains& g, Eigen::Matr
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 2 * n1);
   rhs.topLeftCorner(n1, n1) = e.E1_dot.asDiagonal();
   rhs.topRightCorner(n1, n1) = e.E1.asDiagonal();
-  Acal = -lu_.solve(rhs);
+  lu_.solve_in_place(rhs);
+  Acal = -rhs;
   Eigen::VectorXd r(n);
   r << e.E1_bias, e.E2_bias + g.II.cwiseProduct(e.E2);
-  b = -lu_.solve(r);
+  lu_.solve_in_place(r.data());
+  b = -r;
 }
 
 }  // namespace tandem::gen

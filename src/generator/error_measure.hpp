@@ -6,6 +6,8 @@
 
 #include <Eigen/Dense>
 
+#include "generator/small_lu.hpp"
+
 namespace tandem::gen {
 
 struct ErrorMeasure {
@@ -46,7 +48,7 @@ class BlockSolver {
  private:
   Eigen::MatrixXd EE_;           // workspace of factorize
   mutable Eigen::VectorXd rhs_;  // workspace of acceleration
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  SmallLU lu_;
   double condition_ = 0.0;
 };
 

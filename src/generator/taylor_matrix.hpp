@@ -7,6 +7,8 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "generator/small_lu.hpp"
+
 namespace tandem::gen {
 
 struct TaylorMatrix {
@@ -54,26 +56,25 @@ struct TaylorMatrix {
 
 /// X = R^-1 F for Taylor matrices, with `lu` the factorisation of R.v:
 ///   X.v = R^-1 F.v, X.s1 = R^-1 (F.s1 - R.s1 X.v), X.s2 = R^-1 (F.s2 - R.s1 X.s1 - R.s2 X.v),
-///   X.e[j] = R^-1 (F.e[j] - R.e[j] X.v)  (all j in one solve with a wide right-hand side).
-/// The columns of the wide right-hand side that are zero (the coordinates JJ does not depend on:
-/// x, y and the wheels) stay zero and are left out of the solve; `wide` is its workspace.
-inline void taylor_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const TaylorMatrix& R,
-                         const TaylorMatrix& F, TaylorMatrix& X, Eigen::MatrixXd& wide,
-                         std::vector<int>& nonzero) {
+///   X.e[j] = R^-1 (F.e[j] - R.e[j] X.v).
+/// The columns of X.E whose right-hand side is zero (the coordinates JJ does not depend on: x, y
+/// and the wheels) stay zero and are left out of the solve.
+inline void taylor_solve(const SmallLU& lu, const TaylorMatrix& R, const TaylorMatrix& F, TaylorMatrix& X) {
   X.resize(F.rows(), F.cols(), F.coordinates());
-  X.v = lu.solve(F.v);  // resize keeps the storage when the sizes do not change
-  X.s1 = lu.solve(F.s1 - R.s1 * X.v);
-  X.s2 = lu.solve(F.s2 - R.s1 * X.s1 - R.s2 * X.v);
+  X.v = F.v;  // resize keeps the storage when the sizes do not change
+  lu.solve_in_place(X.v);
+  X.s1 = F.s1;
+  X.s1.noalias() -= R.s1 * X.v;
+  lu.solve_in_place(X.s1);
+  X.s2 = F.s2;
+  X.s2.noalias() -= R.s1 * X.s1;
+  X.s2.noalias() -= R.s2 * X.v;
+  lu.solve_in_place(X.s2);
   X.E = F.E;
   for (int j = 0; j < F.coordinates(); ++j)
     if (!R.e(j).isZero(0.0)) X.e(j).noalias() -= R.e(j) * X.v;
-  nonzero.clear();
-  for (int c = 0; c < X.E.cols(); ++c)
-    if (!X.E.col(c).isZero(0.0)) nonzero.push_back(c);
-  wide.resize(X.E.rows(), static_cast<Eigen::Index>(nonzero.size()));
-  for (int k = 0; k < static_cast<int>(nonzero.size()); ++k) wide.col(k) = X.E.col(nonzero[k]);
-  wide = lu.solve(wide);
-  for (int k = 0; k < static_cast<int>(nonzero.size()); ++k) X.E.col(nonzero[k]) = wide.col(k);
+  for (Eigen::Index c = 0; c < X.E.cols(); ++c)
+    if (!X.E.col(c).isZero(0.0)) lu.solve_in_place(&X.E.coeffRef(0, c));
 }
 
 }  // namespace tandem::gen

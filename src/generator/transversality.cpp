@@ -95,7 +95,7 @@ void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, cons
   out.condition_JR = 1.0 / out.lu.rcond();
 
   TaylorMatrix& X = out.X;  // X = JJ_R^-1 JJ_F, r x (n - r)
-  taylor_solve(out.lu, out.JR, out.JF, X, out.wide, out.nonzero);
+  taylor_solve(out.lu, out.JR, out.JF, X);
   gradient_taylor(index, qdot, split.related, out.gR);
   gradient_taylor(index, qdot, split.free, out.gF);
   const TaylorMatrix &gR = out.gR, &gF = out.gF;

@@ -27,9 +27,7 @@ struct Transversality {
 
   // Workspace, kept between evaluations so that a right-hand side reuses its storage.
   TaylorMatrix JR, JF, X, gR, gF;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  Eigen::MatrixXd wide;      // taylor_solve's nonzero right-hand sides
-  std::vector<int> nonzero;  // and their columns
+  SmallLU lu;                // of JJ_R
   Eigen::MatrixXd Z, reduced, reduced_penalty;
   Eigen::VectorXd untracked_gradient, untracked_curvature;  // Gauss-Newton's share left out of T_q
   Eigen::MatrixXd untracked_rows, omitted, exact_reduced;    // the floor's saddle share

@@ -13,9 +13,7 @@ TrajectorySample make_sample(const SceneModel& scene, gen::Generator& generator,
   s.q = q;
   s.qd = qd;
   generator.acceleration(t, q, qd, s.qdd, &diag);
-  dyn::ReducedDynamics d;
-  dyn::reduced_dynamics(scene, q, qd, d);
-  s.u = dyn::torques(d, s.qdd);
+  s.u = dyn::reduced_torques(scene, q, qd, s.qdd);
   s.w.resize(scene.robot_count());
   for (int i = 0; i < scene.robot_count(); ++i)
     s.w[i] = gen::single_manipulability(scene.robots[i], q.data() + scene.coordinate_offset(i),

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "support/paper_system.hpp"
 #include "dynamics/reduced_dynamics.hpp"
 #include "generator/generator.hpp"
@@ -59,6 +61,39 @@ TEST(ReducedDynamics, MinimumNormTorquesSatisfyTheConstrainedDynamics) {
   const Eigen::MatrixXd Z = svd.matrixV().rightCols(10 - svd.rank());  // B z in range(C^T)
   ASSERT_EQ(Z.cols(), 3);  // 10 actuators, 7 degrees of freedom: 3 redundant torque directions
   EXPECT_LT((Z.transpose() * u).norm(), 1e-9 * (1 + u.norm()));
+}
+
+TEST(ReducedDynamics, ReducedTorquesEqualTheFullReduction) {
+  // reduced_torques (u = N_c N_c^T N_p^T (M qdd + F), no MM formed) against u = MM qdd + FF at
+  // seeded random states of the paper robots (both scenes' coordinates; one robot alone: J_cc has
+  // no rows, u = N_p^T (M qdd + F)). Both are round-off apart on sums of ~1e2 N m terms; 1e-10
+  // relative is 1e6 ulps of headroom and far below any modelling change (a dropped body's mass
+  // or a wrong projection moves u by 1e-3 relative or more).
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  SceneModel one = test::paper_scene(Method::kLeaderFollower);
+  one.robots.resize(1);
+  for (const SceneModel& scene : {test::paper_scene(Method::kLeaderFollower), one}) {
+    const int n = scene.coordinate_count();
+    Eigen::VectorXd q0(n);
+    for (int i = 0; i < scene.robot_count(); ++i)
+      q0.segment(scene.coordinate_offset(i), scene.robots[i].coordinate_count()) = scene.robots[i].initial_q;
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd q = q0, qd(n), qdd(n);
+      for (int c = 0; c < n; ++c) {
+        q[c] += 0.3 * uniform(rng);
+        qd[c] = uniform(rng);
+        qdd[c] = 2.0 * uniform(rng);
+      }
+      dyn::ReducedDynamics d;
+      dyn::reduced_dynamics(scene, q, qd, d);
+      const Eigen::VectorXd expected = dyn::torques(d, qdd);
+      const Eigen::VectorXd u = dyn::reduced_torques(scene, q, qd, qdd);
+      ASSERT_EQ(u.size(), expected.size());
+      EXPECT_LT((u - expected).norm(), 1e-10 * (1 + expected.norm()))
+          << "robots " << scene.robot_count() << " trial " << trial;
+    }
+  }
 }
 
 }  // namespace

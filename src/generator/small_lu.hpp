@@ -1,0 +1,168 @@
+#pragma once
+// LU factorisation with partial pivoting for the generator's small square matrices (EE and
+// JJ_R: 6 x 6 to 16 x 16), with the solves and the 1-norm condition estimate the generator needs.
+// The same algorithm as Eigen::PartialPivLU's unblocked path (the pivot is the first largest
+// magnitude of the column) and as Eigen's rcond() (Hager's estimate with Higham's alternating
+// vector), written as plain loops over the column-major factors: Eigen's dynamic-size
+// triangular solves and its blocking heuristics cost more than the arithmetic at these sizes
+// (docs/PERFORMANCE.md, "The core toward 1000x"). Results agree with Eigen's up to the order of
+// the sums (tests/generator/small_lu_test.cpp).
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace tandem::gen {
+
+class SmallLU {
+ public:
+  /// Factorises the square matrix `a` (its storage is reused when the size does not change).
+  template <typename Derived>
+  void compute(const Eigen::MatrixBase<Derived>& a) {
+    lu_ = a;
+    factorize();
+  }
+
+  int rows() const { return static_cast<int>(lu_.rows()); }
+  const Eigen::MatrixXd& matrix_lu() const { return lu_; }
+
+  /// b := A^-1 b for one column of rows() values.
+  void solve_in_place(double* b) const {
+    const int n = rows();
+    const double* lu = lu_.data();
+    for (int k = 0; k < n; ++k) std::swap(b[k], b[transpositions_[k]]);
+    for (int k = 0; k < n; ++k) {  // L y = P b, L unit lower
+      const double bk = b[k];
+      if (bk == 0.0) continue;
+      const double* col = lu + static_cast<std::ptrdiff_t>(k) * n;
+      for (int i = k + 1; i < n; ++i) b[i] -= col[i] * bk;
+    }
+    for (int k = n - 1; k >= 0; --k) {  // U x = y
+      const double* col = lu + static_cast<std::ptrdiff_t>(k) * n;
+      const double bk = b[k] /= col[k];
+      if (bk == 0.0) continue;
+      for (int i = 0; i < k; ++i) b[i] -= col[i] * bk;
+    }
+  }
+
+  /// B := A^-1 B for every column of B (rows() rows).
+  template <typename Derived>
+  void solve_in_place(Eigen::MatrixBase<Derived>& b) const {
+    for (Eigen::Index c = 0; c < b.cols(); ++c) solve_in_place(&b.derived().coeffRef(0, c));
+  }
+
+  /// b := A^-T b.
+  void solve_transposed_in_place(double* b) const {
+    const int n = rows();
+    const double* lu = lu_.data();
+    for (int i = 0; i < n; ++i) {  // U^T y = b
+      const double* col = lu + static_cast<std::ptrdiff_t>(i) * n;
+      double s = b[i];
+      for (int k = 0; k < i; ++k) s -= col[k] * b[k];
+      b[i] = s / col[i];
+    }
+    for (int i = n - 1; i >= 0; --i) {  // L^T z = y
+      const double* col = lu + static_cast<std::ptrdiff_t>(i) * n;
+      double s = b[i];
+      for (int k = i + 1; k < n; ++k) s -= col[k] * b[k];
+      b[i] = s;
+    }
+    for (int k = n - 1; k >= 0; --k) std::swap(b[k], b[transpositions_[k]]);
+  }
+
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const {
+    Eigen::VectorXd x = rhs;
+    solve_in_place(x.data());
+    return x;
+  }
+
+  /// The reciprocal 1-norm condition number, estimated as Eigen's PartialPivLU::rcond() does.
+  double rcond() const {
+    const int n = rows();
+    if (n == 0) return 1.0;
+    if (l1_norm_ == 0.0) return 0.0;
+    if (n == 1) return 1.0;
+    const double inverse_norm = inverse_l1_norm_estimate();
+    return inverse_norm == 0.0 ? 0.0 : (1.0 / inverse_norm) / l1_norm_;
+  }
+
+ private:
+  void factorize() {
+    const int n = rows();
+    l1_norm_ = 0.0;
+    for (int c = 0; c < n; ++c) l1_norm_ = std::max(l1_norm_, lu_.col(c).cwiseAbs().sum());
+    transpositions_.resize(n);
+    double* lu = lu_.data();
+    for (int k = 0; k < n; ++k) {
+      double* colk = lu + static_cast<std::ptrdiff_t>(k) * n;
+      int pivot = k;
+      double biggest = std::abs(colk[k]);
+      for (int i = k + 1; i < n; ++i)
+        if (std::abs(colk[i]) > biggest) {
+          biggest = std::abs(colk[i]);
+          pivot = i;
+        }
+      transpositions_[k] = pivot;
+      if (biggest != 0.0) {
+        if (pivot != k)
+          for (int c = 0; c < n; ++c) {
+            double* col = lu + static_cast<std::ptrdiff_t>(c) * n;
+            std::swap(col[k], col[pivot]);
+          }
+        const double d = colk[k];
+        for (int i = k + 1; i < n; ++i) colk[i] /= d;
+      }
+      for (int c = k + 1; c < n; ++c) {  // the trailing corner minus l_k u_k^T
+        double* colc = lu + static_cast<std::ptrdiff_t>(c) * n;
+        const double ukc = colc[k];
+        if (ukc == 0.0) continue;
+        for (int i = k + 1; i < n; ++i) colc[i] -= colk[i] * ukc;
+      }
+    }
+  }
+
+  static double l1(const Eigen::VectorXd& v) { return v.cwiseAbs().sum(); }
+
+  /// Eigen's rcond_invmatrix_L1_norm_estimate on this factorisation.
+  double inverse_l1_norm_estimate() const {
+    const int n = rows();
+    Eigen::VectorXd& v = work_;
+    Eigen::VectorXd& sign = sign_;
+    Eigen::VectorXd& old_sign = old_sign_;
+    v.setConstant(n, 1.0 / n);
+    solve_in_place(v.data());
+    double lower_bound = l1(v), old_lower_bound = lower_bound;
+    Eigen::Index max_index = -1, old_max_index = -1;
+    for (int k = 0; k < 4; ++k) {
+      sign = (v.array() < 0.0).select(-Eigen::VectorXd::Ones(n), Eigen::VectorXd::Ones(n));
+      if (k > 0 && sign == old_sign) break;
+      v = sign;
+      solve_transposed_in_place(v.data());
+      v.cwiseAbs().maxCoeff(&max_index);
+      if (max_index == old_max_index) break;
+      v.setZero(n);
+      v[max_index] = 1.0;
+      solve_in_place(v.data());
+      lower_bound = l1(v);
+      if (lower_bound <= old_lower_bound) break;
+      old_sign = sign;
+      old_max_index = max_index;
+      old_lower_bound = lower_bound;
+    }
+    double alternating = 1.0;
+    for (int i = 0; i < n; ++i) {
+      v[i] = alternating * (1.0 + static_cast<double>(i) / static_cast<double>(n - 1));
+      alternating = -alternating;
+    }
+    solve_in_place(v.data());
+    return std::max(lower_bound, 2.0 * l1(v) / (3.0 * n));
+  }
+
+  Eigen::MatrixXd lu_;
+  std::vector<int> transpositions_;
+  double l1_norm_ = 0.0;
+  mutable Eigen::VectorXd work_, sign_, old_sign_;  // workspace of rcond()
+};
+
+}  // namespace tandem::gen
