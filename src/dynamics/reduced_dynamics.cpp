@@ -84,17 +84,16 @@ Eigen::VectorXd reduced_torques(const SceneModel& scene, const Eigen::VectorXd& 
   const int np = scene.coordinate_count() - kPlatformConstraints * robots;
   Eigen::VectorXd w(np);                                            // N_p^T (M qdd + F)
   Eigen::MatrixXd JNp = Eigen::MatrixXd::Zero(kTaskDimension * (robots - 1), np);  // J_cc N_p
-  RobotDynamics rd;
+  Eigen::VectorXd force;
   Eigen::Matrix<double, kTaskDimension, Eigen::Dynamic> J0Np;
   for (int i = 0; i < robots; ++i) {
     const RobotModel& robot = scene.robots[i];
     const int ni = robot.coordinate_count(), offset = scene.coordinate_offset(i);
     const int offset_p = offset - kPlatformConstraints * i;
     const double* qi = q.data() + offset;
-    robot_dynamics(robot, scene.object, 1.0 / robots, qi, qdot.data() + offset, rd);
+    force.resize(ni);
+    generalized_force(robot, scene.object, 1.0 / robots, qi, qdot.data() + offset, qdd.data() + offset, force.data());
     const Eigen::MatrixXd Npi = platform_null_space(robot, qi);
-    Eigen::VectorXd force = rd.F;
-    force.noalias() += rd.M * qdd.segment(offset, ni);
     w.segment(offset_p, ni - kPlatformConstraints).noalias() = Npi.transpose() * force;
     if (robots == 1) break;
     const Eigen::Matrix<double, kTaskDimension, Eigen::Dynamic> JiNp = end_effector_jacobian(robot, qi) * Npi;

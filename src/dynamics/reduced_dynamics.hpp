@@ -32,7 +32,7 @@ inline Eigen::VectorXd torques(const ReducedDynamics& d, const Eigen::VectorXd& 
 /// the orthogonal projection of the generalised forces on the platforms' free motions onto
 /// null(J_cc N_p), taken as w - V_r V_r^T w with V_r the row space of J_cc N_p (the rank with the
 /// same SVD threshold as reduced_dynamics). Equal to torques(reduced_dynamics(...), qdd) up to
-/// rounding (tests/dynamics/reduced_torques_test.cpp); about a tenth of its cost.
+/// rounding (tests/generator/linearity_test.cpp, ReducedTorquesEqualTheFullReduction).
 Eigen::VectorXd reduced_torques(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                                 const Eigen::VectorXd& qdd);
 

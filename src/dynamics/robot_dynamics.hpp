@@ -20,6 +20,11 @@ struct RobotDynamics {
 void robot_dynamics(const RobotModel& robot, const ObjectModel& object, double object_share,
                     const double* q, const double* qdot, RobotDynamics& out);
 
+/// M_i qdd + F_i at (q, qdot, qdd) into `force` (n_i values), without forming M_i: the same
+/// bodies, each adding m J^T (J qdd + Jdot qd) and I j^T (j qdd).
+void generalized_force(const RobotModel& robot, const ObjectModel& object, double object_share, const double* q,
+                       const double* qdot, const double* qdd, double* force);
+
 /// B_i (n_i x (2 + K)): the driven coordinates are the wheel angles and the joints.
 Eigen::MatrixXd actuation_matrix(const RobotModel& robot);
 

@@ -77,7 +77,7 @@ class GeneratorBlock {
   /// Taylor data of the block's k-th robot (k from 0) at the last evaluation.
   const RobotTaylor& robot_taylor(int k) const { return robot_taylor_[k]; }
   double condition_E() const { return solver_.condition(); }
-  double condition_JR() const { return tr_.condition_JR; }
+  double condition_JR() const { return tr_.condition_JR(); }
   double floor_lift() const { return tr_.floor_lift; }
 
  private:

@@ -6,8 +6,7 @@
 namespace tandem::gen {
 namespace {
 
-using T = ad::Taylor2<kin::kMaxCoordinates>;
-
+template <class T>
 void store(const T& x, int row, int col, TaylorMatrix& m) {
   m.v(row, col) = x.v;
   m.s1(row, col) = x.s1;
@@ -15,11 +14,12 @@ void store(const T& x, int row, int col, TaylorMatrix& m) {
   for (int j = 0; j < m.coordinates(); ++j) m.e(j)(row, col) = x.e[j];
 }
 
-}  // namespace
-
-void evaluate_robot_taylor(const RobotModel& robot, const double* q, const double* qdot, RobotTaylor& out) {
+/// On Taylor2<N>, N >= the robot's coordinates (the numbers' cost grows with N).
+template <int N>
+void evaluate_robot_taylor_fixed(const RobotModel& robot, const double* q, const double* qdot, RobotTaylor& out) {
+  using T = ad::Taylor2<N>;
   const int n = robot.coordinate_count();
-  std::array<T, kin::kMaxCoordinates> x;
+  std::array<T, N> x;
   for (int j = 0; j < n; ++j) x[j] = T::variable(q[j], qdot[j], j);
 
   out.f.resize(3, 1, n);
@@ -37,6 +37,13 @@ void evaluate_robot_taylor(const RobotModel& robot, const double* q, const doubl
   kin::pfaffian(robot, x.data(), A);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < n; ++c) store(A[r][c], r, c, out.A);
+}
+
+}  // namespace
+
+void evaluate_robot_taylor(const RobotModel& robot, const double* q, const double* qdot, RobotTaylor& out) {
+  if (robot.coordinate_count() <= 8) return evaluate_robot_taylor_fixed<8>(robot, q, qdot, out);  // up to 3 joints
+  evaluate_robot_taylor_fixed<kin::kMaxCoordinates>(robot, q, qdot, out);
 }
 
 }  // namespace tandem::gen

@@ -5,6 +5,7 @@
 // the value part serves every coefficient.
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <vector>
 
 #include "generator/small_lu.hpp"
@@ -35,22 +36,31 @@ struct TaylorMatrix {
 
   /// Columns `indices` of this matrix, every coefficient, into `out` (reusing its storage).
   void columns(const std::vector<int>& indices, TaylorMatrix& out) const {
-    out.resize(rows(), static_cast<int>(indices.size()), coordinates());
-    for (int c = 0; c < static_cast<int>(indices.size()); ++c) {
-      out.v.col(c) = v.col(indices[c]);
-      out.s1.col(c) = s1.col(indices[c]);
-      out.s2.col(c) = s2.col(indices[c]);
-      for (int j = 0; j < coordinates(); ++j) out.e(j).col(c) = e(j).col(indices[c]);
+    const int r = rows(), k = static_cast<int>(indices.size()), c = cols();
+    out.resize(r, k, coordinates());
+    const auto copy = [r](const double* from, double* to) { std::copy(from, from + r, to); };
+    for (int a = 0; a < k; ++a) {
+      const int i = indices[a];
+      copy(&v.coeffRef(0, i), &out.v.coeffRef(0, a));
+      copy(&s1.coeffRef(0, i), &out.s1.coeffRef(0, a));
+      copy(&s2.coeffRef(0, i), &out.s2.coeffRef(0, a));
+      for (int j = 0; j < coordinates(); ++j) copy(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a));
     }
   }
 
   /// Writes `block` at (row, col), shifting its coordinate directions by `coordinate_offset`.
   void set_block(int row, int col, const TaylorMatrix& block, int coordinate_offset, double sign = 1.0) {
-    v.block(row, col, block.rows(), block.cols()) = sign * block.v;
-    s1.block(row, col, block.rows(), block.cols()) = sign * block.s1;
-    s2.block(row, col, block.rows(), block.cols()) = sign * block.s2;
-    for (int j = 0; j < block.coordinates(); ++j)
-      e(coordinate_offset + j).block(row, col, block.rows(), block.cols()) = sign * block.e(j);
+    const int r = block.rows(), k = block.cols(), c = cols();
+    const auto copy = [r, sign](const double* from, double* to) {
+      for (int i = 0; i < r; ++i) to[i] = sign * from[i];
+    };
+    for (int a = 0; a < k; ++a) {
+      copy(&block.v.coeffRef(0, a), &v.coeffRef(row, col + a));
+      copy(&block.s1.coeffRef(0, a), &s1.coeffRef(row, col + a));
+      copy(&block.s2.coeffRef(0, a), &s2.coeffRef(row, col + a));
+      for (int j = 0; j < block.coordinates(); ++j)
+        copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col + a));
+    }
   }
 };
 

@@ -92,7 +92,6 @@ void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, cons
   JJ.columns(split.related, out.JR);
   JJ.columns(split.free, out.JF);
   out.lu.compute(out.JR.v);
-  out.condition_JR = 1.0 / out.lu.rcond();
 
   TaylorMatrix& X = out.X;  // X = JJ_R^-1 JJ_F, r x (n - r)
   taylor_solve(out.lu, out.JR, out.JF, X);

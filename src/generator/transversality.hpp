@@ -22,12 +22,14 @@ struct Transversality {
   Eigen::MatrixXd T_q;       // dT/dq, (n - r) x n
   Eigen::VectorXd T_dot;     // DT[qdot] = T_q qdot
   Eigen::VectorXd T_ddot;    // D^2 T[qdot, qdot] = (d/dt T_q) qdot
-  double condition_JR = 0.0; // estimate of cond(JJ_R)
   double floor_lift = 0.0;   // mu added to the reduced Hessian by the HessianFloor (0: untouched)
 
   // Workspace, kept between evaluations so that a right-hand side reuses its storage.
   TaylorMatrix JR, JF, X, gR, gF;
   SmallLU lu;                // of JJ_R
+
+  /// Estimate of cond(JJ_R) (1-norm), taken when asked: only the output samples report it.
+  double condition_JR() const { return 1.0 / lu.rcond(); }
   Eigen::MatrixXd Z, reduced, reduced_penalty;
   Eigen::VectorXd untracked_gradient, untracked_curvature;  // Gauss-Newton's share left out of T_q
   Eigen::MatrixXd untracked_rows, omitted, exact_reduced;    // the floor's saddle share
