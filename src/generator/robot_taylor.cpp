@@ -11,7 +11,10 @@ void store(const T& x, int row, int col, TaylorMatrix& m) {
   m.v(row, col) = x.v;
   m.s1(row, col) = x.s1;
   m.s2(row, col) = x.s2;
-  for (int j = 0; j < m.coordinates(); ++j) m.e(j)(row, col) = x.e[j];
+  const int cols = m.cols();
+  double* e = &m.E.coeffRef(row, col);  // e(j)(row, col) = E(row, j * cols + col)
+  const Eigen::Index stride = m.E.rows() * cols;
+  for (int j = 0; j < m.coordinates(); ++j) e[j * stride] = x.e[j];
 }
 
 /// On Taylor2<N>, N >= the robot's coordinates (the numbers' cost grows with N).

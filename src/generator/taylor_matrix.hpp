@@ -64,6 +64,23 @@ struct TaylorMatrix {
   }
 };
 
+/// C -= A B for small column-major matrices (plain loops: Eigen's dynamic-size products choose
+/// a blocked kernel from 20 rows + columns + depth on, whose setup outweighs these sizes).
+template <typename DerivedA, typename DerivedB, typename DerivedC>
+void subtract_product(const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b,
+                      Eigen::MatrixBase<DerivedC>& c) {
+  const Eigen::Index rows = a.rows(), depth = a.cols();
+  for (Eigen::Index j = 0; j < b.cols(); ++j) {
+    double* cj = &c.derived().coeffRef(0, j);
+    for (Eigen::Index k = 0; k < depth; ++k) {
+      const double bkj = b.derived().coeff(k, j);
+      if (bkj == 0.0) continue;
+      const double* ak = &a.derived().coeffRef(0, k);
+      for (Eigen::Index i = 0; i < rows; ++i) cj[i] -= ak[i] * bkj;
+    }
+  }
+}
+
 /// X = R^-1 F for Taylor matrices, with `lu` the factorisation of R.v:
 ///   X.v = R^-1 F.v, X.s1 = R^-1 (F.s1 - R.s1 X.v), X.s2 = R^-1 (F.s2 - R.s1 X.s1 - R.s2 X.v),
 ///   X.e[j] = R^-1 (F.e[j] - R.e[j] X.v).
@@ -74,15 +91,17 @@ inline void taylor_solve(const SmallLU& lu, const TaylorMatrix& R, const TaylorM
   X.v = F.v;  // resize keeps the storage when the sizes do not change
   lu.solve_in_place(X.v);
   X.s1 = F.s1;
-  X.s1.noalias() -= R.s1 * X.v;
+  subtract_product(R.s1, X.v, X.s1);
   lu.solve_in_place(X.s1);
   X.s2 = F.s2;
-  X.s2.noalias() -= R.s1 * X.s1;
-  X.s2.noalias() -= R.s2 * X.v;
+  subtract_product(R.s1, X.s1, X.s2);
+  subtract_product(R.s2, X.v, X.s2);
   lu.solve_in_place(X.s2);
   X.E = F.E;
-  for (int j = 0; j < F.coordinates(); ++j)
-    if (!R.e(j).isZero(0.0)) X.e(j).noalias() -= R.e(j) * X.v;
+  for (int j = 0; j < F.coordinates(); ++j) {
+    auto xj = X.e(j);
+    subtract_product(R.e(j), X.v, xj);
+  }
   for (Eigen::Index c = 0; c < X.E.cols(); ++c)
     if (!X.E.col(c).isZero(0.0)) lu.solve_in_place(&X.E.coeffRef(0, c));
 }
