@@ -99,6 +99,7 @@ inline void taylor_solve(const SmallLU& lu, const TaylorMatrix& R, const TaylorM
   lu.solve_in_place(X.s2);
   X.E = F.E;
   for (int j = 0; j < F.coordinates(); ++j) {
+    if (R.e(j).isZero(0.0)) continue;  // JJ does not depend on q_j
     auto xj = X.e(j);
     subtract_product(R.e(j), X.v, xj);
   }

@@ -17,9 +17,8 @@ void gradient_taylor(const IndexJet& index, const Eigen::VectorXd& qdot, const s
     g.v(a, 0) = index.grad[i];
     g.s1(a, 0) = index.has_rate ? Hqdot[i] + index.grad_rate[i] : Hqdot[i];
     g.s2(a, 0) = 0.5 * index.third[i];
-    for (int j = 0; j < n; ++j) g.e(j)(a, 0) = index.hess(i, j);
-    if (index.has_untracked)
-      for (int j = 0; j < n; ++j) g.e(j)(a, 0) -= index.hess_untracked(i, j);
+    g.E.row(a) = index.hess.row(i);  // g.e(j)(a, 0) = E(a, j): one column per coordinate
+    if (index.has_untracked) g.E.row(a) -= index.hess_untracked.row(i);
   }
 }
 

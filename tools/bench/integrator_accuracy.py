@@ -10,6 +10,7 @@ binary's, and the right-hand-side count.
 
   tools/bench/integrator_accuracy.py --reference <main>/build/tandem \
       --binary main=<main>/build/tandem --binary new=build/tandem \
+      --binary new-0.2=build/tandem,max_step_s=0.2 \
       scenes/paper-case1.yaml scenes/paper-case2.yaml scenes/long-beam.yaml
 """
 
@@ -66,14 +67,18 @@ def errors(header, data, reference):
     return worst
 
 
-def tight_copy(scene, rel_tol, abs_tol, directory):
+def scene_copy(scene, settings, directory, prefix):
+    """A copy of `scene` in `directory` with each key of `settings` (a key that occurs once in the
+    file, e.g. rel_tol or max_step_s) set to its value; the scene itself when there are none."""
+    if not settings:
+        return scene
     with open(scene) as f:
         text = f.read()
-    text, n1 = re.subn(r"(\n\s*rel_tol:\s*)\S+", r"\g<1>" + rel_tol, text)
-    text, n2 = re.subn(r"(\n\s*abs_tol:\s*)\S+", r"\g<1>" + abs_tol, text)
-    if n1 != 1 or n2 != 1:
-        sys.exit(f"{scene}: expected one rel_tol and one abs_tol key")
-    path = os.path.join(directory, "tight-" + os.path.basename(scene))
+    for key, value in settings.items():
+        text, n = re.subn(r"(\n\s*" + re.escape(key) + r":\s*)[^\s#]+", r"\g<1>" + value, text)
+        if n != 1:
+            sys.exit(f"{scene}: expected one '{key}:' key, found {n}")
+    path = os.path.join(directory, prefix + "-" + os.path.basename(scene))
     with open(path, "w") as f:
         f.write(text)
     return path
@@ -82,23 +87,30 @@ def tight_copy(scene, rel_tol, abs_tol, directory):
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--reference", required=True, help="binary for the tight run")
-    p.add_argument("--binary", action="append", required=True, help="name=path, one per binary compared")
+    p.add_argument("--binary", action="append", required=True,
+                   help="name=path[,key=value...]: one per run compared; key=value pairs change the scene's copy "
+                        "(e.g. max_step_s=0.2)")
     p.add_argument("--methods", default="leader-follower,centralized")
     p.add_argument("--rel-tol", default="1e-12")
     p.add_argument("--abs-tol", default="1e-14")
     p.add_argument("scenes", nargs="+")
     args = p.parse_args()
-    binaries = [b.split("=", 1) for b in args.binary]
+    binaries = []
+    for b in args.binary:
+        name, rest = b.split("=", 1)
+        path, *pairs = rest.split(",")
+        binaries.append((name, path, dict(pair.split("=", 1) for pair in pairs)))
     with tempfile.TemporaryDirectory() as tmp:
         print("| scene | method | binary | max error q / qd / qdd / u | final time (s) | - first binary's | rhs |")
         print("|---|---|---|---|---|---|---|")
         for scene in args.scenes:
-            tight = tight_copy(scene, args.rel_tol, args.abs_tol, tmp)
+            tight = scene_copy(scene, {"rel_tol": args.rel_tol, "abs_tol": args.abs_tol}, tmp, "tight")
             for method in args.methods.split(","):
                 _, _, reference = plan(args.reference, tight, method, os.path.join(tmp, "ref"))
                 first = None
-                for name, binary in binaries:
-                    summary, header, data = plan(binary, scene, method, os.path.join(tmp, name))
+                for name, binary, settings in binaries:
+                    copy = scene_copy(scene, settings, tmp, name)
+                    summary, header, data = plan(binary, copy, method, os.path.join(tmp, name))
                     e = errors(header, data, reference)
                     t = summary["final_time_s"]
                     first = t if first is None else first
