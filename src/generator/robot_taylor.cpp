@@ -25,15 +25,24 @@ void evaluate_robot_taylor_fixed(const RobotModel& robot, const double* q, const
   std::array<T, N> x;
   for (int j = 0; j < n; ++j) x[j] = T::variable(q[j], qdot[j], j);
 
+  // One chain for f and J (kin::virtual_end_effector and kin::end_effector_jacobian each build it).
+  const kin::ChainFrames<T> frames = kin::chain_frames(robot, x.data());
   out.f.resize(3, 1, n);
-  const auto f = kin::virtual_end_effector(robot, x.data());
-  for (int r = 0; r < 3; ++r) store(f[r], r, 0, out.f);
+  store(frames.object.origin.x, 0, 0, out.f);
+  store(frames.object.origin.y, 1, 0, out.f);
+  store(frames.object.heading, 2, 0, out.f);
 
+  // J as kin::end_effector_jacobian: x, y translate, theta and the joints rotate about vertical
+  // axes, the wheel columns stay zero (resize zeroes them; nothing writes them).
   out.J.resize(3, n, n);
-  std::array<std::array<T, 3>, kin::kMaxCoordinates> J;
-  kin::end_effector_jacobian(robot, x.data(), J);
-  for (int c = 0; c < n; ++c)
-    for (int r = 0; r < 3; ++r) store(J[c][r], r, c, out.J);
+  const auto store_column = [&](const std::array<T, 3>& column, int c) {
+    for (int r = 0; r < 3; ++r) store(column[r], r, c, out.J);
+  };
+  store_column({T(1.0), T(0.0), T(0.0)}, kin::kX);
+  store_column({T(0.0), T(1.0), T(0.0)}, kin::kY);
+  store_column(kin::revolute_column(frames.object.origin, frames.platform.origin), kin::kTheta);
+  for (int k = 0; k < frames.joints; ++k)
+    store_column(kin::revolute_column(frames.object.origin, frames.link[k].origin), kin::kFirstJoint + k);
 
   out.A.resize(3, n, n);
   std::array<std::array<T, kin::kMaxCoordinates>, 3> A;

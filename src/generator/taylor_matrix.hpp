@@ -52,6 +52,12 @@ struct TaylorMatrix {
   void set_block(int row, int col, const TaylorMatrix& block, int coordinate_offset, double sign = 1.0) {
     const int r = block.rows(), k = block.cols(), c = cols();
     const auto copy = [r, sign](const double* from, double* to) {
+      if (r == 3) {  // the robots' J and A: three rows
+        to[0] = sign * from[0];
+        to[1] = sign * from[1];
+        to[2] = sign * from[2];
+        return;
+      }
       for (int i = 0; i < r; ++i) to[i] = sign * from[i];
     };
     for (int a = 0; a < k; ++a) {

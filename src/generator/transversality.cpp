@@ -8,10 +8,11 @@ namespace {
 
 /// The index gradient g = I_q as a Taylor vector: g + s (H qdot + dg/dt) + s^2 D^3 I[qdot,qdot,.]/2 + eps H
 /// (dg/dt: the explicit time derivative of time-dependent terms, whose second one is in D^3 I).
-void gradient_taylor(const IndexJet& index, const Eigen::VectorXd& qdot, const std::vector<int>& rows, TaylorMatrix& g) {
+/// (Hqdot = H qdot, computed once for both splits.)
+void gradient_taylor(const IndexJet& index, const Eigen::VectorXd& Hqdot, const std::vector<int>& rows,
+                     TaylorMatrix& g) {
   const int n = static_cast<int>(index.grad.size());
   g.resize(static_cast<int>(rows.size()), 1, n);
-  const Eigen::VectorXd Hqdot = index.hess * qdot;
   for (int a = 0; a < static_cast<int>(rows.size()); ++a) {
     const int i = rows[a];
     g.v(a, 0) = index.grad[i];
@@ -94,17 +95,26 @@ void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, cons
 
   TaylorMatrix& X = out.X;  // X = JJ_R^-1 JJ_F, r x (n - r)
   taylor_solve(out.lu, out.JR, out.JF, X);
-  gradient_taylor(index, qdot, split.related, out.gR);
-  gradient_taylor(index, qdot, split.free, out.gF);
+  out.Hqdot.noalias() = index.hess * qdot;
+  gradient_taylor(index, out.Hqdot, split.related, out.gR);
+  gradient_taylor(index, out.Hqdot, split.free, out.gF);
   const TaylorMatrix &gR = out.gR, &gF = out.gF;
 
   // T = gF - X^T gR, coefficient by coefficient (Cauchy products of the s series).
-  out.T = gF.v - X.v.transpose() * gR.v;
-  out.T_dot = gF.s1 - X.s1.transpose() * gR.v - X.v.transpose() * gR.s1;
-  out.T_ddot = 2.0 * (gF.s2 - X.s2.transpose() * gR.v - X.s1.transpose() * gR.s1 - X.v.transpose() * gR.s2);
+  // (Into the kept storage: no temporaries.)
+  out.T = gF.v.col(0);
+  out.T.noalias() -= X.v.transpose() * gR.v.col(0);
+  out.T_dot = gF.s1.col(0);
+  out.T_dot.noalias() -= X.s1.transpose() * gR.v.col(0);
+  out.T_dot.noalias() -= X.v.transpose() * gR.s1.col(0);
+  out.T_ddot = gF.s2.col(0);
+  out.T_ddot.noalias() -= X.s2.transpose() * gR.v.col(0);
+  out.T_ddot.noalias() -= X.s1.transpose() * gR.s1.col(0);
+  out.T_ddot.noalias() -= X.v.transpose() * gR.s2.col(0);
+  out.T_ddot *= 2.0;
   // T_q(:, j) = gF.e(j) - X.e(j)^T gR.v - X.v^T gR.e(j), all j at once (gR, gF have one column).
-  const Eigen::VectorXd XtgR = X.E.transpose() * gR.v;  // (n - r) * n, block j = X.e(j)^T gR.v
-  out.T_q = gF.E - Eigen::Map<const Eigen::MatrixXd>(XtgR.data(), free, n);
+  out.XtgR.noalias() = X.E.transpose() * gR.v.col(0);  // (n - r) * n, block j = X.e(j)^T gR.v
+  out.T_q = gF.E - Eigen::Map<const Eigen::MatrixXd>(out.XtgR.data(), free, n);
   out.T_q.noalias() -= X.v.transpose() * gR.E;
   if (index.has_untracked) {  // leave the untracked gradient's share of the constraint curvature out
     out.untracked_gradient.resize(static_cast<int>(split.related.size()));

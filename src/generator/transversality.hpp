@@ -30,6 +30,7 @@ struct Transversality {
 
   /// Estimate of cond(JJ_R) (1-norm), taken when asked: only the output samples report it.
   double condition_JR() const { return 1.0 / lu.rcond(); }
+  Eigen::VectorXd Hqdot, XtgR;  // the index Hessian times qdot; X.E^T gR
   Eigen::MatrixXd Z, reduced, reduced_penalty;
   Eigen::VectorXd untracked_gradient, untracked_curvature;  // Gauss-Newton's share left out of T_q
   Eigen::MatrixXd untracked_rows, omitted, exact_reduced;    // the floor's saddle share
