@@ -122,7 +122,7 @@ generator:
   integrator:                                 # our choice: Dormand-Prince tolerances and safeguards
     rel_tol: 1e-8
     abs_tol: 1e-10
-    max_step_s: 0.05
+    max_step_s: 0.2                           # the same accuracy as 0.05 with 29% fewer right-hand sides (docs/PERFORMANCE.md)
     singular_condition: 1e12
 
 output:

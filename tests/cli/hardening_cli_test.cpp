@@ -133,7 +133,7 @@ TEST(CliHardening, AnInterruptedPlanLeavesThePreviousOutputsWhole) {
   const Scratch scratch("interrupt");
   const std::string case1 = read_text(kSource / "scenes/paper-case1.yaml");
   const fs::path with_clearance = scratch.write("a.yaml", edited(case1, "enabled: false", "enabled: true"));
-  const fs::path slow = scratch.write("slow.yaml", edited(case1, "max_step_s: 0.05", "max_step_s: 0.0001"));
+  const fs::path slow = scratch.write("slow.yaml", edited(case1, "max_step_s: 0.2", "max_step_s: 0.0001"));
   const fs::path out = scratch.dir / "out";
   ASSERT_EQ(run_cli("plan " + with_clearance.string() + " --report --out " + out.string() + " -q", scratch.dir / "err").exit_code, 0);
   std::ofstream(out / "notes.txt") << "mine\n";  // a file tandem does not write stays

@@ -105,7 +105,7 @@ void expect_paper_system(const SceneModel& s) {
   EXPECT_EQ(g.wall_time_limit_s, 60.0);
   EXPECT_EQ(g.rel_tol, 1e-8);
   EXPECT_EQ(g.abs_tol, 1e-10);
-  EXPECT_EQ(g.max_step_s, 0.05);
+  EXPECT_EQ(g.max_step_s, 0.2);
   EXPECT_EQ(g.singular_condition, 1e12);
   EXPECT_EQ(s.output.rate_hz, 100.0);
 }

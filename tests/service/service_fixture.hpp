@@ -54,7 +54,7 @@ inline std::string with_collisions_enabled(const std::string& text) { return edi
 
 /// Case 1 with a tiny largest step: about 15 s of compute on one core, so it is still running
 /// when a test cancels it or stops the server.
-inline std::string slow_case1_text() { return edited(case1_text(), "max_step_s: 0.05", "max_step_s: 0.0001"); }
+inline std::string slow_case1_text() { return edited(case1_text(), "max_step_s: 0.2", "max_step_s: 0.0001"); }
 
 /// The YAML scene as a JSON object, number expressions (2*pi/5) evaluated as the loader does.
 inline json yaml_to_json(const YAML::Node& node) {
