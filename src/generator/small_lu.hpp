@@ -29,20 +29,13 @@ class SmallLU {
 
   /// b := A^-1 b for one column of rows() values.
   void solve_in_place(double* b) const {
-    const int n = rows();
-    const double* lu = lu_.data();
-    for (int k = 0; k < n; ++k) std::swap(b[k], b[transpositions_[k]]);
-    for (int k = 0; k < n; ++k) {  // L y = P b, L unit lower
-      const double bk = b[k];
-      if (bk == 0.0) continue;
-      const double* col = lu + static_cast<std::ptrdiff_t>(k) * n;
-      for (int i = k + 1; i < n; ++i) b[i] -= col[i] * bk;
-    }
-    for (int k = n - 1; k >= 0; --k) {  // U x = y
-      const double* col = lu + static_cast<std::ptrdiff_t>(k) * n;
-      const double bk = b[k] /= col[k];
-      if (bk == 0.0) continue;
-      for (int i = 0; i < k; ++i) b[i] -= col[i] * bk;
+    // The generator's sizes with compile-time bounds, which the compiler unrolls.
+    switch (rows()) {
+      case 6: return solve_sized<6>(b);
+      case 8: return solve_sized<8>(b);
+      case 12: return solve_sized<12>(b);
+      case 16: return solve_sized<16>(b);
+      default: return solve_sized<0>(b);
     }
   }
 
@@ -88,6 +81,24 @@ class SmallLU {
   }
 
  private:
+  /// solve_in_place on N x N factors (N = 0: rows()).
+  template <int N>
+  void solve_sized(double* b) const {
+    const int n = N > 0 ? N : rows();
+    const double* lu = lu_.data();
+    for (int k = 0; k < n; ++k) std::swap(b[k], b[transpositions_[k]]);
+    for (int k = 0; k < n; ++k) {  // L y = P b, L unit lower
+      const double bk = b[k];
+      const double* col = lu + static_cast<std::ptrdiff_t>(k) * n;
+      for (int i = k + 1; i < n; ++i) b[i] -= col[i] * bk;
+    }
+    for (int k = n - 1; k >= 0; --k) {  // U x = y
+      const double* col = lu + static_cast<std::ptrdiff_t>(k) * n;
+      const double bk = b[k] /= col[k];
+      for (int i = 0; i < k; ++i) b[i] -= col[i] * bk;
+    }
+  }
+
   void factorize() {
     const int n = rows();
     l1_norm_ = 0.0;

@@ -89,9 +89,10 @@ void subtract_product(const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixB
 
 /// X = R^-1 F for Taylor matrices, with `lu` the factorisation of R.v:
 ///   X.v = R^-1 F.v, X.s1 = R^-1 (F.s1 - R.s1 X.v), X.s2 = R^-1 (F.s2 - R.s1 X.s1 - R.s2 X.v),
-///   X.e[j] = R^-1 (F.e[j] - R.e[j] X.v).
-/// The columns of X.E whose right-hand side is zero (the coordinates JJ does not depend on: x, y
-/// and the wheels) stay zero and are left out of the solve.
+///   X.e[j] = R^-1 W[j],  W[j] = F.e[j] - R.e[j] X.v.
+/// The gradient part is left unsolved: X.E holds W (R X.E, rows of R), because its only use, the
+/// products X.E^T g of the transversality, are W^T (R^-T g): one transposed solve for each g
+/// instead of one solve per column of W (taylor_gradient_product).
 inline void taylor_solve(const SmallLU& lu, const TaylorMatrix& R, const TaylorMatrix& F, TaylorMatrix& X) {
   X.resize(F.rows(), F.cols(), F.coordinates());
   X.v = F.v;  // resize keeps the storage when the sizes do not change
@@ -109,8 +110,15 @@ inline void taylor_solve(const SmallLU& lu, const TaylorMatrix& R, const TaylorM
     auto xj = X.e(j);
     subtract_product(R.e(j), X.v, xj);
   }
-  for (Eigen::Index c = 0; c < X.E.cols(); ++c)
-    if (!X.E.col(c).isZero(0.0)) lu.solve_in_place(&X.E.coeffRef(0, c));
+}
+
+/// out = (R^-1 W)^T g = W^T (R^-T g) for X from taylor_solve (X.E = W) and g of R's rows; `y` is
+/// workspace. Block j of out (X's columns) is X.e(j)^T g.
+inline void taylor_gradient_product(const SmallLU& lu, const TaylorMatrix& X, const Eigen::VectorXd& g,
+                                    Eigen::VectorXd& y, Eigen::VectorXd& out) {
+  y = g;
+  lu.solve_transposed_in_place(y.data());
+  out.noalias() = X.E.transpose() * y;
 }
 
 }  // namespace tandem::gen

@@ -113,14 +113,15 @@ void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, cons
   out.T_ddot.noalias() -= X.v.transpose() * gR.s2.col(0);
   out.T_ddot *= 2.0;
   // T_q(:, j) = gF.e(j) - X.e(j)^T gR.v - X.v^T gR.e(j), all j at once (gR, gF have one column).
-  out.XtgR.noalias() = X.E.transpose() * gR.v.col(0);  // (n - r) * n, block j = X.e(j)^T gR.v
+  out.gradient = gR.v.col(0);
+  taylor_gradient_product(out.lu, X, out.gradient, out.y, out.XtgR);  // (n - r) * n, block j = X.e(j)^T gR.v
   out.T_q = gF.E - Eigen::Map<const Eigen::MatrixXd>(out.XtgR.data(), free, n);
   out.T_q.noalias() -= X.v.transpose() * gR.E;
   if (index.has_untracked) {  // leave the untracked gradient's share of the constraint curvature out
     out.untracked_gradient.resize(static_cast<int>(split.related.size()));
     for (int a = 0; a < static_cast<int>(split.related.size()); ++a)
       out.untracked_gradient[a] = index.grad_untracked[split.related[a]];
-    out.untracked_curvature.noalias() = X.E.transpose() * out.untracked_gradient;  // block j = X.e(j)^T g_u
+    taylor_gradient_product(out.lu, X, out.untracked_gradient, out.y, out.untracked_curvature);  // X.e(j)^T g_u
     out.T_q += Eigen::Map<const Eigen::MatrixXd>(out.untracked_curvature.data(), free, n);
   }
   out.floor_lift = floor.enabled() ? lift_reduced_hessian(split, index, floor, out) : 0.0;

@@ -25,12 +25,13 @@ struct Transversality {
   double floor_lift = 0.0;   // mu added to the reduced Hessian by the HessianFloor (0: untouched)
 
   // Workspace, kept between evaluations so that a right-hand side reuses its storage.
-  TaylorMatrix JR, JF, X, gR, gF;
+  TaylorMatrix JR, JF, X, gR, gF;  // X.E unsolved: see taylor_solve
   SmallLU lu;                // of JJ_R
 
   /// Estimate of cond(JJ_R) (1-norm), taken when asked: only the output samples report it.
   double condition_JR() const { return 1.0 / lu.rcond(); }
-  Eigen::VectorXd Hqdot, XtgR;  // the index Hessian times qdot; X.E^T gR
+  Eigen::VectorXd Hqdot, XtgR;  // the index Hessian times qdot; X.e(j)^T gR for all j
+  Eigen::VectorXd gradient, y;  // taylor_gradient_product's g and workspace
   Eigen::MatrixXd Z, reduced, reduced_penalty;
   Eigen::VectorXd untracked_gradient, untracked_curvature;  // Gauss-Newton's share left out of T_q
   Eigen::MatrixXd untracked_rows, omitted, exact_reduced;    // the floor's saddle share
