@@ -100,11 +100,28 @@ class SmallLU {
   }
 
   void factorize() {
-    const int n = rows();
-    l1_norm_ = 0.0;
-    for (int c = 0; c < n; ++c) l1_norm_ = std::max(l1_norm_, lu_.col(c).cwiseAbs().sum());
+    switch (rows()) {
+      case 6: return factorize_sized<6>();
+      case 8: return factorize_sized<8>();
+      case 12: return factorize_sized<12>();
+      case 16: return factorize_sized<16>();
+      default: return factorize_sized<0>();
+    }
+  }
+
+  /// The factorisation of N x N (N = 0: rows()), in place in lu_.
+  template <int N>
+  void factorize_sized() {
+    const int n = N > 0 ? N : rows();
     transpositions_.resize(n);
     double* lu = lu_.data();
+    l1_norm_ = 0.0;
+    for (int c = 0; c < n; ++c) {
+      const double* col = lu + static_cast<std::ptrdiff_t>(c) * n;
+      double sum = 0.0;
+      for (int i = 0; i < n; ++i) sum += std::abs(col[i]);
+      l1_norm_ = std::max(l1_norm_, sum);
+    }
     for (int k = 0; k < n; ++k) {
       double* colk = lu + static_cast<std::ptrdiff_t>(k) * n;
       int pivot = k;
@@ -127,7 +144,7 @@ class SmallLU {
       for (int c = k + 1; c < n; ++c) {  // the trailing corner minus l_k u_k^T
         double* colc = lu + static_cast<std::ptrdiff_t>(c) * n;
         const double ukc = colc[k];
-        if (ukc == 0.0) continue;
+        if (ukc == 0.0) continue;  // EE and JJ_R are sparse (one robot's columns, the zero wheel columns)
         for (int i = k + 1; i < n; ++i) colc[i] -= colk[i] * ukc;
       }
     }
