@@ -105,12 +105,15 @@ Eigen::VectorXd reduced_torques(const SceneModel& scene, const Eigen::VectorXd& 
     }
   }
   if (JNp.rows() == 0) return w;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(JNp, Eigen::ComputeThinV);
-  svd.setThreshold(1e-10);
-  const auto Vr = svd.matrixV().leftCols(svd.rank());
-  const Eigen::VectorXd coefficients = Vr.transpose() * w;
-  w.noalias() -= Vr * coefficients;
-  return w;
+  // range(JNp^T) = the first `rank` columns of Q in JNp^T P = Q R: w - Q_r Q_r^T w = Q (0, z_rest)
+  // with z = Q^T w (a pivoted QR is several times cheaper than the SVD at 3 x 10).
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(JNp.transpose());
+  qr.setThreshold(1e-10);
+  Eigen::VectorXd z = w;
+  z.applyOnTheLeft(qr.householderQ().transpose());
+  z.head(qr.rank()).setZero();
+  z.applyOnTheLeft(qr.householderQ());
+  return z;
 }
 
 }  // namespace tandem::dyn

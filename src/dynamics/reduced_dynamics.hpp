@@ -30,8 +30,8 @@ inline Eigen::VectorXd torques(const ReducedDynamics& d, const Eigen::VectorXd& 
 /// N_p's identity block spans: the wheels and the joints), so BB = N_c^T and BB^+ = N_c, and
 ///   u = N_c N_c^T N_p^T (M qdd + F),
 /// the orthogonal projection of the generalised forces on the platforms' free motions onto
-/// null(J_cc N_p), taken as w - V_r V_r^T w with V_r the row space of J_cc N_p (the rank with the
-/// same SVD threshold as reduced_dynamics). Equal to torques(reduced_dynamics(...), qdd) up to
+/// null(J_cc N_p), taken as w - Q_r Q_r^T w with Q_r an orthonormal basis of the row space of
+/// J_cc N_p from a column-pivoted QR (rank threshold 1e-10 as reduced_dynamics' SVD). Equal to torques(reduced_dynamics(...), qdd) up to
 /// rounding (tests/generator/linearity_test.cpp, ReducedTorquesEqualTheFullReduction).
 Eigen::VectorXd reduced_torques(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                                 const Eigen::VectorXd& qdd);
