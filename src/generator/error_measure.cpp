@@ -8,9 +8,20 @@ bool BlockSolver::factorize(const ErrorMeasure& e, double singular_condition) {
   EE_.resize(n1 + n2, e.E1_q.cols());
   EE_ << e.E1_q, e.A;
   lu_.compute(EE_);
-  const double rcond = lu_.rcond();
-  condition_ = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
-  return condition_ < singular_condition;
+  // The estimate is a lower bound of cond(EE), so a bound below the threshold decides as the
+  // estimate would; only the samples (and a singular EE's message) read the estimate itself.
+  condition_known_ = false;
+  if (lu_.condition_upper_bound() < singular_condition) return true;
+  return condition() < singular_condition;
+}
+
+double BlockSolver::condition() const {
+  if (!condition_known_) {
+    const double rcond = lu_.rcond();
+    condition_ = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
+    condition_known_ = true;
+  }
+  return condition_;
 }
 
 Eigen::VectorXd BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g) const {

@@ -36,7 +36,9 @@ class BlockSolver {
   /// Factorises EE = [E1_q; A]; false when cond(EE) is not below `singular_condition` (the
   /// caller names the cause: generator/singularity.hpp).
   [[nodiscard]] bool factorize(const ErrorMeasure& e, double singular_condition);
-  double condition() const { return condition_; }
+  /// The estimate of cond(EE) (1-norm, Eigen's estimator); taken when asked if factorize could
+  /// decide without it.
+  double condition() const;
   /// qdd = -EE^-1 [E1_bias + V*E1_dot + L*E1; E2_bias + II*E2].
   Eigen::VectorXd acceleration(const ErrorMeasure& e, const Gains& g) const;
   /// The same into `qdd` (the block's size), without a heap allocation after the first call.
@@ -49,7 +51,8 @@ class BlockSolver {
   Eigen::MatrixXd EE_;           // workspace of factorize
   mutable Eigen::VectorXd rhs_;  // workspace of acceleration
   SmallLU lu_;
-  double condition_ = 0.0;
+  mutable double condition_ = 0.0;
+  mutable bool condition_known_ = false;
 };
 
 }  // namespace tandem::gen

@@ -70,6 +70,34 @@ class SmallLU {
     return x;
   }
 
+  /// An upper bound of the 1-norm condition number, from the factors alone (two triangular solves,
+  /// against the estimate's five to eleven): ||A||_1 ||U^-1||_1 ||L^-1||_1, each triangular
+  /// inverse bounded by its comparison matrix M(T) (|t_ii| on the diagonal, -|t_ij| off it):
+  /// |T^-1| <= M(T)^-1 entrywise, so ||T^-1||_1 <= max(M(T)^-T e) (Higham, "Accuracy and Stability
+  /// of Numerical Algorithms", 2nd ed., Sec. 8.2). Infinite or NaN for a zero pivot.
+  double condition_upper_bound() const {
+    const int n = rows();
+    const double* lu = lu_.data();
+    Eigen::VectorXd& y = work_;
+    y.resize(n);
+    double u_norm = 0.0, l_norm = 0.0;
+    for (int i = 0; i < n; ++i) {  // M(U)^T y = e, M(U)^T lower triangular
+      const double* col = lu + static_cast<std::ptrdiff_t>(i) * n;
+      double sum = 1.0;
+      for (int k = 0; k < i; ++k) sum += std::abs(col[k]) * y[k];
+      y[i] = sum / std::abs(col[i]);
+      u_norm = std::max(u_norm, y[i]);
+    }
+    for (int i = n - 1; i >= 0; --i) {  // M(L)^T y = e, unit upper triangular
+      const double* col = lu + static_cast<std::ptrdiff_t>(i) * n;
+      double sum = 1.0;
+      for (int k = i + 1; k < n; ++k) sum += std::abs(col[k]) * y[k];
+      y[i] = sum;
+      l_norm = std::max(l_norm, y[i]);
+    }
+    return l1_norm_ * u_norm * l_norm;
+  }
+
   /// The reciprocal 1-norm condition number, estimated as Eigen's PartialPivLU::rcond() does.
   double rcond() const {
     const int n = rows();

@@ -42,6 +42,12 @@ TEST(SmallLU, SolvesAndConditionMatchEigen) {
       lu.solve_transposed_in_place(y.data());
       EXPECT_LT((a.transpose() * y - b.col(0)).norm(), 1e-12 * cond * (1.0 + b.col(0).norm())) << "n " << n;
       EXPECT_NEAR(lu.rcond(), eigen.rcond(), 1e-10 * eigen.rcond()) << "n " << n;
+      // The bound BlockSolver::factorize decides with: never below the true cond_1 (from the
+      // explicit inverse, round-off 1e-12 relative here), so never below the estimate either.
+      const double exact =
+          a.cwiseAbs().colwise().sum().maxCoeff() * a.inverse().cwiseAbs().colwise().sum().maxCoeff();
+      EXPECT_GE(lu.condition_upper_bound(), exact * (1.0 - 1e-12)) << "n " << n;
+      EXPECT_GE(lu.condition_upper_bound(), 1.0 / lu.rcond() * (1.0 - 1e-12)) << "n " << n;
     }
   }
 }
@@ -58,6 +64,7 @@ TEST(SmallLU, SingularMatrixIsNotReportedInvertible) {
   EXPECT_FALSE(eigen.rcond() > 0.0);
   EXPECT_FALSE(lu.rcond() > 0.0);
   EXPECT_EQ(std::isnan(lu.rcond()), std::isnan(eigen.rcond()));
+  EXPECT_FALSE(lu.condition_upper_bound() < 1e12);  // factorize falls back to the estimate
 }
 
 }  // namespace
