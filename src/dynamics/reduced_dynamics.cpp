@@ -78,4 +78,42 @@ void reduced_dynamics(const SceneModel& scene, const Eigen::VectorXd& q, const E
   out.FF = BB_pinv * projector * out.F;
 }
 
+Eigen::VectorXd reduced_torques(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                                const Eigen::VectorXd& qdd) {
+  const int robots = scene.robot_count();
+  const int np = scene.coordinate_count() - kPlatformConstraints * robots;
+  Eigen::VectorXd w(np);                                            // N_p^T (M qdd + F)
+  Eigen::MatrixXd JNp = Eigen::MatrixXd::Zero(kTaskDimension * (robots - 1), np);  // J_cc N_p
+  Eigen::VectorXd force;
+  Eigen::Matrix<double, kTaskDimension, Eigen::Dynamic> J0Np;
+  for (int i = 0; i < robots; ++i) {
+    const RobotModel& robot = scene.robots[i];
+    const int ni = robot.coordinate_count(), offset = scene.coordinate_offset(i);
+    const int offset_p = offset - kPlatformConstraints * i;
+    const double* qi = q.data() + offset;
+    force.resize(ni);
+    generalized_force(robot, scene.object, 1.0 / robots, qi, qdot.data() + offset, qdd.data() + offset, force.data());
+    const Eigen::MatrixXd Npi = platform_null_space(robot, qi);
+    w.segment(offset_p, ni - kPlatformConstraints).noalias() = Npi.transpose() * force;
+    if (robots == 1) break;
+    const Eigen::Matrix<double, kTaskDimension, Eigen::Dynamic> JiNp = end_effector_jacobian(robot, qi) * Npi;
+    if (i == 0) {
+      J0Np = JiNp;
+    } else {
+      JNp.block(kTaskDimension * (i - 1), 0, kTaskDimension, J0Np.cols()) = J0Np;
+      JNp.block(kTaskDimension * (i - 1), offset_p, kTaskDimension, JiNp.cols()) = -JiNp;
+    }
+  }
+  if (JNp.rows() == 0) return w;
+  // range(JNp^T) = the first `rank` columns of Q in JNp^T P = Q R: w - Q_r Q_r^T w = Q (0, z_rest)
+  // with z = Q^T w (a pivoted QR is several times cheaper than the SVD at 3 x 10).
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(JNp.transpose());
+  qr.setThreshold(1e-10);
+  Eigen::VectorXd z = w;
+  z.applyOnTheLeft(qr.householderQ().transpose());
+  z.head(qr.rank()).setZero();
+  z.applyOnTheLeft(qr.householderQ());
+  return z;
+}
+
 }  // namespace tandem::dyn

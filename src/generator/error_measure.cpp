@@ -8,9 +8,20 @@ bool BlockSolver::factorize(const ErrorMeasure& e, double singular_condition) {
   EE_.resize(n1 + n2, e.E1_q.cols());
   EE_ << e.E1_q, e.A;
   lu_.compute(EE_);
-  const double rcond = lu_.rcond();
-  condition_ = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
-  return condition_ < singular_condition;
+  // The estimate is a lower bound of cond(EE), so a bound below the threshold decides as the
+  // estimate would; only the samples (and a singular EE's message) read the estimate itself.
+  condition_known_ = false;
+  if (lu_.condition_upper_bound() < singular_condition) return true;
+  return condition() < singular_condition;
+}
+
+double BlockSolver::condition() const {
+  if (!condition_known_) {
+    const double rcond = lu_.rcond();
+    condition_ = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
+    condition_known_ = true;
+  }
+  return condition_;
 }
 
 Eigen::VectorXd BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g) const {
@@ -22,8 +33,8 @@ Eigen::VectorXd BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g)
 void BlockSolver::acceleration(const ErrorMeasure& e, const Gains& g, Eigen::Ref<Eigen::VectorXd> qdd) const {
   rhs_.resize(e.E1.size() + e.E2.size());
   rhs_ << e.E1_bias + g.V.cwiseProduct(e.E1_dot) + g.L.cwiseProduct(e.E1), e.E2_bias + g.II.cwiseProduct(e.E2);
-  qdd = lu_.solve(rhs_);
-  qdd = -qdd;
+  lu_.solve_in_place(rhs_.data());
+  qdd = -rhs_;
 }
 
 void BlockSolver::linear_form(const ErrorMeasure& e, const Gains& g, Eigen::MatrixXd& Acal,
@@ -32,10 +43,12 @@ void BlockSolver::linear_form(const ErrorMeasure& e, const Gains& g, Eigen::Matr
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 2 * n1);
   rhs.topLeftCorner(n1, n1) = e.E1_dot.asDiagonal();
   rhs.topRightCorner(n1, n1) = e.E1.asDiagonal();
-  Acal = -lu_.solve(rhs);
+  lu_.solve_in_place(rhs);
+  Acal = -rhs;
   Eigen::VectorXd r(n);
   r << e.E1_bias, e.E2_bias + g.II.cwiseProduct(e.E2);
-  b = -lu_.solve(r);
+  lu_.solve_in_place(r.data());
+  b = -r;
 }
 
 }  // namespace tandem::gen

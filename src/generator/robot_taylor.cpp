@@ -6,37 +6,56 @@
 namespace tandem::gen {
 namespace {
 
-using T = ad::Taylor2<kin::kMaxCoordinates>;
-
+template <class T>
 void store(const T& x, int row, int col, TaylorMatrix& m) {
   m.v(row, col) = x.v;
   m.s1(row, col) = x.s1;
   m.s2(row, col) = x.s2;
-  for (int j = 0; j < m.coordinates(); ++j) m.e(j)(row, col) = x.e[j];
+  const int cols = m.cols();
+  double* e = &m.E.coeffRef(row, col);  // e(j)(row, col) = E(row, j * cols + col)
+  const Eigen::Index stride = m.E.rows() * cols;
+  for (int j = 0; j < m.coordinates(); ++j) e[j * stride] = x.e[j];
 }
 
-}  // namespace
-
-void evaluate_robot_taylor(const RobotModel& robot, const double* q, const double* qdot, RobotTaylor& out) {
+/// On Taylor2<N>, N >= the robot's coordinates (the numbers' cost grows with N).
+template <int N>
+void evaluate_robot_taylor_fixed(const RobotModel& robot, const double* q, const double* qdot, RobotTaylor& out) {
+  using T = ad::Taylor2<N>;
   const int n = robot.coordinate_count();
-  std::array<T, kin::kMaxCoordinates> x;
+  std::array<T, N> x;
   for (int j = 0; j < n; ++j) x[j] = T::variable(q[j], qdot[j], j);
 
+  // One chain for f and J (kin::virtual_end_effector and kin::end_effector_jacobian each build it).
+  const kin::ChainFrames<T> frames = kin::chain_frames(robot, x.data());
   out.f.resize(3, 1, n);
-  const auto f = kin::virtual_end_effector(robot, x.data());
-  for (int r = 0; r < 3; ++r) store(f[r], r, 0, out.f);
+  store(frames.object.origin.x, 0, 0, out.f);
+  store(frames.object.origin.y, 1, 0, out.f);
+  store(frames.object.heading, 2, 0, out.f);
 
+  // J as kin::end_effector_jacobian: x, y translate, theta and the joints rotate about vertical
+  // axes, the wheel columns stay zero (resize zeroes them; nothing writes them).
   out.J.resize(3, n, n);
-  std::array<std::array<T, 3>, kin::kMaxCoordinates> J;
-  kin::end_effector_jacobian(robot, x.data(), J);
-  for (int c = 0; c < n; ++c)
-    for (int r = 0; r < 3; ++r) store(J[c][r], r, c, out.J);
+  const auto store_column = [&](const std::array<T, 3>& column, int c) {
+    for (int r = 0; r < 3; ++r) store(column[r], r, c, out.J);
+  };
+  store_column({T(1.0), T(0.0), T(0.0)}, kin::kX);
+  store_column({T(0.0), T(1.0), T(0.0)}, kin::kY);
+  store_column(kin::revolute_column(frames.object.origin, frames.platform.origin), kin::kTheta);
+  for (int k = 0; k < frames.joints; ++k)
+    store_column(kin::revolute_column(frames.object.origin, frames.link[k].origin), kin::kFirstJoint + k);
 
   out.A.resize(3, n, n);
   std::array<std::array<T, kin::kMaxCoordinates>, 3> A;
   kin::pfaffian(robot, x.data(), A);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < n; ++c) store(A[r][c], r, c, out.A);
+}
+
+}  // namespace
+
+void evaluate_robot_taylor(const RobotModel& robot, const double* q, const double* qdot, RobotTaylor& out) {
+  if (robot.coordinate_count() <= 8) return evaluate_robot_taylor_fixed<8>(robot, q, qdot, out);  // up to 3 joints
+  evaluate_robot_taylor_fixed<kin::kMaxCoordinates>(robot, q, qdot, out);
 }
 
 }  // namespace tandem::gen

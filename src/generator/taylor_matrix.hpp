@@ -5,7 +5,10 @@
 // the value part serves every coefficient.
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <vector>
+
+#include "generator/small_lu.hpp"
 
 namespace tandem::gen {
 
@@ -33,47 +36,89 @@ struct TaylorMatrix {
 
   /// Columns `indices` of this matrix, every coefficient, into `out` (reusing its storage).
   void columns(const std::vector<int>& indices, TaylorMatrix& out) const {
-    out.resize(rows(), static_cast<int>(indices.size()), coordinates());
-    for (int c = 0; c < static_cast<int>(indices.size()); ++c) {
-      out.v.col(c) = v.col(indices[c]);
-      out.s1.col(c) = s1.col(indices[c]);
-      out.s2.col(c) = s2.col(indices[c]);
-      for (int j = 0; j < coordinates(); ++j) out.e(j).col(c) = e(j).col(indices[c]);
+    const int r = rows(), k = static_cast<int>(indices.size()), c = cols();
+    out.resize(r, k, coordinates());
+    const auto copy = [r](const double* from, double* to) { std::copy(from, from + r, to); };
+    for (int a = 0; a < k; ++a) {
+      const int i = indices[a];
+      copy(&v.coeffRef(0, i), &out.v.coeffRef(0, a));
+      copy(&s1.coeffRef(0, i), &out.s1.coeffRef(0, a));
+      copy(&s2.coeffRef(0, i), &out.s2.coeffRef(0, a));
+      for (int j = 0; j < coordinates(); ++j) copy(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a));
     }
   }
 
   /// Writes `block` at (row, col), shifting its coordinate directions by `coordinate_offset`.
   void set_block(int row, int col, const TaylorMatrix& block, int coordinate_offset, double sign = 1.0) {
-    v.block(row, col, block.rows(), block.cols()) = sign * block.v;
-    s1.block(row, col, block.rows(), block.cols()) = sign * block.s1;
-    s2.block(row, col, block.rows(), block.cols()) = sign * block.s2;
-    for (int j = 0; j < block.coordinates(); ++j)
-      e(coordinate_offset + j).block(row, col, block.rows(), block.cols()) = sign * block.e(j);
+    const int r = block.rows(), k = block.cols(), c = cols();
+    const auto copy = [r, sign](const double* from, double* to) {
+      if (r == 3) {  // the robots' J and A: three rows
+        to[0] = sign * from[0];
+        to[1] = sign * from[1];
+        to[2] = sign * from[2];
+        return;
+      }
+      for (int i = 0; i < r; ++i) to[i] = sign * from[i];
+    };
+    for (int a = 0; a < k; ++a) {
+      copy(&block.v.coeffRef(0, a), &v.coeffRef(row, col + a));
+      copy(&block.s1.coeffRef(0, a), &s1.coeffRef(row, col + a));
+      copy(&block.s2.coeffRef(0, a), &s2.coeffRef(row, col + a));
+      for (int j = 0; j < block.coordinates(); ++j)
+        copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col + a));
+    }
   }
 };
 
+/// C -= A B for small column-major matrices (plain loops: Eigen's dynamic-size products choose
+/// a blocked kernel from 20 rows + columns + depth on, whose setup outweighs these sizes).
+template <typename DerivedA, typename DerivedB, typename DerivedC>
+void subtract_product(const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixBase<DerivedB>& b,
+                      Eigen::MatrixBase<DerivedC>& c) {
+  const Eigen::Index rows = a.rows(), depth = a.cols();
+  for (Eigen::Index j = 0; j < b.cols(); ++j) {
+    double* cj = &c.derived().coeffRef(0, j);
+    for (Eigen::Index k = 0; k < depth; ++k) {
+      const double bkj = b.derived().coeff(k, j);
+      if (bkj == 0.0) continue;
+      const double* ak = &a.derived().coeffRef(0, k);
+      for (Eigen::Index i = 0; i < rows; ++i) cj[i] -= ak[i] * bkj;
+    }
+  }
+}
+
 /// X = R^-1 F for Taylor matrices, with `lu` the factorisation of R.v:
 ///   X.v = R^-1 F.v, X.s1 = R^-1 (F.s1 - R.s1 X.v), X.s2 = R^-1 (F.s2 - R.s1 X.s1 - R.s2 X.v),
-///   X.e[j] = R^-1 (F.e[j] - R.e[j] X.v)  (all j in one solve with a wide right-hand side).
-/// The columns of the wide right-hand side that are zero (the coordinates JJ does not depend on:
-/// x, y and the wheels) stay zero and are left out of the solve; `wide` is its workspace.
-inline void taylor_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const TaylorMatrix& R,
-                         const TaylorMatrix& F, TaylorMatrix& X, Eigen::MatrixXd& wide,
-                         std::vector<int>& nonzero) {
+///   X.e[j] = R^-1 W[j],  W[j] = F.e[j] - R.e[j] X.v.
+/// The gradient part is left unsolved: X.E holds W (R X.E, rows of R), because its only use, the
+/// products X.E^T g of the transversality, are W^T (R^-T g): one transposed solve for each g
+/// instead of one solve per column of W (taylor_gradient_product).
+inline void taylor_solve(const SmallLU& lu, const TaylorMatrix& R, const TaylorMatrix& F, TaylorMatrix& X) {
   X.resize(F.rows(), F.cols(), F.coordinates());
-  X.v = lu.solve(F.v);  // resize keeps the storage when the sizes do not change
-  X.s1 = lu.solve(F.s1 - R.s1 * X.v);
-  X.s2 = lu.solve(F.s2 - R.s1 * X.s1 - R.s2 * X.v);
+  X.v = F.v;  // resize keeps the storage when the sizes do not change
+  lu.solve_in_place(X.v);
+  X.s1 = F.s1;
+  subtract_product(R.s1, X.v, X.s1);
+  lu.solve_in_place(X.s1);
+  X.s2 = F.s2;
+  subtract_product(R.s1, X.s1, X.s2);
+  subtract_product(R.s2, X.v, X.s2);
+  lu.solve_in_place(X.s2);
   X.E = F.E;
-  for (int j = 0; j < F.coordinates(); ++j)
-    if (!R.e(j).isZero(0.0)) X.e(j).noalias() -= R.e(j) * X.v;
-  nonzero.clear();
-  for (int c = 0; c < X.E.cols(); ++c)
-    if (!X.E.col(c).isZero(0.0)) nonzero.push_back(c);
-  wide.resize(X.E.rows(), static_cast<Eigen::Index>(nonzero.size()));
-  for (int k = 0; k < static_cast<int>(nonzero.size()); ++k) wide.col(k) = X.E.col(nonzero[k]);
-  wide = lu.solve(wide);
-  for (int k = 0; k < static_cast<int>(nonzero.size()); ++k) X.E.col(nonzero[k]) = wide.col(k);
+  for (int j = 0; j < F.coordinates(); ++j) {
+    if (R.e(j).isZero(0.0)) continue;  // JJ does not depend on q_j
+    auto xj = X.e(j);
+    subtract_product(R.e(j), X.v, xj);
+  }
+}
+
+/// out = (R^-1 W)^T g = W^T (R^-T g) for X from taylor_solve (X.E = W) and g of R's rows; `y` is
+/// workspace. Block j of out (X's columns) is X.e(j)^T g.
+inline void taylor_gradient_product(const SmallLU& lu, const TaylorMatrix& X, const Eigen::VectorXd& g,
+                                    Eigen::VectorXd& y, Eigen::VectorXd& out) {
+  y = g;
+  lu.solve_transposed_in_place(y.data());
+  out.noalias() = X.E.transpose() * y;
 }
 
 }  // namespace tandem::gen
