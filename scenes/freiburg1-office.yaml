@@ -85,6 +85,7 @@ collision:
   epsilon_m: 0.2                              # the activation band and the weight of geb079-corridor.yaml, unchanged
   rho_c: 5
   penalty: cubic
+  fade_in_s: 2                                # the penalties enter over the first 2 s: a start within the band is not kicked (docs/design.md)
 
 task:
   start: [-3.3941, 1.1256, 1.810293]

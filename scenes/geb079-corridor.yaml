@@ -91,6 +91,7 @@ collision:
                                               # epsilon 0.25 diverges and 0.5 ends in contact (0.3 converges; docs/scenes.md)
   rho_c: 5                                    # 3 and 8 converge too (clearance 0.123 / 0.148 m)
   penalty: cubic
+  fade_in_s: 2                                # the penalties enter over the first 2 s: a start within the band is not kicked (docs/design.md)
 
 task:
   start: [23.5, 0.65, pi]

@@ -41,7 +41,7 @@ cmake --build build -j"$jobs" --target sanitized
 # report tests. Under the sanitizers each takes minutes or tens of seconds and runs only code
 # that the shorter tests of the same modules also run here (the sweep's command line: its
 # progress and draw-only tests).
-sanitizer_skip='BundledScene[A-Za-z]*\.PenaltiesKeep|MapWitness\.ConsistentOverRandomPoses|MeshProxyIsConservative'
+sanitizer_skip='BundledScene[A-Za-z]*\.PenaltiesKeep|BundledRouteScene\.|MapWitness\.ConsistentOverRandomPoses|MeshProxyIsConservative'
 sanitizer_skip+='|GainSearch\.|PaperCase2Optimal|ServiceLoad\.|ChromiumRender\.'
 sanitizer_skip+='|FieldWorld\.Geb079CorridorPlans|MovingCovers\.PaperMeshesPlans'
 sanitizer_skip+='|SweepCli\.(ARowIsWhat|AMapRowIsWhat|BothTimingsGiveARow|TheSameRowsWhateverJobsIs)'
