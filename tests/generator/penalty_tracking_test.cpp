@@ -51,15 +51,25 @@ TEST(PenaltyTracking, AMapTaskThatFoldedTheGeneratorConvergesClear) {
   const ClearanceReport clearance = compute_clearance(scene, *world, every_tenth);
   EXPECT_GE(clearance.min_clearance_m, scene.collision.delta_m);
 
-  // Exact tracking folds at once without the reduced Hessian's floor; the floor alone (its
+  // With the penalties at full strength from t = 0 (the task starts with a pair in the band),
+  // exact tracking folds at once without the reduced Hessian's floor; the floor alone (its
   // absolute 0.05 lifts the follower's indefinite Hr) also lets it converge.
   SceneModel unfloored = scene;
   unfloored.generator.hessian_floor = HessianFloor{0.0, 0.0, 0.0};
+  unfloored.collision.fade_in_s = 0.0;
   const PlanResult exact = plan_task(unfloored, CollisionSettings::Tracking::kExact, *world);
   EXPECT_EQ(exact.status, PlanStatus::kDiverged) << exact.message;
   EXPECT_LT(exact.final_time_s, 1.0);
-  const PlanResult exact_floored = plan_task(scene, CollisionSettings::Tracking::kExact, *world);
+  SceneModel floored = scene;
+  floored.collision.fade_in_s = 0.0;
+  const PlanResult exact_floored = plan_task(floored, CollisionSettings::Tracking::kExact, *world);
   EXPECT_TRUE(exact_floored.converged) << exact_floored.message;
+  // The scene's fade-in (collision.fade_in_s: 2) takes the start's kick away: exact tracking
+  // without the floor converges too (measured: T = 12.18 s).
+  ASSERT_GT(scene.collision.fade_in_s, 0.0);
+  unfloored.collision.fade_in_s = scene.collision.fade_in_s;
+  const PlanResult exact_faded = plan_task(unfloored, CollisionSettings::Tracking::kExact, *world);
+  EXPECT_TRUE(exact_faded.converged) << exact_faded.message;
 }
 
 }  // namespace
