@@ -8,7 +8,7 @@
 // check is the measured minimum over all pairs and all output samples (100 Hz) against delta;
 // measured margins (docs/scenes.md) are, with penalties / without: paper-meshes 2.7 cm above
 // delta / 3.7 cm below it, geb079-corridor 7.5 cm above / 4 cm below (contact), close-pass
-// 7.6 cm above / 2.4 cm below, geb079-wall-pass 10.6 cm above / 4 cm below (contact),
+// 7.6 cm above / 2.4 cm below, geb079-wall-pass 8.1 cm above / 4 cm below (contact),
 // freiburg1-office 9.8 cm above / 4 cm below (contact), far larger than
 // the distance engine's error (closed forms ~1e-12 m, GJK pairs with the cylinder <= 5e-5 m,
 // mesh-capsule pairs <= 5e-5 m, map pairs exact for their proxy; include/tandem/geometry/
@@ -88,7 +88,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene, ::testing::Values("paper-meshes",
 // The same scenes with the other generator (issue 10: "every bundled scene converges with both
 // methods, clearance >= delta"): penalties on, converged, within the limits, every checked pair at
 // least delta apart. Measured (docs/scenes.md): paper-meshes centralized 0.0667 m, close-pass
-// centralized 0.0564 m (delta 0.04 / 0.05 m), geb079-wall-pass centralized 0.1316 m,
+// centralized 0.0564 m (delta 0.04 / 0.05 m), geb079-wall-pass centralized 0.1139 m,
 // freiburg1-office centralized 0.1555 m (delta 0.04 m). geb079-corridor is not here: its
 // centralized plan ends `contact` (docs/design.md, "The reduced Hessian's floor"). Cost ~8 s +
 // ~4 s + ~8 s + ~9 s (release).
