@@ -291,6 +291,13 @@ TEST(Derivatives, KinematicTaylorMatchesDifferences) {
 
 /// T(q) of the leader's block with its derivatives (T_q lifted by `floor`, off by default).
 /// T(q) of the leader's block for a given index jet over its coordinates.
+/// The leader's column split (generator.free_joints) over its own 8 coordinates.
+gen::ColumnSplit leader_split(const SceneModel& scene) {
+  gen::ColumnSplit split;
+  gen::append_split(scene.robots[0], scene.generator, 0, split);
+  return split;
+}
+
 gen::Transversality leader_transversality_of(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                              const gen::IndexJet& index, const HessianFloor& floor = {}) {
   gen::RobotTaylor rt;
@@ -299,10 +306,8 @@ gen::Transversality leader_transversality_of(const SceneModel& scene, const Eige
   JJ.resize(6, 8, 8);
   JJ.set_block(0, 0, rt.J, 0);
   JJ.set_block(3, 0, rt.A, 0);
-  gen::ColumnSplit split;
-  gen::append_split(scene.robots[0], scene.generator, 0, split);
   gen::Transversality tr;
-  gen::evaluate_transversality(JJ, index, qd, split, tr, floor);
+  gen::evaluate_transversality(JJ, index, qd, leader_split(scene), tr, floor);
   return tr;
 }
 
@@ -329,8 +334,7 @@ double smallest_reduced_eigenvalue(const gen::Transversality& t) {
 // problem with entries below 1e3, round-off ~1e-12.
 TEST(Derivatives, TheReducedHessianFloorLiftsTheFreeColumnsOnly) {
   const SceneModel scene = test::paper_scene();
-  gen::ColumnSplit split;
-  gen::append_split(scene.robots[0], scene.generator, 0, split);
+  const gen::ColumnSplit split = leader_split(scene);
   std::mt19937 rng(11);
   for (int trial = 0; trial < 5; ++trial) {
     const State s = random_state(scene.robots[0], rng);
@@ -358,8 +362,7 @@ TEST(Derivatives, TheReducedHessianFloorLiftsTheFreeColumnsOnly) {
 // a made-up H_pen = k g g^T, g along the first free joint, gives |Z^T H_pen Z| = k |Z^T g|^2 = k.
 TEST(Derivatives, TheReducedHessianFloorFollowsThePenaltyCurvature) {
   const SceneModel scene = test::paper_scene();
-  gen::ColumnSplit split;
-  gen::append_split(scene.robots[0], scene.generator, 0, split);
+  const gen::ColumnSplit split = leader_split(scene);
   std::mt19937 rng(12);
   const State s = random_state(scene.robots[0], rng);
   const double smallest = smallest_reduced_eigenvalue(leader_transversality(scene, s.q, s.qd, HessianFloor{1e-300, 0.0}));
@@ -381,8 +384,7 @@ TEST(Derivatives, TheReducedHessianFloorFollowsThePenaltyCurvature) {
 // Tolerance 1e-9 relative: 2 x 2 symmetric eigenvalue problems, entries below 1e3.
 TEST(Derivatives, TheReducedHessianFloorFollowsTheExactSaddle) {
   const SceneModel scene = test::paper_scene();
-  gen::ColumnSplit split;
-  gen::append_split(scene.robots[0], scene.generator, 0, split);
+  const gen::ColumnSplit split = leader_split(scene);
   std::mt19937 rng(13);
   const State s = random_state(scene.robots[0], rng);
   const gen::IndexJet plain = single_index(scene, 0, s.q, s.qd);
