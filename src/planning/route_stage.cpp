@@ -148,8 +148,7 @@ std::string attempt_name(const Attempt& a, const RouteSettings& s) {
 
 PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options) {
   if (scene.timing.mode != TimingMode::kPaper) timing::check_timing_input(scene);  // before the route's cost
-  PlanResult first;
-  bool have_first = false;
+  PlanResult first;  // attempt 0's result (it always runs: it returns, or its result is kept here)
   std::string tried;
   double compute_s = 0.0;
   const std::vector<Attempt> attempts = attempts_of(scene);
@@ -162,7 +161,7 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
   };
   for (size_t k = 0; k < attempts.size(); ++k) {
     const Attempt& a = attempts[k];
-    if (have_first && compute_s >= scene.generator.wall_time_limit_s) break;  // the limit bounds them all
+    if (k > 0 && compute_s >= scene.generator.wall_time_limit_s) break;  // the limit bounds them all
     if (is_exhausted(a.radius_m)) continue;
     if (planned.variant != a.variant || planned.radius_m != a.radius_m) {
       SceneModel kind = scene;
@@ -188,12 +187,8 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
       return r;
     }
     tried += std::string(tried.empty() ? "" : ", ") + attempt_name(a, scene.task.route) + ": " + status_name(r.status);
-    if (!have_first) {
-      first = std::move(r);
-      have_first = true;
-    } else if (!worth_another_route(r.status)) {
-      break;
-    }
+    if (k == 0) first = std::move(r);
+    else if (!worth_another_route(r.status)) break;
   }
   first.message += "; no other route helped (" + tried + ")";
   first.compute_time_s = compute_s;
