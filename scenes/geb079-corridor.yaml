@@ -6,10 +6,11 @@
 # leader; the leader faces the beam (heading pi) and drives backwards towards the corridor's end
 # wall (x = 27.84 m).
 #
-# What it shows: the direct route is blocked. Without penalties the leader's platform drives into
-# the end wall (distance 0, 723 of the 100 Hz samples below delta); with them it stops short of the
-# wall and its arm stretches to carry the beam to the goal (clearance 0.115 m). The beam's own
-# path is the task's straight line either way. Measured numbers and commands: docs/scenes.md.
+# What it shows: the direct route is blocked. Without penalties the leader's platform comes within
+# delta of the end wall (leader-follower) or drives into it (centralized); with them it stops short
+# of the wall and its arm stretches to carry the beam to the goal, with either method. The beam's
+# own path is the task's straight line either way. Measured numbers and commands: docs/scenes.md
+# (also why the goal is 25.35 m: 0.1 m further east, the centralized plan ends in contact).
 #
 # Map handling: z_range_m drops the mapped floor (voxel centres below z = 0 in the map frame;
 # the floor's voxels end at z = 0, where the robots stand). The platforms use the bounding
@@ -96,7 +97,7 @@ collision:
 task:
   start: [23.5, 0.65, pi]
   start_tolerance_m: 0.01
-  goal: [25.45, 0.65, pi]
+  goal: [25.35, 0.65, pi]
 
 generator:
   method: leader-follower

@@ -503,10 +503,11 @@ TEST(FieldWorld, AutoGivesObstaclesFieldsWithinTheBudgetAndExactBeyondIt) {
 
 // scenes/geb079-corridor.yaml with `collision.static_distance: field`: the penalties see the field
 // (make_planning_world), the plan converges and the exact clearance (make_scene_world, FCL and the
-// closed-form map queries) keeps delta. Measured (docs/PERFORMANCE.md): min clearance 0.136 m
-// (exact distances 0.115 m), delta 0.04 m. The exact report runs on every 4th output sample (25 Hz)
-// to keep the test near 5 s: between them a body moves at most ~1 cm at this scene's speeds
-// (platforms <= 0.3 m/s, the arm's tips well under 1 m/s), far inside the 9.6 cm margin.
+// closed-form map queries) keeps delta. Measured: min clearance 0.1632 m (the plan with exact
+// distances: 0.1441 m), delta 0.04 m; docs/PERFORMANCE.md's 0.136 m / 0.115 m were taken with the
+// scene's earlier goal (25.45 m). The exact report runs on every 4th output sample (25 Hz) to keep
+// the test near 5 s: between them a body moves at most ~1 cm at this scene's speeds (platforms
+// <= 0.3 m/s, the arm's tips well under 1 m/s), far inside the 12 cm margin.
 TEST(FieldWorld, Geb079CorridorPlansWithTheFieldAndKeepsDeltaInTheExactReport) {
   SceneModel scene = load_scene(repo_file("scenes/geb079-corridor.yaml"));
   scene.collision.static_distance = CollisionSettings::StaticDistance::kField;

@@ -7,7 +7,7 @@
 // Tolerances: none beyond the acceptance conditions themselves. The penalties are soft, so the
 // check is the measured minimum over all pairs and all output samples (100 Hz) against delta;
 // measured margins (docs/scenes.md) are, with penalties / without: paper-meshes 2.7 cm above
-// delta / 3.7 cm below it, geb079-corridor 7.5 cm above / 4 cm below (contact), close-pass
+// delta / 3.7 cm below it, geb079-corridor 10.4 cm above / 0.35 cm below, close-pass
 // 7.6 cm above / 2.4 cm below, geb079-wall-pass 8.1 cm above / 4 cm below (contact),
 // freiburg1-office 9.8 cm above / 4 cm below (contact), far larger than
 // the distance engine's error (closed forms ~1e-12 m, GJK pairs with the cylinder <= 5e-5 m,
@@ -89,9 +89,9 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BundledScene, ::testing::Values("paper-meshes",
 // methods, clearance >= delta"): penalties on, converged, within the limits, every checked pair at
 // least delta apart. Measured (docs/scenes.md): paper-meshes centralized 0.0667 m, close-pass
 // centralized 0.0564 m (delta 0.04 / 0.05 m), geb079-wall-pass centralized 0.1139 m,
-// freiburg1-office centralized 0.1555 m (delta 0.04 m). geb079-corridor is not here: its
-// centralized plan ends `contact` (docs/design.md, "The reduced Hessian's floor"). Cost ~8 s +
-// ~4 s + ~8 s + ~9 s (release).
+// freiburg1-office centralized 0.1555 m, geb079-corridor centralized 0.0716 m (delta 0.04 m; its
+// penalty-free centralized plan drives into the end wall). Cost ~8 s + ~4 s + ~8 s + ~9 s + ~10 s
+// (release).
 class BundledSceneOtherMethod : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(BundledSceneOtherMethod, PenaltiesKeepTheClearanceWithTheOtherMethod) {
@@ -108,7 +108,8 @@ TEST_P(BundledSceneOtherMethod, PenaltiesKeepTheClearanceWithTheOtherMethod) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, BundledSceneOtherMethod,
-                         ::testing::Values("paper-meshes", "close-pass", "geb079-wall-pass", "freiburg1-office"),
+                         ::testing::Values("paper-meshes", "close-pass", "geb079-wall-pass", "freiburg1-office",
+                                           "geb079-corridor"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& ch : n) if (ch == '-') ch = '_';

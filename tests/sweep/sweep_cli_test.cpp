@@ -242,7 +242,7 @@ TEST(SweepCli, AMapRowIsWhatTandemPlanGivesForTheTask) {
       {{"x_m: 25.7986, y_m: 0.2964, theta_rad: pi", xyt(q1)},
        {"x_m: 21.2014, y_m: 0.2964, theta_rad: 0", xyt(q2)},
        {"start: [23.5, 0.65, pi]", "start: [" + row.at("start_x") + ", " + row.at("start_y") + ", " + row.at("start_phi") + "]"},
-       {"goal: [25.45, 0.65, pi]", "goal: [" + row.at("goal_x") + ", " + row.at("goal_y") + ", " + row.at("goal_phi") + "]"}},
+       {"goal: [25.35, 0.65, pi]", "goal: [" + row.at("goal_x") + ", " + row.at("goal_y") + ", " + row.at("goal_phi") + "]"}},
       "geb079", coarse);
   const fs::path plan_dir = fresh_dir("plan_map");
   const CliRun p = run_cli("plan " + file.string() + " -q --out " + plan_dir.string());
