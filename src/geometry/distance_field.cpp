@@ -240,22 +240,31 @@ bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const
   bspline_weights(t.x(), wx, dx);
   bspline_weights(t.y(), wy, dy);
   bspline_weights(t.z(), wz, dz);
-  double value = 0.0, gx = 0.0, gy = 0.0, gz = 0.0;
+  // The same sums as the scalar tensor product (value, then the gradient's three components),
+  // in the same order, two lanes at a time: lane 0 carries the value's sum, lane 1 a derivative's.
+  // (Element-wise IEEE operations: the results are those of the scalar loops, bit for bit.)
+  using V2 = double __attribute__((vector_size(16)));
+  const V2 wdz[4] = {{wz[0], dz[0]}, {wz[1], dz[1]}, {wz[2], dz[2]}, {wz[3], dz[3]}};
+  const std::size_t stride_y = static_cast<std::size_t>(n_.z());
+  const std::size_t stride_x = static_cast<std::size_t>(n_.y()) * stride_y;
+  const float* base = &e_[index(i0.x() - 1, i0.y() - 1, i0.z() - 1)];
+  V2 value_gx = {0.0, 0.0}, gy_gz = {0.0, 0.0};
   for (int a = 0; a < 4; ++a) {
-    double v_a = 0.0, gy_a = 0.0, gz_a = 0.0;
+    V2 v_gz = {0.0, 0.0};  // (v_a, gz_a)
+    double gy_a = 0.0;
+    const float* plane = base + a * stride_x;
     for (int b = 0; b < 4; ++b) {
-      const float* row = &e_[index(i0.x() - 1 + a, i0.y() - 1 + b, i0.z() - 1)];
-      const double s = wz[0] * row[0] + wz[1] * row[1] + wz[2] * row[2] + wz[3] * row[3];
-      const double sz = dz[0] * row[0] + dz[1] * row[1] + dz[2] * row[2] + dz[3] * row[3];
-      v_a += wy[b] * s;
-      gy_a += dy[b] * s;
-      gz_a += wy[b] * sz;
+      const float* row = plane + b * stride_y;
+      const double r0 = row[0], r1 = row[1], r2 = row[2], r3 = row[3];
+      // (s, sz): the row's z sums with the weights and with their derivatives.
+      const V2 s = wdz[0] * V2{r0, r0} + wdz[1] * V2{r1, r1} + wdz[2] * V2{r2, r2} + wdz[3] * V2{r3, r3};
+      v_gz += V2{wy[b], wy[b]} * s;
+      gy_a += dy[b] * s[0];
     }
-    value += wx[a] * v_a;
-    gx += dx[a] * v_a;
-    gy += wx[a] * gy_a;
-    gz += wx[a] * gz_a;
+    value_gx += V2{wx[a], dx[a]} * V2{v_gz[0], v_gz[0]};
+    gy_gz += V2{wx[a], wx[a]} * V2{gy_a, v_gz[1]};
   }
+  const double value = value_gx[0], gx = value_gx[1], gy = gy_gz[0], gz = gy_gz[1];
   out.distance = value - kHalfDiagonal * res_;
   out.gradient = Eigen::Vector3d(gx, gy, gz) / res_;
   return true;

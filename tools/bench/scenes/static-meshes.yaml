@@ -99,6 +99,10 @@ generator:
   # distances come from GJK, accurate to ~5e-5 m, and the default tolerances chase that noise
   # (45 700 right-hand sides, 8.6 s). Here: 5 500, 1.3 s; clearance 0.066649 m against
   # 0.066663 m, T 13.5614 s against 13.5617 s (docs/scenes.md).
-  integrator: {rel_tol: 1e-6, abs_tol: 1e-8}
+  # Steps up to 0.2 s, as paper-case1 and paper-case2 (the default 0.05 s caps the steps where
+  # the tolerance would allow longer ones): 2911 -> 2191 right-hand sides here, 4213 -> 3595 in
+  # tools/bench/scenes/static-meshes.yaml, the same clearance verdict (docs/PERFORMANCE.md, "The
+  # bundled meshed scenes, third round").
+  integrator: {rel_tol: 1e-6, abs_tol: 1e-8, max_step_s: 0.2}
   project_follower_start: true
   stop: {e_p: 0.01, e_v: 0.01, time_limit_s: 120, wall_time_limit_s: 60}
