@@ -97,6 +97,30 @@ std::optional<CoverWitness> cover_distance(const RoundCover& a, const Eigen::Iso
       const Eigen::Vector3d b1 = b_point ? b0 : Eigen::Vector3d(X_AB * eb.b_G);
       // The element of B against A's cluster sphere first.
       if (b_point && (b0 - ca.centre_G).norm() - ca.radius - eb.radius >= best) continue;
+      if (!a.exact) {
+        // A's elements are cover spheres (points): the cases of closest_core_points for a point,
+        // written out with B's segment direction and length taken once (the same operations).
+        const Eigen::Vector3d axis = b1 - b0;
+        const double axis2 = b_point ? 0.0 : axis.squaredNorm();
+        for (int m = ca.begin; m < ca.end; ++m) {
+          const RoundElement& ea = a.elements[m];
+          const double reach = best + ea.radius + eb.radius;
+          if (reach <= 0.0) continue;  // cannot come below best (overlap already found)
+          const Eigen::Vector3d pb =
+              b_point ? b0 : Eigen::Vector3d(b0 + std::clamp((ea.a_G - b0).dot(axis) / axis2, 0.0, 1.0) * axis);
+          const double d2 = (pb - ea.a_G).squaredNorm();
+          if (d2 >= reach * reach) continue;
+          const double d = std::sqrt(d2) - ea.radius - eb.radius;
+          if (d < best) {
+            best = d;
+            best_a = &ea;
+            core_A = ea.a_G;
+            core_B = pb;
+            radius_b = eb.radius;
+          }
+        }
+        continue;
+      }
       for (int m = ca.begin; m < ca.end; ++m) {
         const RoundElement& ea = a.elements[m];
         const double reach = best + ea.radius + eb.radius;
