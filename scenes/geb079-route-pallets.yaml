@@ -106,6 +106,7 @@ generator:
   # pushed platform"; the plan converges on route variant 1 with it.
   steering: {heading: 1, retry: true}
   project_follower_start: true
-  # 600 s of compute: the exact clearance of the converged plan's 7055 samples against the stack
-  # and pallet meshes takes about 2.5 min on a loaded 2-core machine (60 s stopped it half way).
-  stop: {e_p: 0.01, e_v: 0.01, time_limit_s: 120, wall_time_limit_s: 600}
+  # Four attempts and the exact clearance of the converged plan's 7055 samples: about 4.5 s of CPU
+  # (docs/scenes.md; before the report culled its queries, 43 s, and 60 s of wall time on a loaded
+  # machine stopped the report half way).
+  stop: {e_p: 0.01, e_v: 0.01, time_limit_s: 120, wall_time_limit_s: 60}

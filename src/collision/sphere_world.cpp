@@ -35,7 +35,9 @@ const SphereSet& SphereCollisionWorld::set_of(const BodyId& body) const {
 void SphereCollisionWorld::distances(const BodyPoses& poses, const DistanceRequest& request, DistanceResult& result) {
   result.pairs.clear();
   result.terms.clear();
-  for (const auto& [a, b] : pairs_) {
+  for (size_t k = 0; k < pairs_.size(); ++k) {
+    if (request.pair_mask && !(*request.pair_mask)[k]) continue;
+    const auto& [a, b] = pairs_[k];
     const SphereSet &sa = set_of(a), &sb = set_of(b);
     PairDistance best;
     best.a = a;
@@ -58,6 +60,13 @@ void SphereCollisionWorld::distances(const BodyPoses& poses, const DistanceReque
     ++result.narrow_phase_queries;
     if (request.all_pairs || best.distance_m < request.activation_distance_m) result.pairs.push_back(best);
   }
+}
+
+double SphereCollisionWorld::reach_m(const BodyId& body) const {
+  const SphereSet& s = set_of(body);
+  double reach = 0.0;
+  for (size_t i = 0; i < s.centres.size(); ++i) reach = std::max(reach, s.centres[i].norm() + s.radii_m[i]);
+  return reach;
 }
 
 }  // namespace tandem

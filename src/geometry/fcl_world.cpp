@@ -138,6 +138,9 @@ class FclWorld final : public CollisionWorld {
   const std::vector<std::pair<BodyId, BodyId>>& checked_pairs() const override { return pairs_; }
   void distances(const BodyPoses& poses, const DistanceRequest& request,
                  DistanceResult& result) override;
+  /// The farthest point of the body's proxy (which holds its geometry, and which map pairs
+  /// measure) from the body's origin.
+  double reach_m(const BodyId& body) const override;
 
  private:
   int add_body(const SceneModel& scene, const BodyId& id);
@@ -254,6 +257,7 @@ void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
     if (!body.id.is_static()) place(body, poses.pose(body.id));
   const double seed = request.activation_distance_m;
   for (std::size_t k = 0; k < states_.size(); ++k) {
+    if (request.pair_mask && !(*request.pair_mask)[k]) continue;
     PairState& pair = states_[k];
     const Body& a = bodies_[pair.a];
     const Body& b = bodies_[pair.b];
@@ -290,6 +294,26 @@ void FclWorld::distances(const BodyPoses& poses, const DistanceRequest& request,
     set_normal_from_witnesses(out);
     result.pairs.push_back(out);
   }
+}
+
+double FclWorld::reach_m(const BodyId& id) const {
+  if (id.is_static()) return std::numeric_limits<double>::infinity();  // (never moves)
+  for (const Body& body : bodies_) {
+    if (!(body.id == id) || body.map) continue;
+    // The proxy in the body frame B: X_BG applied to its core, plus its radius.
+    const SweptPrimitive proxy_B = geometry_detail::transformed(body.geometry.proxy_G, body.geometry.spec.X_BG);
+    double core = 0.0;
+    if (proxy_B.core == SweptPrimitive::Core::kBox) {
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3d sign((corner & 1) ? 1.0 : -1.0, (corner & 2) ? 1.0 : -1.0, (corner & 4) ? 1.0 : -1.0);
+        core = std::max(core, (proxy_B.box.X_FB * Eigen::Vector3d(sign.cwiseProduct(proxy_B.box.half))).norm());
+      }
+    } else {
+      core = std::max(proxy_B.p0_F.norm(), proxy_B.p1_F.norm());
+    }
+    return core + proxy_B.radius;
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 std::optional<Witness> FclWorld::geometry_pair(const Body& a, const Body& b, PairState& pair,

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "generator/collision_penalty.hpp"
 #include "geometry/enclosure.hpp"
+#include <tandem/core/error.hpp>
 #include <tandem/geometry/fcl_world.hpp>
 #include <tandem/io/outputs.hpp>
 #include "io/json_write.hpp"
@@ -22,20 +24,6 @@ double sample_interval(const std::vector<TrajectorySample>& samples, size_t k) {
   if (samples.size() < 2) return 0.0;
   if (k + 1 < samples.size()) return samples[k + 1].t - samples[k].t;
   return 0.0;
-}
-
-/// The entry of `pairs` for the reported pair `d`, searched from `cursor` on (result pairs come in
-/// checked_pairs() order, so the search is one step: a search from the start for every pair
-/// made the report quadratic in the pairs, ~118 s for a scene of 1000 obstacles); null if absent.
-PairClearance* find_pair(std::vector<PairClearance>& pairs, const PairDistance& d, size_t& cursor) {
-  for (size_t step = 0; step < pairs.size(); ++step) {
-    const size_t i = (cursor + step) % pairs.size();
-    if (pairs[i].a == d.a && pairs[i].b == d.b) {
-      cursor = i + 1;
-      return &pairs[i];
-    }
-  }
-  return nullptr;
 }
 
 /// The scene key of a body's geometry (an obstacle is its own geometry).
@@ -91,6 +79,57 @@ std::vector<std::string> enclosure_warnings(const SceneModel& scene, const Colli
 
 nlohmann::json point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 
+/// Bounds of how far each checked pair's distance can change between two samples: the sum of
+/// both bodies' moves, each |t2 - t1| + ||R2 - R1|| reach (CollisionWorld::reach_m; static bodies
+/// do not move). ||R2 - R1|| (spectral) is 2 sin(theta / 2) = sqrt(3 - trace(R2 R1^T)) for the
+/// rotation by theta between them.
+class ClearanceCull {
+ public:
+  /// Every pair is measured exactly at every kAnchorStride-th sample (and the last).
+  static constexpr size_t kAnchorStride = 32;
+
+  ClearanceCull(const CollisionWorld& world, const std::vector<BodyPoses>& poses) : poses_(poses) {
+    for (const auto& [a, b] : world.checked_pairs()) {
+      std::array<int, 2> ends{-1, -1};
+      int e = 0;
+      for (const BodyId& body : {a, b}) {
+        if (body.is_static()) continue;
+        const auto it = std::find(bodies_.begin(), bodies_.end(), body);
+        ends[e++] = static_cast<int>(it - bodies_.begin());
+        if (it == bodies_.end()) {
+          bodies_.push_back(body);
+          reach_.push_back(world.reach_m(body));
+        }
+      }
+      pair_bodies_.push_back(ends);
+    }
+  }
+
+  /// The most by which pair `pair`'s distance at sample k can differ from its distance at j, m
+  /// (infinite when a body's reach is unknown).
+  double move_bound(size_t pair, size_t j, size_t k) const {
+    double bound = 0.0;
+    for (int body : pair_bodies_[pair]) {
+      if (body < 0) continue;
+      const double reach = reach_[body];
+      if (!std::isfinite(reach)) return std::numeric_limits<double>::infinity();
+      const Eigen::Isometry3d& X1 = poses_[j].pose(bodies_[body]);
+      const Eigen::Isometry3d& X2 = poses_[k].pose(bodies_[body]);
+      const double trace = (X2.linear() * X1.linear().transpose()).trace();
+      // Rounding of the trace (~1e-15) moves the square root by up to ~3e-8: covered by the margin.
+      const double turn = std::sqrt(std::max(0.0, 3.0 - trace)) + 1e-7;
+      bound += (X2.translation() - X1.translation()).norm() + turn * reach;
+    }
+    return bound * (1.0 + 1e-9) + 1e-9;  // and the distances' own rounding (FCL: ~1e-12 m)
+  }
+
+ private:
+  const std::vector<BodyPoses>& poses_;
+  std::vector<BodyId> bodies_;
+  std::vector<double> reach_;
+  std::vector<std::array<int, 2>> pair_bodies_;  ///< moving bodies of each pair (-1: static)
+};
+
 
 }  // namespace
 
@@ -134,35 +173,141 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
   ClearanceReport report;
   report.delta_m = scene.collision.delta_m;
   report.epsilon_m = scene.collision.epsilon_m;
-  for (const auto& [a, b] : world.checked_pairs()) report.pairs.push_back({a, b});
-  DistanceRequest request;
-  request.all_pairs = true;
-  DistanceResult result;
-  for (size_t k = 0; k < samples.size(); ++k) {
+  const std::vector<std::pair<BodyId, BodyId>>& checked = world.checked_pairs();
+  for (const auto& [a, b] : checked) report.pairs.push_back({a, b});
+  const size_t pair_count = checked.size();
+  const auto stopped = [&] {
     if (limits.cancelled && limits.cancelled()) {
       report.status = ClearanceStatus::kCancelled;
-      break;
+      return true;
     }
     if (std::chrono::steady_clock::now() > limits.deadline) {
       report.status = ClearanceStatus::kTimeLimit;
-      break;
+      return true;
     }
-    const TrajectorySample& s = samples[k];
-    world.distances(gen::compute_body_poses(scene, s.q, 0), request, result);
-    std::array<double, 5> class_min;
-    class_min.fill(std::numeric_limits<double>::infinity());
+    return false;
+  };
+  std::vector<BodyPoses> poses;
+  poses.reserve(samples.size());
+  for (const TrajectorySample& s : samples) poses.push_back(gen::compute_body_poses(scene, s.q, 0));
+  const ClearanceCull cull(world, poses);
+  DistanceRequest request;
+  request.all_pairs = true;
+  std::vector<char> mask(pair_count, 0);
+  request.pair_mask = &mask;
+  DistanceResult result;
+  // The exact distances of the masked pairs at sample k, into `exact` (by pair index).
+  std::vector<std::optional<PairDistance>> exact(pair_count);
+  const auto query = [&](size_t k) {
+    world.distances(poses[k], request, result);
     size_t cursor = 0;
     for (const PairDistance& d : result.pairs) {
-      if (PairClearance* p = find_pair(report.pairs, d, cursor)) {
-        if (d.distance_m < p->min_distance_m) {
-          p->min_distance_m = d.distance_m;
-          p->t_min_s = s.t;
-          p->witness_a = d.p_WA;
-          p->witness_b = d.p_WB;
+      for (size_t step = 0; step < pair_count; ++step) {  // results come in checked_pairs() order
+        const size_t i = (cursor + step) % pair_count;
+        if (checked[i].first == d.a && checked[i].second == d.b) {
+          cursor = i + 1;
+          if (!exact[i]) exact[i] = d;
+          break;
         }
-        if (d.distance_m < report.delta_m + report.epsilon_m) p->time_below_activation_s += sample_interval(samples, k);
-        if (d.distance_m < report.delta_m) ++p->violations;
       }
+    }
+  };
+  // Anchors: every pair exactly at every kAnchorStride-th sample and the last. Their least
+  // distance per pair bounds the pair's minimum from above, and each anchor bounds the samples
+  // around it from below (ClearanceCull).
+  const double activation = report.delta_m + report.epsilon_m;
+  std::vector<size_t> anchors;
+  for (size_t k = 0; k < samples.size(); k += ClearanceCull::kAnchorStride) anchors.push_back(k);
+  if (!samples.empty() && anchors.back() != samples.size() - 1) anchors.push_back(samples.size() - 1);
+  std::vector<std::vector<PairDistance>> at_anchor;  // [anchor][pair]
+  std::vector<double> upper(pair_count, std::numeric_limits<double>::infinity());
+  std::fill(mask.begin(), mask.end(), 1);
+  for (size_t k : anchors) {
+    if (stopped()) return report;
+    std::fill(exact.begin(), exact.end(), std::nullopt);
+    query(k);
+    std::vector<PairDistance> row(pair_count);
+    for (size_t i = 0; i < pair_count; ++i) {
+      throw_unless(exact[i].has_value(), "compute_clearance: the collision world did not report a checked pair");
+      row[i] = *exact[i];
+      upper[i] = std::min(upper[i], row[i].distance_m);
+    }
+    at_anchor.push_back(std::move(row));
+  }
+  // Each pair's last exactly measured sample (its distance there) bounds the next ones from below.
+  std::vector<long> last_sample(pair_count, -1);
+  std::vector<double> last_distance(pair_count, 0.0);
+  size_t next_anchor = 0;  // index into anchors of the first anchor >= k
+  std::vector<double> bound(pair_count);
+  for (size_t k = 0; k < samples.size(); ++k) {
+    if (stopped()) break;
+    const TrajectorySample& s = samples[k];
+    while (next_anchor < anchors.size() && anchors[next_anchor] < k) ++next_anchor;
+    std::fill(exact.begin(), exact.end(), std::nullopt);
+    if (next_anchor < anchors.size() && anchors[next_anchor] == k) {
+      for (size_t i = 0; i < pair_count; ++i) exact[i] = at_anchor[next_anchor][i];
+    } else {
+      // A lower bound of every pair's distance at k, and the pairs that must be measured: those
+      // that may count (activation, violation), may be the pair's minimum, or may be its
+      // class's minimum at this sample (after the first ones are known).
+      std::fill(mask.begin(), mask.end(), 0);
+      bool any = false;
+      for (size_t i = 0; i < pair_count; ++i) {
+        double b = -std::numeric_limits<double>::infinity();
+        if (last_sample[i] >= 0) b = last_distance[i] - cull.move_bound(i, static_cast<size_t>(last_sample[i]), k);
+        if (next_anchor < anchors.size())
+          b = std::max(b, at_anchor[next_anchor][i].distance_m - cull.move_bound(i, anchors[next_anchor], k));
+        bound[i] = b;
+        const double least = std::min(upper[i], report.pairs[i].min_distance_m);
+        if (b < activation || b <= least) {
+          mask[i] = 1;
+          any = true;
+        }
+      }
+      if (any) query(k);
+      std::array<double, 5> known;
+      known.fill(std::numeric_limits<double>::infinity());
+      for (size_t i = 0; i < pair_count; ++i)
+        if (exact[i]) {
+          double& m = known[static_cast<int>(classify_pair(checked[i].first, checked[i].second))];
+          m = std::min(m, exact[i]->distance_m);
+        }
+      // Per class, the unmeasured pair of least bound while that bound is below the class's
+      // least known distance (the others' bounds are then at or above the class minimum).
+      for (;;) {
+        long next = -1;
+        for (size_t i = 0; i < pair_count; ++i) {
+          if (exact[i]) continue;
+          const int c = static_cast<int>(classify_pair(checked[i].first, checked[i].second));
+          if (bound[i] < known[c] && (next < 0 || bound[i] < bound[static_cast<size_t>(next)])) next = static_cast<long>(i);
+        }
+        if (next < 0) break;
+        std::fill(mask.begin(), mask.end(), 0);
+        mask[static_cast<size_t>(next)] = 1;
+        query(k);
+        throw_unless(exact[static_cast<size_t>(next)].has_value(),
+                     "compute_clearance: the collision world did not report a checked pair");
+        const PairDistance& d = *exact[static_cast<size_t>(next)];
+        double& m = known[static_cast<int>(classify_pair(d.a, d.b))];
+        m = std::min(m, d.distance_m);
+      }
+    }
+    std::array<double, 5> class_min;
+    class_min.fill(std::numeric_limits<double>::infinity());
+    for (size_t i = 0; i < pair_count; ++i) {
+      if (!exact[i]) continue;
+      const PairDistance& d = *exact[i];
+      last_sample[i] = static_cast<long>(k);
+      last_distance[i] = d.distance_m;
+      PairClearance& p = report.pairs[i];
+      if (d.distance_m < p.min_distance_m) {
+        p.min_distance_m = d.distance_m;
+        p.t_min_s = s.t;
+        p.witness_a = d.p_WA;
+        p.witness_b = d.p_WB;
+      }
+      if (d.distance_m < activation) p.time_below_activation_s += sample_interval(samples, k);
+      if (d.distance_m < report.delta_m) ++p.violations;
       double& m = class_min[static_cast<int>(classify_pair(d.a, d.b))];
       m = std::min(m, d.distance_m);
       report.min_clearance_m = std::min(report.min_clearance_m, d.distance_m);

@@ -11,10 +11,11 @@
 // Cost (release, this 2-core machine under load): narrowings about 12 s of CPU a method (the plan
 // tracks the free route without and then with the steering term, then the exact clearance of
 // ~8600 samples against the map): 27 / 38 s wall alone, 32 / 43 s in the suite at -j2, over the
-// 10 s a test should take; they are the acceptance check. Pallets needs about 170 s
-// a method, nearly all of it the exact clearance of its 7055 samples against the pallet and
-// stack meshes, so it is DISABLED_ (run it with --gtest_also_run_disabled_tests). The doorway
-// scene does not converge yet (docs/scenes.md) and has no test here.
+// 10 s a test should take; they are the acceptance check. Pallets (four attempts, the
+// last converges) about 4.5 s of CPU a method since the clearance report culls queries by the
+// bodies' motion (src/planning/clearance.cpp; before, 42 s of its 43 s were the report's exact
+// queries of every pair at each of its 7055 samples). The doorway scene does not converge yet
+// (docs/scenes.md) and has no test here.
 
 #include <gtest/gtest.h>
 
@@ -63,16 +64,14 @@ TEST_P(BundledRouteScene, ConvergesClearAndBent) { expect_converged_clear_and_be
 
 INSTANTIATE_TEST_SUITE_P(Geb079, BundledRouteScene,
                          ::testing::Values(RouteSceneCase{"geb079-route-narrowings", Method::kLeaderFollower},
-                                           RouteSceneCase{"geb079-route-narrowings", Method::kCentralized}),
+                                           RouteSceneCase{"geb079-route-narrowings", Method::kCentralized},
+                                           RouteSceneCase{"geb079-route-pallets", Method::kLeaderFollower},
+                                           RouteSceneCase{"geb079-route-pallets", Method::kCentralized}),
                          [](const auto& info) {
-                           return std::string(info.param.method == Method::kLeaderFollower ? "narrowings_lf"
-                                                                                           : "narrowings_c");
+                           const std::string scene = info.param.scene;
+                           return scene.substr(scene.rfind('-') + 1) +
+                                  (info.param.method == Method::kLeaderFollower ? "_lf" : "_c");
                          });
-
-TEST(BundledRouteSceneSlow, DISABLED_PalletsBothMethods) {
-  expect_converged_clear_and_bent({"geb079-route-pallets", Method::kLeaderFollower});
-  expect_converged_clear_and_bent({"geb079-route-pallets", Method::kCentralized});
-}
 
 }  // namespace
 }  // namespace tandem

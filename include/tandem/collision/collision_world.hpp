@@ -10,6 +10,7 @@
 /// without meshes) and the FCL backend in tandem/geometry.
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -86,6 +87,9 @@ struct DistanceRequest {
   double activation_distance_m = 0.15;
   /// Report every checked pair with its exact distance, however far (clearance reports).
   bool all_pairs = false;
+  /// When set (one entry per checked_pairs() entry), only the pairs whose entry is nonzero are
+  /// computed; a world may report others besides. Null: every pair.
+  const std::vector<char>* pair_mask = nullptr;
 };
 
 struct DistanceResult {
@@ -105,6 +109,16 @@ class CollisionWorld {
   /// non-const. Not thread-safe: one world per planning thread.
   virtual void distances(const BodyPoses& poses, const DistanceRequest& request,
                          DistanceResult& result) = 0;
+  /// An upper bound of the distance from the origin of the moving `body`'s frame
+  /// (BodyPoses::pose) to every point of the body that its pairs' distances in all_pairs
+  /// requests depend on (its geometry, or the convex proxy that stands for it), m. Moving the body from (R1, t1) to
+  /// (R2, t2) then moves none of those points farther than |t2 - t1| + ||R2 - R1|| reach_m, so a
+  /// pair's distance changes by at most both bodies' moves: compute_clearance() culls exact
+  /// queries with it. Infinity (the default) promises nothing and culls nothing.
+  virtual double reach_m(const BodyId& body) const {
+    (void)body;
+    return std::numeric_limits<double>::infinity();
+  }
 };
 
 /// The default checked pairs of docs/design.md, "Collision penalties", then `extra_pairs` added and `skip_pairs`

@@ -24,6 +24,8 @@ class SphereCollisionWorld final : public CollisionWorld {
   SphereCollisionWorld(std::vector<SphereSet> bodies, std::vector<std::pair<BodyId, BodyId>> pairs);
   const std::vector<std::pair<BodyId, BodyId>>& checked_pairs() const override { return pairs_; }
   void distances(const BodyPoses& poses, const DistanceRequest& request, DistanceResult& result) override;
+  /// The farthest sphere surface from the body's origin.
+  double reach_m(const BodyId& body) const override;
 
  private:
   const SphereSet& set_of(const BodyId& body) const;
