@@ -57,10 +57,11 @@ TEST(Steering, OffByDefault) {
   EXPECT_FALSE(test::paper_scene().generator.steering.enabled());
 }
 
-/// The bundled doorway formation (b = 0.05 m), penalties and map off, carried 1 m east on the
-/// straight line: the leader (east end, facing west) is driven backward all the way.
+/// The compact train of the doorway scene as it was (b = 0.05 m; tests/data), penalties and map
+/// off, carried 1 m east on the straight line: the leader (east end, facing west) is driven
+/// backward all the way.
 SceneModel backed_test_bed(double steering) {
-  SceneModel scene = load_scene(test::kSourceDir + "/scenes/geb079-route-doorway.yaml");
+  SceneModel scene = load_scene(test::kSourceDir + "/tests/data/compact-train-doorway.yaml");
   scene.obstacles.clear();
   scene.collision.enabled = false;
   scene.task.route = RouteSettings{};

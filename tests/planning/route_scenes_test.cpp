@@ -5,8 +5,9 @@
 // and the route off the straight start-goal line by 0.5 m or more.
 //
 // No tolerance beyond the acceptance conditions: the measured margins (docs/scenes.md) are
-// 0.064 m above delta for narrowings (0.0941 m, delta 0.03 m) and 0.133 m for pallets (0.1729 m,
-// delta 0.04 m), far above the distance engine's error (include/tandem/geometry/fcl_world.hpp).
+// 0.064 m above delta for narrowings (0.0941 m, delta 0.03 m), 0.133 m for pallets (0.1729 m,
+// delta 0.04 m) and 0.040 m for the doorway (0.0700 m, delta 0.03 m), far above the distance
+// engine's error (include/tandem/geometry/fcl_world.hpp).
 //
 // Cost (release, this 2-core machine under load): narrowings about 12 s of CPU a method (the plan
 // tracks the free route without and then with the steering term, then the exact clearance of
@@ -14,8 +15,8 @@
 // 10 s a test should take; they are the acceptance check. Pallets (four attempts, the
 // last converges) about 4.5 s of CPU a method since the clearance report culls queries by the
 // bodies' motion (src/planning/clearance.cpp; before, 42 s of its 43 s were the report's exact
-// queries of every pair at each of its 7055 samples). The doorway scene does not converge yet
-// (docs/scenes.md) and has no test here.
+// queries of every pair at each of its 7055 samples). Doorway (its formation drives forward,
+// docs/scenes.md) about 1 s of CPU a method.
 
 #include <gtest/gtest.h>
 
@@ -66,7 +67,9 @@ INSTANTIATE_TEST_SUITE_P(Geb079, BundledRouteScene,
                          ::testing::Values(RouteSceneCase{"geb079-route-narrowings", Method::kLeaderFollower},
                                            RouteSceneCase{"geb079-route-narrowings", Method::kCentralized},
                                            RouteSceneCase{"geb079-route-pallets", Method::kLeaderFollower},
-                                           RouteSceneCase{"geb079-route-pallets", Method::kCentralized}),
+                                           RouteSceneCase{"geb079-route-pallets", Method::kCentralized},
+                                           RouteSceneCase{"geb079-route-doorway", Method::kLeaderFollower},
+                                           RouteSceneCase{"geb079-route-doorway", Method::kCentralized}),
                          [](const auto& info) {
                            const std::string scene = info.param.scene;
                            return scene.substr(scene.rfind('-') + 1) +

@@ -4,7 +4,8 @@
 // Tasks: seeded random pairs of object poses in the corridor (x in [-5, 27] m, |y| <= 1 m,
 // phi within 0.3 rad of the corridor's axis either way), each footprint clear by min_clearance_m,
 // for the paper's train (scenes/geb079-route-pallets.yaml, its obstacles removed) and the compact
-// formation (scenes/geb079-route-doorway.yaml); start and goal in one free region (or, for the
+// formation (scenes/geb079-route-narrowings.yaml; before the doorway scene changed its formation,
+// the same robots and footprint keys from scenes/geb079-route-doorway.yaml); start and goal in one free region (or, for the
 // no_route case, not). The footprint field and the region grid are built once per scene, as a
 // sweep does; the per-task times are plan_route alone.
 
@@ -95,7 +96,7 @@ BENCHMARK_CAPTURE(BM_RouteTasks, paper_train_connected, "geb079-route-pallets.ya
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_RouteTasks, paper_train_disconnected, "geb079-route-pallets.yaml", false)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_RouteTasks, compact_connected, "geb079-route-doorway.yaml", true)
+BENCHMARK_CAPTURE(BM_RouteTasks, compact_connected, "geb079-route-narrowings.yaml", true)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// Whole route plans (route, generator, exact clearance report: `tandem sweep`'s unit of work) of
