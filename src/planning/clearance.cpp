@@ -176,6 +176,8 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
   const std::vector<std::pair<BodyId, BodyId>>& checked = world.checked_pairs();
   for (const auto& [a, b] : checked) report.pairs.push_back({a, b});
   const size_t pair_count = checked.size();
+  std::vector<int> pair_class(pair_count);
+  for (size_t i = 0; i < pair_count; ++i) pair_class[i] = static_cast<int>(classify_pair(checked[i].first, checked[i].second));
   const auto stopped = [&] {
     if (limits.cancelled && limits.cancelled()) {
       report.status = ClearanceStatus::kCancelled;
@@ -269,27 +271,43 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
       known.fill(std::numeric_limits<double>::infinity());
       for (size_t i = 0; i < pair_count; ++i)
         if (exact[i]) {
-          double& m = known[static_cast<int>(classify_pair(checked[i].first, checked[i].second))];
+          double& m = known[pair_class[i]];
           m = std::min(m, exact[i]->distance_m);
         }
-      // Per class, the unmeasured pair of least bound while that bound is below the class's
-      // least known distance (the others' bounds are then at or above the class minimum).
-      for (;;) {
-        long next = -1;
+      // Per class, the unmeasured pair of least bound, if that bound is below the class's least
+      // measured distance; then every unmeasured pair whose bound is still below it. The others'
+      // bounds are then at or above the class minimum. (Two queries, not one per pair: a scene
+      // of many obstacles has thousands of pairs.)
+      for (int round = 0; round < 2; ++round) {
+        std::array<long, 5> least;
+        least.fill(-1);
+        std::fill(mask.begin(), mask.end(), 0);
+        any = false;
         for (size_t i = 0; i < pair_count; ++i) {
           if (exact[i]) continue;
-          const int c = static_cast<int>(classify_pair(checked[i].first, checked[i].second));
-          if (bound[i] < known[c] && (next < 0 || bound[i] < bound[static_cast<size_t>(next)])) next = static_cast<long>(i);
+          const int c = pair_class[i];
+          if (!(bound[i] < known[c])) continue;
+          if (round == 1) {
+            mask[i] = 1;
+            any = true;
+          } else if (least[c] < 0 || bound[i] < bound[static_cast<size_t>(least[c])]) {
+            least[c] = static_cast<long>(i);
+          }
         }
-        if (next < 0) break;
-        std::fill(mask.begin(), mask.end(), 0);
-        mask[static_cast<size_t>(next)] = 1;
+        if (round == 0)
+          for (long i : least)
+            if (i >= 0) {
+              mask[static_cast<size_t>(i)] = 1;
+              any = true;
+            }
+        if (!any) break;
         query(k);
-        throw_unless(exact[static_cast<size_t>(next)].has_value(),
-                     "compute_clearance: the collision world did not report a checked pair");
-        const PairDistance& d = *exact[static_cast<size_t>(next)];
-        double& m = known[static_cast<int>(classify_pair(d.a, d.b))];
-        m = std::min(m, d.distance_m);
+        for (size_t i = 0; i < pair_count; ++i)
+          if (mask[i]) {
+            throw_unless(exact[i].has_value(), "compute_clearance: the collision world did not report a checked pair");
+            double& m = known[pair_class[i]];
+            m = std::min(m, exact[i]->distance_m);
+          }
       }
     }
     std::array<double, 5> class_min;

@@ -76,6 +76,12 @@ struct ClearanceLimits {
 
 /// Distances of every checked pair at every sample (the object placed by robot 1), until the
 /// samples end or `limits` stop it (then `status` says why, and only the samples checked count).
+/// Exact queries are skipped where a bound on the bodies' motion since an exactly measured sample
+/// (CollisionWorld::reach_m) proves that they change no figure of the report: every pair's
+/// minimum, its time and witnesses, violations and time below activation, and each sample's
+/// class minima are those of querying everything (docs/design.md, "The clearance report's
+/// culling"); a world whose reach is unknown is queried in full. A report cut by `limits` is
+/// only good for its sample count.
 ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world,
                                   const std::vector<TrajectorySample>& samples, const ClearanceLimits& limits = {});
 
