@@ -13,7 +13,7 @@
 # to the bar (joints (0, 0.7, pi/2 - 0.7): the gripper across the bar, 0.197 m left of the
 # arm's base). TurtleBot-sized platforms (0.24 m round hull, a cylinder), arms of 0.15 + 0.15 +
 # 0.1 m at 0.3 m (joints 2 and 3 within +-pi/2), an 0.8 m bar gripped 0.3 m either side of its
-# centre; footprint 1.2 m x 0.48 m with platform slack 0.02 m and arm slack 0.02 m (its route
+# centre; footprint 1.22 m x 0.41 m with platform slack 0.02 m and arm slack 0.02 m (its route
 # keeps 0.051 m of footprint clearance; with the train's 0.06 m, 0.030 m). Dynamics scaled to
 # the size (masses about a twentieth of the paper's); gains as in the paper.
 #
