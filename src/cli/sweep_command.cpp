@@ -122,7 +122,7 @@ std::vector<SweepTask> draw_units(const SweepCommand& cmd, const SceneModel& sce
   std::unique_ptr<sweep::FreeSpace> free;
   if (spec.free_space) free = std::make_unique<sweep::FreeSpace>(scene, spec.margin_m);
   if (spec.regions != sweep::Connectivity::kAny) {
-    free->label_regions(region_bounds(spec, scene));
+    free->label_regions(region_bounds(spec, scene), spec.regions);
     progress.note("labelled " + std::to_string(free->region_count()) +
                   " connected free regions of the formation's footprint (0.1 m x 72 headings)");
   }

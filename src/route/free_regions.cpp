@@ -2,6 +2,7 @@
 
 #include <tandem/route/free_regions.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -87,6 +88,18 @@ FreeRegions::FreeRegions(const FootprintField& field, const Eigen::Vector4d& bou
     label_[s] = region;
   }
   build_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double FreeRegions::separation_margin(const FootprintField& field, const FreeRegionOptions& options) {
+  // A pose's nearest grid state: x and y within half a cell (floor), phi within half a step (lround).
+  const double snap = options.cell_m * std::sqrt(0.5) + field.footprint().reach_m * M_PI / options.headings;
+  // FootprintField's bound: the best of four surrounding centres loses up to 2 x half the
+  // field cell's diagonal against the distance to the occupied centres, the samples along a
+  // segment half their spacing (at most a field cell).
+  double cell = 0.0;
+  for (int layer = 0; layer < field.layer_count(); ++layer) cell = std::max(cell, field.layer(layer).cell_m);
+  const double looseness = cell * std::sqrt(2.0) + 0.5 * cell;
+  return snap + looseness;
 }
 
 int FreeRegions::region_of(const Eigen::Vector3d& p) const {

@@ -80,11 +80,23 @@ FreeSpace::FreeSpace(const SceneModel& scene, double margin_m)
 
 FreeSpace::~FreeSpace() = default;
 
-void FreeSpace::label_regions(const Eigen::Vector4d& bounds_m) {
+void FreeSpace::label_regions(const Eigen::Vector4d& bounds_m, Connectivity connectivity) {
   if (!footprint_field_) footprint_field_ = std::make_unique<FootprintField>(scene_, formation_footprint(scene_));
   FreeRegionOptions options;
   options.min_clearance_m = scene_.task.route.min_clearance_m;
-  regions_ = std::make_unique<FreeRegions>(*footprint_field_, bounds_m, options);
+  Eigen::Vector4d box = bounds_m;
+  if (connectivity == Connectivity::kDifferent) {
+    // The claim "no route" holds only over every state the route planner may visit, and only on
+    // a grid relaxed by what its snapping and the field's bound can hide (free_regions.hpp).
+    if (scene_.task.route.bounds_m) box = *scene_.task.route.bounds_m;
+    else if (footprint_field_->has_map()) box = footprint_field_->map_bounds_m();
+    else {
+      const double pad = footprint_field_->footprint().reach_m + 2.0;  // route.cpp's open-field margin
+      box += Eigen::Vector4d(-pad, pad, -pad, pad);
+    }
+    options.min_clearance_m -= FreeRegions::separation_margin(*footprint_field_, options);
+  }
+  regions_ = std::make_unique<FreeRegions>(*footprint_field_, box, options);
 }
 
 int FreeSpace::region_of(const Eigen::Vector3d& p_W) const {

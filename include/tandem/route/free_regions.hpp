@@ -10,6 +10,15 @@
 /// (the route's continuous motion check, skipped where both clearances leave room for the whole
 /// step). A chain of joined states is a route, so "connected" is never wrong; a passage narrower
 /// than the grid can be missed, so "disconnected" means "not at this grid".
+///
+/// The other claim, "no route at clearance c", needs a grid labelled at c less
+/// `separation_margin`: every pose of a route that keeps c (as the route planner's checks see it)
+/// has its nearest grid state within `snap` of it (half a cell's diagonal plus the footprint's
+/// reach times half a heading step), and the field's bound lies within `looseness` below a
+/// 1-Lipschitz function of the footprint's pose (its 4-centre bound loses up to a field cell's
+/// diagonal, its samples along a segment half a field cell), so those states, and the straight
+/// motions between the consecutive ones, keep c - snap - looseness on the grid. A route's states
+/// therefore never leave one region of that grid: different regions there mean no route.
 
 #include <Eigen/Core>
 #include <vector>
@@ -35,6 +44,10 @@ class FreeRegions {
   int region_of(const Eigen::Vector3d& pose) const;
   /// Both poses' nearest grid states are free and in the same region.
   bool connected(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+
+  /// What a grid labelled at clearance c - this (the same cell and headings) needs so that
+  /// different regions mean no route keeps clearance c in `field` (the file comment), m.
+  static double separation_margin(const FootprintField& field, const FreeRegionOptions& options);
 
   long free_states() const { return free_states_; }
   long region_count() const { return region_count_; }

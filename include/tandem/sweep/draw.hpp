@@ -48,7 +48,7 @@ enum class PathCheck {
 enum class Connectivity {
   kAny,        ///< no region check
   kSame,       ///< start and goal in one region: some route joins them
-  kDifferent,  ///< in two different regions: no route at the grid's resolution (no_route tasks)
+  kDifferent,  ///< in two different regions of the relaxed grid: no route at all (no_route tasks)
 };
 
 struct DrawSpec {
@@ -97,11 +97,15 @@ class FreeSpace {
   std::optional<Blocker> path(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, PathCheck which) const;
 
   /// Labels the connected free regions of the formation's route footprint (route/footprint.hpp,
-  /// the route's conservative discs and object outline, clearance task.route.min_clearance_m)
-  /// for object positions in `bounds_m` (x0, x1, y0, y1), on the grid of FreeRegionOptions'
-  /// defaults (0.1 m x 72 headings). After it, region_of answers.
+  /// the route's conservative discs and object outline) on the grid of FreeRegionOptions'
+  /// defaults (0.1 m x 72 headings). After it, region_of answers. For kSame: object positions in
+  /// `bounds_m` (x0, x1, y0, y1) at clearance task.route.min_clearance_m, so one region means a
+  /// route (a chain of grid states). For kDifferent: the route planner's whole state space (the
+  /// scene's task.route.bounds_m or its maps' extent; else `bounds_m` widened by the footprint's
+  /// reach) at that clearance less FreeRegions::separation_margin, so two regions mean that no
+  /// route the planner could accept exists (a route cannot slip through a gap the grid closed).
   /// @throws Error as FreeRegions (too many grid states).
-  void label_regions(const Eigen::Vector4d& bounds_m);
+  void label_regions(const Eigen::Vector4d& bounds_m, Connectivity connectivity = Connectivity::kSame);
   /// The labelled free region of object pose `p_W`, or -1 where the pose's route footprint is not
   /// clear or its nearest grid state is not free (or lies outside the bounds).
   /// @throws Error before label_regions.
