@@ -102,6 +102,12 @@ struct PiecewiseResult {
 /// apart and those samples taken as the control points of a curve (smoothing.cpp).
 PiecewiseResult cusp_pieces(const StateChecker& checker, const std::vector<Eigen::Vector3d>& poses, double spacing_m);
 
+/// How far below the checker's clearance a curve's bound may come and still pass: the curve is
+/// checked down to pieces of 1 mm, whose bound loses half their length against the poses at
+/// their ends; without it a start or goal whose own clearance is within 0.5 mm of
+/// min_clearance_m (which ends_clear and the sweep's draws accept) could never be left.
+constexpr double kCurveTolerance_m = 0.505e-3;
+
 /// Lower bound of the clearance along `curve`, and the pose where it is least.
 double curve_clearance(const StateChecker& checker, const RouteCurve& curve, Eigen::Vector3d& worst_pose,
                        double& worst_u);

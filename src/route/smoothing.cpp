@@ -167,7 +167,7 @@ SmoothingResult smooth_polyline(const StateChecker& checker, const std::vector<E
     r.curve = RouteCurve(poly.points);
     double worst_u = 0.0;
     r.min_clearance_m = curve_clearance(checker, r.curve, r.worst_pose, worst_u);
-    if (r.min_clearance_m >= checker.min_clearance_m) {
+    if (r.min_clearance_m >= checker.min_clearance_m - kCurveTolerance_m) {
       r.ok = true;
       return r;
     }
@@ -237,7 +237,7 @@ PiecewiseResult cusp_pieces(const StateChecker& checker, const std::vector<Eigen
       r.worst_pose = worst;
     }
   }
-  r.ok = r.min_clearance_m >= checker.min_clearance_m;
+  r.ok = r.min_clearance_m >= checker.min_clearance_m - kCurveTolerance_m;
   return r;
 }
 
