@@ -142,6 +142,22 @@ std::vector<Attempt> attempts_of(const SceneModel& scene) {
   return all;
 }
 
+std::string attempt_name(const Attempt& a, const RouteSettings& s) {
+  std::string name;
+  if (a.radius_m > 0.0 && s.reeds_shepp == RouteSettings::ReedsShepp::kRetry) {
+    name = "Reeds-Shepp ";
+    if (a.radius_m != s.turning_radius_m) {
+      std::ostringstream r;
+      r << "(" << a.radius_m << " m) ";
+      name += r.str();
+    }
+  }
+  name += "variant " + std::to_string(a.variant) + (a.steering ? " steered" : "");
+  return a.leader == 0 ? name : name + ", robot " + std::to_string(a.leader + 1) + " leading";
+}
+
+}  // namespace
+
 /// `scene` with robot k moved to the front (the leader in leader-follower mode), the others in
 /// their order.
 SceneModel led_by(const SceneModel& scene, int k) {
@@ -153,7 +169,7 @@ SceneModel led_by(const SceneModel& scene, int k) {
 
 /// Moves the robots' blocks of `v` (sizes `sizes` in the led scene's order, robot k first) back
 /// into the scene's order.
-Eigen::VectorXd back_in_order(const Eigen::VectorXd& v, const std::vector<int>& sizes, int k) {
+static Eigen::VectorXd back_in_order(const Eigen::VectorXd& v, const std::vector<int>& sizes, int k) {
   if (k == 0 || v.size() == 0) return v;
   Eigen::VectorXd out(v.size());
   // The led order is k, 0, .., k-1, k+1, ..: robot k's block first, then the blocks of 0 .. k-1.
@@ -186,21 +202,6 @@ void restore_robot_order(const SceneModel& led, int k, PlanResult& r) {
     if (static_cast<int>(per_robot->size()) > k) std::rotate(per_robot->begin(), per_robot->begin() + 1, per_robot->begin() + k + 1);
 }
 
-std::string attempt_name(const Attempt& a, const RouteSettings& s) {
-  std::string name;
-  if (a.radius_m > 0.0 && s.reeds_shepp == RouteSettings::ReedsShepp::kRetry) {
-    name = "Reeds-Shepp ";
-    if (a.radius_m != s.turning_radius_m) {
-      std::ostringstream r;
-      r << "(" << a.radius_m << " m) ";
-      name += r.str();
-    }
-  }
-  name += "variant " + std::to_string(a.variant) + (a.steering ? " steered" : "");
-  return a.leader == 0 ? name : name + ", robot " + std::to_string(a.leader + 1) + " leading";
-}
-
-}  // namespace
 
 PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options) {
   if (scene.timing.mode != TimingMode::kPaper) timing::check_timing_input(scene);  // before the route's cost
