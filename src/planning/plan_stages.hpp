@@ -15,12 +15,4 @@ PlanResult plan_without_route(const SceneModel& scene, const PlanOptions& option
 /// @throws Error for invalid input (as plan_route() and plan()).
 PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options);
 
-/// `scene` with robot k moved to the front (the leader in leader-follower mode), the others in
-/// their order (plan_along_route's attempts with another robot leading).
-SceneModel led_by(const SceneModel& scene, int k);
-
-/// A plan of led_by(scene, k) put in the scene's robot order: each sample's q, qd, qdd, u and w
-/// and the per-robot torque metrics (`led` is the led scene).
-void restore_robot_order(const SceneModel& led, int k, PlanResult& r);
-
 }  // namespace tandem::planning

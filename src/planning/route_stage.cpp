@@ -101,7 +101,6 @@ struct Attempt {
   int variant = 0;
   double radius_m = 0.0;  ///< 0: a free route; > 0: a Reeds-Shepp route of this turning radius
   bool steering = false;
-  int leader = 0;         ///< the scene's robot that leads (leader-follower): 0, or another one
 };
 
 /// The attempts in the order plan() makes them: the free routes' variants 0, 1, 2 (Reeds-Shepp
@@ -123,21 +122,11 @@ std::vector<Attempt> attempts_of(const SceneModel& scene) {
   if (rs_retry)
     for (double radius : s.retry_radii_m)
       for (int v = 0; v < 2; ++v) routes.push_back({v, radius, steer});
+  if (!steer_retry) return routes;
   std::vector<Attempt> all;
   for (const Attempt& a : routes) {
-    if (steer_retry) all.push_back({a.variant, a.radius_m, false});
-    all.push_back({a.variant, a.radius_m, steer_retry || a.steering});
-  }
-  // Leader-follower: when every attempt fails, the same attempts once more with each other robot
-  // leading (docs/design.md "Which robot leads").
-  if (scene.generator.method == Method::kLeaderFollower && s.mode == RouteSettings::Mode::kAuto) {
-    const size_t own = all.size();
-    for (int k = 1; k < scene.robot_count(); ++k)
-      for (size_t i = 0; i < own; ++i) {
-        Attempt a = all[i];
-        a.leader = k;
-        all.push_back(a);
-      }
+    all.push_back({a.variant, a.radius_m, false});
+    all.push_back({a.variant, a.radius_m, true});
   }
   return all;
 }
@@ -152,56 +141,10 @@ std::string attempt_name(const Attempt& a, const RouteSettings& s) {
       name += r.str();
     }
   }
-  name += "variant " + std::to_string(a.variant) + (a.steering ? " steered" : "");
-  return a.leader == 0 ? name : name + ", robot " + std::to_string(a.leader + 1) + " leading";
+  return name + "variant " + std::to_string(a.variant) + (a.steering ? " steered" : "");
 }
 
 }  // namespace
-
-/// `scene` with robot k moved to the front (the leader in leader-follower mode), the others in
-/// their order.
-SceneModel led_by(const SceneModel& scene, int k) {
-  SceneModel led = scene;
-  if (k == 0) return led;
-  std::rotate(led.robots.begin(), led.robots.begin() + k, led.robots.begin() + k + 1);
-  return led;
-}
-
-/// Moves the robots' blocks of `v` (sizes `sizes` in the led scene's order, robot k first) back
-/// into the scene's order.
-static Eigen::VectorXd back_in_order(const Eigen::VectorXd& v, const std::vector<int>& sizes, int k) {
-  if (k == 0 || v.size() == 0) return v;
-  Eigen::VectorXd out(v.size());
-  // The led order is k, 0, .., k-1, k+1, ..: robot k's block first, then the blocks of 0 .. k-1.
-  const int lead = sizes[0];
-  int rest = 0;
-  for (int i = 1; i <= k; ++i) rest += sizes[i];
-  out.segment(0, rest) = v.segment(lead, rest);
-  out.segment(rest, lead) = v.segment(0, lead);
-  out.tail(v.size() - lead - rest) = v.tail(v.size() - lead - rest);
-  return out;
-}
-
-/// A plan of the led scene (robot k first) in the scene's robot order.
-void restore_robot_order(const SceneModel& led, int k, PlanResult& r) {
-  if (k == 0) return;
-  std::vector<int> coordinates, controls, ones;
-  for (const RobotModel& robot : led.robots) {
-    coordinates.push_back(robot.coordinate_count());
-    controls.push_back(robot.control_count());
-    ones.push_back(1);
-  }
-  for (TrajectorySample& s : r.samples) {
-    s.q = back_in_order(s.q, coordinates, k);
-    s.qd = back_in_order(s.qd, coordinates, k);
-    s.qdd = back_in_order(s.qdd, coordinates, k);
-    s.u = back_in_order(s.u, controls, k);
-    s.w = back_in_order(s.w, ones, k);
-  }
-  for (std::vector<Eigen::VectorXd>* per_robot : {&r.metrics.max_abs_torque, &r.metrics.torque_ratio})
-    if (static_cast<int>(per_robot->size()) > k) std::rotate(per_robot->begin(), per_robot->begin() + 1, per_robot->begin() + k + 1);
-}
-
 
 PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options) {
   if (scene.timing.mode != TimingMode::kPaper) timing::check_timing_input(scene);  // before the route's cost
@@ -233,10 +176,9 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
         continue;
       }
     }
-    SceneModel steered = led_by(scene, a.leader);
+    SceneModel steered = scene;
     if (!a.steering) steered.generator.steering.heading = 0.0;
     PlanResult r = track(steered, options, route, compute_s);
-    restore_robot_order(steered, a.leader, r);
     compute_s += r.compute_time_s - r.route->stats.planning_time_s;
     if (k == 0 && !worth_another_route(r.status)) return r;
     if (k > 0 && r.status == PlanStatus::kConverged) {

@@ -13,8 +13,6 @@
 #include <tandem/planning/plan.hpp>
 #include <tandem/route/route.hpp>
 
-#include "kinematics/planar_kinematics.hpp"
-#include "planning/plan_stages.hpp"
 #include "route/route_fixtures.hpp"
 
 namespace tandem {
@@ -65,38 +63,6 @@ TEST_P(RoutePlan, TracksTheReferenceAroundACrate) {
 
 INSTANTIATE_TEST_SUITE_P(BothMethods, RoutePlan, ::testing::Values(Method::kLeaderFollower, Method::kCentralized),
                          [](const auto& info) { return info.param == Method::kLeaderFollower ? "LeaderFollower" : "Centralized"; });
-
-// The attempts with another robot leading: a plan of led_by(scene, 1) (the follower first, so
-// the leader of the generator) put back in the scene's order by restore_robot_order. Robot i's
-// block of every sample is then robot i's: its platform starts where the scene puts robot i (the
-// led plan projects the scene's leader onto the closed chain: within 1e-3 m, the start's
-// consistency), f_1 of robot 0's block is the sample's object pose (the closed chain holds to
-// 1e-6 m), and the per-robot torque metrics follow (the peaks of each robot's block of u).
-TEST(RoutePlan, AnotherRobotLeadingIsReportedInTheScenesOrder) {
-  SceneModel scene = crate_scene(Method::kLeaderFollower);
-  scene.task.route.mode = RouteSettings::Mode::kStraight;
-  scene.generator.time_limit_s = 1.0;
-  const SceneModel led = planning::led_by(scene, 1);
-  ASSERT_EQ(led.robots[0].name, scene.robots[1].name);
-  PlanResult r = plan_once(led);
-  ASSERT_GT(r.samples.size(), 10u);
-  planning::restore_robot_order(led, 1, r);
-  const int n0 = scene.robots[0].coordinate_count(), u0 = scene.robots[0].control_count();
-  for (int i = 0; i < 2; ++i) {
-    const Eigen::VectorXd& q = r.samples.front().q;
-    const int at = i == 0 ? 0 : n0;
-    EXPECT_NEAR(q[at], scene.robots[i].initial_q[0], 1e-3) << scene.robots[i].name;
-    EXPECT_NEAR(q[at + 1], scene.robots[i].initial_q[1], 1e-3) << scene.robots[i].name;
-  }
-  Eigen::VectorXd peak = Eigen::VectorXd::Zero(r.samples.front().u.size());
-  for (const TrajectorySample& s : r.samples) {
-    EXPECT_LT((kin::object_pose(scene.robots[0], s.q.data()) - s.object_pose).norm(), 1e-6) << "t = " << s.t;
-    peak = peak.cwiseMax(s.u.cwiseAbs());
-  }
-  ASSERT_EQ(r.metrics.max_abs_torque.size(), 2u);
-  EXPECT_EQ(r.metrics.max_abs_torque[0], peak.head(u0));
-  EXPECT_EQ(r.metrics.max_abs_torque[1], peak.tail(peak.size() - u0));
-}
 
 TEST(RoutePlan, StraightModeHasNoReferenceColumns) {
   SceneModel scene = test::paper_scene_file();
