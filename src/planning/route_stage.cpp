@@ -17,6 +17,8 @@ namespace {
 
 /// Routes plan() tries at most for one task (plan_route's variants 0, 1, 2).
 constexpr int kRouteVariants = 3;
+/// Reeds-Shepp variants plan() tries per turning radius beyond 0 and 1 (reeds_shepp: retry), last.
+constexpr int kExtraReedsSheppVariants = 4;
 
 /// The route's timed reference as the generators see it.
 class RouteTracking final : public ObjectReference {
@@ -75,6 +77,11 @@ bool worth_another_route(PlanStatus status) {
   }
 }
 
+/// The plan came closer than collision.delta_m to something in the generator's own distances.
+bool too_close(const SceneModel& scene, const PlanResult& r) {
+  return scene.collision.enabled && r.metrics.min_distance_m < scene.collision.delta_m;
+}
+
 /// The generator's plan along `route` (found), with what is left of the compute-time limit after
 /// `spent_s` (the routes planned and tracked before).
 PlanResult track(const SceneModel& scene, const PlanOptions& options, std::shared_ptr<const RouteResult> route,
@@ -119,9 +126,16 @@ std::vector<Attempt> attempts_of(const SceneModel& scene) {
     routes.push_back({v, rs_only ? s.turning_radius_m : 0.0, steer});
     if (rs_retry && v < 2) routes.push_back({v, s.turning_radius_m, steer});
   }
-  if (rs_retry)
+  if (rs_retry) {
     for (double radius : s.retry_radii_m)
       for (int v = 0; v < 2; ++v) routes.push_back({v, radius, steer});
+    // Last, further Reeds-Shepp searches (other seeds) of every radius: which route a formation
+    // can track is close to chance on the geb079 sweep (docs/design.md "Attempts").
+    std::vector<double> radii = {s.turning_radius_m};
+    radii.insert(radii.end(), s.retry_radii_m.begin(), s.retry_radii_m.end());
+    for (double radius : radii)
+      for (int v = 2; v < 2 + kExtraReedsSheppVariants; ++v) routes.push_back({v, radius, steer});
+  }
   if (!steer_retry) return routes;
   std::vector<Attempt> all;
   for (const Attempt& a : routes) {
@@ -155,6 +169,8 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
   // A route per (variant, radius), planned once: the steered attempt tracks the same route again.
   std::shared_ptr<const RouteResult> route;
   Attempt planned{-1, -1.0, false};
+  std::unique_ptr<PlanResult> reserve;  // the first converged plan closer than delta
+  std::string reserve_name;
   std::vector<double> exhausted;  // radii (0: free) whose variants have run out
   const auto is_exhausted = [&](double radius) {
     return std::find(exhausted.begin(), exhausted.end(), radius) != exhausted.end();
@@ -180,15 +196,28 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
     if (!a.steering) steered.generator.steering.heading = 0.0;
     PlanResult r = track(steered, options, route, compute_s);
     compute_s += r.compute_time_s - r.route->stats.planning_time_s;
-    if (k == 0 && !worth_another_route(r.status)) return r;
-    if (k > 0 && r.status == PlanStatus::kConverged) {
+    // A converged plan that came closer than delta in the generator's own distances (the exact
+    // clearance report would reject it) is kept in reserve while other routes may stay clear.
+    const bool close = r.status == PlanStatus::kConverged && too_close(scene, r);
+    if (k == 0 && !close && !worth_another_route(r.status)) return r;
+    if (k > 0 && r.status == PlanStatus::kConverged && !close) {
       r.message += "; route " + attempt_name(a, scene.task.route) + " (" + tried + ")";
       r.compute_time_s = compute_s;
       return r;
     }
-    tried += std::string(tried.empty() ? "" : ", ") + attempt_name(a, scene.task.route) + ": " + status_name(r.status);
+    tried += std::string(tried.empty() ? "" : ", ") + attempt_name(a, scene.task.route) + ": " +
+             (close ? "converged closer than delta" : status_name(r.status));
+    if (close && !reserve) {
+      reserve = std::make_unique<PlanResult>(r);
+      reserve_name = attempt_name(a, scene.task.route);
+    }
     if (k == 0) first = std::move(r);
-    else if (!worth_another_route(r.status)) break;
+    else if (!close && !worth_another_route(r.status)) break;
+  }
+  if (reserve) {  // no route stayed clear: the first converged plan, as before
+    reserve->message += "; route " + reserve_name + ", no other route kept delta (" + tried + ")";
+    reserve->compute_time_s = compute_s;
+    return std::move(*reserve);
   }
   first.message += "; no other route helped (" + tried + ")";
   first.compute_time_s = compute_s;
