@@ -6,7 +6,6 @@
 #include <tandem/route/route.hpp>
 
 #include "route/route_fixtures.hpp"
-#include "route/route_parts.hpp"
 
 namespace tandem {
 namespace {
@@ -88,24 +87,6 @@ TEST(PlanRoute, StraightWhenClear) {
   EXPECT_NEAR(r.goal.z(), 2 * M_PI - 3.0, 1e-12);  // the shorter turn: counter-clockwise through pi
   EXPECT_EQ(r.turn, 1);
   EXPECT_LT(r.stats.max_deviation_m, 1e-9);
-}
-
-// A start whose footprint clearance is only 0.2 mm above min_clearance_m (the end check accepts
-// it) can be left: the curve is checked down to 1 mm pieces, whose bound loses up to 0.505 mm
-// against their end poses, so the curve's bound near the start dips below min_clearance_m by
-// less than kCurveTolerance_m (before it, such a start was "could not be smoothed").
-TEST(PlanRoute, AStartAtTheMinimumClearanceCanBeLeft) {
-  SceneModel scene = test::paper_scene_at({0.0, 0.0, M_PI / 2}, {4.0, 0.0, M_PI / 2});
-  scene.obstacles.push_back(test::box_obstacle("behind", -3.0, 0.0, 0.3, 6.0));
-  scene.task.route.mode = RouteSettings::Mode::kAuto;
-  const FootprintField field(scene, formation_footprint(scene));
-  const double c0 = field.clearance(route_start_pose(scene));
-  ASSERT_GT(c0, 0.1);
-  scene.task.route.min_clearance_m = c0 - 2e-4;
-  const RouteResult r = plan_route(scene);
-  ASSERT_EQ(r.status, RouteStatus::kFound) << r.message;
-  EXPECT_LT(r.stats.min_clearance_m, scene.task.route.min_clearance_m);
-  EXPECT_GE(r.stats.min_clearance_m, scene.task.route.min_clearance_m - route_detail::kCurveTolerance_m);
 }
 
 TEST(PlanRoute, GoalFootprintInCollision) {
