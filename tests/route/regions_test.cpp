@@ -22,6 +22,15 @@ SceneModel pen_scene(bool closed) {
   return s;
 }
 
+/// The grid both pen tests label: 0.25 m x 36 headings at the scene's route clearance.
+FreeRegionOptions pen_grid(const SceneModel& scene) {
+  FreeRegionOptions options;
+  options.cell_m = 0.25;
+  options.headings = 36;
+  options.min_clearance_m = scene.task.route.min_clearance_m;
+  return options;
+}
+
 // The goal inside a closed pen is in another region than the start; with the pen's west wall
 // mostly gone (a 2 m stub at its south end) the two are connected, and plan_route agrees.
 // Grid 0.25 m x 36 headings over 20 x 14 m: 161,280 states.
@@ -29,10 +38,7 @@ TEST(FreeRegions, PenClosedAndOpen) {
   for (bool closed : {true, false}) {
     const SceneModel scene = pen_scene(closed);
     const FootprintField field(scene, formation_footprint(scene));
-    FreeRegionOptions options;
-    options.cell_m = 0.25;
-    options.headings = 36;
-    options.min_clearance_m = scene.task.route.min_clearance_m;
+    const FreeRegionOptions options = pen_grid(scene);
     const FreeRegions regions(field, Eigen::Vector4d(-4, 16, -7, 7), options);
     EXPECT_GT(regions.free_states(), 1000);
     const Eigen::Vector3d start = route_start_pose(scene);
@@ -69,10 +75,7 @@ TEST(FreeRegions, RelaxedGridSeparatesOnlyWhatNoRouteJoins) {
   for (double gap : {0.0, 1.3}) {
     const SceneModel scene = gap_scene(gap);
     const FootprintField field(scene, formation_footprint(scene));
-    FreeRegionOptions options;
-    options.cell_m = 0.25;
-    options.headings = 36;
-    options.min_clearance_m = scene.task.route.min_clearance_m;
+    FreeRegionOptions options = pen_grid(scene);
     const FreeRegions plain(field, bounds, options);
     const double margin = FreeRegions::separation_margin(field, options);
     // snap: 0.25 / sqrt 2 + reach pi / 36; looseness: the 4 cm field cell's diagonal and half of it
