@@ -110,19 +110,25 @@ void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const E
 
 }  // namespace
 
-BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot) {
-  BodyPoses poses;
-  for (int i = 0; i < scene.robot_count(); ++i) {
+void compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot, BodyPoses& poses) {
+  const int robots = scene.robot_count();
+  poses.X_WP.resize(robots);
+  poses.X_WL.resize(robots);
+  for (int i = 0; i < robots; ++i) {
     const RobotModel& robot = scene.robots[i];
     const auto f = kin::chain_frames(robot, q_all.data() + scene.coordinate_offset(i));
-    poses.X_WP.push_back(planar_pose(f.platform.origin.x, f.platform.origin.y, f.platform.heading, 0.0));
-    poses.X_WL.emplace_back();
+    poses.X_WP[i] = planar_pose(f.platform.origin.x, f.platform.origin.y, f.platform.heading, 0.0);
+    poses.X_WL[i].resize(robot.joint_count());
     for (int k = 0; k < robot.joint_count(); ++k)
-      poses.X_WL.back().push_back(
-          planar_pose(f.link[k].origin.x, f.link[k].origin.y, f.link[k].heading, robot.arm.plane_height_m));
+      poses.X_WL[i][k] = planar_pose(f.link[k].origin.x, f.link[k].origin.y, f.link[k].heading, robot.arm.plane_height_m);
     if (i == object_robot)
       poses.X_WO = planar_pose(f.object.origin.x, f.object.origin.y, f.object.heading, scene.object.plane_height_m);
   }
+}
+
+BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot) {
+  BodyPoses poses;
+  compute_body_poses(scene, q_all, object_robot, poses);
   return poses;
 }
 
@@ -132,7 +138,8 @@ CollisionPenalty::CollisionPenalty(const SceneModel& scene, CollisionWorld* worl
 void CollisionPenalty::update(const Eigen::VectorXd& q_all) {
   DistanceRequest request;
   request.activation_distance_m = settings_.delta_m + settings_.epsilon_m;
-  world_->distances(compute_body_poses(scene_, q_all, 0), request, result_);
+  compute_body_poses(scene_, q_all, 0, poses_);
+  world_->distances(poses_, request, result_);
   for (const auto& p : result_.pairs)
     if (!(p.distance_m > 0.0))
       throw PlanStop(PlanStatus::kContact, body_name(scene_, p.a) + " touched " + body_name(scene_, p.b));
@@ -157,7 +164,11 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
 void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot, const Eigen::VectorXd& q_block,
                                     const Eigen::VectorXd& qd_block, const Eigen::VectorXd& q_all,
                                     IndexJet& out) const {
-  const BodyPoses poses = compute_body_poses(scene_, q_all, object_robot);
+  // The chain frames of the block's robots (only their bodies' poses are needed), each computed once.
+  if (frames_.size() != layout.size()) frames_.resize(layout.size());
+  for (std::size_t r = 0; r < layout.size(); ++r)
+    if (layout[r] >= 0)
+      frames_[r] = kin::chain_frames(scene_.robots[r], q_all.data() + scene_.coordinate_offset(static_cast<int>(r)));
   auto mover = [&](const BodyId& b) {  // the block's robot that moves b, or -1
     const int r = b.is_static() ? -1 : b.kind == BodyId::Kind::kObject ? object_robot : b.robot;
     return r >= 0 && layout[r] >= 0 ? r : -1;
@@ -176,8 +187,24 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
     form = chain_linear_form(scene_.robots[robot], body, X_BW * point_W, sign * n.x(), sign * n.y());
     return sign * n.z() * point_W.z();
   };
-  const auto inverse_pose = [&](const BodyId& body, int robot) {
-    return robot >= 0 ? poses.pose(body).inverse() : Eigen::Isometry3d::Identity();
+  // X_BW of a body that the block's robot `robot` moves (as compute_body_poses places it).
+  const auto inverse_pose = [&](const BodyId& body, int robot) -> Eigen::Isometry3d {
+    if (robot < 0) return Eigen::Isometry3d::Identity();
+    const kin::ChainFrames<double>& f = frames_[robot];
+    switch (body.kind) {
+      case BodyId::Kind::kPlatform:
+        return planar_pose(f.platform.origin.x, f.platform.origin.y, f.platform.heading, 0.0).inverse();
+      case BodyId::Kind::kLink: {
+        const auto& l = f.link[body.index];
+        return planar_pose(l.origin.x, l.origin.y, l.heading, scene_.robots[robot].arm.plane_height_m).inverse();
+      }
+      case BodyId::Kind::kObject:
+        return planar_pose(f.object.origin.x, f.object.origin.y, f.object.heading, scene_.object.plane_height_m)
+            .inverse();
+      default: break;
+    }
+    TANDEM_CHECK(false, "a static body has no pose");
+    return Eigen::Isometry3d::Identity();
   };
   const auto witness_jet = [&](const BodyId& a, const BodyId& b, const Eigen::Vector3d& p_WA,
                                const Eigen::Vector3d& p_WB, const Eigen::Vector3d& n, double round_a, double round_b,

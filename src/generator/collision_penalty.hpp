@@ -11,6 +11,7 @@
 
 #include "generator/index_terms.hpp"
 #include "generator/chain_linear_form.hpp"
+#include "kinematics/planar_kinematics.hpp"
 #include <tandem/collision/collision_world.hpp>
 #include <tandem/model/system_model.hpp>
 
@@ -34,6 +35,8 @@ PenaltyDerivatives penalty_derivatives(const CollisionSettings& settings, double
 
 /// World poses of all moving bodies; the object is placed by robot `object_robot`'s kinematics.
 BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot = 0);
+/// The same into `poses`, reusing its storage.
+void compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot, BodyPoses& poses);
 
 class CollisionPenalty {
  public:
@@ -62,8 +65,10 @@ class CollisionPenalty {
   CollisionSettings settings_;
   CollisionWorld* world_;
   DistanceResult result_;
+  BodyPoses poses_;  // update's, kept between evaluations
   // Workspace of add_to_index (one pair at a time), kept between evaluations.
   mutable IndexJet psi_;
+  mutable std::vector<kin::ChainFrames<double>> frames_;  // the block's robots' chains (others unset)
   mutable IndexJet ramped_;               // the penalties at full strength, while they fade in
   mutable std::vector<int> block_coordinates_;  // 0 .. n - 1 of the block
   mutable std::vector<SoftMinTerm> soft_terms_;  // a soft-minimum pair's terms
