@@ -61,20 +61,36 @@ inline ChainLinearForm chain_linear_form(const RobotModel& robot, const BodyId& 
   return f;
 }
 
+/// The cos, sin and rate of a chain's headings phi_0 .. phi_{M-1} at (q, qd) (a robot's coordinates).
+struct ChainHeadings {
+  int M = 0;
+  std::array<double, kin::kMaxJoints + 1> c{}, s{}, rate{};
+  ChainHeadings() = default;
+  ChainHeadings(const double* q, const double* qd, int headings) : M(headings) {
+    double phi = q[kin::kTheta], r = qd[kin::kTheta];
+    for (int m = 0; m < M; ++m) {
+      if (m > 0) {
+        phi += q[kin::kFirstJoint + m - 1];
+        r += qd[kin::kFirstJoint + m - 1];
+      }
+      c[m] = std::cos(phi);
+      s[m] = std::sin(phi);
+      rate[m] = r;
+    }
+  }
+};
+
 /// Adds the jet of f over the robot's block coordinates (q, qd: the robot's, from `offset` in
-/// the block) to `out`: value, gradient, Hessian and D^3 f[qd, qd, .].
-inline void add_chain_form_jet(const ChainLinearForm& f, int offset, const double* q, const double* qd, IndexJet& out) {
+/// the block) to `out`: value, gradient, Hessian and D^3 f[qd, qd, .]. `hd`: the chain's headings
+/// at (q, qd), at least f.headings of them.
+inline void add_chain_form_jet(const ChainLinearForm& f, int offset, const double* q, const ChainHeadings& hd,
+                               IndexJet& out) {
   const int M = f.headings;
   // Per heading: g_m = d/dphi, h_m = d2/dphi2, and -g_m (e_m . qd)^2 for the third derivative.
   std::array<double, kin::kMaxJoints + 1> g{}, h{}, t{};
-  double phi = q[kin::kTheta], rate = qd[kin::kTheta];
   out.value += f.n_x * q[kin::kX] + f.n_y * q[kin::kY];
   for (int m = 0; m < M; ++m) {
-    if (m > 0) {
-      phi += q[kin::kFirstJoint + m - 1];
-      rate += qd[kin::kFirstJoint + m - 1];
-    }
-    const double c = std::cos(phi), s = std::sin(phi);
+    const double c = hd.c[m], s = hd.s[m], rate = hd.rate[m];
     out.value += f.alpha[m] * c + f.beta[m] * s;
     g[m] = -f.alpha[m] * s + f.beta[m] * c;
     h[m] = -(f.alpha[m] * c + f.beta[m] * s);
@@ -96,6 +112,11 @@ inline void add_chain_form_jet(const ChainLinearForm& f, int offset, const doubl
   }
 }
 
+/// The same, the headings computed here.
+inline void add_chain_form_jet(const ChainLinearForm& f, int offset, const double* q, const double* qd, IndexJet& out) {
+  add_chain_form_jet(f, offset, q, ChainHeadings(q, qd, f.headings), out);
+}
+
 /// A soft minimum's term (generator/soft_min_jet.hpp) in closed form: d_i(q) = constant + the
 /// forms of its two sides (a side whose robot is not in the block has no form: offsets < 0).
 struct SoftMinTerm {
@@ -103,45 +124,28 @@ struct SoftMinTerm {
   std::array<ChainLinearForm, 2> forms;
 };
 
-/// The cos, sin and rate of a chain's headings phi_0 .. phi_{M-1} at (q, qd) (a robot's coordinates).
-struct ChainHeadings {
-  int M = 0;
-  std::array<double, kin::kMaxJoints + 1> c{}, s{}, rate{};
-  ChainHeadings(const double* q, const double* qd, int headings) : M(headings) {
-    double phi = q[kin::kTheta], r = qd[kin::kTheta];
-    for (int m = 0; m < M; ++m) {
-      if (m > 0) {
-        phi += q[kin::kFirstJoint + m - 1];
-        r += qd[kin::kFirstJoint + m - 1];
-      }
-      c[m] = std::cos(phi);
-      s[m] = std::sin(phi);
-      rate[m] = r;
-    }
-  }
-};
-
 /// The jet of D = -k log sum_i exp(-d_i / k) over `terms` into `out` (reset to qd's size), the
 /// same function as soft_min_jet over the terms' add_chain_form_jet jets, at a fraction of its
 /// cost: every term's form shares its side's headings, so sum w_i (grad, Hess, D^3) d_i is the jet
 /// of the weighted form sum w_i f_i (the forms are linear in their coefficients), and of each term
 /// only grad d_i, Hess d_i qd and qd^T Hess d_i qd enter the mixing terms (suffix sums over the
-/// headings, no Hessian per term). ws.mixing: as soft_min_jet's.
+/// headings, no Hessian per term). ws.mixing: as soft_min_jet's. `given`: a side's chain headings
+/// at (q, qd), when the caller has them (at least the terms' headings), else computed here.
 inline void add_soft_min_chain_jet(std::span<const SoftMinTerm> terms, const std::array<int, 2>& offsets, double k,
                                    const Eigen::VectorXd& q, const Eigen::VectorXd& qd, IndexJet& out,
-                                   SoftMinWorkspace& ws) {
+                                   SoftMinWorkspace& ws, const std::array<const ChainHeadings*, 2>& given = {}) {
   const int n = static_cast<int>(qd.size()), T = static_cast<int>(terms.size());
   out.reset(n);
   ws.mixing.setZero(n, n);
   std::array<int, 2> M{0, 0};
   for (const SoftMinTerm& t : terms)
     for (int side = 0; side < 2; ++side) M[side] = std::max(M[side], t.forms[side].headings);
-  const auto headings_of = [&](int side) {  // (none for a side without a form)
+  const auto headings_of = [&](int side) {  // (none for a side without a form or with its headings given)
     const int o = std::max(offsets[side], 0);
-    return ChainHeadings(q.data() + o, qd.data() + o, offsets[side] >= 0 ? M[side] : 0);
+    return ChainHeadings(q.data() + o, qd.data() + o, offsets[side] >= 0 && !given[side] ? M[side] : 0);
   };
   const ChainHeadings h0 = headings_of(0), h1 = headings_of(1);
-  const ChainHeadings* headings[2] = {&h0, &h1};
+  const ChainHeadings* headings[2] = {given[0] ? given[0] : &h0, given[1] ? given[1] : &h1};
   // Per term: its value, gradient (column i of G) and Hess d_i qd (column i of U), qd^T Hess d_i qd.
   ws.weights.resize(T);
   ws.G.setZero(n, T);
@@ -193,7 +197,7 @@ inline void add_soft_min_chain_jet(std::span<const SoftMinTerm> terms, const std
       }
       weighted.headings = std::max(weighted.headings, f.headings);
     }
-    add_chain_form_jet(weighted, offsets[side], q.data() + offsets[side], qd.data() + offsets[side], out);
+    add_chain_form_jet(weighted, offsets[side], q.data() + offsets[side], *headings[side], out);
   }
   out.value = lowest - k * std::log(sum);
   // The mixing terms (soft_min_jet's formulas with delta_i = g_i - g, s_i = delta_i . qd).

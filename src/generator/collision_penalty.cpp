@@ -1,6 +1,7 @@
 #include "generator/collision_penalty.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "generator/chain_linear_form.hpp"
@@ -93,8 +94,18 @@ void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const E
   // reduced Hessian's floor"): a barrier's unbounded curvature near contact would lift Hr without
   // bound and stall the posture.
   const double floor_curvature = std::min(k.d2, kFloorCurvatureCap * c.rho_c);
+  // The columns where d's gradient, Hessian (or the tracked part) has an entry: the others add
+  // zeros (the pair's robots' wheel angles, the block's other robots).
+  const int n = static_cast<int>(qd.size());
+  std::array<int, kMaxBlockCoordinates> columns;
+  int count = 0;
+  for (int j = 0; j < n; ++j)
+    if (d.grad[j] != 0.0 || !(d.hess.col(j).array() == 0.0).all() ||
+        (tracked_hess && !(tracked_hess->col(j).array() == 0.0).all()))
+      columns[count++] = j;
   double qd_H_qd = 0.0;
-  for (int j = 0; j < qd.size(); ++j) {  // column by column: no temporaries
+  for (int c_index = 0; c_index < count; ++c_index) {  // column by column: no temporaries
+    const int j = columns[c_index];
     out.hess.col(j) += k.d2 * d.grad[j] * d.grad + k.d1 * d.hess.col(j);
     out.hess_penalty_curvature.col(j) += floor_curvature * d.grad[j] * d.grad;
     qd_H_qd += qd[j] * d.hess.col(j).dot(qd);
@@ -104,8 +115,11 @@ void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const E
   if (c.tracking != CollisionSettings::Tracking::kGaussNewton) return;
   out.begin_untracked();
   out.grad_untracked += k.d1 * d.grad;
-  out.hess_untracked += k.d1 * d.hess;
-  if (tracked_hess) out.hess_untracked.noalias() -= k.d1 * *tracked_hess;
+  for (int c_index = 0; c_index < count; ++c_index) {
+    const int j = columns[c_index];
+    out.hess_untracked.col(j) += k.d1 * d.hess.col(j);
+    if (tracked_hess) out.hess_untracked.col(j) -= k.d1 * tracked_hess->col(j);
+  }
 }
 
 }  // namespace
@@ -166,9 +180,14 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
                                     IndexJet& out) const {
   // The chain frames of the block's robots (only their bodies' poses are needed), each computed once.
   if (frames_.size() != layout.size()) frames_.resize(layout.size());
+  // And the cos, sin and rates of their headings at (q_block, qd_block), shared by the pairs.
+  if (headings_.size() != layout.size()) headings_.resize(layout.size());
   for (std::size_t r = 0; r < layout.size(); ++r)
-    if (layout[r] >= 0)
+    if (layout[r] >= 0) {
       frames_[r] = kin::chain_frames(scene_.robots[r], q_all.data() + scene_.coordinate_offset(static_cast<int>(r)));
+      headings_[r] = ChainHeadings(q_block.data() + layout[r], qd_block.data() + layout[r],
+                                   scene_.robots[r].joint_count() + 1);
+    }
   auto mover = [&](const BodyId& b) {  // the block's robot that moves b, or -1
     const int r = b.is_static() ? -1 : b.kind == BodyId::Kind::kObject ? object_robot : b.robot;
     return r >= 0 && layout[r] >= 0 ? r : -1;
@@ -217,7 +236,7 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
       const int r = mover(bodies[s]);
       ChainLinearForm form;
       d.value += witness_side(bodies[s], r, inverse_pose(bodies[s], r), points_W[s], n, s == 0 ? -1.0 : 1.0, form);
-      if (r >= 0) add_chain_form_jet(form, layout[r], q_block.data() + layout[r], qd_block.data() + layout[r], d);
+      if (r >= 0) add_chain_form_jet(form, layout[r], q_block.data() + layout[r], headings_[r], d);
     }
   };
   for (const PairDistance& pair : result_.pairs) {
@@ -242,7 +261,9 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
                                         side == 0 ? -1.0 : 1.0, term.forms[side]);
       }
       add_soft_min_chain_jet(std::span<const SoftMinTerm>(soft_terms_.data(), pair.term_count), offsets,
-                             pair.soft_min_temperature_m, q_block, qd_block, psi, soft_min_);
+                             pair.soft_min_temperature_m, q_block, qd_block, psi, soft_min_,
+                             {robots[0] >= 0 ? &headings_[robots[0]] : nullptr,
+                              robots[1] >= 0 ? &headings_[robots[1]] : nullptr});
       psi.value -= settings_.delta_m;  // psi = D - delta
       add_composed_penalty(settings_, psi, qd_block, out, &soft_min_.mixing);
       continue;

@@ -69,6 +69,7 @@ class CollisionPenalty {
   // Workspace of add_to_index (one pair at a time), kept between evaluations.
   mutable IndexJet psi_;
   mutable std::vector<kin::ChainFrames<double>> frames_;  // the block's robots' chains (others unset)
+  mutable std::vector<ChainHeadings> headings_;           // and their headings in the block
   mutable IndexJet ramped_;               // the penalties at full strength, while they fade in
   mutable std::vector<int> block_coordinates_;  // 0 .. n - 1 of the block
   mutable std::vector<SoftMinTerm> soft_terms_;  // a soft-minimum pair's terms
