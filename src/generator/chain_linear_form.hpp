@@ -148,8 +148,13 @@ inline void add_soft_min_chain_jet(std::span<const SoftMinTerm> terms, const std
   const ChainHeadings* headings[2] = {given[0] ? given[0] : &h0, given[1] ? given[1] : &h1};
   // Per term: its value, gradient (column i of G) and Hess d_i qd (column i of U), qd^T Hess d_i qd.
   ws.weights.resize(T);
-  ws.G.setZero(n, T);
-  ws.U.setZero(n, T);
+  // (grown, never shrunk: columns 0 .. T - 1 are this call's, zeroed here)
+  if (ws.G.rows() != n || ws.G.cols() < T) {
+    ws.G.resize(n, std::max<Eigen::Index>(T, ws.G.rows() == n ? ws.G.cols() : 0));
+    ws.U.resize(n, ws.G.cols());
+  }
+  ws.G.leftCols(T).setZero();
+  ws.U.leftCols(T).setZero();
   ws.Q.resize(T);
   const auto index = [](int offset, int v) { return offset + (v == 0 ? kin::kTheta : kin::kFirstJoint + v - 1); };
   double lowest = 0.0;
