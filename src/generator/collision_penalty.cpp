@@ -134,7 +134,8 @@ void compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, i
     poses.X_WP[i] = planar_pose(f.platform.origin.x, f.platform.origin.y, f.platform.heading, 0.0);
     poses.X_WL[i].resize(robot.joint_count());
     for (int k = 0; k < robot.joint_count(); ++k)
-      poses.X_WL[i][k] = planar_pose(f.link[k].origin.x, f.link[k].origin.y, f.link[k].heading, robot.arm.plane_height_m);
+      poses.X_WL[i][k] =
+          planar_pose(f.link[k].origin.x, f.link[k].origin.y, f.link[k].heading, robot.arm.plane_height_m);
     if (i == object_robot)
       poses.X_WO = planar_pose(f.object.origin.x, f.object.origin.y, f.object.heading, scene.object.plane_height_m);
   }

@@ -100,8 +100,11 @@ TEST(SoftMinJet, DerivativesAgreeWithFiniteDifferences) {
 // add_soft_min_chain_jet (the penalties' closed form) is the same function as soft_min_jet over
 // the terms' add_chain_form_jet jets: seeded random forms on two robots of a 16-coordinate block,
 // both sides on one robot (a self pair) and one side static; agreement to rounding (1e-9
-// relative: the two sum the same terms in other orders).
+// relative: the two sum the same terms in other orders). The closed form with the sides' chain
+// headings given (as CollisionPenalty passes them; often more than the terms use) and a
+// workspace kept across trials of other term counts gives the same bits.
 TEST(SoftMinJet, ClosedFormOfChainTermsMatchesTheGenericJet) {
+  SoftMinWorkspace ws_kept;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   constexpr int kN = 16;
@@ -137,6 +140,20 @@ TEST(SoftMinJet, ClosedFormOfChainTermsMatchesTheGenericJet) {
     EXPECT_TRUE(close(closed.third, generic.third)) << "trial " << trial;
     EXPECT_TRUE(close(ws_closed.mixing, ws_generic.mixing)) << "trial " << trial;
     if (terms.size() > 1) EXPECT_GT(ws_closed.mixing.norm(), 0.0);  // (one term: D is that term)
+    std::array<ChainHeadings, 2> given_headings;
+    std::array<const ChainHeadings*, 2> given{nullptr, nullptr};
+    for (int side = 0; side < 2; ++side)
+      if (offsets[side] >= 0) {
+        // 4 headings: the most the terms use.
+        given_headings[side] = ChainHeadings(q.data() + offsets[side], qd.data() + offsets[side], 4);
+        given[side] = &given_headings[side];
+      }
+    IndexJet kept;
+    add_soft_min_chain_jet(terms, offsets, k, q, qd, kept, ws_kept, given);
+    EXPECT_EQ(kept.value, closed.value) << "trial " << trial;
+    EXPECT_TRUE(kept.grad == closed.grad && kept.hess == closed.hess && kept.third == closed.third &&
+                ws_kept.mixing == ws_closed.mixing)
+        << "trial " << trial;
   }
 }
 
