@@ -105,7 +105,11 @@ TEST(CliHardening, AHugeMeshScaleIsExitTwoNamingTheKey) {
 }
 
 TEST(CliHardening, TheClearanceReportHonoursTheWallTimeLimit) {
-  // D4: a scene of 1000 boxes; its clearance report alone took ~118 s, past any limit.
+  // D4: a scene of 1000 boxes; its clearance report alone took ~118 s, past any limit. Since the
+  // report culls its exact queries (docs/design.md, "The clearance report's culling") it takes
+  // ~2 s of CPU (measured on the 2-core machine, quiet), so the limit here is 0.5 s: 4x below the
+  // report, above the plan's own ~0.15 s (release; a slower build may cut the plan instead, which
+  // the test accepts).
   const Scratch scratch("bounded");
   std::string obstacles = "obstacles:\n";
   for (int k = 0; k < 1000; ++k)
@@ -113,7 +117,7 @@ TEST(CliHardening, TheClearanceReportHonoursTheWallTimeLimit) {
                  std::to_string(20 + k % 40) + ", " + std::to_string(20 + k / 40) + ", 0.05]}}\n";
   std::string scene = edited(read_text(kSource / "scenes/paper-case1.yaml"), "enabled: false", "enabled: true");
   scene = edited(scene, "\ncollision:", "\n" + obstacles + "collision:");
-  scene = edited(scene, "wall_time_limit_s: 60", "wall_time_limit_s: 3");
+  scene = edited(scene, "wall_time_limit_s: 60", "wall_time_limit_s: 0.5");
   const fs::path file = scratch.write("boxes.yaml", scene);
   const Clock::time_point start = Clock::now();
   const CliResult r = run_cli("plan " + file.string() + " --out " + (scratch.dir / "out").string(), scratch.dir / "err");
@@ -124,7 +128,7 @@ TEST(CliHardening, TheClearanceReportHonoursTheWallTimeLimit) {
   const bool plan_cut = r.err.find("compute_time_limit") != std::string::npos;
   EXPECT_TRUE(clearance_cut || plan_cut) << r.err;
   EXPECT_FALSE(fs::exists(scratch.dir / "out/clearance.json"));
-  EXPECT_LT(took_s, 60.0);  // a deadline, not a timing check: 3 s of planning plus loading
+  EXPECT_LT(took_s, 60.0);  // a deadline, not a timing check: 0.5 s of planning plus loading
 }
 
 TEST(CliHardening, AnInterruptedPlanLeavesThePreviousOutputsWhole) {
