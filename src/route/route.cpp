@@ -19,9 +19,6 @@ using route_detail::StateChecker;
 /// Extra clearance the searched polyline keeps beyond min_clearance_m, so that rounding its
 /// corners has room to cut them (the curve itself keeps min_clearance_m).
 constexpr double kSmoothingAllowance_m = 0.02;
-/// Without a map, the object's positions are drawn this far around the start, goal and obstacles
-/// (beyond the footprint's reach).
-constexpr double kOpenFieldMargin_m = 2.0;
 /// Seed offset of each further search variant (plan_route's `variant`).
 constexpr unsigned kVariantSeedStep = 1000;
 /// Waypoint spacing of a direct Reeds-Shepp route (as the searched ones, search.cpp).
@@ -52,13 +49,10 @@ std::string blocked_text(const FootprintField& field, const Eigen::Vector3d& p) 
 
 Eigen::Vector4d state_bounds(const SceneModel& scene, const FootprintField& field, const Eigen::Vector3d& a,
                              const Eigen::Vector3d& b) {
-  if (scene.task.route.bounds_m) return *scene.task.route.bounds_m;
-  if (field.has_map()) return field.map_bounds_m();
   Eigen::Vector4d box(std::min(a.x(), b.x()), std::max(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.y(), b.y()));
   for (const Eigen::Vector3d& w : scene.task.route.waypoints)
     box << std::min(box[0], w.x()), std::max(box[1], w.x()), std::min(box[2], w.y()), std::max(box[3], w.y());
-  const double pad = field.footprint().reach_m + kOpenFieldMargin_m;
-  return box + Eigen::Vector4d(-pad, pad, -pad, pad);
+  return route_detail::planner_bounds(scene, field, box);
 }
 
 bool inside(const Eigen::Vector4d& box, const Eigen::Vector3d& p) {
@@ -294,5 +288,19 @@ RouteResult plan_route(const SceneModel& scene, const FootprintField& field, int
   r.message = m.str();
   return finish(RouteStatus::kFound);
 }
+
+namespace route_detail {
+
+/// Without a map, the object's positions are drawn this far around `box` (beyond the footprint's reach).
+constexpr double kOpenFieldMargin_m = 2.0;
+
+Eigen::Vector4d planner_bounds(const SceneModel& scene, const FootprintField& field, const Eigen::Vector4d& box) {
+  if (scene.task.route.bounds_m) return *scene.task.route.bounds_m;
+  if (field.has_map()) return field.map_bounds_m();
+  const double pad = field.footprint().reach_m + kOpenFieldMargin_m;
+  return box + Eigen::Vector4d(-pad, pad, -pad, pad);
+}
+
+}  // namespace route_detail
 
 }  // namespace tandem

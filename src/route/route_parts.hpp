@@ -108,6 +108,11 @@ PiecewiseResult cusp_pieces(const StateChecker& checker, const std::vector<Eigen
 /// min_clearance_m (which ends_clear and the sweep's draws accept) could never be left.
 constexpr double kCurveTolerance_m = 0.505e-3;
 
+/// The route planner's (x, y) state space for a task whose start, goal and waypoints span `box`:
+/// task.route.bounds_m if given, else the map's bounds, else `box` padded by the footprint's reach
+/// and an open-field margin (route.cpp).
+Eigen::Vector4d planner_bounds(const SceneModel& scene, const FootprintField& field, const Eigen::Vector4d& box);
+
 /// Lower bound of the clearance along `curve`, and the pose where it is least.
 double curve_clearance(const StateChecker& checker, const RouteCurve& curve, Eigen::Vector3d& worst_pose,
                        double& worst_u);

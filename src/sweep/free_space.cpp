@@ -9,6 +9,7 @@
 
 #include "generator/collision_penalty.hpp"
 #include "geometry/body_geometry.hpp"
+#include "route/route_parts.hpp"
 #include <tandem/core/error.hpp>
 #include <tandem/planning/clearance.hpp>
 #include <tandem/planning/plan.hpp>
@@ -88,12 +89,7 @@ void FreeSpace::label_regions(const Eigen::Vector4d& bounds_m, Connectivity conn
   if (connectivity == Connectivity::kDifferent) {
     // The claim "no route" holds only over every state the route planner may visit, and only on
     // a grid relaxed by what its snapping and the field's bound can hide (free_regions.hpp).
-    if (scene_.task.route.bounds_m) box = *scene_.task.route.bounds_m;
-    else if (footprint_field_->has_map()) box = footprint_field_->map_bounds_m();
-    else {
-      const double pad = footprint_field_->footprint().reach_m + 2.0;  // route.cpp's open-field margin
-      box += Eigen::Vector4d(-pad, pad, -pad, pad);
-    }
+    box = route_detail::planner_bounds(scene_, *footprint_field_, bounds_m);
     options.min_clearance_m -= FreeRegions::separation_margin(*footprint_field_, options);
   }
   regions_ = std::make_unique<FreeRegions>(*footprint_field_, box, options);
