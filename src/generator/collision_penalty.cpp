@@ -122,6 +122,25 @@ void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const E
   }
 }
 
+/// The world pose of a moving body from the chain frames `f` of robot `robot` (the robot that
+/// carries it; for the object, the robot that places it).
+Eigen::Isometry3d pose_in_chain(const SceneModel& scene, int robot, const kin::ChainFrames<double>& f,
+                                const BodyId& body) {
+  switch (body.kind) {
+    case BodyId::Kind::kPlatform:
+      return planar_pose(f.platform.origin.x, f.platform.origin.y, f.platform.heading, 0.0);
+    case BodyId::Kind::kLink: {
+      const auto& l = f.link[body.index];
+      return planar_pose(l.origin.x, l.origin.y, l.heading, scene.robots[robot].arm.plane_height_m);
+    }
+    case BodyId::Kind::kObject:
+      return planar_pose(f.object.origin.x, f.object.origin.y, f.object.heading, scene.object.plane_height_m);
+    default: break;
+  }
+  TANDEM_CHECK(false, "a static body has no pose");
+  return Eigen::Isometry3d::Identity();
+}
+
 }  // namespace
 
 void compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot, BodyPoses& poses) {
@@ -131,13 +150,11 @@ void compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, i
   for (int i = 0; i < robots; ++i) {
     const RobotModel& robot = scene.robots[i];
     const auto f = kin::chain_frames(robot, q_all.data() + scene.coordinate_offset(i));
-    poses.X_WP[i] = planar_pose(f.platform.origin.x, f.platform.origin.y, f.platform.heading, 0.0);
+    poses.X_WP[i] = pose_in_chain(scene, i, f, {BodyId::Kind::kPlatform, i, -1});
     poses.X_WL[i].resize(robot.joint_count());
     for (int k = 0; k < robot.joint_count(); ++k)
-      poses.X_WL[i][k] =
-          planar_pose(f.link[k].origin.x, f.link[k].origin.y, f.link[k].heading, robot.arm.plane_height_m);
-    if (i == object_robot)
-      poses.X_WO = planar_pose(f.object.origin.x, f.object.origin.y, f.object.heading, scene.object.plane_height_m);
+      poses.X_WL[i][k] = pose_in_chain(scene, i, f, {BodyId::Kind::kLink, i, k});
+    if (i == object_robot) poses.X_WO = pose_in_chain(scene, i, f, {BodyId::Kind::kObject, -1, -1});
   }
 }
 
@@ -209,22 +226,7 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
   };
   // X_BW of a body that the block's robot `robot` moves (as compute_body_poses places it).
   const auto inverse_pose = [&](const BodyId& body, int robot) -> Eigen::Isometry3d {
-    if (robot < 0) return Eigen::Isometry3d::Identity();
-    const kin::ChainFrames<double>& f = frames_[robot];
-    switch (body.kind) {
-      case BodyId::Kind::kPlatform:
-        return planar_pose(f.platform.origin.x, f.platform.origin.y, f.platform.heading, 0.0).inverse();
-      case BodyId::Kind::kLink: {
-        const auto& l = f.link[body.index];
-        return planar_pose(l.origin.x, l.origin.y, l.heading, scene_.robots[robot].arm.plane_height_m).inverse();
-      }
-      case BodyId::Kind::kObject:
-        return planar_pose(f.object.origin.x, f.object.origin.y, f.object.heading, scene_.object.plane_height_m)
-            .inverse();
-      default: break;
-    }
-    TANDEM_CHECK(false, "a static body has no pose");
-    return Eigen::Isometry3d::Identity();
+    return robot >= 0 ? pose_in_chain(scene_, robot, frames_[robot], body).inverse() : Eigen::Isometry3d::Identity();
   };
   const auto witness_jet = [&](const BodyId& a, const BodyId& b, const Eigen::Vector3d& p_WA,
                                const Eigen::Vector3d& p_WB, const Eigen::Vector3d& n, double round_a, double round_b,
