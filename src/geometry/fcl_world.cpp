@@ -569,14 +569,20 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
   const Body& fixed = bodies_[pair.fixed];
   const DistanceField& field = *fixed.field;
   const Eigen::Isometry3d X_FG = fixed.X_FW * moving.X_WG;
-  if (field.lower_bound(X_FG * moving.cover_centre_G) - moving.cover_radius >= seed) {
-    ++result.culled_pairs;
-    return std::nullopt;
-  }
   // The soft minimum's temperature and the window of terms it keeps (0: the minimum alone).
   const double temperature = options_.cover_softness * moving.cover_max_radius;
   const double window = FclWorldOptions::kSoftMinWindow * temperature;
-  double best = seed;
+  // The pair enters the band where its soft minimum D reaches the activation distance, not
+  // where its nearest sphere does: D lies up to k ln n below that sphere's distance, so the
+  // penalty would start at kappa(seed - k ln n) > 0, a jump in the right-hand side. The spheres
+  // are searched up to a window beyond the seed (k ln n < 12 k for fewer than e^12 terms), and
+  // the pair is reported once D < seed (docs/design.md, "A soft minimum over the cover spheres").
+  const double reach = seed + window;
+  if (field.lower_bound(X_FG * moving.cover_centre_G) - moving.cover_radius >= reach) {
+    ++result.culled_pairs;
+    return std::nullopt;
+  }
+  double best = reach;
   const CoverSphere* nearest = nullptr;
   Eigen::Vector3d c_F = Eigen::Vector3d::Zero();
   geometry_detail::FieldSample sample;

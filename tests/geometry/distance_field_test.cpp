@@ -632,3 +632,72 @@ TEST(FieldWorld, SoftMinimumBoundsAndItsDerivativeAlongAMotion) {
 
 }  // namespace
 }  // namespace tandem
+
+namespace tandem {
+namespace {
+
+// A field pair enters the activation band continuously with the soft minimum: it is reported once
+// its soft minimum D falls below the activation distance, not once its nearest sphere does (D
+// lies up to k ln n below that sphere's distance, so the penalty would start at kappa(seed -
+// k ln n) > 0: a jump of the right-hand side at every entry; docs/design.md, "A soft minimum over
+// the cover spheres"). A PMB2 hull at seeded orientations walks straight at a meshed post in
+// steps of 0.25 mm: the first reported D lies within a step of the seed (the soft minimum of
+// distances that change by at most |grad f| <= 1.1 per metre of translation: tolerance 1.1 steps
+// + 1e-9), and D changes by at most that per step afterwards. The hull's soft minimum here spans
+// 34 to 63 spheres at the entry: a pair reported once its nearest sphere entered (the code before
+// this test) entered at D 7 to 18 mm below the seed, and failed the first check in every trial.
+TEST(FieldWorld, SoftMinimumPairsEnterTheBandContinuously) {
+  SceneModel scene = two_platforms(mesh("meshes/pmb2/base_collision.stl"), capsule(0.03, 0.44));
+  ObstacleSpec post;
+  post.name = "post";
+  post.geometry = mesh("meshes/objects/2x4x48.dae");
+  post.geometry.X_BG.translation() = Eigen::Vector3d(0.0, 0.3, 0.5);
+  scene.obstacles.push_back(post);
+  const std::vector<std::pair<BodyId, BodyId>> pairs = {{platform(0), obstacle_body(0)}};
+  FclWorldOptions options;
+  options.static_distance = FclWorldOptions::StaticDistance::kObstacleField;
+  options.cover_softness = 0.2;
+  auto world = make_fcl_world(scene, pairs, options);
+  std::mt19937 rng(43);
+  DistanceRequest request;
+  request.activation_distance_m = 0.4;
+  DistanceResult r;
+  constexpr double kStep = 2.5e-4;
+  const Eigen::Isometry3d far_away = Eigen::Translation3d(20.0, 20.0, 20.0) * Eigen::Isometry3d::Identity();
+  int entries = 0;
+  double largest_gap = 0.0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const Eigen::Isometry3d start = random_pose(rng, Eigen::Vector3d(0.0, 0.3, 0.5), 0.0);
+    Eigen::Vector3d towards;  // a horizontal approach from a random side, at the post's mid-height
+    const double angle = std::uniform_real_distribution<double>(0.0, 2.0 * 3.14159265358979)(rng);
+    towards << std::cos(angle), std::sin(angle), 0.0;
+    double previous = -1.0;
+    bool entered = false;
+    for (double s = 1.5; s > 0.0; s -= kStep) {
+      Eigen::Isometry3d X = start;
+      X.translation() = Eigen::Vector3d(0.0, 0.3, 0.5) + s * towards;
+      world->distances(two_poses(X, far_away), request, r);
+      if (r.pairs.empty()) {
+        ASSERT_FALSE(entered) << "trial " << trial << ": the pair left the band on the way in at " << s << " m";
+        continue;
+      }
+      const PairDistance& p = r.pairs.front();
+      if (p.distance_m < 0.3) break;  // well inside the band: the entry is what is checked
+      if (!entered) {
+        EXPECT_GE(p.distance_m, request.activation_distance_m - 1.1 * kStep - 1e-9)
+            << "trial " << trial << ": entered the band at D = " << p.distance_m << " m (terms " << p.term_count << ")";
+        largest_gap = std::max(largest_gap, request.activation_distance_m - p.distance_m);
+        entered = true;
+        ++entries;
+      } else {
+        EXPECT_LE(std::abs(p.distance_m - previous), 1.1 * kStep + 1e-9) << "trial " << trial << " at " << s << " m";
+      }
+      previous = p.distance_m;
+    }
+  }
+  std::printf("soft minimum entries: %d, largest seed - D at the first report %.2e m\n", entries, largest_gap);
+  EXPECT_GE(entries, 10);
+}
+
+}  // namespace
+}  // namespace tandem
