@@ -592,8 +592,10 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
   cluster_order_.clear();
   for (int c = 0; c < static_cast<int>(moving.clusters.size()); ++c) {
     const geometry_detail::CoverCluster& cluster = moving.clusters[c];
-    cluster_order_.push_back(
-        {moving.clusters.size() > 1 ? field.lower_bound(X_FG * cluster.centre_G) - cluster.radius : -1e300, c});
+    const double bound = moving.clusters.size() > 1 ? field.lower_bound(X_FG * cluster.centre_G) - cluster.radius : -1e300;
+    // best never exceeds reach, so the loop below never opens a cluster bounded beyond reach +
+    // window: left out of the sort (the others keep their order: the keys are distinct pairs).
+    if (bound < reach + window) cluster_order_.push_back({bound, c});
   }
   std::sort(cluster_order_.begin(), cluster_order_.end());
   for (const auto& [bound, c] : cluster_order_) {
