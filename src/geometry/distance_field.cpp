@@ -281,6 +281,18 @@ double DistanceField::lower_bound(const Eigen::Vector3d& p_F) const {
          (1.0 + kHalfDiagonal) * res_;
 }
 
+double DistanceField::tight_lower_bound(const Eigen::Vector3d& p_F) const {
+  const Eigen::Array3d u = (p_F - origin_).array() / res_ + 0.5;
+  if (!((u >= 0.0).all() && (u < n_.array().cast<double>()).all())) return covered_;
+  const Eigen::Vector3i i = u.cast<int>().matrix();
+  // S(p) = sum w_j E(x_j) >= E(n) - sum w_j |x_j - n| (E is 1-Lipschitz), and by Jensen with the
+  // spline's weights (>= 0, sum 1, mean p, per-axis second moment res^2 / 3 about p)
+  // sum w_j |x_j - n| <= sqrt(sum w_j |x_j - n|^2) = sqrt(res^2 + |p - n|^2); f = S - hd res.
+  // From p to p' the root grows by at most |p' - p| (the triangle inequality on (res, p - n)).
+  const double spread = std::sqrt(res_ * res_ + (p_F - node_position(i.x(), i.y(), i.z())).squaredNorm());
+  return e_[index(i.x(), i.y(), i.z())] - spread - kHalfDiagonal * res_;
+}
+
 }  // namespace tandem::geometry_detail
 
 // The field cache (cached_distance_field): a content key, and the fields' files.

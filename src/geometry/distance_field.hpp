@@ -106,6 +106,11 @@ class DistanceField {
   bool evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const;
   /// A cheap lower bound of f(p_F) from the nearest node (+inf outside the grid).
   double lower_bound(const Eigen::Vector3d& p_F) const;
+  /// A tighter lower bound from the nearest node at the same cost, E(node) - sqrt(res^2 +
+  /// |p - node|^2) - res sqrt(3) / 2 (up to 0.54 res above lower_bound; docs/design.md, "Static
+  /// distance field"); like it, it falls by at most |p' - p| from p to p', so a ball of radius r
+  /// about p is bounded by it minus r.
+  double tight_lower_bound(const Eigen::Vector3d& p_F) const;
   /// E at node (i, j, k), m (tests).
   double node_distance(int i, int j, int k) const { return e_[index(i, j, k)]; }
 

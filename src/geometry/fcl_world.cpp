@@ -578,7 +578,7 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
   // are searched up to a window beyond the seed (k ln n < 12 k for fewer than e^12 terms), and
   // the pair is reported once D < seed (docs/design.md, "A soft minimum over the cover spheres").
   const double reach = seed + window;
-  if (field.lower_bound(X_FG * moving.cover_centre_G) - moving.cover_radius >= reach) {
+  if (field.tight_lower_bound(X_FG * moving.cover_centre_G) - moving.cover_radius >= reach) {
     ++result.culled_pairs;
     return std::nullopt;
   }
@@ -604,7 +604,9 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
    for (int s_index = cluster.begin; s_index < cluster.end; ++s_index) {
     const CoverSphere& sphere = moving.spheres[s_index];
     const Eigen::Vector3d p_F = X_FG * sphere.c_G;
-    if (field.lower_bound(p_F) - sphere.radius >= best + window) continue;
+    // (A sphere bounded beyond the window is neither the nearest nor a term: any true bound
+    // gives the same answer, bit for bit; the clusters above keep lower_bound, their order's key.)
+    if (field.tight_lower_bound(p_F) - sphere.radius >= best + window) continue;
     if (!(seed + sphere.radius < field.covered_m()))  // (the message is built only when it is thrown)
       throw Error("collision.field_max_distance_m: the distance field resolves " + std::to_string(field.covered_m()) +
                   " m, but the activation distance " + std::to_string(seed) + " m plus a sphere radius of " +

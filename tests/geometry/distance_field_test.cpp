@@ -200,6 +200,7 @@ TEST(DistanceField, NeverAboveExactFclByMoreThanOneCellNearGeb079Voxels) {
     EXPECT_GE(s.distance, exact - 1.3661 * field.resolution_m() - 1e-9) << "at " << p.transpose();
     EXPECT_GE(field.lower_bound(p), -1e9);
     EXPECT_LE(field.lower_bound(p), s.distance + 1e-9);
+    EXPECT_LE(field.tight_lower_bound(p), s.distance + 1e-9);
   }
   std::printf("geb079 (res %.2f m): field - exact in [%.4f, %.4f] m over %d points\n", v.resolution_m, -worst_under,
               worst_over, checked);
@@ -235,6 +236,43 @@ TEST(DistanceField, NeverAboveExactFclByMoreThanOneCellNearMeshes) {
     }
     std::printf("%s (res 0.02 m): field - exact in [%.4f, %.4f] m\n", file, -worst_under, worst_over);
   }
+}
+
+// DistanceField::tight_lower_bound (docs/design.md, "Static distance field"): never above f, never
+// below lower_bound (sqrt(res^2 + a^2) <= res + a), and a bound for balls: f(p') >= tight(p) -
+// |p' - p| for p' near p, as the culling of a cover sphere of radius |p' - p| about p uses it.
+// Seeded points about the PMB2 hull's field at 2 cm, pairs up to 6 cm apart; the tolerance 1e-9 m
+// covers the float storage of E (the same for lower_bound). It must also be tighter somewhere
+// (the point of it): by more than 0.2 cells on average (measured 0.36).
+TEST(DistanceField, TightLowerBoundBoundsTheFieldAndBallsAboutAPoint) {
+  GeometrySpec spec = mesh("meshes/pmb2/base_collision.stl");
+  const auto g = geometry_detail::make_body_geometry(spec, "pmb2");
+  DistanceFieldOptions o;
+  o.resolution_m = 0.02;
+  o.max_distance_m = 0.5;
+  const DistanceField field(triangle_shapes(*g.mesh), o);
+  const MeshBounds b = mesh_bounds(*g.mesh);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> ux(b.min_G.x() - 0.3, b.max_G.x() + 0.3), uy(b.min_G.y() - 0.3, b.max_G.y() + 0.3),
+      uz(b.min_G.z() - 0.3, b.max_G.z() + 0.3), offset(-0.035, 0.035);
+  int checked = 0;
+  double gain = 0.0;
+  while (checked < 2000) {
+    const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+    FieldSample s;
+    if (!field.evaluate(p, s) || s.distance >= field.covered_m()) continue;
+    const double tight = field.tight_lower_bound(p), loose = field.lower_bound(p);
+    EXPECT_LE(tight, s.distance + 1e-9) << "at " << p.transpose();
+    EXPECT_GE(tight, loose - 1e-12) << "at " << p.transpose();
+    const Eigen::Vector3d q = p + Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
+    FieldSample t;
+    if (field.evaluate(q, t) && t.distance < field.covered_m())
+      EXPECT_GE(t.distance, tight - (q - p).norm() - 1e-9) << "at " << p.transpose() << " and " << q.transpose();
+    gain += tight - loose;
+    ++checked;
+  }
+  std::printf("tight_lower_bound: %.3f cells above lower_bound on average\n", gain / checked / o.resolution_m);
+  EXPECT_GT(gain / checked, 0.2 * o.resolution_m);
 }
 
 // The field cache: a second build of the same shapes and options is read back, node for node
