@@ -105,6 +105,7 @@ struct Body {
   // clusters of neighbouring spheres (each a range of `spheres` and its bounding sphere).
   std::vector<CoverSphere> spheres;
   std::vector<geometry_detail::CoverCluster> clusters;
+  std::vector<double> sphere_reach;  // per sphere: |c_G - its cluster's centre| + its radius
   Eigen::Vector3d cover_centre_G = Eigen::Vector3d::Zero();
   double cover_radius = 0.0;
   double cover_max_radius = 0.0;  // the largest sphere radius of the cover
@@ -173,6 +174,7 @@ class FclWorld final : public CollisionWorld {
   };
   mutable std::vector<FieldCandidate> field_candidates_;
   mutable std::vector<std::pair<double, int>> cluster_order_;  // (lower bound, cluster)
+  mutable std::vector<double> cluster_centre_bound_;           // lower_bound at each centre
 };
 
 FclWorld::FclWorld(const SceneModel& scene, std::vector<std::pair<BodyId, BodyId>> checked_pairs,
@@ -561,6 +563,10 @@ void FclWorld::prepare_field_pair(const SceneModel& scene, PairState& pair) {
         moving.spheres, 4.0 * options_.sphere_cell_m, [](const CoverSphere& c) { return c.c_G; },
         [](const CoverSphere& c) { return std::array<Eigen::Vector3d, 1>{c.c_G}; },
         [](const CoverSphere& c) { return c.radius; });
+    moving.sphere_reach.resize(moving.spheres.size());
+    for (const geometry_detail::CoverCluster& cluster : moving.clusters)
+      for (int k = cluster.begin; k < cluster.end; ++k)
+        moving.sphere_reach[k] = (moving.spheres[k].c_G - cluster.centre_G).norm() + moving.spheres[k].radius;
   }
 }
 
@@ -590,9 +596,14 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
   // The clusters nearest first (by the field's lower bound), so that best tightens early and
   // culls the rest.
   cluster_order_.clear();
+  cluster_centre_bound_.resize(moving.clusters.size());
   for (int c = 0; c < static_cast<int>(moving.clusters.size()); ++c) {
     const geometry_detail::CoverCluster& cluster = moving.clusters[c];
-    const double bound = moving.clusters.size() > 1 ? field.lower_bound(X_FG * cluster.centre_G) - cluster.radius : -1e300;
+    // f at the cluster's centre is bounded by the centre's bound; its spheres (at most
+    // sphere_reach from the centre, radius included) by that bound minus their reach.
+    const double centre_bound = moving.clusters.size() > 1 ? field.lower_bound(X_FG * cluster.centre_G) : -1e300;
+    cluster_centre_bound_[c] = centre_bound;
+    const double bound = moving.clusters.size() > 1 ? centre_bound - cluster.radius : -1e300;
     // best never exceeds reach, so the loop below never opens a cluster bounded beyond reach +
     // window: left out of the sort (the others keep their order: the keys are distinct pairs).
     if (bound < reach + window) cluster_order_.push_back({bound, c});
@@ -603,6 +614,7 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
    const geometry_detail::CoverCluster& cluster = moving.clusters[c];
    for (int s_index = cluster.begin; s_index < cluster.end; ++s_index) {
     const CoverSphere& sphere = moving.spheres[s_index];
+    if (cluster_centre_bound_[c] - moving.sphere_reach[s_index] >= best + window) continue;
     const Eigen::Vector3d p_F = X_FG * sphere.c_G;
     // (A sphere bounded beyond the window is neither the nearest nor a term: any true bound
     // gives the same answer, bit for bit; the clusters above keep lower_bound, their order's key.)
