@@ -15,6 +15,8 @@
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/datastructures/GreedyKCenters.h>
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -219,9 +221,29 @@ class ClearanceObjective : public ob::OptimizationObjective {
 /// corridor widths of travel, or a turn of 15 degrees for a 3 m footprint reach.
 constexpr double kRange_m = 0.75;
 
+/// GNAT's pivot selection with a fixed seed. OMPL's default RNG takes its seed from a process-wide
+/// sequence that starts from the clock, and RRT-Connect's default nearest-neighbour structure
+/// (GNAT) picks its pivots with one: measured, the Reeds-Shepp search of one task found one of two
+/// routes at random from process to process (task 60 of the geb079 route sweep, 3 runs).
+template <typename T>
+class SeededPivots : public ompl::GreedyKCenters<T> {
+ public:
+  SeededPivots() { this->rng_.setLocalSeed(kPivotSeed); }
+  static constexpr unsigned kPivotSeed = 20261224;
+};
+
+template <typename T>
+class SeededGNAT : public ompl::NearestNeighborsGNATNoThreadSafety<T> {
+ public:
+  SeededGNAT() { this->pivotSelector_ = SeededPivots<T>(); }
+};
+
 class SeededRRTConnect : public og::RRTConnect {
  public:
-  SeededRRTConnect(const ob::SpaceInformationPtr& si, unsigned seed) : og::RRTConnect(si) { rng_.setLocalSeed(seed); }
+  SeededRRTConnect(const ob::SpaceInformationPtr& si, unsigned seed) : og::RRTConnect(si) {
+    rng_.setLocalSeed(seed);
+    setNearestNeighbors<SeededGNAT>();
+  }
 };
 
 class SeededSimplifier : public og::PathSimplifier {
