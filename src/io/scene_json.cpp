@@ -177,6 +177,7 @@ json route(const RouteSettings& r) {
     j["planner"]["turning_radius_m"] = r.turning_radius_m;
     if (!r.retry_radii_m.empty()) j["planner"]["retry_radii_m"] = r.retry_radii_m;
   }
+  if (r.screen_rel_tol != RouteSettings{}.screen_rel_tol) j["planner"]["screen_rel_tol"] = r.screen_rel_tol;
   j["footprint"] = {{"platform_slack_m", r.platform_slack_m},
                     {"arm_slack_m", r.arm_slack_m},
                     {"min_clearance_m", r.min_clearance_m},

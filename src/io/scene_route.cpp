@@ -19,6 +19,8 @@ constexpr long long kMaxIterations = 10000000;
 constexpr double kMinCell_m = 0.005;
 /// Each further radius is up to two more routes for plan() to track.
 constexpr size_t kMaxRetryRadii = 4;
+/// A screen looser than this predicts nothing of the full plan.
+constexpr double kMaxScreenRelTol = 0.01;
 
 void read_planner(YamlReader& route, RouteSettings& s) {
   std::optional<YamlReader> planner = route.optional_map("planner");
@@ -41,6 +43,10 @@ void read_planner(YamlReader& route, RouteSettings& s) {
   s.turning_radius_m = planner->number_or("turning_radius_m", s.turning_radius_m, kPositive);
   if (std::optional<YamlReader> radii = planner->optional("retry_radii_m")) {
     for (const YamlReader& entry : radii->as_list(1, kMaxRetryRadii)) s.retry_radii_m.push_back(entry.as_number(kPositive));
+  }
+  if (std::optional<YamlReader> screen = planner->optional("screen_rel_tol")) {
+    s.screen_rel_tol = screen->as_number(kNonNegative);
+    if (s.screen_rel_tol > kMaxScreenRelTol) screen->fail("0 (no screens) or a tolerance of at most 0.01");
   }
   planner->finish();
 }

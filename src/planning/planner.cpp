@@ -109,6 +109,7 @@ struct Run {
         dt_sample(1.0 / s.output.rate_hz), arrival_s(o.reference ? o.reference->arrival_time_s() : 0.0) {}
 
   void sample(double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds) {
+    if (options.screen) return;
     gen::GeneratorDiagnostics diag;
     TrajectorySample s = planning::make_sample(scene, generator, t, qs, qds, diag);
     history.record(planning::term_sizes(t, generator.blocks(), diag));
@@ -118,6 +119,7 @@ struct Run {
 
   /// Samples the fixed-rate instants in (t0, t1].
   void sample_step(double t1) {
+    if (options.screen) return;
     while (next_sample <= t1 + 1e-12) {
       integrator.state_at(next_sample, q, qd);
       sample(next_sample, q, qd);

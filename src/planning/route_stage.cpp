@@ -95,11 +95,34 @@ PlanResult track(const SceneModel& scene, const PlanOptions& options, std::share
   tracked.generator.wall_time_limit_s -= spent_s;
   PlanOptions along = options;
   along.reference = &tracking;
-  PlanResult r = plan_without_route(tracked, along);
-  record_reference(*route->reference, r);
+  // A screen is the generator's run alone: no gain search or timing stage (they need samples).
+  PlanResult r = options.screen ? plan_once(tracked, along) : plan_without_route(tracked, along);
+  if (!options.screen) record_reference(*route->reference, r);
   r.compute_time_s += route->stats.planning_time_s;
   r.route = std::move(route);
   return r;
+}
+
+/// Whether plan() screens its attempts after the first: task.route.planner.screen_rel_tol > 0,
+/// and the generator's run is the whole plan (a gain search judges runs by their samples'
+/// torques, which a screen does not keep).
+bool screens(const SceneModel& scene) {
+  const bool gain_search = scene.generator.gain_mode == GainMode::kAutoScale &&
+                           std::any_of(scene.robots.begin(), scene.robots.end(),
+                                       [](const RobotModel& r) { return r.torque_limits.size() > 0; });
+  return scene.task.route.screen_rel_tol > 0.0 && !gain_search;
+}
+
+/// The scene of an attempt's screen: the integrator's tolerances loosened to screen_rel_tol (the
+/// absolute tolerance by the same factor), never tightened.
+SceneModel screen_scene(const SceneModel& scene) {
+  SceneModel s = scene;
+  const double factor = scene.task.route.screen_rel_tol / scene.generator.rel_tol;
+  if (factor > 1.0) {
+    s.generator.rel_tol *= factor;
+    s.generator.abs_tol *= factor;
+  }
+  return s;
 }
 
 /// One way plan() tries a task: a route (plan_route's variant; free, or Reeds-Shepp with a
@@ -166,6 +189,7 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
   std::string tried;
   double compute_s = 0.0;
   const std::vector<Attempt> attempts = attempts_of(scene);
+  const bool screen = screens(scene);
   // A route per (variant, radius), planned once: the steered attempt tracks the same route again.
   std::shared_ptr<const RouteResult> route;
   Attempt planned{-1, -1.0, false};
@@ -194,6 +218,22 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
     }
     SceneModel steered = scene;
     if (!a.steering) steered.generator.steering.heading = 0.0;
+    // After the first attempt, a screen first: only an attempt whose screen converges is planned
+    // at full accuracy (the plan returned is always a full one).
+    std::string screen_note;
+    if (k > 0 && screen) {
+      PlanOptions screen_options = options;
+      screen_options.screen = true;
+      PlanResult sr = track(screen_scene(steered), screen_options, route, compute_s);
+      compute_s += sr.compute_time_s - sr.route->stats.planning_time_s;
+      if (sr.status != PlanStatus::kConverged) {
+        tried += std::string(tried.empty() ? "" : ", ") + attempt_name(a, scene.task.route) + ": " +
+                 status_name(sr.status) + " (screen)";
+        if (!worth_another_route(sr.status)) break;
+        continue;
+      }
+      screen_note = " (screen converged)";
+    }
     PlanResult r = track(steered, options, route, compute_s);
     compute_s += r.compute_time_s - r.route->stats.planning_time_s;
     // A converged plan that came closer than delta in the generator's own distances (the exact
@@ -206,7 +246,7 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
       return r;
     }
     tried += std::string(tried.empty() ? "" : ", ") + attempt_name(a, scene.task.route) + ": " +
-             (close ? "converged closer than delta" : status_name(r.status));
+             (close ? "converged closer than delta" : status_name(r.status)) + screen_note;
     if (close && !reserve) {
       reserve = std::make_unique<PlanResult>(r);
       reserve_name = attempt_name(a, scene.task.route);

@@ -240,9 +240,12 @@ class SeededGNAT : public ompl::NearestNeighborsGNATNoThreadSafety<T> {
 
 class SeededRRTConnect : public og::RRTConnect {
  public:
-  SeededRRTConnect(const ob::SpaceInformationPtr& si, unsigned seed) : og::RRTConnect(si) {
-    rng_.setLocalSeed(seed);
-    setNearestNeighbors<SeededGNAT>();
+  SeededRRTConnect(const ob::SpaceInformationPtr& si, unsigned seed) : og::RRTConnect(si) { rng_.setLocalSeed(seed); }
+  void setup() override {
+    // (setNearestNeighbors would run setup twice, which OMPL warns about.)
+    if (!tStart_) tStart_ = std::make_shared<SeededGNAT<Motion*>>();
+    if (!tGoal_) tGoal_ = std::make_shared<SeededGNAT<Motion*>>();
+    og::RRTConnect::setup();
   }
 };
 
@@ -304,8 +307,23 @@ std::vector<Eigen::Vector3d> unwrapped(const og::PathGeometric& path, const Eige
 
 std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m,
                                                double spacing_m) {
-  const auto space = std::make_shared<ob::ReedsSheppStateSpace>(rho_m);
-  ob::ScopedState<ob::SE2StateSpace> from(space), to(space), at(space);
+  // One OMPL space (and its states) per thread and radius: building a state space is most of the
+  // cost of a short motion's poses (measured on the geb079 route sweep's Reeds-Shepp searches).
+  struct Cached {
+    double rho_m = -1.0;
+    std::shared_ptr<ob::ReedsSheppStateSpace> space;
+    std::unique_ptr<ob::ScopedState<ob::SE2StateSpace>> from, to, at;
+  };
+  thread_local Cached cache;
+  if (cache.rho_m != rho_m) {
+    cache.space = std::make_shared<ob::ReedsSheppStateSpace>(rho_m);
+    cache.from = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
+    cache.to = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
+    cache.at = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
+    cache.rho_m = rho_m;
+  }
+  ob::ReedsSheppStateSpace* space = cache.space.get();
+  ob::ScopedState<ob::SE2StateSpace>&from = *cache.from, &to = *cache.to, &at = *cache.at;
   set_pose(from.get(), a);
   set_pose(to.get(), b);
   ob::ReedsSheppStateSpace::ReedsSheppPath path = space->reedsShepp(from.get(), to.get());

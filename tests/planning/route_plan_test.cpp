@@ -64,6 +64,42 @@ TEST_P(RoutePlan, TracksTheReferenceAroundACrate) {
 INSTANTIATE_TEST_SUITE_P(BothMethods, RoutePlan, ::testing::Values(Method::kLeaderFollower, Method::kCentralized),
                          [](const auto& info) { return info.param == Method::kLeaderFollower ? "LeaderFollower" : "Centralized"; });
 
+// plan()'s attempts after the first are screened (no samples, task.route.planner.screen_rel_tol)
+// and only a converging screen is planned again at full accuracy: the plan returned is the one
+// the attempts give without screens. (Variant 0 of the crate ends with an arm pinned: the plan
+// that converges is a later attempt's, found through its screen.)
+TEST(RoutePlan, ScreenedAttemptsReturnTheFullPlan) {
+  const SceneModel scene = crate_scene(Method::kLeaderFollower);
+  ASSERT_GT(scene.task.route.screen_rel_tol, 0.0);
+  SceneModel unscreened = scene;
+  unscreened.task.route.screen_rel_tol = 0.0;
+  const PlanResult a = plan(scene), b = plan(unscreened);
+  ASSERT_EQ(a.status, PlanStatus::kConverged) << a.message;
+  ASSERT_EQ(b.status, PlanStatus::kConverged) << b.message;
+  ASSERT_NE(a.message.find("; route variant"), std::string::npos) << a.message;  // not the first attempt
+  EXPECT_EQ(a.message, b.message);
+  EXPECT_EQ(a.route->variant, b.route->variant);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.final_time_s, b.final_time_s);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (size_t i = 0; i < a.samples.size(); ++i) ASSERT_EQ(a.samples[i].q, b.samples[i].q) << "sample " << i;
+}
+
+// A screen that fails ends its attempt and is named in the message; the first attempt is never
+// screened (a task that no attempt converges reports the first attempt's full failure). Every
+// attempt that reaches the reference's arrival ends there unconverged (no motion time beyond it,
+// and a stop tolerance of 1 nm that the object does not meet on arrival).
+TEST(RoutePlan, FailedScreensAreNamed) {
+  SceneModel scene = crate_scene(Method::kLeaderFollower);
+  scene.generator.time_limit_s = 0.0;
+  scene.generator.e_p = 1e-9;
+  const PlanResult r = plan(scene);
+  EXPECT_NE(r.status, PlanStatus::kConverged) << r.message;
+  EXPECT_NE(r.message.find("variant 1: not_converged (screen)"), std::string::npos) << r.message;
+  EXPECT_EQ(r.message.find("variant 0: not_converged (screen)"), std::string::npos) << r.message;
+  EXPECT_FALSE(r.samples.empty());  // the first attempt's full plan
+}
+
 TEST(RoutePlan, StraightModeHasNoReferenceColumns) {
   SceneModel scene = test::paper_scene_file();
   const auto has_ref = [](const std::vector<std::string>& columns) {

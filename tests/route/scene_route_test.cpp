@@ -105,6 +105,23 @@ TEST(SceneRoute, ReedsSheppKeys) {
             std::string::npos);
 }
 
+TEST(SceneRoute, ScreenTolerance) {
+  EXPECT_EQ(with_route("    mode: auto\n").task.route.screen_rel_tol, 1e-6);
+  const SceneModel off = with_route("    mode: auto\n    planner: {screen_rel_tol: 0}\n");
+  EXPECT_EQ(off.task.route.screen_rel_tol, 0.0);
+  EXPECT_EQ(parse_scene(io::scene_to_json(off).dump(2), "echo", "/").task.route.screen_rel_tol, 0.0);
+  const SceneModel loose = with_route("    mode: auto\n    planner: {screen_rel_tol: 1e-5}\n");
+  EXPECT_EQ(parse_scene(io::scene_to_json(loose).dump(2), "echo", "/").task.route.screen_rel_tol, 1e-5);
+  // The default is not echoed (older echoes stay as they were).
+  EXPECT_EQ(io::scene_to_json(with_route("    mode: auto\n")).dump().find("screen_rel_tol"), std::string::npos);
+  EXPECT_NE(error_of("    planner: {screen_rel_tol: -1}\n").find("task.route.planner.screen_rel_tol: expected a non-negative number"),
+            std::string::npos)
+      << error_of("    planner: {screen_rel_tol: -1}\n");
+  EXPECT_NE(error_of("    planner: {screen_rel_tol: 0.5}\n").find("task.route.planner.screen_rel_tol: expected 0 (no screens)"),
+            std::string::npos)
+      << error_of("    planner: {screen_rel_tol: 0.5}\n");
+}
+
 TEST(SceneRoute, Waypoints) {
   const SceneModel s = with_route("    mode: waypoints\n    waypoints: [[1, 2, pi/2], [3, 2, 0]]\n");
   ASSERT_EQ(s.task.route.waypoints.size(), 2u);

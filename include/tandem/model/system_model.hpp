@@ -177,6 +177,11 @@ struct RouteSettings {
   /// kRetry: further turning radii whose Reeds-Shepp routes plan() tries after those of
   /// turning_radius_m (variants 0 and 1 of each, in order).
   std::vector<double> retry_radii_m;
+  /// plan()'s attempts after the first are screened (design.md "Screened attempts"): integrated
+  /// without output samples at this relative tolerance (the absolute one loosened alike; never
+  /// tighter than the generator's own), and only an attempt whose screen converges is planned
+  /// again at full accuracy. 0: no screens (every attempt a full plan).
+  double screen_rel_tol = 1e-6;
 
   // ---- footprint ----
   double platform_slack_m = 0.15;        ///< platform disc radius beyond its geometry: the arm's give

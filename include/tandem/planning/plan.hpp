@@ -85,6 +85,10 @@ struct PlanOptions {
   /// Called now and then with (motion time t, ||f_1 - p_f||); return false to cancel.
   std::function<bool(double, double)> progress;
   bool sample_output = true;           ///< false: no samples (benchmarks of the bare integration)
+  /// true: the outcome only (plan()'s screens of route attempts): no output samples, and none of
+  /// the metrics, term history or fixed-rate evaluations that samples carry; the integration and
+  /// every stop and failure test of the steps are those of a full plan.
+  bool screen = false;
 };
 
 /// Runs one plan with the scene's gains as given.
