@@ -22,12 +22,12 @@ static_assert(sizeof(RobotModel) == 480, "RobotModel changed: compare the new fi
 static_assert(sizeof(ObjectModel) == 320, "ObjectModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(BodyPairSpec) == 64, "BodyPairSpec changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(CollisionSettings) == 144, "CollisionSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(RouteSettings) == 256, "RouteSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(TaskModel) == 320, "TaskModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(RouteSettings) == 272, "RouteSettings changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(TaskModel) == 336, "TaskModel changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(GeneratorSettings) == 264, "GeneratorSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(TimingSettings) == 24, "TimingSettings changed: compare the new field in scene_compare.hpp");
 static_assert(sizeof(OutputSettings) == 8, "OutputSettings changed: compare the new field in scene_compare.hpp");
-static_assert(sizeof(SceneModel) == 1216, "SceneModel changed: compare the new field in scene_compare.hpp");
+static_assert(sizeof(SceneModel) == 1232, "SceneModel changed: compare the new field in scene_compare.hpp");
 
 class SceneComparison {
  public:
@@ -135,6 +135,7 @@ class SceneComparison {
       for (size_t k = 0; k < std::min(a.retry_radii_m.size(), b.retry_radii_m.size()); ++k)
         field("task.route.retry_radii_m[" + std::to_string(k) + "]", a.retry_radii_m[k], b.retry_radii_m[k]);
     }
+    field("task.route.screen_rel_tol", a.screen_rel_tol, b.screen_rel_tol);
     field("task.route.platform_slack_m", a.platform_slack_m, b.platform_slack_m);
     field("task.route.arm_slack_m", a.arm_slack_m, b.arm_slack_m);
     field("task.route.min_clearance_m", a.min_clearance_m, b.min_clearance_m);
