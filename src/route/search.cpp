@@ -15,6 +15,8 @@
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/datastructures/GreedyKCenters.h>
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -219,9 +221,32 @@ class ClearanceObjective : public ob::OptimizationObjective {
 /// corridor widths of travel, or a turn of 15 degrees for a 3 m footprint reach.
 constexpr double kRange_m = 0.75;
 
+/// GNAT's pivot selection with a fixed seed. OMPL's default RNG takes its seed from a process-wide
+/// sequence that starts from the clock, and RRT-Connect's default nearest-neighbour structure
+/// (GNAT) picks its pivots with one: measured, the Reeds-Shepp search of one task found one of two
+/// routes at random from process to process (task 60 of the geb079 route sweep, 3 runs).
+template <typename T>
+class SeededPivots : public ompl::GreedyKCenters<T> {
+ public:
+  SeededPivots() { this->rng_.setLocalSeed(kPivotSeed); }
+  static constexpr unsigned kPivotSeed = 20261224;
+};
+
+template <typename T>
+class SeededGNAT : public ompl::NearestNeighborsGNATNoThreadSafety<T> {
+ public:
+  SeededGNAT() { this->pivotSelector_ = SeededPivots<T>(); }
+};
+
 class SeededRRTConnect : public og::RRTConnect {
  public:
   SeededRRTConnect(const ob::SpaceInformationPtr& si, unsigned seed) : og::RRTConnect(si) { rng_.setLocalSeed(seed); }
+  void setup() override {
+    // (setNearestNeighbors would run setup twice, which OMPL warns about.)
+    if (!tStart_) tStart_ = std::make_shared<SeededGNAT<Motion*>>();
+    if (!tGoal_) tGoal_ = std::make_shared<SeededGNAT<Motion*>>();
+    og::RRTConnect::setup();
+  }
 };
 
 class SeededSimplifier : public og::PathSimplifier {
@@ -282,8 +307,23 @@ std::vector<Eigen::Vector3d> unwrapped(const og::PathGeometric& path, const Eige
 
 std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m,
                                                double spacing_m) {
-  const auto space = std::make_shared<ob::ReedsSheppStateSpace>(rho_m);
-  ob::ScopedState<ob::SE2StateSpace> from(space), to(space), at(space);
+  // One OMPL space (and its states) per thread and radius: building a state space is most of the
+  // cost of a short motion's poses (measured on the geb079 route sweep's Reeds-Shepp searches).
+  struct Cached {
+    double rho_m = -1.0;
+    std::shared_ptr<ob::ReedsSheppStateSpace> space;
+    std::unique_ptr<ob::ScopedState<ob::SE2StateSpace>> from, to, at;
+  };
+  thread_local Cached cache;
+  if (cache.rho_m != rho_m) {
+    cache.space = std::make_shared<ob::ReedsSheppStateSpace>(rho_m);
+    cache.from = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
+    cache.to = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
+    cache.at = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
+    cache.rho_m = rho_m;
+  }
+  ob::ReedsSheppStateSpace* space = cache.space.get();
+  ob::ScopedState<ob::SE2StateSpace>&from = *cache.from, &to = *cache.to, &at = *cache.at;
   set_pose(from.get(), a);
   set_pose(to.get(), b);
   ob::ReedsSheppStateSpace::ReedsSheppPath path = space->reedsShepp(from.get(), to.get());
