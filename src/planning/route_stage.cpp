@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "planning/attempt_choice.hpp"
 #include "planning/plan_stages.hpp"
 #include <tandem/model/names.hpp>
 #include <tandem/route/route.hpp>
@@ -61,20 +62,6 @@ double path_time(const timing::TimingReport& timing, double t) {
 /// p_d at every sample: at its own time, or at its path parameter when the timing stage re-timed it.
 void record_reference(const RouteReference& reference, PlanResult& r) {
   for (TrajectorySample& s : r.samples) s.reference_pose = reference.at(r.timing ? path_time(*r.timing, s.t) : s.t).p;
-}
-
-/// Failures of the generator on one route that another route may avoid (an arm pinned at its
-/// limits, a singular or runaway formation, a contact, no arrival in time).
-bool worth_another_route(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::kSingular:
-    case PlanStatus::kJointLimitReached:
-    case PlanStatus::kContact:
-    case PlanStatus::kNotConverged:
-    case PlanStatus::kDiverged:
-    case PlanStatus::kIntegratorFailure: return true;
-    default: return false;
-  }
 }
 
 /// The plan came closer than collision.delta_m to something in the generator's own distances.
@@ -185,16 +172,13 @@ std::string attempt_name(const Attempt& a, const RouteSettings& s) {
 
 PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options) {
   if (scene.timing.mode != TimingMode::kPaper) timing::check_timing_input(scene);  // before the route's cost
-  PlanResult first;  // attempt 0's result (it always runs: it returns, or its result is kept here)
-  std::string tried;
+  AttemptChoice choice;
   double compute_s = 0.0;
   const std::vector<Attempt> attempts = attempts_of(scene);
   const bool screen = screens(scene);
   // A route per (variant, radius), planned once: the steered attempt tracks the same route again.
   std::shared_ptr<const RouteResult> route;
   Attempt planned{-1, -1.0, false};
-  std::unique_ptr<PlanResult> reserve;  // the first converged plan closer than delta
-  std::string reserve_name;
   std::vector<double> exhausted;  // radii (0: free) whose variants have run out
   const auto is_exhausted = [&](double radius) {
     return std::find(exhausted.begin(), exhausted.end(), radius) != exhausted.end();
@@ -218,6 +202,7 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
     }
     SceneModel steered = scene;
     if (!a.steering) steered.generator.steering.heading = 0.0;
+    const std::string name = attempt_name(a, scene.task.route);
     // After the first attempt, a screen first: only an attempt whose screen converges is planned
     // at full accuracy (the plan returned is always a full one).
     std::string screen_note;
@@ -227,41 +212,19 @@ PlanResult plan_along_route(const SceneModel& scene, const PlanOptions& options)
       PlanResult sr = track(screen_scene(steered), screen_options, route, compute_s);
       compute_s += sr.compute_time_s - sr.route->stats.planning_time_s;
       if (sr.status != PlanStatus::kConverged) {
-        tried += std::string(tried.empty() ? "" : ", ") + attempt_name(a, scene.task.route) + ": " +
-                 status_name(sr.status) + " (screen)";
-        if (!worth_another_route(sr.status)) break;
+        if (choice.take_failed_screen(sr.status, name) == AttemptChoice::Next::kStop) break;
         continue;
       }
       screen_note = " (screen converged)";
     }
     PlanResult r = track(steered, options, route, compute_s);
     compute_s += r.compute_time_s - r.route->stats.planning_time_s;
-    // A converged plan that came closer than delta in the generator's own distances (the exact
-    // clearance report would reject it) is kept in reserve while other routes may stay clear.
     const bool close = r.status == PlanStatus::kConverged && too_close(scene, r);
-    if (k == 0 && !close && !worth_another_route(r.status)) return r;
-    if (k > 0 && r.status == PlanStatus::kConverged && !close) {
-      r.message += "; route " + attempt_name(a, scene.task.route) + " (" + tried + ")";
-      r.compute_time_s = compute_s;
-      return r;
-    }
-    tried += std::string(tried.empty() ? "" : ", ") + attempt_name(a, scene.task.route) + ": " +
-             (close ? "converged closer than delta" : status_name(r.status)) + screen_note;
-    if (close && !reserve) {
-      reserve = std::make_unique<PlanResult>(r);
-      reserve_name = attempt_name(a, scene.task.route);
-    }
-    if (k == 0) first = std::move(r);
-    else if (!close && !worth_another_route(r.status)) break;
+    const AttemptChoice::Next next = choice.take_plan(k, std::move(r), close, name, screen_note);
+    if (next == AttemptChoice::Next::kReturn) return choice.result(compute_s);
+    if (next == AttemptChoice::Next::kStop) break;
   }
-  if (reserve) {  // no route stayed clear: the first converged plan, as before
-    reserve->message += "; route " + reserve_name + ", no other route kept delta (" + tried + ")";
-    reserve->compute_time_s = compute_s;
-    return std::move(*reserve);
-  }
-  first.message += "; no other route helped (" + tried + ")";
-  first.compute_time_s = compute_s;
-  return first;
+  return choice.result(compute_s);
 }
 
 }  // namespace tandem::planning
