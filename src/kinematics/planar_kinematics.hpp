@@ -139,9 +139,11 @@ std::array<S, 6> manipulability_matrix(const RobotModel& robot, const S* q, Mani
   const ChainFrames<S> f = chain_frames(robot, q);
   std::array<S, 6> P{};  // xx, xy, xt, yy, yt, tt
   for (auto& p : P) p = S(0.0);
+  // A revolute column's third entry is exactly 1: its products with it are the entries themselves
+  // (the same numbers as multiplying, without the jet products).
   auto add_column = [&P](const std::array<S, 3>& c) {
-    P[0] += c[0] * c[0]; P[1] += c[0] * c[1]; P[2] += c[0] * c[2];
-    P[3] += c[1] * c[1]; P[4] += c[1] * c[2]; P[5] += c[2] * c[2];
+    P[0] += c[0] * c[0]; P[1] += c[0] * c[1]; P[2] += c[0];
+    P[3] += c[1] * c[1]; P[4] += c[1]; P[5] += 1.0;
   };
   if (measure == ManipulabilityMeasure::kFull) {
     P[0] += S(1.0);
@@ -165,11 +167,41 @@ std::array<S, 6> adjugate3(const std::array<S, 6>& P) {
           P[0] * P[5] - P[2] * P[2], P[1] * P[2] - P[0] * P[4], P[0] * P[3] - P[1] * P[1]};
 }
 
-/// w(q_i) = sqrt(det(J_i J_i^T)), eq. (22).
+/// w(q_i) = sqrt(det(J_i J_i^T)), eq. (22), evaluated through the arm frame: det(J J^T) does not
+/// change when J refers to another point of the object (J becomes U J with U = [[1, 0, -dy], [0, 1,
+/// dx], [0, 0, 1]], det U = 1) nor when the plane turns (the x, y rows by an orthogonal 2 x 2).
+/// About the arm base in the arm frame (platform heading 0) the revolute column of a pivot at
+/// (x, y) is (y, -x, 1), the platform's pivot (-l_0, 0) and joint 1's (0, 0) are constants, and only
+/// joints 2 .. K move, by q_1 .. q_(K-1): K - 1 points and no platform or object trigonometry
+/// (docs/design.md, "Derivatives"). manipulability_matrix gives the world-frame P the cooperative
+/// measure needs; its determinant is the same number up to rounding.
 template <class S>
 S manipulability(const RobotModel& robot, const S* q, ManipulabilityMeasure measure) {
+  using std::cos;
+  using std::sin;
   using std::sqrt;
-  return sqrt(determinant3(manipulability_matrix(robot, q, measure)));
+  const bool full = measure == ManipulabilityMeasure::kFull;
+  const double l0 = robot.arm.base_offset_m;
+  const int joints = robot.joint_count();
+  // P = [[a, b, c], [b, d, e], [c, e, f]]: a = sum y^2, b = -sum x y, c = sum y, d = sum x^2,
+  // e = -sum x, f = the number of revolute columns; the full Jacobian adds e_x, e_y (1 to a and
+  // d) and the platform's pivot (l_0^2 to d, l_0 to e).
+  S a(full ? 1.0 : 0.0), b(0.0), c(0.0), d(full ? 1.0 + l0 * l0 : 0.0), e(full ? l0 : 0.0);
+  const double f = joints + (full ? 1.0 : 0.0);
+  S heading(0.0), x(0.0), y(0.0);
+  for (int k = 0; k + 1 < joints; ++k) {
+    heading = k == 0 ? q[kFirstJoint] : heading + q[kFirstJoint + k];
+    const double l = robot.arm.links[k].length_m;
+    x = k == 0 ? l * cos(heading) : x + l * cos(heading);
+    y = k == 0 ? l * sin(heading) : y + l * sin(heading);
+    a += y * y;
+    b -= x * y;
+    c += y;
+    d += x * x;
+    e -= x;
+  }
+  // det P with f a constant: a (d f - e^2) - b (b f - e c) + c (b e - d c).
+  return sqrt(a * (d * f - e * e) - b * (b * f - e * c) + c * (b * e - d * c));
 }
 
 }  // namespace tandem::kin

@@ -118,6 +118,33 @@ TEST(Derivatives, SingleRobotIndexGradientHessianThird) {
   }
 }
 
+// kin::manipulability takes det(J J^T) in the arm frame about the arm base (rotation and reference
+// point invariance); it must be the world-frame determinant, for 1 to 5 joints, random poses far
+// from the start (headings all round), both measures (the arm-only one from 3 joints: with fewer J J^T
+// is singular and both sides are round-off). Compared as determinants: their terms reach ~500 (entries
+// up to ~10 m^2, f up to 6), round-off ~1e-13 absolute; 1e-11 leaves 100x, while any wrong column
+// moves det by O(1).
+TEST(Derivatives, ManipulabilityInTheArmFrameIsTheWorldFramesDeterminant) {
+  const SceneModel scene = test::paper_scene();
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int joints = 1; joints <= 5; ++joints) {
+    RobotModel robot = scene.robots[0];
+    robot.arm.links.resize(joints, robot.arm.links[0]);
+    for (int k = 0; k < joints; ++k) robot.arm.links[k].length_m = 0.3 + 0.1 * k;
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd q(robot.coordinate_count());
+      for (int i = 0; i < q.size(); ++i) q[i] = 3.0 * u(rng);
+      for (auto measure : {ManipulabilityMeasure::kFull, ManipulabilityMeasure::kArmOnly}) {
+        if (measure == ManipulabilityMeasure::kArmOnly && joints < 3) continue;
+        const double w = kin::manipulability(robot, q.data(), measure);
+        const double world = kin::determinant3(kin::manipulability_matrix(robot, q.data(), measure));
+        EXPECT_NEAR(w * w, world, 1e-11) << joints << " joints, trial " << trial;
+      }
+    }
+  }
+}
+
 TEST(Derivatives, CooperativeIndexGradientHessianThird) {
   for (auto measure : {ManipulabilityMeasure::kFull, ManipulabilityMeasure::kArmOnly}) {
     SceneModel scene = test::paper_scene(Method::kCentralized);
