@@ -76,6 +76,11 @@ struct Dual {
   }
   friend Dual sin(const Dual& a) { return chain(a, sin(a.v), cos(a.v)); }
   friend Dual cos(const Dual& a) { return chain(a, cos(a.v), -sin(a.v)); }
+  /// sin(a) and cos(a) with the value's sine and cosine taken once (the same numbers as sin and cos).
+  friend SinCos<Dual> sin_cos(const Dual& a) {
+    const SinCos<T> t = sin_cos(a.v);
+    return {chain(a, t.sin, t.cos), chain(a, t.cos, -t.sin)};
+  }
   friend Dual sqrt(const Dual& a) {
     const T r = sqrt(a.v);
     return chain(a, r, 0.5 * inverse(r));

@@ -13,6 +13,14 @@
 
 namespace tandem::ad {
 
+/// sin and cos of one argument (sin_cos: each scalar type computes its value's trigonometry once).
+template <class S>
+struct SinCos {
+  S sin, cos;
+};
+
+inline SinCos<double> sin_cos(double x) { return {std::sin(x), std::cos(x)}; }
+
 template <int N>
 struct Taylor2 {
   double v = 0.0;   // value
@@ -93,6 +101,11 @@ struct Taylor2 {
   friend Taylor2 cos(const Taylor2& a) {
     const double s = std::sin(a.v), c = std::cos(a.v);
     return chain(a, c, -s, -c);
+  }
+  /// sin(a) and cos(a) from one sine and one cosine of the value (the same numbers as sin and cos).
+  friend SinCos<Taylor2> sin_cos(const Taylor2& a) {
+    const double s = std::sin(a.v), c = std::cos(a.v);
+    return {chain(a, s, c, -s), chain(a, c, -s, -c)};
   }
   friend Taylor2 sqrt(const Taylor2& a) {
     const double r = std::sqrt(a.v);

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 
+#include "autodiff/taylor2.hpp"
 #include <tandem/model/system_model.hpp>
 
 namespace tandem::kin {
@@ -31,9 +32,9 @@ struct Frame2 {
   /// The point with coordinates (px, py) in this frame, in the world.
   template <class P>
   Point2<S> transform(const P& px, const P& py) const {
-    using std::cos;
-    using std::sin;
-    const S c = cos(heading), s = sin(heading);
+    using ad::sin_cos;
+    const auto t = sin_cos(heading);
+    const S &c = t.cos, &s = t.sin;
     return {origin.x + c * px - s * py, origin.y + s * px + c * py};
   }
 };
@@ -55,8 +56,7 @@ struct ChainFrames {
 
 template <class S>
 ChainFrames<S> chain_frames(const RobotModel& robot, const S* q) {
-  using std::cos;
-  using std::sin;
+  using ad::sin_cos;
   ChainFrames<S> f;
   f.joints = robot.joint_count();
   f.platform.origin = {q[kX], q[kY]};
@@ -67,7 +67,8 @@ ChainFrames<S> chain_frames(const RobotModel& robot, const S* q) {
     heading = heading + q[kFirstJoint + k];
     f.link[k] = Frame2<S>{joint, heading};
     const double l = robot.arm.links[k].length_m;
-    joint = {joint.x + l * cos(heading), joint.y + l * sin(heading)};
+    const auto t = sin_cos(heading);
+    joint = {joint.x + l * t.cos, joint.y + l * t.sin};
   }
   f.gripper.origin = joint;
   f.gripper.heading = heading;
@@ -120,7 +121,9 @@ void pfaffian(const RobotModel& robot, const S* q, std::array<std::array<S, kMax
   const int n = robot.coordinate_count();
   for (auto& row : A)
     for (int c = 0; c < n; ++c) row[c] = S(0.0);
-  const S c = cos(q[kTheta]), s = sin(q[kTheta]);
+  using ad::sin_cos;
+  const auto t = sin_cos(q[kTheta]);
+  const S &c = t.cos, &s = t.sin;
   A[0][kX] = S(1.0);
   A[0][kPhi1] = -0.5 * r * c;
   A[0][kPhi2] = -0.5 * r * c;
@@ -167,33 +170,55 @@ std::array<S, 6> adjugate3(const std::array<S, 6>& P) {
           P[0] * P[5] - P[2] * P[2], P[1] * P[2] - P[0] * P[4], P[0] * P[3] - P[1] * P[1]};
 }
 
-/// w(q_i) = sqrt(det(J_i J_i^T)), eq. (22), evaluated through the arm frame: det(J J^T) does not
-/// change when J refers to another point of the object (J becomes U J with U = [[1, 0, -dy], [0, 1,
-/// dx], [0, 0, 1]], det U = 1) nor when the plane turns (the x, y rows by an orthogonal 2 x 2).
-/// About the arm base in the arm frame (platform heading 0) the revolute column of a pivot at
-/// (x, y) is (y, -x, 1), the platform's pivot (-l_0, 0) and joint 1's (0, 0) are constants, and only
-/// joints 2 .. K move, by q_1 .. q_(K-1): K - 1 points and no platform or object trigonometry
-/// (docs/design.md, "Derivatives"). manipulability_matrix gives the world-frame P the cooperative
-/// measure needs; its determinant is the same number up to rounding.
+/// w(q_i) = sqrt(det(J_i J_i^T)), eq. (22), without the platform, the object or the last joint:
+/// det(J J^T) does not change when J refers to another point of the object (J becomes U J with
+/// U = [[1, 0, -dy], [0, 1, dx], [0, 0, 1]], det U = 1) nor when the plane turns (the x, y rows by
+/// an orthogonal 2 x 2), so it is a function of the pivots' relative positions alone: the platform's
+/// (l_0 behind the arm base, full measure only) and joints 1 .. K, which q_1 .. q_(K-1) place
+/// (docs/design.md, "Derivatives"). Three joints take the Cauchy-Binet sum in closed form, others
+/// the determinant of P in the arm frame about the arm base. manipulability_matrix gives the
+/// world-frame P the cooperative measure needs; its determinant is the same number up to rounding.
 template <class S>
 S manipulability(const RobotModel& robot, const S* q, ManipulabilityMeasure measure) {
-  using std::cos;
-  using std::sin;
+  using ad::sin_cos;
   using std::sqrt;
   const bool full = measure == ManipulabilityMeasure::kFull;
   const double l0 = robot.arm.base_offset_m;
   const int joints = robot.joint_count();
-  // P = [[a, b, c], [b, d, e], [c, e, f]]: a = sum y^2, b = -sum x y, c = sum y, d = sum x^2,
-  // e = -sum x, f = the number of revolute columns; the full Jacobian adds e_x, e_y (1 to a and
-  // d) and the platform's pivot (l_0^2 to d, l_0 to e).
+  if (joints == 3) {
+    // Cauchy-Binet: det(J J^T) = sum of det^2 over the 3-column subsets. With pivots p_0 (platform),
+    // p_1 .. p_3 (joints), u = p_2 - p_1 = l_1 (c_1, s_1), v = p_3 - p_2 = l_2 (c_12, s_12):
+    // {e_x, e_y, pivot} give 1 each, {e_x or e_y, p_i, p_j} |p_i - p_j|^2 together, and three pivots
+    // the cross product of two sides: l_0 l_1 s_1, l_1 l_2 s_2, l_0 (l_1 s_1 + l_2 s_12) and
+    // l_0 l_2 s_12 + l_1 l_2 s_2. The arm measure keeps the subset {p_1, p_2, p_3} alone.
+    const double l1 = robot.arm.links[0].length_m, l2 = robot.arm.links[1].length_m;
+    const auto t2 = sin_cos(q[kFirstJoint + 1]);
+    const S arm = (l1 * l2) * t2.sin;
+    if (!full) return sqrt(arm * arm);
+    const auto t1 = sin_cos(q[kFirstJoint]);
+    const auto t12 = sin_cos(q[kFirstJoint] + q[kFirstJoint + 1]);
+    const double constant = 4.0 + 3.0 * l0 * l0 + 4.0 * l1 * l1 + 3.0 * l2 * l2;
+    const S cosines = (4.0 * l0 * l1) * t1.cos + (4.0 * l1 * l2) * t2.cos + (2.0 * l0 * l2) * t12.cos;
+    const S platform_joint_12 = (l0 * l1) * t1.sin;
+    const S platform_joint_13 = l0 * (l1 * t1.sin + l2 * t12.sin);
+    const S platform_joint_23 = (l0 * l2) * t12.sin + (l1 * l2) * t2.sin;
+    return sqrt(cosines + constant + platform_joint_12 * platform_joint_12 + arm * arm +
+                platform_joint_13 * platform_joint_13 + platform_joint_23 * platform_joint_23);
+  }
+  // About the arm base in the arm frame (platform heading 0) the revolute column of a pivot at (x, y)
+  // is (y, -x, 1); the platform's pivot (-l_0, 0) and joint 1's (0, 0) are constants. P = [[a, b, c],
+  // [b, d, e], [c, e, f]]: a = sum y^2, b = -sum x y, c = sum y, d = sum x^2, e = -sum x, f = the
+  // number of pivots; the full Jacobian adds e_x, e_y (1 to a and d) and the platform's pivot (l_0^2
+  // to d, l_0 to e).
   S a(full ? 1.0 : 0.0), b(0.0), c(0.0), d(full ? 1.0 + l0 * l0 : 0.0), e(full ? l0 : 0.0);
   const double f = joints + (full ? 1.0 : 0.0);
   S heading(0.0), x(0.0), y(0.0);
   for (int k = 0; k + 1 < joints; ++k) {
     heading = k == 0 ? q[kFirstJoint] : heading + q[kFirstJoint + k];
     const double l = robot.arm.links[k].length_m;
-    x = k == 0 ? l * cos(heading) : x + l * cos(heading);
-    y = k == 0 ? l * sin(heading) : y + l * sin(heading);
+    const auto t = sin_cos(heading);
+    x = k == 0 ? l * t.cos : x + l * t.cos;
+    y = k == 0 ? l * t.sin : y + l * t.sin;
     a += y * y;
     b -= x * y;
     c += y;
