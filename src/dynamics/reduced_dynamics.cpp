@@ -1,5 +1,7 @@
 #include "dynamics/reduced_dynamics.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -34,6 +36,10 @@ Eigen::MatrixXd null_space(const Eigen::MatrixXd& X) {
   const int rank = static_cast<int>(svd.rank());
   return svd.matrixV().rightCols(X.cols() - rank);
 }
+
+/// The largest bound trace(G)^3 / det(G) of cond(G) at which reduced_torques solves the normal
+/// equations G y = V^T w, G = V^T V (error ~ eps cond(G) |w|).
+constexpr double kNormalConditionLimit = 1e8;
 
 }  // namespace
 
@@ -105,6 +111,19 @@ Eigen::VectorXd reduced_torques(const SceneModel& scene, const Eigen::VectorXd& 
     }
   }
   if (JNp.rows() == 0) return w;
+  if (JNp.rows() == kTaskDimension) {
+    // Two robots: w - V (V^T V)^-1 V^T w with V = JNp^T through the 3 x 3 normal equations, where
+    // they are well conditioned: cond(G) <= trace(G)^3 / det(G) (lambda_min >= det / lambda_max^2,
+    // lambda_max <= trace) below kNormalConditionLimit keeps their error below ~1e-8 of |w| (about
+    // 1e-13 at the paper scenes' conditioning); otherwise (rank loss near a singular chain) the QR.
+    const Eigen::Matrix3d G = JNp * JNp.transpose();
+    const double trace = G.trace(), det = G.determinant();
+    if (det > 0.0 && trace * trace * trace < kNormalConditionLimit * det) {
+      const Eigen::Vector3d y = G.llt().solve(JNp * w);
+      w.noalias() -= JNp.transpose() * y;
+      return w;
+    }
+  }
   // range(JNp^T) = the first `rank` columns of Q in JNp^T P = Q R: w - Q_r Q_r^T w = Q (0, z_rest)
   // with z = Q^T w (a pivoted QR is several times cheaper than the SVD at 3 x 10).
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(JNp.transpose());
