@@ -15,8 +15,8 @@ void place_nonholonomic_rows(const RobotTaylor& rt, const Eigen::VectorXd& qd_ro
                              ErrorMeasure& e) {
   const int n = rt.A.cols();
   e.A.block(row, col, 3, n) = rt.A.v;
-  e.E2.segment(row, 3) = rt.A.v * qd_robot;
-  e.E2_bias.segment(row, 3) = rt.A.s1 * qd_robot;  // Adot qd = DA[qd] qd
+  e.E2.segment(row, 3).noalias() = rt.A.v * qd_robot;
+  e.E2_bias.segment(row, 3).noalias() = rt.A.s1 * qd_robot;  // Adot qd = DA[qd] qd
 }
 
 }  // namespace
@@ -145,7 +145,7 @@ void GeneratorBlock::fill_task_rows(const Eigen::VectorXd& qd, const TaskTarget&
   task_.value.resize(rows);
   task_.bias.resize(rows);
   task_.jacobian = JJ_.v.topRows(rows);
-  task_.rate = task_.jacobian * qd;
+  task_.rate.noalias() = task_.jacobian * qd;
   for (int g = 0; g < static_cast<int>(spec_.groups.size()); ++g) {
     const RobotTaylor& a = robot_taylor_[spec_.groups[g].robot_a];
     const int b = spec_.groups[g].robot_b;

@@ -47,21 +47,13 @@ class SmallLU {
 
   /// b := A^-T b.
   void solve_transposed_in_place(double* b) const {
-    const int n = rows();
-    const double* lu = lu_.data();
-    for (int i = 0; i < n; ++i) {  // U^T y = b
-      const double* col = lu + static_cast<std::ptrdiff_t>(i) * n;
-      double s = b[i];
-      for (int k = 0; k < i; ++k) s -= col[k] * b[k];
-      b[i] = s / col[i];
+    switch (rows()) {
+      case 6: return solve_transposed_sized<6>(b);
+      case 8: return solve_transposed_sized<8>(b);
+      case 12: return solve_transposed_sized<12>(b);
+      case 16: return solve_transposed_sized<16>(b);
+      default: return solve_transposed_sized<0>(b);
     }
-    for (int i = n - 1; i >= 0; --i) {  // L^T z = y
-      const double* col = lu + static_cast<std::ptrdiff_t>(i) * n;
-      double s = b[i];
-      for (int k = i + 1; k < n; ++k) s -= col[k] * b[k];
-      b[i] = s;
-    }
-    for (int k = n - 1; k >= 0; --k) std::swap(b[k], b[transpositions_[k]]);
   }
 
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const {
@@ -125,6 +117,26 @@ class SmallLU {
       const double bk = b[k] /= col[k];
       for (int i = 0; i < k; ++i) b[i] -= col[i] * bk;
     }
+  }
+
+  /// solve_transposed_in_place on N x N factors (N = 0: rows()).
+  template <int N>
+  void solve_transposed_sized(double* b) const {
+    const int n = N > 0 ? N : rows();
+    const double* lu = lu_.data();
+    for (int i = 0; i < n; ++i) {  // U^T y = b
+      const double* col = lu + static_cast<std::ptrdiff_t>(i) * n;
+      double s = b[i];
+      for (int k = 0; k < i; ++k) s -= col[k] * b[k];
+      b[i] = s / col[i];
+    }
+    for (int i = n - 1; i >= 0; --i) {  // L^T z = y
+      const double* col = lu + static_cast<std::ptrdiff_t>(i) * n;
+      double s = b[i];
+      for (int k = i + 1; k < n; ++k) s -= col[k] * b[k];
+      b[i] = s;
+    }
+    for (int k = n - 1; k >= 0; --k) std::swap(b[k], b[transpositions_[k]]);
   }
 
   void factorize() {

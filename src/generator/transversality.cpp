@@ -74,9 +74,11 @@ double lift_reduced_hessian(const ColumnSplit& split, const IndexJet& index, con
   out.reduced.noalias() = out.T_q * out.Z;
   const double level = floor_level(split, index, floor, out);
   if (!(level > 0.0)) return 0.0;
-  const Eigen::MatrixXd symmetric = 0.5 * (out.reduced + out.reduced.transpose());
-  if (Eigen::LLT<Eigen::MatrixXd>(symmetric - level * Eigen::MatrixXd::Identity(free, free)).info() == Eigen::Success)
-    return 0.0;  // every eigenvalue is above the floor
+  // (Into the kept storage: the same arithmetic without a heap allocation per right-hand side.)
+  Eigen::MatrixXd& symmetric = out.symmetric;
+  symmetric = 0.5 * (out.reduced + out.reduced.transpose());
+  out.shifted = symmetric - level * Eigen::MatrixXd::Identity(free, free);
+  if (out.llt.compute(out.shifted).info() == Eigen::Success) return 0.0;  // every eigenvalue is above the floor
   const double smallest = smallest_eigenvalue_of_symmetric(symmetric);
   const double mu = level - smallest;
   if (!(mu > 0.0)) return 0.0;

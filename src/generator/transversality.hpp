@@ -5,6 +5,8 @@
 
 #include <vector>
 
+#include <Eigen/Cholesky>
+
 #include "generator/index_jet.hpp"
 #include "generator/taylor_matrix.hpp"
 #include <tandem/model/system_model.hpp>
@@ -35,6 +37,8 @@ struct Transversality {
   Eigen::MatrixXd Z, reduced, reduced_penalty;
   Eigen::VectorXd untracked_gradient, untracked_curvature;  // Gauss-Newton's share left out of T_q
   Eigen::MatrixXd untracked_rows, omitted, exact_reduced;    // the floor's saddle share
+  Eigen::MatrixXd symmetric, shifted;  // the floor's (Hr + Hr^T) / 2 and its shift by the level
+  Eigen::LLT<Eigen::MatrixXd> llt;     // the floor's positive-definiteness test
 };
 
 /// `JJ` (r x n Taylor matrix over the n block coordinates), `index` the index derivatives over the
