@@ -4,10 +4,7 @@
 namespace tandem::gen {
 
 bool BlockSolver::factorize(const ErrorMeasure& e, double singular_condition) {
-  const int n1 = static_cast<int>(e.E1_q.rows()), n2 = static_cast<int>(e.A.rows());
-  EE_.resize(n1 + n2, e.E1_q.cols());
-  EE_ << e.E1_q, e.A;
-  lu_.compute(EE_);
+  lu_.compute_stacked(e.E1_q, e.A);  // EE = [E1_q; A]
   // The estimate is a lower bound of cond(EE), so a bound below the threshold decides as the
   // estimate would; only the samples (and a singular EE's message) read the estimate itself.
   condition_known_ = false;

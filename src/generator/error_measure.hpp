@@ -48,7 +48,6 @@ class BlockSolver {
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const { return lu_.solve(rhs); }
 
  private:
-  Eigen::MatrixXd EE_;           // workspace of factorize
   mutable Eigen::VectorXd rhs_;  // workspace of acceleration
   SmallLU lu_;
   mutable double condition_ = 0.0;

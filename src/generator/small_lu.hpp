@@ -24,6 +24,15 @@ class SmallLU {
     factorize();
   }
 
+  /// Factorises [top; bottom] (one copy: the stacked matrix is written into the factors' storage).
+  template <typename Top, typename Bottom>
+  void compute_stacked(const Eigen::MatrixBase<Top>& top, const Eigen::MatrixBase<Bottom>& bottom) {
+    lu_.resize(top.rows() + bottom.rows(), top.cols());
+    lu_.topRows(top.rows()) = top;
+    lu_.bottomRows(bottom.rows()) = bottom;
+    factorize();
+  }
+
   int rows() const { return static_cast<int>(lu_.rows()); }
   const Eigen::MatrixXd& matrix_lu() const { return lu_; }
 

@@ -52,7 +52,13 @@ struct TaylorMatrix {
   void set_block(int row, int col, const TaylorMatrix& block, int coordinate_offset, double sign = 1.0) {
     const int r = block.rows(), k = block.cols(), c = cols();
     const auto copy = [r, sign](const double* from, double* to) {
-      if (r == 3) {  // the robots' J and A: three rows
+      if (r == 3 && sign == 1.0) {  // the robots' J and A: three rows, most of them unsigned
+        to[0] = from[0];
+        to[1] = from[1];
+        to[2] = from[2];
+        return;
+      }
+      if (r == 3) {
         to[0] = sign * from[0];
         to[1] = sign * from[1];
         to[2] = sign * from[2];
