@@ -1,13 +1,15 @@
 #include "generator/robot_taylor.hpp"
 
+#include <initializer_list>
+
 #include "autodiff/taylor2.hpp"
 #include "kinematics/planar_kinematics.hpp"
 
 namespace tandem::gen {
 namespace {
 
-/// Writes x into (row, col) of m. x carries the coordinates without the wheel angles: slots 0 .. 2
-/// are x, y, theta, slot 3 + k joint k; the wheels' gradient entries are 0.
+/// Writes x into (row, col) of m: value, rates and the gradient entries of m.active (x carries the
+/// coordinates without the wheel angles: slots 0 .. 2 are x, y, theta, slot 3 + k joint k).
 template <class T>
 void store(const T& x, int row, int col, TaylorMatrix& m) {
   static_assert(kin::kPhi1 == 3 && kin::kPhi2 == 4 && kin::kFirstJoint == 5, "the wheel slots");
@@ -17,12 +19,13 @@ void store(const T& x, int row, int col, TaylorMatrix& m) {
   const int cols = m.cols();
   double* e = &m.E.coeffRef(row, col);  // e(j)(row, col) = E(row, j * cols + col)
   const Eigen::Index stride = m.E.rows() * cols;
-  e[0] = x.e[0];
-  e[stride] = x.e[1];
-  e[2 * stride] = x.e[2];
-  e[3 * stride] = 0.0;
-  e[4 * stride] = 0.0;
-  for (int j = kin::kFirstJoint; j < m.coordinates(); ++j) e[j * stride] = x.e[j - 2];
+  for (int j : m.active) e[j * stride] = x.e[j < kin::kPhi1 ? j : j - 2];
+}
+
+/// m.active := `first`, then the joints (no allocation once m holds them).
+void set_active(std::initializer_list<int> first, int joints, TaylorMatrix& m) {
+  m.active.assign(first);
+  for (int k = 0; k < joints; ++k) m.active.push_back(kin::kFirstJoint + k);
 }
 
 /// On Taylor2<N>, N >= the robot's coordinates without the two wheel angles (the numbers' cost
@@ -41,14 +44,22 @@ void evaluate_robot_taylor_fixed(const RobotModel& robot, const double* q, const
 
   // One chain for f and J (kin::virtual_end_effector and kin::end_effector_jacobian each build it).
   const kin::ChainFrames<T> frames = kin::chain_frames(robot, x.data());
+  // The gradient entries each matrix can have (the others stay zero from resize): f moves with x, y,
+  // theta and the joints, J's columns are differences of chain points (not x, y) and constants, A
+  // depends on theta alone; none on the wheel angles.
+  const int joints = robot.joint_count();
   out.f.resize(3, 1, n);
+  set_active({kin::kX, kin::kY, kin::kTheta}, joints, out.f);
+  out.J.resize(3, n, n);
+  set_active({kin::kTheta}, joints, out.J);
+  out.A.resize(3, n, n);
+  set_active({kin::kTheta}, 0, out.A);
   store(frames.object.origin.x, 0, 0, out.f);
   store(frames.object.origin.y, 1, 0, out.f);
   store(frames.object.heading, 2, 0, out.f);
 
   // J as kin::end_effector_jacobian: x, y translate, theta and the joints rotate about vertical
   // axes, the wheel columns stay zero (resize zeroes them; nothing writes them).
-  out.J.resize(3, n, n);
   const auto store_column = [&](const std::array<T, 3>& column, int c) {
     for (int r = 0; r < 3; ++r) store(column[r], r, c, out.J);
   };
@@ -58,7 +69,6 @@ void evaluate_robot_taylor_fixed(const RobotModel& robot, const double* q, const
   for (int k = 0; k < frames.joints; ++k)
     store_column(kin::revolute_column(frames.object.origin, frames.link[k].origin), kin::kFirstJoint + k);
 
-  out.A.resize(3, n, n);
   std::array<std::array<T, kin::kMaxCoordinates>, 3> A;
   kin::pfaffian(robot, x.data(), A);
   for (int r = 0; r < 3; ++r)

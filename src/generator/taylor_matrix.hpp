@@ -16,6 +16,10 @@ struct TaylorMatrix {
   Eigen::MatrixXd v, s1, s2;
   Eigen::MatrixXd E;  // rows x (cols * coordinates): column block j is dM/dq_j
   int n = 0;          // coordinates
+  // The coordinates j whose e(j) a writer may set (empty: all). The others are zero by
+  // construction (a robot's J does not depend on x, y or the wheels, A only on the heading):
+  // set_block copies only these, the destination's other entries keep their zeros.
+  std::vector<int> active;
 
   /// Sizes the matrix, zeroed; when the sizes do not change it keeps its entries and storage.
   /// Callers either overwrite every entry they read or, like the block's JJ, write the same
@@ -70,8 +74,13 @@ struct TaylorMatrix {
       copy(&block.v.coeffRef(0, a), &v.coeffRef(row, col + a));
       copy(&block.s1.coeffRef(0, a), &s1.coeffRef(row, col + a));
       copy(&block.s2.coeffRef(0, a), &s2.coeffRef(row, col + a));
-      for (int j = 0; j < block.coordinates(); ++j)
-        copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col + a));
+      if (block.active.empty()) {
+        for (int j = 0; j < block.coordinates(); ++j)
+          copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col + a));
+      } else {
+        for (int j : block.active)
+          copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col + a));
+      }
     }
   }
 };
