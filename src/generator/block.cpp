@@ -97,6 +97,19 @@ void GeneratorBlock::evaluate(double t, const Eigen::VectorXd& q_all, const Eige
 void GeneratorBlock::fill_constraint_matrix() {
   const int task_rows = kTaskDimension * static_cast<int>(spec_.groups.size());
   JJ_.resize(task_rows + kPlatformConstraints * spec_.robot_count, n_, n_);
+  // The coordinates JJ depends on: the union of its robots' J and A (TaylorMatrix::active).
+  JJ_.active.clear();
+  for (int k = 0; k < spec_.robot_count; ++k) {
+    const RobotTaylor& rt = robot_taylor_[k];
+    if (rt.J.active.empty() || rt.A.active.empty()) {  // a writer that sets every coordinate
+      JJ_.active.clear();
+      break;
+    }
+    for (int j = 0; j < rt.J.coordinates(); ++j)
+      if (std::find(rt.J.active.begin(), rt.J.active.end(), j) != rt.J.active.end() ||
+          std::find(rt.A.active.begin(), rt.A.active.end(), j) != rt.A.active.end())
+        JJ_.active.push_back(robot_offset_[k] + j);
+  }
   for (int k = 0; k < spec_.robot_count; ++k)
     JJ_.set_block(task_rows + kPlatformConstraints * k, robot_offset_[k], robot_taylor_[k].A, robot_offset_[k]);
   for (int g = 0; g < static_cast<int>(spec_.groups.size()); ++g) {

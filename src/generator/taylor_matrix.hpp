@@ -42,13 +42,18 @@ struct TaylorMatrix {
   void columns(const std::vector<int>& indices, TaylorMatrix& out) const {
     const int r = rows(), k = static_cast<int>(indices.size()), c = cols();
     out.resize(r, k, coordinates());
+    out.active = active;  // (no allocation once out holds as many)
     const auto copy = [r](const double* from, double* to) { std::copy(from, from + r, to); };
     for (int a = 0; a < k; ++a) {
       const int i = indices[a];
       copy(&v.coeffRef(0, i), &out.v.coeffRef(0, a));
       copy(&s1.coeffRef(0, i), &out.s1.coeffRef(0, a));
       copy(&s2.coeffRef(0, i), &out.s2.coeffRef(0, a));
-      for (int j = 0; j < coordinates(); ++j) copy(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a));
+      if (active.empty()) {
+        for (int j = 0; j < coordinates(); ++j) copy(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a));
+      } else {
+        for (int j : active) copy(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a));
+      }
     }
   }
 
@@ -120,10 +125,15 @@ inline void taylor_solve(const SmallLU& lu, const TaylorMatrix& R, const TaylorM
   subtract_product(R.s2, X.v, X.s2);
   lu.solve_in_place(X.s2);
   X.E = F.E;
-  for (int j = 0; j < F.coordinates(); ++j) {
-    if (R.e(j).isZero(0.0)) continue;  // JJ does not depend on q_j
+  const auto subtract = [&](int j) {
+    if (R.e(j).isZero(0.0)) return;  // JJ does not depend on q_j
     auto xj = X.e(j);
     subtract_product(R.e(j), X.v, xj);
+  };
+  if (R.active.empty()) {
+    for (int j = 0; j < F.coordinates(); ++j) subtract(j);
+  } else {
+    for (int j : R.active) subtract(j);  // R.e(j) is zero for the others
   }
 }
 
