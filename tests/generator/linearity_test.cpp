@@ -71,9 +71,14 @@ TEST(ReducedDynamics, ReducedTorquesEqualTheFullReduction) {
   // or a wrong projection moves u by 1e-3 relative or more).
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  // Two robots go through reduced_torques' 3 x 3 normal equations, three (J_cc N_p with 6 rows)
+  // through its pivoted QR.
   SceneModel one = test::paper_scene(Method::kLeaderFollower);
   one.robots.resize(1);
-  for (const SceneModel& scene : {test::paper_scene(Method::kLeaderFollower), one}) {
+  SceneModel three = test::paper_scene(Method::kLeaderFollower);
+  three.robots.push_back(three.robots[1]);
+  three.robots[2].name = "third";
+  for (const SceneModel& scene : {test::paper_scene(Method::kLeaderFollower), one, three}) {
     const int n = scene.coordinate_count();
     Eigen::VectorXd q0(n);
     for (int i = 0; i < scene.robot_count(); ++i)
