@@ -16,6 +16,10 @@ struct TaylorMatrix {
   Eigen::MatrixXd v, s1, s2;
   Eigen::MatrixXd E;  // rows x (cols * coordinates): column block j is dM/dq_j
   int n = 0;          // coordinates
+  // The coordinates j whose e(j) a writer may set (empty: all). The others are zero by
+  // construction (a robot's J does not depend on x, y or the wheels, A only on the heading):
+  // set_block copies only these, the destination's other entries keep their zeros.
+  std::vector<int> active;
 
   /// Sizes the matrix, zeroed; when the sizes do not change it keeps its entries and storage.
   /// Callers either overwrite every entry they read or, like the block's JJ, write the same
@@ -38,13 +42,18 @@ struct TaylorMatrix {
   void columns(const std::vector<int>& indices, TaylorMatrix& out) const {
     const int r = rows(), k = static_cast<int>(indices.size()), c = cols();
     out.resize(r, k, coordinates());
+    out.active = active;  // (no allocation once out holds as many)
     const auto copy = [r](const double* from, double* to) { std::copy(from, from + r, to); };
     for (int a = 0; a < k; ++a) {
       const int i = indices[a];
       copy(&v.coeffRef(0, i), &out.v.coeffRef(0, a));
       copy(&s1.coeffRef(0, i), &out.s1.coeffRef(0, a));
       copy(&s2.coeffRef(0, i), &out.s2.coeffRef(0, a));
-      for (int j = 0; j < coordinates(); ++j) copy(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a));
+      if (active.empty()) {
+        for (int j = 0; j < coordinates(); ++j) copy(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a));
+      } else {
+        for (int j : active) copy(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a));
+      }
     }
   }
 
@@ -52,7 +61,13 @@ struct TaylorMatrix {
   void set_block(int row, int col, const TaylorMatrix& block, int coordinate_offset, double sign = 1.0) {
     const int r = block.rows(), k = block.cols(), c = cols();
     const auto copy = [r, sign](const double* from, double* to) {
-      if (r == 3) {  // the robots' J and A: three rows
+      if (r == 3 && sign == 1.0) {  // the robots' J and A: three rows, most of them unsigned
+        to[0] = from[0];
+        to[1] = from[1];
+        to[2] = from[2];
+        return;
+      }
+      if (r == 3) {
         to[0] = sign * from[0];
         to[1] = sign * from[1];
         to[2] = sign * from[2];
@@ -64,8 +79,13 @@ struct TaylorMatrix {
       copy(&block.v.coeffRef(0, a), &v.coeffRef(row, col + a));
       copy(&block.s1.coeffRef(0, a), &s1.coeffRef(row, col + a));
       copy(&block.s2.coeffRef(0, a), &s2.coeffRef(row, col + a));
-      for (int j = 0; j < block.coordinates(); ++j)
-        copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col + a));
+      if (block.active.empty()) {
+        for (int j = 0; j < block.coordinates(); ++j)
+          copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col + a));
+      } else {
+        for (int j : block.active)
+          copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col + a));
+      }
     }
   }
 };
@@ -105,10 +125,15 @@ inline void taylor_solve(const SmallLU& lu, const TaylorMatrix& R, const TaylorM
   subtract_product(R.s2, X.v, X.s2);
   lu.solve_in_place(X.s2);
   X.E = F.E;
-  for (int j = 0; j < F.coordinates(); ++j) {
-    if (R.e(j).isZero(0.0)) continue;  // JJ does not depend on q_j
+  const auto subtract = [&](int j) {
+    if (R.e(j).isZero(0.0)) return;  // JJ does not depend on q_j
     auto xj = X.e(j);
     subtract_product(R.e(j), X.v, xj);
+  };
+  if (R.active.empty()) {
+    for (int j = 0; j < F.coordinates(); ++j) subtract(j);
+  } else {
+    for (int j : R.active) subtract(j);  // R.e(j) is zero for the others
   }
 }
 
