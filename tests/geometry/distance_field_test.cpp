@@ -418,11 +418,7 @@ TEST(FieldWorld, FieldPairsAgainstExactPairsNearGeb079AndAMeshObstacle) {
   SceneModel scene = two_platforms(mesh("meshes/pmb2/base_collision.stl"), capsule(0.03, 0.44));
   scene.robots[0].platform.geometry.proxy = GeometrySpec::Proxy::kSphere;
   scene.obstacles.push_back(field_test_geb079());
-  ObstacleSpec post;
-  post.name = "post";
-  post.geometry = mesh("meshes/objects/2x4x48.dae");
-  post.geometry.X_BG.translation() = Eigen::Vector3d(24.0, 0.3, 0.5);
-  scene.obstacles.push_back(post);
+  scene.obstacles.push_back(post_obstacle(24.0, 0.3));
   const std::vector<std::pair<BodyId, BodyId>> pairs = {{platform(0), map_body(0)},   {map_body(0), platform(1)},
                                                         {platform(0), obstacle_body(1)}, {obstacle_body(1), platform(1)}};
   FclWorldOptions field_options;
@@ -581,11 +577,7 @@ namespace {
 // 0.05 |v|, and the median error must be far smaller (2e-3 |v|; measured 6.3e-4, worst 8.2e-3).
 TEST(FieldWorld, SoftMinimumBoundsAndItsDerivativeAlongAMotion) {
   SceneModel scene = two_platforms(mesh("meshes/pmb2/base_collision.stl"), capsule(0.03, 0.44));
-  ObstacleSpec post;
-  post.name = "post";
-  post.geometry = mesh("meshes/objects/2x4x48.dae");
-  post.geometry.X_BG.translation() = Eigen::Vector3d(0.0, 0.3, 0.5);
-  scene.obstacles.push_back(post);
+  scene.obstacles.push_back(post_obstacle(0.0, 0.3));
   const std::vector<std::pair<BodyId, BodyId>> pairs = {{platform(0), obstacle_body(0)}, {obstacle_body(0), platform(1)}};
   FclWorldOptions hard_options;
   hard_options.static_distance = FclWorldOptions::StaticDistance::kObstacleField;
@@ -686,11 +678,7 @@ namespace {
 // this test) entered at D 7 to 18 mm below the seed, and failed the first check in every trial.
 TEST(FieldWorld, SoftMinimumPairsEnterTheBandContinuously) {
   SceneModel scene = two_platforms(mesh("meshes/pmb2/base_collision.stl"), capsule(0.03, 0.44));
-  ObstacleSpec post;
-  post.name = "post";
-  post.geometry = mesh("meshes/objects/2x4x48.dae");
-  post.geometry.X_BG.translation() = Eigen::Vector3d(0.0, 0.3, 0.5);
-  scene.obstacles.push_back(post);
+  scene.obstacles.push_back(post_obstacle(0.0, 0.3));
   const std::vector<std::pair<BodyId, BodyId>> pairs = {{platform(0), obstacle_body(0)}};
   FclWorldOptions options;
   options.static_distance = FclWorldOptions::StaticDistance::kObstacleField;

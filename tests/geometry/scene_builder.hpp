@@ -59,6 +59,15 @@ inline ObstacleSpec octomap(const std::string& relative, const std::string& name
   return o;
 }
 
+/// The meshed 2x4 post (meshes/objects/2x4x48.dae, 1.2 m tall) standing with its centre at (x, y).
+inline ObstacleSpec post_obstacle(double x, double y) {
+  ObstacleSpec post;
+  post.name = "post";
+  post.geometry = mesh("meshes/objects/2x4x48.dae");
+  post.geometry.X_BG.translation() = Eigen::Vector3d(x, y, 0.5);
+  return post;
+}
+
 inline SceneModel two_platforms(const GeometrySpec& first, const GeometrySpec& second) {
   SceneModel scene;
   scene.name = "geometry-test";
