@@ -104,6 +104,94 @@ void add_cooperative_fixed(const SceneModel& scene, const BlockLayout& layout, s
   scatter_jet(vars, r, out);
 }
 
+/// Robot i's P_i (world frame, at the object point) over its heading and joints (jet slots 0 ..
+/// joints), its adjugate and its determinant, the other coordinates constant.
+template <int M>
+struct PairShare {
+  std::array<ad::Jet3<M>, 6> P, adj;
+  ad::Jet3<M> det;
+};
+
+template <int M>
+PairShare<M> pair_share(const RobotModel& robot, const double* q, const double* qdot, ManipulabilityMeasure measure) {
+  using K = ad::Jet3<M>;
+  std::array<K, kin::kMaxCoordinates> x;
+  for (int c = 0; c < robot.coordinate_count(); ++c) x[c] = K(q[c]);
+  x[kin::kTheta] = ad::jet3_variable<M>(q[kin::kTheta], qdot[kin::kTheta], 0);
+  for (int k = 0; k < robot.joint_count(); ++k)
+    x[kin::kFirstJoint + k] = ad::jet3_variable<M>(q[kin::kFirstJoint + k], qdot[kin::kFirstJoint + k], 1 + k);
+  PairShare<M> s;
+  s.P = kin::manipulability_matrix(robot, x.data(), measure);
+  s.adj = kin::adjugate3(s.P);
+  s.det = s.P[0] * s.adj[0] + s.P[1] * s.adj[1] + s.P[2] * s.adj[2];  // along the first row
+  return s;
+}
+
+/// r += a b on Jet3<N>, where a depends on slots 0 .. ma-1 alone and b on ma .. ma+mb-1 alone (both
+/// given on Jet3<M> over their own slots from 0): the numbers of the Jet3<N> product of the embedded
+/// jets without its products of zeros (the Hessian of a b has a's Hessian times b, b's times a and
+/// the outer product of the gradients).
+template <int N, int M>
+void add_separable_product(const ad::Jet3<M>& a, int ma, const ad::Jet3<M>& b, int mb, ad::Jet3<N>& r) {
+  const ad::Taylor2<M>&A = a.v, &B = b.v;
+  r.v.v += A.v * B.v;
+  r.v.s1 += A.v * B.s1 + A.s1 * B.v;
+  r.v.s2 += A.v * B.s2 + A.s1 * B.s1 + A.s2 * B.v;
+  for (int j = 0; j < ma; ++j) r.v.e[j] += A.e[j] * B.v;
+  for (int j = 0; j < mb; ++j) r.v.e[ma + j] += A.v * B.e[j];
+  for (int j = 0; j < ma; ++j) {  // d_j (a b) = (d_j a) b
+    const ad::Taylor2<M>& Aj = a.d[j];
+    ad::Taylor2<N>& R = r.d[j];
+    R.v += Aj.v * B.v;
+    R.s1 += Aj.v * B.s1 + Aj.s1 * B.v;
+    R.s2 += Aj.v * B.s2 + Aj.s1 * B.s1 + Aj.s2 * B.v;
+    for (int m = 0; m < ma; ++m) R.e[m] += Aj.e[m] * B.v;
+    for (int m = 0; m < mb; ++m) R.e[ma + m] += Aj.v * B.e[m];
+  }
+  for (int j = 0; j < mb; ++j) {  // d_(ma+j) (a b) = a (d_j b)
+    const ad::Taylor2<M>& Bj = b.d[j];
+    ad::Taylor2<N>& R = r.d[ma + j];
+    R.v += A.v * Bj.v;
+    R.s1 += A.v * Bj.s1 + A.s1 * Bj.v;
+    R.s2 += A.v * Bj.s2 + A.s1 * Bj.s1 + A.s2 * Bj.v;
+    for (int m = 0; m < ma; ++m) R.e[m] += A.e[m] * Bj.v;
+    for (int m = 0; m < mb; ++m) R.e[ma + m] += A.v * Bj.e[m];
+  }
+}
+
+/// 1/(sigma + w) of eq. (55) for two robots: P_1^-1 + P_2^-1 = P_1^-1 (P_1 + P_2) P_2^-1, so
+/// w^2 = det(P_1) det(P_2) / det(P_1 + P_2), and det(P_1 + P_2) = det P_1 + det P_2 + <adj P_1, P_2> +
+/// <P_1, adj P_2> (<X, Y> = sum of X_kl Y_kl). Every product of the cross terms and det P_1 det P_2 is
+/// of a function of robot 1's variables and one of robot 2's (add_separable_product): no inverse,
+/// no 3 x 3 determinant on Jet3<N> (docs/design.md, "Derivatives").
+template <int N, int M>
+void add_cooperative_pair(const SceneModel& scene, const BlockLayout& layout, std::span<const int> vars,
+                          const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, IndexJet& out) {
+  using J = ad::Jet3<N>;
+  const ManipulabilityMeasure measure = scene.generator.manipulability;
+  const PairShare<M> s1 = pair_share<M>(scene.robots[0], q.data() + layout[0], qdot.data() + layout[0], measure);
+  const PairShare<M> s2 = pair_share<M>(scene.robots[1], q.data() + layout[1], qdot.data() + layout[1], measure);
+  const int m1 = 1 + scene.robots[0].joint_count(), m2 = 1 + scene.robots[1].joint_count();
+  J sum = embed_jet<N, M>(s1.det, 0, m1);
+  sum += embed_jet<N, M>(s2.det, m1, m2);
+  constexpr std::array<bool, 6> off_diagonal{false, true, true, false, true, false};  // xx, xy, xt, yy, yt, tt
+  for (int k = 0; k < 6; ++k) {
+    ad::Jet3<M> adj1 = s1.adj[k], P1 = s1.P[k];
+    if (off_diagonal[k]) {  // counted twice in <X, Y>; doubling is exact
+      adj1 *= 2.0;
+      P1 *= 2.0;
+    }
+    add_separable_product<N, M>(adj1, m1, s2.P[k], m2, sum);
+    add_separable_product<N, M>(P1, m1, s2.adj[k], m2, sum);
+  }
+  J dets(0.0);
+  add_separable_product<N, M>(s1.det, m1, s2.det, m2, dets);
+  using std::sqrt;
+  const J w = sqrt(dets / sum);
+  const J r = 1.0 / (scene.generator.sigma + w);
+  scatter_jet(vars, r, out);
+}
+
 /// The arm base's position in the object frame and the platform's heading there, on any scalar type.
 template <class S>
 std::array<S, 3> base_in_object_frame(const kin::ChainFrames<S>& f, const S& theta) {
@@ -186,11 +274,18 @@ IndexJet& steering_workspace(int n) {
 
 void add_single_manipulability(const RobotModel& robot, int offset, const Eigen::VectorXd& q,
                                const Eigen::VectorXd& qdot, const GeneratorSettings& settings, IndexJet& out) {
-  // w_i is invariant to the platform pose and the wheel angles (docs/design.md, "The Jacobian split"), so the
-  // term's variables are the arm joints.
+  // w_i is invariant to the platform pose and the wheel angles (docs/design.md, "The Jacobian split") and does
+  // not depend on the last joint (it only turns the object about the last pivot; docs/design.md,
+  // "Derivatives"), so the term's variables are the arm joints but the last.
   const double sigma = settings.sigma;
   const ManipulabilityMeasure measure = settings.manipulability;
-  accumulate_jet(joint_variables(robot, offset).span(), q, qdot,
+  TermVariables vars;
+  for (int k = 0; k + 1 < robot.joint_count(); ++k) vars.push_back(offset + kin::kFirstJoint + k);
+  if (vars.count == 0) {  // one joint: a constant
+    out.value += 1.0 / (sigma + kin::manipulability(robot, q.data() + offset, measure));
+    return;
+  }
+  accumulate_jet(vars.span(), q, qdot,
                  [&](const auto* x) { return 1.0 / (sigma + kin::manipulability(robot, x + offset, measure)); }, out);
 }
 
@@ -210,8 +305,12 @@ void add_cooperative_manipulability(const SceneModel& scene, const BlockLayout& 
   const int n = vars.count;
   with_jet_size(n, [&](auto N) {
     with_jet_size(widest, [&](auto M) {
-      if constexpr (decltype(M)::value <= decltype(N)::value)
-        add_cooperative_fixed<decltype(N)::value, decltype(M)::value>(scene, layout, vars.span(), q, qdot, out);
+      if constexpr (decltype(M)::value <= decltype(N)::value) {
+        if (scene.robot_count() == 2)
+          add_cooperative_pair<decltype(N)::value, decltype(M)::value>(scene, layout, vars.span(), q, qdot, out);
+        else
+          add_cooperative_fixed<decltype(N)::value, decltype(M)::value>(scene, layout, vars.span(), q, qdot, out);
+      }
     });
   });
 }

@@ -161,6 +161,52 @@ TEST(Derivatives, CooperativeIndexGradientHessianThird) {
   }
 }
 
+// Two robots take w^2 = det P_1 det P_2 / det(P_1 + P_2) on separable products (index_terms.cpp,
+// add_cooperative_pair); its value must be the general sum's, 1/sqrt(det(sum of P_i^-1)) in double
+// (cooperative_manipulability). Both are ~1, their round-off ~1e-15 relative; 1e-12 leaves 1000x, while a
+// wrong cross term moves w by O(1).
+TEST(Derivatives, CooperativePairIsTheGeneralSum) {
+  for (auto measure : {ManipulabilityMeasure::kFull, ManipulabilityMeasure::kArmOnly}) {
+    SceneModel scene = test::paper_scene(Method::kCentralized);
+    scene.generator.manipulability = measure;
+    std::mt19937 rng(13);
+    for (int trial = 0; trial < 10; ++trial) {
+      const State a = random_state(scene.robots[0], rng), b = random_state(scene.robots[1], rng);
+      Eigen::VectorXd q(16), qd(16);
+      q << a.q, b.q;
+      qd << a.qd, b.qd;
+      gen::IndexJet jet;
+      jet.reset(16);
+      gen::add_cooperative_manipulability(scene, {0, 8}, q, qd, jet);
+      const double w = gen::cooperative_manipulability(scene, q);
+      EXPECT_NEAR(jet.value, 1.0 / (scene.generator.sigma + w), 1e-12 * jet.value) << "trial " << trial;
+    }
+  }
+}
+
+// Three robots keep the general sum (shares adj(P_i)/det(P_i) embedded into Jet3<12>): its derivatives too.
+TEST(Derivatives, CooperativeIndexOfThreeRobotsGradientHessianThird) {
+  SceneModel scene = test::paper_scene(Method::kCentralized);
+  scene.robots.push_back(scene.robots[1]);
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 2; ++trial) {
+    Eigen::VectorXd q(24), qd(24);
+    for (int i = 0; i < 3; ++i) {
+      const State s = random_state(scene.robots[i], rng);
+      q.segment(8 * i, 8) = s.q;
+      qd.segment(8 * i, 8) = s.qd;
+    }
+    check_index_jet(
+        [&](const Eigen::VectorXd& x, const Eigen::VectorXd& xd) {
+          gen::IndexJet jet;
+          jet.reset(24);
+          gen::add_cooperative_manipulability(scene, {0, 8, 16}, x, xd, jet);
+          return jet;
+        },
+        q, qd);
+  }
+}
+
 /// Robot r's index with the steering term at a fixed object velocity, as check_index_jet takes it
 /// (the scene by reference: a test may change its steering settings between checks).
 auto steering_index(const SceneModel& scene, int r, const Eigen::Vector3d& object_velocity) {
