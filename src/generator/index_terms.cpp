@@ -104,43 +104,23 @@ void add_cooperative_fixed(const SceneModel& scene, const BlockLayout& layout, s
   scatter_jet(vars, r, out);
 }
 
-/// Robot i's P_i (world frame, at the object point) over its heading and joints (jet slots 0 ..
-/// joints), its adjugate and its determinant, the other coordinates constant.
-template <int M>
-struct PairShare {
-  std::array<ad::Jet3<M>, 6> P, adj;
-  ad::Jet3<M> det;
-};
-
-template <int M>
-PairShare<M> pair_share(const RobotModel& robot, const double* q, const double* qdot, ManipulabilityMeasure measure) {
-  using K = ad::Jet3<M>;
-  std::array<K, kin::kMaxCoordinates> x;
-  for (int c = 0; c < robot.coordinate_count(); ++c) x[c] = K(q[c]);
-  x[kin::kTheta] = ad::jet3_variable<M>(q[kin::kTheta], qdot[kin::kTheta], 0);
-  for (int k = 0; k < robot.joint_count(); ++k)
-    x[kin::kFirstJoint + k] = ad::jet3_variable<M>(q[kin::kFirstJoint + k], qdot[kin::kFirstJoint + k], 1 + k);
-  PairShare<M> s;
-  s.P = kin::manipulability_matrix(robot, x.data(), measure);
-  s.adj = kin::adjugate3(s.P);
-  s.det = s.P[0] * s.adj[0] + s.P[1] * s.adj[1] + s.P[2] * s.adj[2];  // along the first row
-  return s;
-}
-
-/// r += a b on Jet3<N>, where a depends on slots 0 .. ma-1 alone and b on ma .. ma+mb-1 alone (both
-/// given on Jet3<M> over their own slots from 0): the numbers of the Jet3<N> product of the embedded
+/// r += a b on Jet3<N>, where a depends on slots 0 .. ma-1 alone and b on ma .. ma+mb-1 alone (each
+/// given on its own jet, over its slots from 0): the numbers of the Jet3<N> product of the embedded
 /// jets without its products of zeros (the Hessian of a b has a's Hessian times b, b's times a and
 /// the outer product of the gradients).
-template <int N, int M>
-void add_separable_product(const ad::Jet3<M>& a, int ma, const ad::Jet3<M>& b, int mb, ad::Jet3<N>& r) {
-  const ad::Taylor2<M>&A = a.v, &B = b.v;
+/// Inlined, so that constant ma and mb (the rotations' 1 and M - 1, two robots of the widest arm) unroll its loops.
+template <int N, int Ma, int Mb>
+[[gnu::always_inline]] inline void add_separable_product(const ad::Jet3<Ma>& a, int ma, const ad::Jet3<Mb>& b, int mb,
+                                                         ad::Jet3<N>& r) {
+  const ad::Taylor2<Ma>& A = a.v;
+  const ad::Taylor2<Mb>& B = b.v;
   r.v.v += A.v * B.v;
   r.v.s1 += A.v * B.s1 + A.s1 * B.v;
   r.v.s2 += A.v * B.s2 + A.s1 * B.s1 + A.s2 * B.v;
   for (int j = 0; j < ma; ++j) r.v.e[j] += A.e[j] * B.v;
   for (int j = 0; j < mb; ++j) r.v.e[ma + j] += A.v * B.e[j];
   for (int j = 0; j < ma; ++j) {  // d_j (a b) = (d_j a) b
-    const ad::Taylor2<M>& Aj = a.d[j];
+    const ad::Taylor2<Ma>& Aj = a.d[j];
     ad::Taylor2<N>& R = r.d[j];
     R.v += Aj.v * B.v;
     R.s1 += Aj.v * B.s1 + Aj.s1 * B.v;
@@ -149,7 +129,7 @@ void add_separable_product(const ad::Jet3<M>& a, int ma, const ad::Jet3<M>& b, i
     for (int m = 0; m < mb; ++m) R.e[ma + m] += Aj.v * B.e[m];
   }
   for (int j = 0; j < mb; ++j) {  // d_(ma+j) (a b) = a (d_j b)
-    const ad::Taylor2<M>& Bj = b.d[j];
+    const ad::Taylor2<Mb>& Bj = b.d[j];
     ad::Taylor2<N>& R = r.d[ma + j];
     R.v += A.v * Bj.v;
     R.s1 += A.v * Bj.s1 + A.s1 * Bj.v;
@@ -157,6 +137,87 @@ void add_separable_product(const ad::Jet3<M>& a, int ma, const ad::Jet3<M>& b, i
     for (int m = 0; m < ma; ++m) R.e[m] += A.e[m] * Bj.v;
     for (int m = 0; m < mb; ++m) R.e[ma + m] += A.v * Bj.e[m];
   }
+}
+
+/// Robot i's P_i (world frame, at the object point) over its heading and joints (jet slots 0 ..
+/// joints), its adjugate and its determinant, the other coordinates constant.
+template <int M>
+struct PairShare {
+  std::array<ad::Jet3<M>, 6> P, adj;
+  ad::Jet3<M> det;
+};
+
+/// R X R^T for a symmetric X (xx, xy, xt, yy, yt, tt) over the joints (Jet3<M-1>), R = diag(R2(theta), 1)
+/// with theta on slot 0 of Jet3<M> and the joints after it: with p = (xx + yy)/2, m = (xx - yy)/2,
+/// xx' = p + m cos 2theta - xy sin 2theta, yy' = p - m cos 2theta + xy sin 2theta,
+/// xy' = m sin 2theta + xy cos 2theta, (xt', yt') = R2 (xt, yt), tt' = tt; each product is of a
+/// function of theta alone and one of the joints alone.
+template <int M>
+std::array<ad::Jet3<M>, 6> rotate_symmetric(const std::array<ad::Jet3<M - 1>, 6>& X, const ad::SinCos<ad::Jet3<1>>& t,
+                                            const ad::SinCos<ad::Jet3<1>>& t2, int joints) {
+  using K = ad::Jet3<M>;
+  const ad::Jet3<M - 1> p = 0.5 * (X[0] + X[3]), m = 0.5 * (X[0] - X[3]);
+  const ad::Jet3<1> minus_sin2 = -t2.sin, minus_sin = -t.sin;
+  std::array<K, 6> r;
+  r[0] = embed_jet<M, M - 1>(p, 1, M - 1);
+  add_separable_product<M, 1, M - 1>(t2.cos, 1, m, M - 1, r[0]);
+  add_separable_product<M, 1, M - 1>(minus_sin2, 1, X[1], M - 1, r[0]);
+  r[3] = embed_jet<M, M - 1>(p, 1, M - 1);
+  const ad::Jet3<M - 1> minus_m = -m;
+  add_separable_product<M, 1, M - 1>(t2.cos, 1, minus_m, M - 1, r[3]);
+  add_separable_product<M, 1, M - 1>(t2.sin, 1, X[1], M - 1, r[3]);
+  r[1] = K(0.0);
+  add_separable_product<M, 1, M - 1>(t2.sin, 1, m, M - 1, r[1]);
+  add_separable_product<M, 1, M - 1>(t2.cos, 1, X[1], M - 1, r[1]);
+  r[2] = K(0.0);
+  add_separable_product<M, 1, M - 1>(t.cos, 1, X[2], M - 1, r[2]);
+  add_separable_product<M, 1, M - 1>(minus_sin, 1, X[4], M - 1, r[2]);
+  r[4] = K(0.0);
+  add_separable_product<M, 1, M - 1>(t.sin, 1, X[2], M - 1, r[4]);
+  add_separable_product<M, 1, M - 1>(t.cos, 1, X[4], M - 1, r[4]);
+  r[5] = embed_jet<M, M - 1>(X[5], 1, M - 1);
+  return r;
+}
+
+/// P_i, adj P_i and det P_i through rotation invariance: P_i = R L R^T with L the arm frame's P (the
+/// platform at the origin, heading 0) over the joints alone, adj P_i = R adj(L) R^T, det P_i = det L.
+template <int M>
+PairShare<M> pair_share(const RobotModel& robot, const double* q, const double* qdot, ManipulabilityMeasure measure) {
+  using L = ad::Jet3<M - 1>;
+  const int joints = robot.joint_count();
+  std::array<L, kin::kMaxCoordinates> x;
+  for (int c = 0; c < robot.coordinate_count(); ++c) x[c] = L(0.0);
+  for (int k = 0; k < joints; ++k)
+    x[kin::kFirstJoint + k] = ad::jet3_variable<M - 1>(q[kin::kFirstJoint + k], qdot[kin::kFirstJoint + k], k);
+  const auto P = kin::manipulability_matrix(robot, x.data(), measure);
+  const auto adj = kin::adjugate3(P);
+  const L det = P[0] * adj[0] + P[1] * adj[1] + P[2] * adj[2];  // along the first row
+  const ad::Jet3<1> theta = ad::jet3_variable<1>(q[kin::kTheta], qdot[kin::kTheta], 0);
+  using ad::sin_cos;
+  const auto t = sin_cos(theta);
+  const auto t2 = sin_cos(2.0 * theta);
+  PairShare<M> s;
+  s.P = rotate_symmetric<M>(P, t, t2, joints);
+  s.adj = rotate_symmetric<M>(adj, t, t2, joints);
+  s.det = embed_jet<M, M - 1>(det, 1, M - 1);
+  return s;
+}
+
+/// sum += <adj P_1, P_2> + <P_1, adj P_2> and dets += det P_1 det P_2 (robot 1 on slots 0 .. ma-1, robot 2 after).
+template <int N, int M>
+[[gnu::always_inline]] inline void add_pair_products(const PairShare<M>& s1, int ma, const PairShare<M>& s2, int mb,
+                                                     ad::Jet3<N>& sum, ad::Jet3<N>& dets) {
+  constexpr std::array<bool, 6> off_diagonal{false, true, true, false, true, false};  // xx, xy, xt, yy, yt, tt
+  for (int k = 0; k < 6; ++k) {
+    ad::Jet3<M> adj1 = s1.adj[k], P1 = s1.P[k];
+    if (off_diagonal[k]) {  // counted twice in <X, Y>; doubling is exact
+      adj1 *= 2.0;
+      P1 *= 2.0;
+    }
+    add_separable_product<N, M, M>(adj1, ma, s2.P[k], mb, sum);
+    add_separable_product<N, M, M>(P1, ma, s2.adj[k], mb, sum);
+  }
+  add_separable_product<N, M, M>(s1.det, ma, s2.det, mb, dets);
 }
 
 /// 1/(sigma + w) of eq. (55) for two robots: P_1^-1 + P_2^-1 = P_1^-1 (P_1 + P_2) P_2^-1, so
@@ -174,18 +235,11 @@ void add_cooperative_pair(const SceneModel& scene, const BlockLayout& layout, st
   const int m1 = 1 + scene.robots[0].joint_count(), m2 = 1 + scene.robots[1].joint_count();
   J sum = embed_jet<N, M>(s1.det, 0, m1);
   sum += embed_jet<N, M>(s2.det, m1, m2);
-  constexpr std::array<bool, 6> off_diagonal{false, true, true, false, true, false};  // xx, xy, xt, yy, yt, tt
-  for (int k = 0; k < 6; ++k) {
-    ad::Jet3<M> adj1 = s1.adj[k], P1 = s1.P[k];
-    if (off_diagonal[k]) {  // counted twice in <X, Y>; doubling is exact
-      adj1 *= 2.0;
-      P1 *= 2.0;
-    }
-    add_separable_product<N, M>(adj1, m1, s2.P[k], m2, sum);
-    add_separable_product<N, M>(P1, m1, s2.adj[k], m2, sum);
-  }
   J dets(0.0);
-  add_separable_product<N, M>(s1.det, m1, s2.det, m2, dets);
+  if (m1 == M && m2 == M && 2 * M <= N)  // both of the widest arm: constant counts
+    add_pair_products<N, M>(s1, M, s2, M, sum, dets);
+  else
+    add_pair_products<N, M>(s1, m1, s2, m2, sum, dets);
   using std::sqrt;
   const J w = sqrt(dets / sum);
   const J r = 1.0 / (scene.generator.sigma + w);
