@@ -107,8 +107,8 @@ void add_cooperative_fixed(const SceneModel& scene, const BlockLayout& layout, s
 /// r += a b on Jet3<N>, where a depends on slots 0 .. ma-1 alone and b on ma .. ma+mb-1 alone (each
 /// given on its own jet, over its slots from 0): the numbers of the Jet3<N> product of the embedded
 /// jets without its products of zeros (the Hessian of a b has a's Hessian times b, b's times a and
-/// the outer product of the gradients).
-/// Inlined, so that constant ma and mb (the rotations' 1 and M - 1, two robots of the widest arm) unroll its loops.
+/// the outer product of the gradients). Inlined, so that constant ma and mb (the rotations' 1 and M - 1,
+/// two robots of the widest arm) unroll its loops.
 template <int N, int Ma, int Mb>
 [[gnu::always_inline]] inline void add_separable_product(const ad::Jet3<Ma>& a, int ma, const ad::Jet3<Mb>& b, int mb,
                                                          ad::Jet3<N>& r) {
@@ -139,7 +139,7 @@ template <int N, int Ma, int Mb>
   }
 }
 
-/// Robot i's P_i (world frame, at the object point) over its heading and joints (jet slots 0 ..
+/// Robot i's P_i (world frame, at the object point) over its heading (jet slot 0) and joints (slots 1 ..
 /// joints), its adjugate and its determinant, the other coordinates constant.
 template <int M>
 struct PairShare {
@@ -154,7 +154,7 @@ struct PairShare {
 /// function of theta alone and one of the joints alone.
 template <int M>
 std::array<ad::Jet3<M>, 6> rotate_symmetric(const std::array<ad::Jet3<M - 1>, 6>& X, const ad::SinCos<ad::Jet3<1>>& t,
-                                            const ad::SinCos<ad::Jet3<1>>& t2, int joints) {
+                                            const ad::SinCos<ad::Jet3<1>>& t2) {
   using K = ad::Jet3<M>;
   const ad::Jet3<M - 1> p = 0.5 * (X[0] + X[3]), m = 0.5 * (X[0] - X[3]);
   const ad::Jet3<1> minus_sin2 = -t2.sin, minus_sin = -t.sin;
@@ -197,8 +197,8 @@ PairShare<M> pair_share(const RobotModel& robot, const double* q, const double* 
   const auto t = sin_cos(theta);
   const auto t2 = sin_cos(2.0 * theta);
   PairShare<M> s;
-  s.P = rotate_symmetric<M>(P, t, t2, joints);
-  s.adj = rotate_symmetric<M>(adj, t, t2, joints);
+  s.P = rotate_symmetric<M>(P, t, t2);
+  s.adj = rotate_symmetric<M>(adj, t, t2);
   s.det = embed_jet<M, M - 1>(det, 1, M - 1);
   return s;
 }
@@ -236,10 +236,12 @@ void add_cooperative_pair(const SceneModel& scene, const BlockLayout& layout, st
   J sum = embed_jet<N, M>(s1.det, 0, m1);
   sum += embed_jet<N, M>(s2.det, m1, m2);
   J dets(0.0);
-  if (m1 == M && m2 == M && 2 * M <= N)  // both of the widest arm: constant counts
-    add_pair_products<N, M>(s1, M, s2, M, sum, dets);
-  else
-    add_pair_products<N, M>(s1, m1, s2, m2, sum, dets);
+  bool constant_counts = false;
+  if constexpr (2 * M <= N) {  // both of the widest arm: constant counts
+    constant_counts = m1 == M && m2 == M;
+    if (constant_counts) add_pair_products<N, M>(s1, M, s2, M, sum, dets);
+  }
+  if (!constant_counts) add_pair_products<N, M>(s1, m1, s2, m2, sum, dets);
   using std::sqrt;
   const J w = sqrt(dets / sum);
   const J r = 1.0 / (scene.generator.sigma + w);
@@ -360,9 +362,12 @@ void add_cooperative_manipulability(const SceneModel& scene, const BlockLayout& 
   with_jet_size(n, [&](auto N) {
     with_jet_size(widest, [&](auto M) {
       if constexpr (decltype(M)::value <= decltype(N)::value) {
-        if (scene.robot_count() == 2)
-          add_cooperative_pair<decltype(N)::value, decltype(M)::value>(scene, layout, vars.span(), q, qdot, out);
-        else
+        bool pair = false;
+        if constexpr (decltype(N)::value >= 2) {  // two robots have two variables at least
+          pair = scene.robot_count() == 2;
+          if (pair) add_cooperative_pair<decltype(N)::value, decltype(M)::value>(scene, layout, vars.span(), q, qdot, out);
+        }
+        if (!pair)
           add_cooperative_fixed<decltype(N)::value, decltype(M)::value>(scene, layout, vars.span(), q, qdot, out);
       }
     });
