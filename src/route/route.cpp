@@ -120,7 +120,7 @@ std::vector<Eigen::Vector3d> auto_polyline(const SceneModel& scene, const StateC
     std::ostringstream m;
     m << "no route within the budget: " << r.stats.iterations << " RRT-Connect iterations in " << r.stats.search_time_s
       << " s (task.route.planner: max_iterations " << s.max_iterations << " per search, time_budget_s " << s.time_budget_s
-      << ")" << (found.time_budget_hit ? "; the time budget ended the search" : "");
+      << ")" << (found.time_budget_hit ? "; the wall-clock safety net (time_budget_s) ended the search, so this outcome depends on the machine and its load" : "");
     r.message = m.str();
   }
   return found.path;

@@ -46,7 +46,7 @@ struct SearchRequest {
   double preferred_clearance_m = 0.3;
   unsigned seed = 1;
   long max_iterations = 20000;
-  double time_budget_s = 10.0;
+  double time_budget_s = 60.0;  ///< wall-clock safety net (RouteSettings::time_budget_s)
   /// > 0: the object moves along its own x axis only (forward or backward), on Reeds-Shepp curves
   /// of this turning radius (OMPL's ReedsSheppStateSpace); 0: free motion in SE(2).
   double turning_radius_m = 0.0;
@@ -67,6 +67,18 @@ struct SearchResult {
 /// along the path).
 std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m,
                                                double spacing_m);
+
+/// OMPL's Reeds-Shepp distance from a to b (the shortest path's length, m; turning radius rho_m).
+double reeds_shepp_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m);
+
+/// A lower bound of reeds_shepp_distance: max(|d(x, y)|, rho_m |dphi|), dphi wrapped to
+/// [-pi, pi] (the path moves the origin by at most its length, turns by at most length / rho).
+double reeds_shepp_lower_bound(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m);
+
+/// The index of the pose nearest to `query` under reeds_shepp_distance (poses not empty), found
+/// as the Reeds-Shepp searches find a tree's nearest state (search.cpp, BoundedNearest): the
+/// lower bound first, the exact distance only where the bound does not rule a pose out.
+size_t reeds_shepp_nearest(const std::vector<Eigen::Vector3d>& poses, const Eigen::Vector3d& query, double rho_m);
 
 /// Whether every straight piece between consecutive poses is clear (motion_clear); `clear_until`
 /// (optional) gets the index of the last pose known clear.

@@ -21,9 +21,11 @@
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/Exception.h>
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 
 #include "route/route_parts.hpp"
@@ -238,15 +240,118 @@ class SeededGNAT : public ompl::NearestNeighborsGNATNoThreadSafety<T> {
   SeededGNAT() { this->pivotSelector_ = SeededPivots<T>(); }
 };
 
+/// The exact nearest neighbour under the Reeds-Shepp metric, found with a cheap lower bound.
+/// A Reeds-Shepp path of length L (metres, unit speed) moves the object's origin by at most L and
+/// turns it by at most L / rho, so L >= max(|d(x, y)|, rho |dphi|) (dphi wrapped to [-pi, pi]).
+/// The bound of every tree state is taken (a few nanoseconds each), then the exact distance
+/// (OMPL's Reeds-Shepp path: 48 path words, a few microseconds) only of the states whose bound is
+/// below the best distance so far, in the order of their bounds. Same answer as GNAT's (both exact;
+/// they can differ only between states at equal distance), and it is what the searches spend on:
+/// measured, GNAT's nearest() was 30% of a whole plan of the geb079 route sweep's task 60 (its
+/// trees of a few dozen states sit in GNAT's one leaf, which compares the query with every state).
+template <typename T>
+class BoundedNearest : public ompl::NearestNeighbors<T> {
+ public:
+  using PoseOf = std::function<Eigen::Vector3d(const T&)>;
+  BoundedNearest(double rho_m, PoseOf pose_of) : rho_m_(rho_m), pose_of_(std::move(pose_of)) {}
+  bool reportsSortedResults() const override { return true; }
+  void clear() override {
+    data_.clear();
+    poses_.clear();
+  }
+  void add(const T& data) override {
+    data_.push_back(data);
+    poses_.push_back(pose_of_(data));
+  }
+  bool remove(const T& data) override {
+    const auto it = std::find(data_.begin(), data_.end(), data);
+    if (it == data_.end()) return false;
+    poses_.erase(poses_.begin() + (it - data_.begin()));
+    data_.erase(it);
+    return true;
+  }
+  T nearest(const T& data) const override {
+    if (data_.empty()) throw ompl::Exception("BoundedNearest: no elements");
+    const Eigen::Vector3d q = pose_of_(data);
+    bounds_.resize(data_.size());
+    size_t first = 0;
+    for (size_t i = 0; i < data_.size(); ++i) {
+      bounds_[i] = lower_bound(q, poses_[i]);
+      if (bounds_[i] < bounds_[first]) first = i;
+    }
+    size_t best = first;
+    double best_d = this->distFun_(data, data_[first]);
+    // The candidates: the states whose bound is below that first distance, compared in the
+    // order of their bounds until a bound exceeds the best distance found. (The bound and the
+    // distance are both rounded: a state whose bound exceeds the best by rounding only is still
+    // compared.)
+    const auto above = [](double bound, double d) { return bound > d * (1.0 + 1e-12) + 1e-12; };
+    candidates_.clear();
+    for (size_t i = 0; i < data_.size(); ++i)
+      if (i != first && !above(bounds_[i], best_d)) candidates_.emplace_back(bounds_[i], i);
+    std::sort(candidates_.begin(), candidates_.end());
+    for (const auto& [bound, i] : candidates_) {
+      if (above(bound, best_d)) break;
+      const double d = this->distFun_(data, data_[i]);
+      if (d < best_d || (d == best_d && i < best)) {
+        best_d = d;
+        best = i;
+      }
+    }
+    return data_[best];
+  }
+  void nearestK(const T& data, std::size_t k, std::vector<T>& nbh) const override {
+    std::vector<std::pair<double, size_t>> all;
+    for (size_t i = 0; i < data_.size(); ++i) all.emplace_back(this->distFun_(data, data_[i]), i);
+    std::sort(all.begin(), all.end());
+    nbh.clear();
+    for (size_t i = 0; i < std::min(k, all.size()); ++i) nbh.push_back(data_[all[i].second]);
+  }
+  void nearestR(const T& data, double radius, std::vector<T>& nbh) const override {
+    std::vector<std::pair<double, size_t>> all;
+    for (size_t i = 0; i < data_.size(); ++i) {
+      const double d = this->distFun_(data, data_[i]);
+      if (d <= radius) all.emplace_back(d, i);
+    }
+    std::sort(all.begin(), all.end());
+    nbh.clear();
+    for (const auto& [d, i] : all) nbh.push_back(data_[i]);
+  }
+  std::size_t size() const override { return data_.size(); }
+  void list(std::vector<T>& data) const override { data = data_; }
+
+ private:
+  double lower_bound(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    return reeds_shepp_lower_bound(a, b, rho_m_);
+  }
+  double rho_m_;
+  PoseOf pose_of_;
+  std::vector<T> data_;
+  std::vector<Eigen::Vector3d> poses_;
+  mutable std::vector<double> bounds_;
+  mutable std::vector<std::pair<double, size_t>> candidates_;
+};
+
 class SeededRRTConnect : public og::RRTConnect {
  public:
-  SeededRRTConnect(const ob::SpaceInformationPtr& si, unsigned seed) : og::RRTConnect(si) { rng_.setLocalSeed(seed); }
+  /// rho_m > 0: a Reeds-Shepp search (its trees in BoundedNearest), else SE(2) (seeded GNAT).
+  SeededRRTConnect(const ob::SpaceInformationPtr& si, unsigned seed, double rho_m) : og::RRTConnect(si), rho_m_(rho_m) {
+    rng_.setLocalSeed(seed);
+  }
   void setup() override {
     // (setNearestNeighbors would run setup twice, which OMPL warns about.)
-    if (!tStart_) tStart_ = std::make_shared<SeededGNAT<Motion*>>();
-    if (!tGoal_) tGoal_ = std::make_shared<SeededGNAT<Motion*>>();
+    for (TreeData* tree : {&tStart_, &tGoal_}) {
+      if (*tree) continue;
+      if (rho_m_ > 0.0)
+        *tree = std::make_shared<BoundedNearest<Motion*>>(rho_m_, [](Motion* const& m) { return pose_of(m->state); });
+      else
+        *tree = std::make_shared<SeededGNAT<Motion*>>();
+    }
     og::RRTConnect::setup();
   }
+
+ private:
+  double rho_m_;
 };
 
 class SeededSimplifier : public og::PathSimplifier {
@@ -303,7 +408,43 @@ std::vector<Eigen::Vector3d> unwrapped(const og::PathGeometric& path, const Eige
   return poses;
 }
 
+/// One OMPL Reeds-Shepp space per thread and radius (tests and reeds_shepp_distance).
+ob::ReedsSheppStateSpace& cached_space(double rho_m) {
+  thread_local double cached_rho = -1.0;
+  thread_local std::shared_ptr<ob::ReedsSheppStateSpace> space;
+  if (cached_rho != rho_m) {
+    space = std::make_shared<ob::ReedsSheppStateSpace>(rho_m);
+    cached_rho = rho_m;
+  }
+  return *space;
+}
+
 }  // namespace
+
+double reeds_shepp_lower_bound(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m) {
+  return std::max(std::hypot(b.x() - a.x(), b.y() - a.y()), rho_m * std::fabs(std::remainder(b.z() - a.z(), 2.0 * M_PI)));
+}
+
+double reeds_shepp_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m) {
+  ob::ReedsSheppStateSpace& space = cached_space(rho_m);
+  ob::State *from = space.allocState(), *to = space.allocState();
+  set_pose(from, a);
+  set_pose(to, b);
+  const double d = space.distance(from, to);
+  space.freeState(from);
+  space.freeState(to);
+  return d;
+}
+
+size_t reeds_shepp_nearest(const std::vector<Eigen::Vector3d>& poses, const Eigen::Vector3d& query, double rho_m) {
+  // Indices into poses, the query as poses.size().
+  BoundedNearest<size_t> nearest(rho_m, [&](const size_t& i) { return i < poses.size() ? poses[i] : query; });
+  nearest.setDistanceFunction([&](const size_t& i, const size_t& j) {
+    return reeds_shepp_distance(i < poses.size() ? poses[i] : query, j < poses.size() ? poses[j] : query, rho_m);
+  });
+  for (size_t i = 0; i < poses.size(); ++i) nearest.add(i);
+  return nearest.nearest(poses.size());
+}
 
 std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m,
                                                double spacing_m) {
@@ -339,7 +480,7 @@ std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const E
     done += len;
   }
   std::vector<Eigen::Vector3d> poses = {a};
-  bool first = true;
+  bool first = false;  // the path is computed above (true would compute it again)
   for (size_t i = 1; i < fractions.size(); ++i) {
     space->interpolate(from.get(), to.get(), std::min(1.0, fractions[i]), first, path, at.get());
     poses.push_back(nearest_turn(poses.back(), pose_of(at.get())));
@@ -375,7 +516,7 @@ SearchResult search_route(const StateChecker& checker, const SearchRequest& q) {
   auto objective = std::make_shared<ClearanceObjective>(si, checker, q.preferred_clearance_m, q.turning_radius_m);
   pdef->setOptimizationObjective(objective);
 
-  auto planner = std::make_shared<SeededRRTConnect>(si, q.seed + 1);
+  auto planner = std::make_shared<SeededRRTConnect>(si, q.seed + 1, q.turning_radius_m);
   planner->setRange(kRange_m);
   planner->setProblemDefinition(pdef);
   planner->setup();

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include <tandem/route/route.hpp>
 
@@ -109,6 +111,47 @@ TEST(ReedsSheppRoute, TheReferenceMovesAlongTheObjectsAxis) {
   }
   EXPECT_GT(moving, 2000);
   EXPECT_LT((r.reference->at(T).p.head<2>() - scene.task.goal.head<2>()).norm(), 1e-9);
+}
+
+// The lower bound that the Reeds-Shepp searches prune their nearest-neighbour queries with
+// (search.cpp, BoundedNearest) never exceeds OMPL's distance, on seeded random pairs of poses
+// 0-10 m apart in every heading (a bound above the distance would let a query skip the true
+// nearest state); the 1e-9 m allows for rounding of the path's length. Straight ahead along the
+// heading, the bound is the distance (within 1e-9 m).
+TEST(ReedsSheppNearest, LowerBoundNeverExceedsTheDistance) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> xy(-5.0, 5.0), phi(-M_PI, M_PI);
+  for (double rho : {1.0, 2.0}) {
+    for (int k = 0; k < 2000; ++k) {
+      const Eigen::Vector3d a(xy(rng), xy(rng), phi(rng)), b(xy(rng), xy(rng), phi(rng));
+      EXPECT_LE(route_detail::reeds_shepp_lower_bound(a, b, rho), route_detail::reeds_shepp_distance(a, b, rho) + 1e-9)
+          << "rho " << rho << " pair " << k;
+    }
+    const Eigen::Vector3d a(1.0, 2.0, 0.7), b = a + Eigen::Vector3d(3.0 * std::cos(0.7), 3.0 * std::sin(0.7), 0.0);
+    EXPECT_NEAR(route_detail::reeds_shepp_lower_bound(a, b, rho), 3.0, 1e-12);
+    EXPECT_NEAR(route_detail::reeds_shepp_distance(a, b, rho), 3.0, 1e-9);
+  }
+}
+
+// The pruned nearest-neighbour query finds a pose at the least distance of all (brute force over
+// OMPL's distance), for seeded random trees of 1 to 300 poses in a corridor-sized box and
+// random queries. Compared by distance, not index: two poses at equal distance are equally right.
+TEST(ReedsSheppNearest, FindsTheNearestPose) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> x(0.0, 20.0), y(-1.2, 1.2), phi(-M_PI, M_PI);
+  const double rho = 1.0;
+  for (int size : {1, 2, 15, 60, 300}) {
+    std::vector<Eigen::Vector3d> tree;
+    for (int i = 0; i < size; ++i) tree.emplace_back(x(rng), y(rng), phi(rng));
+    for (int k = 0; k < 100; ++k) {
+      const Eigen::Vector3d q(x(rng), y(rng), phi(rng));
+      double least = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3d& p : tree) least = std::min(least, route_detail::reeds_shepp_distance(q, p, rho));
+      const size_t found = route_detail::reeds_shepp_nearest(tree, q, rho);
+      ASSERT_LT(found, tree.size());
+      EXPECT_EQ(route_detail::reeds_shepp_distance(q, tree[found], rho), least) << "tree of " << size << ", query " << k;
+    }
+  }
 }
 
 }  // namespace

@@ -165,7 +165,7 @@ struct RouteSettings {
   // ---- planner (kAuto) ----
   unsigned seed = 1;                     ///< seed of the route's random numbers (OMPL local seeds)
   long max_iterations = 20000;           ///< RRT-Connect samples: the deterministic budget
-  double time_budget_s = 10.0;           ///< wall-clock safety net over the search, s
+  double time_budget_s = 60.0;           ///< wall-clock safety net over the searches, s (not a budget: max_iterations is)
   /// Reeds-Shepp routes (design.md "Routes along the object's axis"): the object moves along its
   /// own x axis only (forward or backward, cusps between), turning at most 1 / turning_radius_m
   /// per metre. kOff: free motion in SE(2) only (straight motions may rotate and slide); kOnly:
