@@ -245,8 +245,10 @@ class SeededGNAT : public ompl::NearestNeighborsGNATNoThreadSafety<T> {
 /// turns it by at most L / rho, so L >= max(|d(x, y)|, rho |dphi|) (dphi wrapped to [-pi, pi]).
 /// The bound of every tree state is taken (a few nanoseconds each), then the exact distance
 /// (OMPL's Reeds-Shepp path: 48 path words, a few microseconds) only of the states whose bound is
-/// below the best distance so far, in the order of their bounds. Same answer as GNAT's (both exact;
-/// they can differ only between states at equal distance), and it is what the searches spend on:
+/// below the best distance so far, in the order of their bounds. Exact for OMPL's distance (the bound
+/// holds for any path OMPL returns); GNAT's pruning assumes the triangle inequality, which OMPL's
+/// best-of-48-words distance need not keep, so GNAT's answer was not always this one (docs/design.md,
+/// "Bounded nearest neighbours in Reeds-Shepp searches"). And it is what the searches spend on:
 /// measured, GNAT's nearest() was 30% of a whole plan of the geb079 route sweep's task 60 (its
 /// trees of a few dozen states sit in GNAT's one leaf, which compares the query with every state).
 template <typename T>
