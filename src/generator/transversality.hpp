@@ -38,7 +38,11 @@ struct Transversality {
   Eigen::VectorXd untracked_gradient, untracked_curvature;  // Gauss-Newton's share left out of T_q
   Eigen::MatrixXd untracked_rows, omitted, exact_reduced;    // the floor's saddle share
   Eigen::MatrixXd symmetric, shifted;  // the floor's (Hr + Hr^T) / 2 and its shift by the level
-  Eigen::LLT<Eigen::MatrixXd> llt;     // the floor's positive-definiteness test
+  // The floor's positive-definiteness test. Eigen's LLT leaves its info() unset until its first
+  // compute, and the blocks move their Transversality while they are built, which reads it
+  // (UBSan: an invalid ComputationInfo): it starts factorised, on a 1 x 1 identity. Every use
+  // computes it again on the matrix at hand.
+  Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd::Identity(1, 1)};
 };
 
 /// `JJ` (r x n Taylor matrix over the n block coordinates), `index` the index derivatives over the
