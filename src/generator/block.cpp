@@ -68,6 +68,9 @@ GeneratorBlock::GeneratorBlock(const SceneModel& scene, const BlockSpec& spec)
     append_split(robot, scene.generator, n_, split_);
     n_ += robot.coordinate_count();
   }
+  column_slot_.assign(n_, 0);
+  for (int a = 0; a < static_cast<int>(split_.related.size()); ++a) column_slot_[split_.related[a]] = a;
+  for (int a = 0; a < static_cast<int>(split_.free.size()); ++a) column_slot_[split_.free[a]] = -a - 1;
   layout_.assign(scene.robot_count(), -1);
   for (int k = 0; k < spec.robot_count; ++k) layout_[spec.first_robot + k] = robot_offset_[k];
   const int nonholonomic = kPlatformConstraints * spec.robot_count;
@@ -84,7 +87,7 @@ void GeneratorBlock::evaluate(double t, const Eigen::VectorXd& q_all, const Eige
                           qd.data() + robot_offset_[k], robot_taylor_[k]);
   fill_constraint_matrix();
   evaluate_index(t, q_all, q, qd, target, penalty);
-  evaluate_transversality(JJ_, index_, qd, split_, tr_, scene_.generator.hessian_floor);
+  evaluate_transversality_split(index_, qd, split_, tr_, scene_.generator.hessian_floor);
   fill_task_rows(qd, target);
   assemble(qd);
   if (!solver_.factorize(e_, scene_.generator.singular_condition)) {
@@ -95,28 +98,44 @@ void GeneratorBlock::evaluate(double t, const Eigen::VectorXd& q_all, const Eige
 }
 
 void GeneratorBlock::fill_constraint_matrix() {
+  // JJ = [task Jacobian; A] written straight into its related and free columns, the
+  // transversality's JJ_R and JJ_F (column_slot_), without JJ itself.
   const int task_rows = kTaskDimension * static_cast<int>(spec_.groups.size());
-  JJ_.resize(task_rows + kPlatformConstraints * spec_.robot_count, n_, n_);
+  const int rows = task_rows + kPlatformConstraints * spec_.robot_count;
+  TaylorMatrix &R = tr_.JR, &F = tr_.JF;
+  R.resize(rows, static_cast<int>(split_.related.size()), n_);
+  F.resize(rows, static_cast<int>(split_.free.size()), n_);
   // The coordinates JJ depends on: the union of its robots' J and A (TaylorMatrix::active).
-  JJ_.active.clear();
+  R.active.clear();
   for (int k = 0; k < spec_.robot_count; ++k) {
     const RobotTaylor& rt = robot_taylor_[k];
     if (rt.J.active.empty() || rt.A.active.empty()) {  // a writer that sets every coordinate
-      JJ_.active.clear();
+      R.active.clear();
       break;
     }
     for (int j = 0; j < rt.J.coordinates(); ++j)
       if (std::find(rt.J.active.begin(), rt.J.active.end(), j) != rt.J.active.end() ||
           std::find(rt.A.active.begin(), rt.A.active.end(), j) != rt.A.active.end())
-        JJ_.active.push_back(robot_offset_[k] + j);
+        R.active.push_back(robot_offset_[k] + j);
   }
+  F.active = R.active;  // (no allocation once F holds as many)
+  const auto place = [&](int row, int col, const TaylorMatrix& block, double sign) {
+    for (int a = 0; a < block.cols(); ++a) {
+      const int slot = column_slot_[col + a];
+      if (slot >= 0) {
+        R.set_block_column(row, slot, block, a, col, sign);
+      } else {
+        F.set_block_column(row, -slot - 1, block, a, col, sign);
+      }
+    }
+  };
   for (int k = 0; k < spec_.robot_count; ++k)
-    JJ_.set_block(task_rows + kPlatformConstraints * k, robot_offset_[k], robot_taylor_[k].A, robot_offset_[k]);
+    place(task_rows + kPlatformConstraints * k, robot_offset_[k], robot_taylor_[k].A, 1.0);
   for (int g = 0; g < static_cast<int>(spec_.groups.size()); ++g) {
     const TaskRowGroup& group = spec_.groups[g];
     const int a = group.robot_a, b = group.robot_b;
-    JJ_.set_block(kTaskDimension * g, robot_offset_[a], robot_taylor_[a].J, robot_offset_[a]);
-    if (b >= 0) JJ_.set_block(kTaskDimension * g, robot_offset_[b], robot_taylor_[b].J, robot_offset_[b], -1.0);
+    place(kTaskDimension * g, robot_offset_[a], robot_taylor_[a].J, 1.0);
+    if (b >= 0) place(kTaskDimension * g, robot_offset_[b], robot_taylor_[b].J, -1.0);
   }
 }
 
@@ -157,7 +176,11 @@ void GeneratorBlock::fill_task_rows(const Eigen::VectorXd& qd, const TaskTarget&
   const int rows = kTaskDimension * static_cast<int>(spec_.groups.size());
   task_.value.resize(rows);
   task_.bias.resize(rows);
-  task_.jacobian = JJ_.v.topRows(rows);
+  task_.jacobian.resize(rows, n_);  // JJ's task rows, from its related and free columns
+  for (int a = 0; a < static_cast<int>(split_.related.size()); ++a)
+    task_.jacobian.col(split_.related[a]) = tr_.JR.v.col(a).head(rows);
+  for (int a = 0; a < static_cast<int>(split_.free.size()); ++a)
+    task_.jacobian.col(split_.free[a]) = tr_.JF.v.col(a).head(rows);
   task_.rate.noalias() = task_.jacobian * qd;
   for (int g = 0; g < static_cast<int>(spec_.groups.size()); ++g) {
     const RobotTaylor& a = robot_taylor_[spec_.groups[g].robot_a];

@@ -1,7 +1,7 @@
 #pragma once
 // One generator block, the assembly both generators share (Sec. 4: a block is one robot; Sec. 5:
 // all robots). At a state it evaluates, in this order:
-//   the robots' Taylor data f_i, J_i, A_i;  JJ = [task Jacobian; A];  the block's index
+//   the robots' Taylor data f_i, J_i, A_i;  JJ = [task Jacobian; A] (as its columns JJ_R, JJ_F);  the block's index
 //   (manipulability, joint limits, collision penalties);  the transversality T (eq. 30, 39, 63);
 //   the task rows;  E = [task; T; A qd] (eq. 31, 40, 64);  the factorisation of EE.
 // The generators differ only in the robots a block holds, its task-row groups and its
@@ -95,9 +95,9 @@ class GeneratorBlock {
   BlockLayout layout_;             // per robot of the scene: its offset in the block, or -1
   Eigen::VectorXd q_, qd_;         // the block's coordinates at the last evaluation
   ColumnSplit split_;
+  std::vector<int> column_slot_;   // per block coordinate: its column in JJ_R (a), or in JJ_F (-a - 1)
   Gains gains_;
   std::vector<RobotTaylor> robot_taylor_;
-  TaylorMatrix JJ_;
   IndexJet index_;
   Transversality tr_;
   TaskRows task_;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -51,7 +52,16 @@ class SmallLU {
   /// B := A^-1 B for every column of B (rows() rows).
   template <typename Derived>
   void solve_in_place(Eigen::MatrixBase<Derived>& b) const {
-    for (Eigen::Index c = 0; c < b.cols(); ++c) solve_in_place(&b.derived().coeffRef(0, c));
+    const auto columns = [&]<int N>() {
+      for (Eigen::Index c = 0; c < b.cols(); ++c) solve_sized<N>(&b.derived().coeffRef(0, c));
+    };
+    switch (rows()) {  // (one dispatch for all columns)
+      case 6: return columns.template operator()<6>();
+      case 8: return columns.template operator()<8>();
+      case 12: return columns.template operator()<12>();
+      case 16: return columns.template operator()<16>();
+      default: return columns.template operator()<0>();
+    }
   }
 
   /// b := A^-T b.
@@ -110,12 +120,27 @@ class SmallLU {
   }
 
  private:
-  /// solve_in_place on N x N factors (N = 0: rows()).
+  /// solve_in_place on N x N factors (N = 0: rows()). For a fixed N the column is solved in a
+  /// local copy, which the compiler knows no store to the factors can change (the same
+  /// operations in the same order as on b itself).
   template <int N>
   void solve_sized(double* b) const {
+    if constexpr (N > 0) {
+      std::array<double, N> x;
+      for (int i = 0; i < N; ++i) x[i] = b[i];
+      solve_body<N>(x.data());
+      for (int i = 0; i < N; ++i) b[i] = x[i];
+    } else {
+      solve_body<0>(b);
+    }
+  }
+
+  template <int N>
+  void solve_body(double* b) const {
     const int n = N > 0 ? N : rows();
     const double* lu = lu_.data();
-    for (int k = 0; k < n; ++k) std::swap(b[k], b[transpositions_[k]]);
+    const int* transpositions = transpositions_.data();
+    for (int k = 0; k < n; ++k) std::swap(b[k], b[transpositions[k]]);
     for (int k = 0; k < n; ++k) {  // L y = P b, L unit lower
       const double bk = b[k];
       const double* col = lu + static_cast<std::ptrdiff_t>(k) * n;
@@ -128,11 +153,24 @@ class SmallLU {
     }
   }
 
-  /// solve_transposed_in_place on N x N factors (N = 0: rows()).
+  /// solve_transposed_in_place on N x N factors (N = 0: rows()), in a local copy as solve_sized.
   template <int N>
   void solve_transposed_sized(double* b) const {
+    if constexpr (N > 0) {
+      std::array<double, N> x;
+      for (int i = 0; i < N; ++i) x[i] = b[i];
+      solve_transposed_body<N>(x.data());
+      for (int i = 0; i < N; ++i) b[i] = x[i];
+    } else {
+      solve_transposed_body<0>(b);
+    }
+  }
+
+  template <int N>
+  void solve_transposed_body(double* b) const {
     const int n = N > 0 ? N : rows();
     const double* lu = lu_.data();
+    const int* transpositions = transpositions_.data();
     for (int i = 0; i < n; ++i) {  // U^T y = b
       const double* col = lu + static_cast<std::ptrdiff_t>(i) * n;
       double s = b[i];
@@ -145,7 +183,7 @@ class SmallLU {
       for (int k = i + 1; k < n; ++k) s -= col[k] * b[k];
       b[i] = s;
     }
-    for (int k = n - 1; k >= 0; --k) std::swap(b[k], b[transpositions_[k]]);
+    for (int k = n - 1; k >= 0; --k) std::swap(b[k], b[transpositions[k]]);
   }
 
   void factorize() {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <vector>
 
 #include "generator/small_lu.hpp"
@@ -43,22 +44,42 @@ struct TaylorMatrix {
     const int r = rows(), k = static_cast<int>(indices.size()), c = cols();
     out.resize(r, k, coordinates());
     out.active = active;  // (no allocation once out holds as many)
-    const auto copy = [r](const double* from, double* to) { std::copy(from, from + r, to); };
+    // (copy_small, not std::copy: a call to memmove per column of a few values cost more than the copy.)
     for (int a = 0; a < k; ++a) {
       const int i = indices[a];
-      copy(&v.coeffRef(0, i), &out.v.coeffRef(0, a));
-      copy(&s1.coeffRef(0, i), &out.s1.coeffRef(0, a));
-      copy(&s2.coeffRef(0, i), &out.s2.coeffRef(0, a));
+      copy_small(&v.coeffRef(0, i), &out.v.coeffRef(0, a), r);
+      copy_small(&s1.coeffRef(0, i), &out.s1.coeffRef(0, a), r);
+      copy_small(&s2.coeffRef(0, i), &out.s2.coeffRef(0, a), r);
       if (active.empty()) {
-        for (int j = 0; j < coordinates(); ++j) copy(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a));
+        for (int j = 0; j < coordinates(); ++j) copy_small(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a), r);
       } else {
-        for (int j : active) copy(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a));
+        for (int j : active) copy_small(&E.coeffRef(0, j * c + i), &out.E.coeffRef(0, j * k + a), r);
       }
+    }
+  }
+
+  /// to[0 .. n) = from[0 .. n), unrolled for the generator's row counts.
+  static void copy_small(const double* from, double* to, int n) {
+    const auto fixed = [&]<int N>() {
+      for (int i = 0; i < N; ++i) to[i] = from[i];
+    };
+    switch (n) {
+      case 3: return fixed.template operator()<3>();
+      case 6: return fixed.template operator()<6>();
+      case 12: return fixed.template operator()<12>();
+      default:
+        for (int i = 0; i < n; ++i) to[i] = from[i];
     }
   }
 
   /// Writes `block` at (row, col), shifting its coordinate directions by `coordinate_offset`.
   void set_block(int row, int col, const TaylorMatrix& block, int coordinate_offset, double sign = 1.0) {
+    for (int a = 0; a < block.cols(); ++a) set_block_column(row, col + a, block, a, coordinate_offset, sign);
+  }
+
+  /// Writes column `a` of `block`, times `sign`, at (row, col), its coordinate directions shifted by
+  /// `coordinate_offset` (only block.active's when it has them).
+  void set_block_column(int row, int col, const TaylorMatrix& block, int a, int coordinate_offset, double sign = 1.0) {
     const int r = block.rows(), k = block.cols(), c = cols();
     const auto copy = [r, sign](const double* from, double* to) {
       if (r == 3 && sign == 1.0) {  // the robots' J and A: three rows, most of them unsigned
@@ -75,17 +96,14 @@ struct TaylorMatrix {
       }
       for (int i = 0; i < r; ++i) to[i] = sign * from[i];
     };
-    for (int a = 0; a < k; ++a) {
-      copy(&block.v.coeffRef(0, a), &v.coeffRef(row, col + a));
-      copy(&block.s1.coeffRef(0, a), &s1.coeffRef(row, col + a));
-      copy(&block.s2.coeffRef(0, a), &s2.coeffRef(row, col + a));
-      if (block.active.empty()) {
-        for (int j = 0; j < block.coordinates(); ++j)
-          copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col + a));
-      } else {
-        for (int j : block.active)
-          copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col + a));
-      }
+    copy(&block.v.coeffRef(0, a), &v.coeffRef(row, col));
+    copy(&block.s1.coeffRef(0, a), &s1.coeffRef(row, col));
+    copy(&block.s2.coeffRef(0, a), &s2.coeffRef(row, col));
+    if (block.active.empty()) {
+      for (int j = 0; j < block.coordinates(); ++j)
+        copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col));
+    } else {
+      for (int j : block.active) copy(&block.E.coeffRef(0, j * k + a), &E.coeffRef(row, (coordinate_offset + j) * c + col));
     }
   }
 };
@@ -107,43 +125,100 @@ void subtract_product(const Eigen::MatrixBase<DerivedA>& a, const Eigen::MatrixB
   }
 }
 
-/// X = R^-1 F for Taylor matrices, with `lu` the factorisation of R.v:
-///   X.v = R^-1 F.v, X.s1 = R^-1 (F.s1 - R.s1 X.v), X.s2 = R^-1 (F.s2 - R.s1 X.s1 - R.s2 X.v),
-///   X.e[j] = R^-1 W[j],  W[j] = F.e[j] - R.e[j] X.v.
-/// The gradient part is left unsolved: X.E holds W (R X.E, rows of R), because its only use, the
-/// products X.E^T g of the transversality, are W^T (R^-T g): one transposed solve for each g
-/// instead of one solve per column of W (taylor_gradient_product).
+/// C -= A B for full column-major matrices of doubles, A rows x depth, B depth x cols (the
+/// operations and their order of subtract_product), unrolled for the generator's row counts with
+/// each column of C in a local copy.
+inline void subtract_product_small(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& c) {
+  const int rows = static_cast<int>(a.rows()), depth = static_cast<int>(a.cols()), cols = static_cast<int>(b.cols());
+  const auto fixed = [&]<int N>() {
+    for (int j = 0; j < cols; ++j) {
+      double* cj = &c.coeffRef(0, j);
+      std::array<double, N> x;
+      for (int i = 0; i < N; ++i) x[i] = cj[i];
+      const double* bj = &b.coeffRef(0, j);
+      for (int k = 0; k < depth; ++k) {
+        const double bkj = bj[k];
+        if (bkj == 0.0) continue;
+        const double* ak = &a.coeffRef(0, k);
+        for (int i = 0; i < N; ++i) x[i] -= ak[i] * bkj;
+      }
+      for (int i = 0; i < N; ++i) cj[i] = x[i];
+    }
+  };
+  switch (rows) {
+    case 6: return fixed.template operator()<6>();
+    case 12: return fixed.template operator()<12>();
+    default: subtract_product(a, b, c);
+  }
+}
+
+/// sum_i a[i] b[i], unrolled for the generator's row counts (one accumulator, in index order).
+inline double dot_small(const double* a, const double* b, int n) {
+  const auto fixed = [&]<int N>() {
+    double s = 0.0;
+    for (int i = 0; i < N; ++i) s += a[i] * b[i];
+    return s;
+  };
+  switch (n) {
+    case 2: return fixed.template operator()<2>();
+    case 4: return fixed.template operator()<4>();
+    case 6: return fixed.template operator()<6>();
+    case 12: return fixed.template operator()<12>();
+    default: {
+      double s = 0.0;
+      for (int i = 0; i < n; ++i) s += a[i] * b[i];
+      return s;
+    }
+  }
+}
+
+/// X = R^-1 F for Taylor matrices, with `lu` the factorisation of R.v, value and rates only:
+///   X.v = R^-1 F.v, X.s1 = R^-1 (F.s1 - R.s1 X.v), X.s2 = R^-1 (F.s2 - R.s1 X.s1 - R.s2 X.v).
+/// The gradient part X.e[j] = R^-1 (F.e[j] - R.e[j] X.v) is not formed (X.E is left as it is):
+/// its only use, the products X.e(j)^T g of the transversality, are
+/// F.e(j)^T y - X.v^T (R.e(j)^T y) with y = R^-T g (gradient_curvature): one transposed solve for
+/// each g and two small products per coordinate, instead of an r x r by r x (n - r) product per
+/// coordinate.
 inline void taylor_solve(const SmallLU& lu, const TaylorMatrix& R, const TaylorMatrix& F, TaylorMatrix& X) {
   X.resize(F.rows(), F.cols(), F.coordinates());
   X.v = F.v;  // resize keeps the storage when the sizes do not change
   lu.solve_in_place(X.v);
   X.s1 = F.s1;
-  subtract_product(R.s1, X.v, X.s1);
+  subtract_product_small(R.s1, X.v, X.s1);
   lu.solve_in_place(X.s1);
   X.s2 = F.s2;
-  subtract_product(R.s1, X.s1, X.s2);
-  subtract_product(R.s2, X.v, X.s2);
+  subtract_product_small(R.s1, X.s1, X.s2);
+  subtract_product_small(R.s2, X.v, X.s2);
   lu.solve_in_place(X.s2);
-  X.E = F.E;
-  const auto subtract = [&](int j) {
-    if (R.e(j).isZero(0.0)) return;  // JJ does not depend on q_j
-    auto xj = X.e(j);
-    subtract_product(R.e(j), X.v, xj);
-  };
+}
+
+/// The coordinates whose e(j) can be nonzero in R and F (R.active, the same as F's when both are
+/// columns of one matrix; all when empty), through `visit(j)`.
+template <typename Visit>
+void for_each_active(const TaylorMatrix& R, Visit&& visit) {
   if (R.active.empty()) {
-    for (int j = 0; j < F.coordinates(); ++j) subtract(j);
+    for (int j = 0; j < R.coordinates(); ++j) visit(j);
   } else {
-    for (int j : R.active) subtract(j);  // R.e(j) is zero for the others
+    for (int j : R.active) visit(j);
   }
 }
 
-/// out = (R^-1 W)^T g = W^T (R^-T g) for X from taylor_solve (X.E = W) and g of R's rows; `y` is
-/// workspace. Block j of out (X's columns) is X.e(j)^T g.
-inline void taylor_gradient_product(const SmallLU& lu, const TaylorMatrix& X, const Eigen::VectorXd& g,
-                                    Eigen::VectorXd& y, Eigen::VectorXd& out) {
+/// out(:, j) = X.e(j)^T g for every coordinate j, X = R^-1 F from taylor_solve and g of R's rows:
+/// F.e(j)^T y - X.v^T (R.e(j)^T y), y = R.v^-T g (into `y`; `z` is workspace). out is
+/// F.cols() x coordinates, zero where R and F do not depend on q_j.
+inline void gradient_curvature(const SmallLU& lu, const TaylorMatrix& R, const TaylorMatrix& F,
+                               const TaylorMatrix& X, const Eigen::VectorXd& g, Eigen::VectorXd& y,
+                               Eigen::VectorXd& z, Eigen::MatrixXd& out) {
+  const int r = R.rows(), f = F.cols();
   y = g;
   lu.solve_transposed_in_place(y.data());
-  out.noalias() = X.E.transpose() * y;
+  z.resize(r);
+  out.setZero(f, F.coordinates());
+  for_each_active(R, [&](int j) {
+    for (int c = 0; c < r; ++c) z[c] = dot_small(&R.E.coeffRef(0, j * r + c), y.data(), r);  // R.e(j)^T y
+    for (int a = 0; a < f; ++a)
+      out(a, j) = dot_small(&F.E.coeffRef(0, j * f + a), y.data(), r) - dot_small(&X.v.coeffRef(0, a), z.data(), r);
+  });
 }
 
 }  // namespace tandem::gen

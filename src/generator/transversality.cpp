@@ -39,7 +39,7 @@ double smallest_exact_reduced_eigenvalue(const ColumnSplit& split, const IndexJe
   out.omitted.resize(free, n);
   for (int a = 0; a < free; ++a) out.omitted.row(a) = index.hess_untracked.row(split.free[a]);
   out.omitted.noalias() -= out.X.v.transpose() * out.untracked_rows;
-  out.omitted -= Eigen::Map<const Eigen::MatrixXd>(out.untracked_curvature.data(), free, n);
+  out.omitted -= out.untracked_curvature;
   out.exact_reduced = out.reduced;
   out.exact_reduced.noalias() += out.omitted * out.Z;
   return smallest_eigenvalue_of_symmetric(0.5 * (out.exact_reduced + out.exact_reduced.transpose()));
@@ -90,9 +90,14 @@ double lift_reduced_hessian(const ColumnSplit& split, const IndexJet& index, con
 
 void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, const Eigen::VectorXd& qdot,
                              const ColumnSplit& split, Transversality& out, const HessianFloor& floor) {
-  const int n = JJ.cols(), free = static_cast<int>(split.free.size());
   JJ.columns(split.related, out.JR);
   JJ.columns(split.free, out.JF);
+  evaluate_transversality_split(index, qdot, split, out, floor);
+}
+
+void evaluate_transversality_split(const IndexJet& index, const Eigen::VectorXd& qdot, const ColumnSplit& split,
+                                   Transversality& out, const HessianFloor& floor) {
+  const int n = out.JR.coordinates(), free = static_cast<int>(split.free.size());
   out.lu.compute(out.JR.v);
 
   TaylorMatrix& X = out.X;  // X = JJ_R^-1 JJ_F, r x (n - r)
@@ -102,29 +107,48 @@ void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, cons
   gradient_taylor(index, out.Hqdot, split.free, out.gF);
   const TaylorMatrix &gR = out.gR, &gF = out.gF;
 
-  // T = gF - X^T gR, coefficient by coefficient (Cauchy products of the s series).
-  // (Into the kept storage: no temporaries.)
-  out.T = gF.v.col(0);
-  out.T.noalias() -= X.v.transpose() * gR.v.col(0);
-  out.T_dot = gF.s1.col(0);
-  out.T_dot.noalias() -= X.s1.transpose() * gR.v.col(0);
-  out.T_dot.noalias() -= X.v.transpose() * gR.s1.col(0);
-  out.T_ddot = gF.s2.col(0);
-  out.T_ddot.noalias() -= X.s2.transpose() * gR.v.col(0);
-  out.T_ddot.noalias() -= X.s1.transpose() * gR.s1.col(0);
-  out.T_ddot.noalias() -= X.v.transpose() * gR.s2.col(0);
-  out.T_ddot *= 2.0;
-  // T_q(:, j) = gF.e(j) - X.e(j)^T gR.v - X.v^T gR.e(j), all j at once (gR, gF have one column).
-  out.gradient = gR.v.col(0);
-  taylor_gradient_product(out.lu, X, out.gradient, out.y, out.XtgR);  // (n - r) * n, block j = X.e(j)^T gR.v
-  out.T_q = gF.E - Eigen::Map<const Eigen::MatrixXd>(out.XtgR.data(), free, n);
-  out.T_q.noalias() -= X.v.transpose() * gR.E;
+  // T = gF - X^T gR, coefficient by coefficient (Cauchy products of the s series), as dot
+  // products of X's columns with gR's (plain loops: Eigen's matrix-vector kernels cost more than
+  // the arithmetic at 2 to 4 columns of 6 to 12 rows).
+  const int r = out.JR.rows();
+  out.T.resize(free);
+  out.T_dot.resize(free);
+  out.T_ddot.resize(free);
+  const double *g0 = gR.v.data(), *g1 = gR.s1.data(), *g2 = gR.s2.data();
+  for (int a = 0; a < free; ++a) {
+    const double *x0 = &X.v.coeffRef(0, a), *x1 = &X.s1.coeffRef(0, a), *x2 = &X.s2.coeffRef(0, a);
+    out.T[a] = gF.v(a, 0) - dot_small(x0, g0, r);
+    double t1 = gF.s1(a, 0);
+    t1 -= dot_small(x1, g0, r);
+    t1 -= dot_small(x0, g1, r);
+    out.T_dot[a] = t1;
+    double t2 = gF.s2(a, 0);
+    t2 -= dot_small(x2, g0, r);
+    t2 -= dot_small(x1, g1, r);
+    t2 -= dot_small(x0, g2, r);
+    out.T_ddot[a] = 2.0 * t2;
+  }
+  // T_q(:, j) = gF.e(j) - X.e(j)^T gR.v - X.v^T gR.e(j) (gR, gF have one column), with
+  // X.e(j)^T gR.v = JF.e(j)^T y - X.v^T (JR.e(j)^T y), y = JR^-T gR.v (taylor_solve leaves X.e(j)
+  // unformed): T_q(:, j) = gF.e(j) - JF.e(j)^T y - X.v^T U(:, j), U(:, j) = gR.e(j) - JR.e(j)^T y.
+  out.y = gR.v.col(0);
+  out.lu.solve_transposed_in_place(out.y.data());
+  out.U = gR.E;     // r x n
+  out.T_q = gF.E;   // (n - r) x n
+  const double* y = out.y.data();
+  for_each_active(out.JR, [&](int j) {
+    for (int c = 0; c < r; ++c) out.U(c, j) -= dot_small(&out.JR.E.coeffRef(0, j * r + c), y, r);
+    for (int a = 0; a < free; ++a) out.T_q(a, j) -= dot_small(&out.JF.E.coeffRef(0, j * free + a), y, r);
+  });
+  for (int j = 0; j < n; ++j)
+    for (int a = 0; a < free; ++a) out.T_q(a, j) -= dot_small(&X.v.coeffRef(0, a), &out.U.coeffRef(0, j), r);
   if (index.has_untracked) {  // leave the untracked gradient's share of the constraint curvature out
     out.untracked_gradient.resize(static_cast<int>(split.related.size()));
     for (int a = 0; a < static_cast<int>(split.related.size()); ++a)
       out.untracked_gradient[a] = index.grad_untracked[split.related[a]];
-    taylor_gradient_product(out.lu, X, out.untracked_gradient, out.y, out.untracked_curvature);  // X.e(j)^T g_u
-    out.T_q += Eigen::Map<const Eigen::MatrixXd>(out.untracked_curvature.data(), free, n);
+    gradient_curvature(out.lu, out.JR, out.JF, X, out.untracked_gradient, out.y_untracked, out.z,
+                       out.untracked_curvature);  // X.e(j)^T g_u
+    out.T_q += out.untracked_curvature;
   }
   out.floor_lift = floor.enabled() ? lift_reduced_hessian(split, index, floor, out) : 0.0;
 }

@@ -27,15 +27,17 @@ struct Transversality {
   double floor_lift = 0.0;   // mu added to the reduced Hessian by the HessianFloor (0: untouched)
 
   // Workspace, kept between evaluations so that a right-hand side reuses its storage.
-  TaylorMatrix JR, JF, X, gR, gF;  // X.E unsolved: see taylor_solve
+  TaylorMatrix JR, JF, X, gR, gF;  // X.E unformed: see taylor_solve
   SmallLU lu;                // of JJ_R
 
   /// Estimate of cond(JJ_R) (1-norm), taken when asked: only the output samples report it.
   double condition_JR() const { return 1.0 / lu.rcond(); }
-  Eigen::VectorXd Hqdot, XtgR;  // the index Hessian times qdot; X.e(j)^T gR for all j
-  Eigen::VectorXd gradient, y;  // taylor_gradient_product's g and workspace
+  Eigen::VectorXd Hqdot;        // the index Hessian times qdot
+  Eigen::VectorXd y, y_untracked, z;  // JR^-T gR.v, JR^-T g_u (gradient_curvature) and workspace
+  Eigen::MatrixXd U;            // gR.e(j) - JR.e(j)^T y for every coordinate j (r x n)
   Eigen::MatrixXd Z, reduced, reduced_penalty;
-  Eigen::VectorXd untracked_gradient, untracked_curvature;  // Gauss-Newton's share left out of T_q
+  Eigen::VectorXd untracked_gradient;  // Gauss-Newton's share left out of T_q ...
+  Eigen::MatrixXd untracked_curvature;  // ... and X.e(j)^T g_u for every j ((n - r) x n)
   Eigen::MatrixXd untracked_rows, omitted, exact_reduced;    // the floor's saddle share
   Eigen::MatrixXd symmetric, shifted;  // the floor's (Hr + Hr^T) / 2 and its shift by the level
   // The floor's positive-definiteness test. Eigen's LLT leaves its info() unset until its first
@@ -50,5 +52,10 @@ struct Transversality {
 /// folds (off by default: then T_q is the exact Jacobian, up to Gauss-Newton tracking).
 void evaluate_transversality(const TaylorMatrix& JJ, const IndexJet& index, const Eigen::VectorXd& qdot,
                              const ColumnSplit& split, Transversality& out, const HessianFloor& floor = {});
+
+/// The same with JJ's columns already in out.JR (split.related) and out.JF (split.free), as the
+/// generator's blocks write them (no copy of JJ).
+void evaluate_transversality_split(const IndexJet& index, const Eigen::VectorXd& qdot, const ColumnSplit& split,
+                                   Transversality& out, const HessianFloor& floor = {});
 
 }  // namespace tandem::gen
