@@ -139,12 +139,20 @@ template <int N, int Ma, int Mb>
   }
 }
 
-/// Robot i's P_i (world frame, at the object point) over its heading (jet slot 0) and joints (slots 1 ..
-/// joints), its adjugate and its determinant, the other coordinates constant.
+/// Robot i's P_i rotated by an angle (jet slot 0) over its joints (slots 1 .. joints), its adjugate and
+/// its determinant.
 template <int M>
 struct PairShare {
   std::array<ad::Jet3<M>, 6> P, adj;
   ad::Jet3<M> det;
+};
+
+/// Robot i's arm-frame L (the platform at the origin, heading 0) over its joints alone (slots 0 ..
+/// joints - 1), adj L and det L.
+template <int K>
+struct ArmShare {
+  std::array<ad::Jet3<K>, 6> P, adj;
+  ad::Jet3<K> det;
 };
 
 /// R X R^T for a symmetric X (xx, xy, xt, yy, yt, tt) over the joints (Jet3<M-1>), R = diag(R2(theta), 1)
@@ -179,73 +187,107 @@ std::array<ad::Jet3<M>, 6> rotate_symmetric(const std::array<ad::Jet3<M - 1>, 6>
   return r;
 }
 
-/// P_i, adj P_i and det P_i through rotation invariance: P_i = R L R^T with L the arm frame's P (the
-/// platform at the origin, heading 0) over the joints alone, adj P_i = R adj(L) R^T, det P_i = det L.
-template <int M>
-PairShare<M> pair_share(const RobotModel& robot, const double* q, const double* qdot, ManipulabilityMeasure measure) {
-  using L = ad::Jet3<M - 1>;
+/// L, adj L and det L of the arm frame over the joints (Jet3<K>, K >= the robot's joints).
+template <int K>
+ArmShare<K> arm_share(const RobotModel& robot, const double* q, const double* qdot, ManipulabilityMeasure measure) {
+  using L = ad::Jet3<K>;
   const int joints = robot.joint_count();
   std::array<L, kin::kMaxCoordinates> x;
   for (int c = 0; c < robot.coordinate_count(); ++c) x[c] = L(0.0);
   for (int k = 0; k < joints; ++k)
-    x[kin::kFirstJoint + k] = ad::jet3_variable<M - 1>(q[kin::kFirstJoint + k], qdot[kin::kFirstJoint + k], k);
-  const auto P = kin::manipulability_matrix(robot, x.data(), measure);
-  const auto adj = kin::adjugate3(P);
-  const L det = P[0] * adj[0] + P[1] * adj[1] + P[2] * adj[2];  // along the first row
-  const ad::Jet3<1> theta = ad::jet3_variable<1>(q[kin::kTheta], qdot[kin::kTheta], 0);
-  using ad::sin_cos;
-  const auto t = sin_cos(theta);
-  const auto t2 = sin_cos(2.0 * theta);
-  PairShare<M> s;
-  s.P = rotate_symmetric<M>(P, t, t2);
-  s.adj = rotate_symmetric<M>(adj, t, t2);
-  s.det = embed_jet<M, M - 1>(det, 1, M - 1);
+    x[kin::kFirstJoint + k] = ad::jet3_variable<K>(q[kin::kFirstJoint + k], qdot[kin::kFirstJoint + k], k);
+  ArmShare<K> s;
+  s.P = kin::manipulability_matrix(robot, x.data(), measure);
+  s.adj = kin::adjugate3(s.P);
+  s.det = s.P[0] * s.adj[0] + s.P[1] * s.adj[1] + s.P[2] * s.adj[2];  // along the first row
   return s;
 }
 
-/// sum += <adj P_1, P_2> + <P_1, adj P_2> and dets += det P_1 det P_2 (robot 1 on slots 0 .. ma-1, robot 2 after).
+/// R(phi) L R(phi)^T and R(phi) adj(L) R(phi)^T (adj(R L R^T) = R adj(L) R^T), det L, for phi on
+/// slot 0 and the joints after it.
+template <int M>
+PairShare<M> rotated_share(const ArmShare<M - 1>& a, const ad::Jet3<1>& phi) {
+  using ad::sin_cos;
+  const auto t = sin_cos(phi);
+  const auto t2 = sin_cos(2.0 * phi);
+  PairShare<M> s;
+  s.P = rotate_symmetric<M>(a.P, t, t2);
+  s.adj = rotate_symmetric<M>(a.adj, t, t2);
+  s.det = embed_jet<M, M - 1>(a.det, 1, M - 1);
+  return s;
+}
+
+/// sum += <adj L_1, P_2> + <L_1, adj P_2> and dets += det L_1 det P_2 (robot 1's joints on slots 0 ..
+/// ma-1, robot 2's relative heading and joints after).
 template <int N, int M>
-[[gnu::always_inline]] inline void add_pair_products(const PairShare<M>& s1, int ma, const PairShare<M>& s2, int mb,
-                                                     ad::Jet3<N>& sum, ad::Jet3<N>& dets) {
+[[gnu::always_inline]] inline void add_pair_products(const ArmShare<M - 1>& s1, int ma, const PairShare<M>& s2,
+                                                     int mb, ad::Jet3<N>& sum, ad::Jet3<N>& dets) {
   constexpr std::array<bool, 6> off_diagonal{false, true, true, false, true, false};  // xx, xy, xt, yy, yt, tt
   for (int k = 0; k < 6; ++k) {
-    ad::Jet3<M> adj1 = s1.adj[k], P1 = s1.P[k];
+    ad::Jet3<M - 1> adj1 = s1.adj[k], P1 = s1.P[k];
     if (off_diagonal[k]) {  // counted twice in <X, Y>; doubling is exact
       adj1 *= 2.0;
       P1 *= 2.0;
     }
-    add_separable_product<N, M, M>(adj1, ma, s2.P[k], mb, sum);
-    add_separable_product<N, M, M>(P1, ma, s2.adj[k], mb, sum);
+    add_separable_product<N, M - 1, M>(adj1, ma, s2.P[k], mb, sum);
+    add_separable_product<N, M - 1, M>(P1, ma, s2.adj[k], mb, sum);
   }
-  add_separable_product<N, M, M>(s1.det, ma, s2.det, mb, dets);
+  add_separable_product<N, M - 1, M>(s1.det, ma, s2.det, mb, dets);
+}
+
+/// Adds r, a jet over (robot 1's joints, phi = theta_2 - theta_1, robot 2's joints) with phi on
+/// slot `phi_slot` and `count` slots in all, as a term over `vars` (theta_1, robot 1's joints,
+/// theta_2, robot 2's joints): slot a is coordinate vars[a + 1], and d/dtheta_1 = -d/dphi (the
+/// linear change of variables applied to the gradient, the third derivative and the Hessian).
+template <int N>
+void scatter_relative_jet(std::span<const int> vars, const ad::Jet3<N>& r, int phi_slot, int count, IndexJet& out) {
+  out.value += r.v.v;
+  const int theta1 = vars[0];
+  for (int a = 0; a < count; ++a) {
+    const int ia = vars[a + 1];
+    out.grad[ia] += r.d[a].v;
+    out.third[ia] += 2.0 * r.d[a].s2;
+    for (int b = 0; b < count; ++b) out.hess(ia, vars[b + 1]) += r.d[a].e[b];
+    out.hess(ia, theta1) -= r.d[a].e[phi_slot];
+    out.hess(theta1, ia) -= r.d[phi_slot].e[a];
+  }
+  out.grad[theta1] -= r.d[phi_slot].v;
+  out.third[theta1] -= 2.0 * r.d[phi_slot].s2;
+  out.hess(theta1, theta1) += r.d[phi_slot].e[phi_slot];
 }
 
 /// 1/(sigma + w) of eq. (55) for two robots: P_1^-1 + P_2^-1 = P_1^-1 (P_1 + P_2) P_2^-1, so
 /// w^2 = det(P_1) det(P_2) / det(P_1 + P_2), and det(P_1 + P_2) = det P_1 + det P_2 + <adj P_1, P_2> +
 /// <P_1, adj P_2> (<X, Y> = sum of X_kl Y_kl). Every product of the cross terms and det P_1 det P_2 is
 /// of a function of robot 1's variables and one of robot 2's (add_separable_product): no inverse,
-/// no 3 x 3 determinant on Jet3<N> (docs/design.md, "Derivatives").
+/// no 3 x 3 determinant on Jet3<N> (docs/design.md, "Derivatives"). w is invariant to a common
+/// rotation of both robots (P_i = R_i L_i R_i^T, R_1^T P_i R_1 = R(theta_i - theta_1) L_i ...): robot
+/// 1's share is its arm frame's L_1, robot 2's is L_2 rotated by phi = theta_2 - theta_1, and the jet
+/// over (joints_1, phi, joints_2) maps back linearly (scatter_relative_jet).
 template <int N, int M>
 void add_cooperative_pair(const SceneModel& scene, const BlockLayout& layout, std::span<const int> vars,
                           const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, IndexJet& out) {
   using J = ad::Jet3<N>;
   const ManipulabilityMeasure measure = scene.generator.manipulability;
-  const PairShare<M> s1 = pair_share<M>(scene.robots[0], q.data() + layout[0], qdot.data() + layout[0], measure);
-  const PairShare<M> s2 = pair_share<M>(scene.robots[1], q.data() + layout[1], qdot.data() + layout[1], measure);
-  const int m1 = 1 + scene.robots[0].joint_count(), m2 = 1 + scene.robots[1].joint_count();
-  J sum = embed_jet<N, M>(s1.det, 0, m1);
-  sum += embed_jet<N, M>(s2.det, m1, m2);
+  const double *q1 = q.data() + layout[0], *q2 = q.data() + layout[1];
+  const double *qd1 = qdot.data() + layout[0], *qd2 = qdot.data() + layout[1];
+  const ArmShare<M - 1> s1 = arm_share<M - 1>(scene.robots[0], q1, qd1, measure);
+  const ad::Jet3<1> phi = ad::jet3_variable<1>(q2[kin::kTheta] - q1[kin::kTheta], qd2[kin::kTheta] - qd1[kin::kTheta], 0);
+  const PairShare<M> s2 = rotated_share<M>(arm_share<M - 1>(scene.robots[1], q2, qd2, measure), phi);
+  const int j1 = scene.robots[0].joint_count(), m2 = 1 + scene.robots[1].joint_count();
+  J sum = embed_jet<N, M - 1>(s1.det, 0, j1);
+  sum += embed_jet<N, M>(s2.det, j1, m2);
   J dets(0.0);
   bool constant_counts = false;
-  if constexpr (2 * M <= N) {  // both of the widest arm: constant counts
-    constant_counts = m1 == M && m2 == M;
-    if (constant_counts) add_pair_products<N, M>(s1, M, s2, M, sum, dets);
+  if constexpr (2 * M - 1 <= N) {  // both of the widest arm: constant counts
+    constant_counts = j1 == M - 1 && m2 == M;
+    if (constant_counts) add_pair_products<N, M>(s1, M - 1, s2, M, sum, dets);
   }
-  if (!constant_counts) add_pair_products<N, M>(s1, m1, s2, m2, sum, dets);
+  if (!constant_counts) add_pair_products<N, M>(s1, j1, s2, m2, sum, dets);
   using std::sqrt;
   const J w = sqrt(dets / sum);
   const J r = 1.0 / (scene.generator.sigma + w);
-  scatter_jet(vars, r, out);
+  scatter_relative_jet(vars, r, j1, j1 + m2, out);
 }
 
 /// The arm base's position in the object frame and the platform's heading there, on any scalar type.
