@@ -1,6 +1,7 @@
 #include "generator/block.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "generator/index_terms.hpp"
@@ -99,7 +100,35 @@ void GeneratorBlock::evaluate(double t, const Eigen::VectorXd& q_all, const Eige
 
 void GeneratorBlock::fill_constraint_matrix() {
   // JJ = [task Jacobian; A] written straight into its related and free columns, the
-  // transversality's JJ_R and JJ_F (column_slot_), without JJ itself.
+  // transversality's JJ_R and JJ_F (column_slot_), without JJ itself: the same three-row copies at
+  // every evaluation, listed once (copy_plan_, offsets into the coefficient arrays).
+  TaylorMatrix &R = tr_.JR, &F = tr_.JF;
+  if (copy_plan_.empty()) plan_constraint_copies();
+  // The coefficient arrays' storage at this evaluation: sources robot * 8 + pfaffian * 4 + part,
+  // destinations free * 4 + part (part: v, s1, s2, E).
+  std::vector<const double*>& from_base = copy_sources_;
+  from_base.resize(8 * static_cast<std::size_t>(spec_.robot_count));  // (no allocation after the first)
+  for (int k = 0; k < spec_.robot_count; ++k) {
+    const TaylorMatrix* m[2] = {&robot_taylor_[k].J, &robot_taylor_[k].A};
+    for (int pf = 0; pf < 2; ++pf) {
+      from_base[8 * k + 4 * pf + 0] = m[pf]->v.data();
+      from_base[8 * k + 4 * pf + 1] = m[pf]->s1.data();
+      from_base[8 * k + 4 * pf + 2] = m[pf]->s2.data();
+      from_base[8 * k + 4 * pf + 3] = m[pf]->E.data();
+    }
+  }
+  const std::array<double*, 8> to_base{R.v.data(), R.s1.data(), R.s2.data(), R.E.data(),
+                                       F.v.data(), F.s1.data(), F.s2.data(), F.E.data()};
+  for (const ConstraintCopy& c : copy_plan_) {
+    const double* from = from_base[c.source] + c.from;
+    double* to = to_base[c.destination] + c.to;
+    to[0] = c.sign * from[0];  // (times 1.0 is exact: the numbers of a plain copy)
+    to[1] = c.sign * from[1];
+    to[2] = c.sign * from[2];
+  }
+}
+
+void GeneratorBlock::plan_constraint_copies() {
   const int task_rows = kTaskDimension * static_cast<int>(spec_.groups.size());
   const int rows = task_rows + kPlatformConstraints * spec_.robot_count;
   TaylorMatrix &R = tr_.JR, &F = tr_.JF;
@@ -118,24 +147,35 @@ void GeneratorBlock::fill_constraint_matrix() {
           std::find(rt.A.active.begin(), rt.A.active.end(), j) != rt.A.active.end())
         R.active.push_back(robot_offset_[k] + j);
   }
-  F.active = R.active;  // (no allocation once F holds as many)
-  const auto place = [&](int row, int col, const TaylorMatrix& block, double sign) {
-    for (int a = 0; a < block.cols(); ++a) {
+  F.active = R.active;
+  // Block (3 rows, robot k's J or A) at (row, col): every coefficient of each of its columns into
+  // JJ_R's or JJ_F's column (TaylorMatrix::set_block_column's entries).
+  const auto place = [&](int row, int col, int robot, bool pfaffian, double sign) {
+    const TaylorMatrix& block = pfaffian ? robot_taylor_[robot].A : robot_taylor_[robot].J;
+    const int k = block.cols();
+    for (int a = 0; a < k; ++a) {
       const int slot = column_slot_[col + a];
-      if (slot >= 0) {
-        R.set_block_column(row, slot, block, a, col, sign);
+      const bool free = slot < 0;
+      const int dst_col = free ? -slot - 1 : slot, dst_cols = free ? F.cols() : R.cols();
+      const int source = 8 * robot + 4 * (pfaffian ? 1 : 0), destination = free ? 4 : 0;
+      for (int p = 0; p < 3; ++p)
+        copy_plan_.push_back({source + p, destination + p, 3 * a, dst_col * rows + row, sign});
+      const auto entry = [&](int j) {
+        copy_plan_.push_back({source + 3, destination + 3, 3 * (j * k + a), ((col + j) * dst_cols + dst_col) * rows + row, sign});
+      };
+      if (block.active.empty()) {
+        for (int j = 0; j < block.coordinates(); ++j) entry(j);
       } else {
-        F.set_block_column(row, -slot - 1, block, a, col, sign);
+        for (int j : block.active) entry(j);
       }
     }
   };
-  for (int k = 0; k < spec_.robot_count; ++k)
-    place(task_rows + kPlatformConstraints * k, robot_offset_[k], robot_taylor_[k].A, 1.0);
+  for (int k = 0; k < spec_.robot_count; ++k) place(task_rows + kPlatformConstraints * k, robot_offset_[k], k, true, 1.0);
   for (int g = 0; g < static_cast<int>(spec_.groups.size()); ++g) {
     const TaskRowGroup& group = spec_.groups[g];
     const int a = group.robot_a, b = group.robot_b;
-    place(kTaskDimension * g, robot_offset_[a], robot_taylor_[a].J, 1.0);
-    if (b >= 0) place(kTaskDimension * g, robot_offset_[b], robot_taylor_[b].J, -1.0);
+    place(kTaskDimension * g, robot_offset_[a], a, false, 1.0);
+    if (b >= 0) place(kTaskDimension * g, robot_offset_[b], b, false, -1.0);
   }
 }
 

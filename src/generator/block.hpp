@@ -85,6 +85,7 @@ class GeneratorBlock {
                       const TaskTarget& target, const CollisionPenalty& penalty);
   Eigen::Vector3d steering_object_velocity(const TaskTarget& target) const;
   void fill_constraint_matrix();
+  void plan_constraint_copies();
   void fill_task_rows(const Eigen::VectorXd& qd, const TaskTarget& target);
   void assemble(const Eigen::VectorXd& qd);
 
@@ -96,6 +97,16 @@ class GeneratorBlock {
   Eigen::VectorXd q_, qd_;         // the block's coordinates at the last evaluation
   ColumnSplit split_;
   std::vector<int> column_slot_;   // per block coordinate: its column in JJ_R (a), or in JJ_F (-a - 1)
+  // One three-row copy of fill_constraint_matrix: from coefficient array `source` (robot * 8 +
+  // (A ? 4 : 0) + part, part 0 .. 3 for v, s1, s2, E of its J or A) at offset `from`, times `sign`,
+  // into array `destination` ((JJ_F ? 4 : 0) + part) at offset `to`.
+  struct ConstraintCopy {
+    int source, destination;
+    int from, to;
+    double sign;
+  };
+  std::vector<const double*> copy_sources_;  // fill_constraint_matrix's workspace
+  std::vector<ConstraintCopy> copy_plan_;  // planned at the first evaluation (the sizes and active sets are fixed)
   Gains gains_;
   std::vector<RobotTaylor> robot_taylor_;
   IndexJet index_;

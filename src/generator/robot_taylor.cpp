@@ -11,7 +11,7 @@ namespace {
 /// Writes x into (row, col) of m: value, rates and the gradient entries of m.active (x carries the
 /// coordinates without the wheel angles: slots 0 .. 2 are x, y, theta, slot 3 + k joint k).
 template <class T>
-void store(const T& x, int row, int col, TaylorMatrix& m) {
+[[gnu::always_inline]] inline void store(const T& x, int row, int col, TaylorMatrix& m) {
   static_assert(kin::kPhi1 == 3 && kin::kPhi2 == 4 && kin::kFirstJoint == 5, "the wheel slots");
   m.v(row, col) = x.v;
   m.s1(row, col) = x.s1;
