@@ -1,6 +1,9 @@
 #include "planning/integrator.hpp"
 
 #include <boost/numeric/odeint.hpp>
+#include <Eigen/LU>
+#include <array>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -23,6 +26,54 @@ constexpr int kMaxRejectedSteps = 500;
 /// "Outcomes at trial stages").
 constexpr double kSmallestRetriedStep = 1e-9;
 constexpr double kRetriedStepShrink = 0.25;
+
+/// Dormand-Prince 5(4)'s continuous extension is a polynomial of degree 5 in the step's fraction
+/// theta (odeint's `calc_state`), so its values at six fractions give its derivative exactly; its
+/// derivative at theta = 0 and 1 is the step's first and last right-hand side (k1 and k7, FSAL).
+constexpr int kExtensionNodes = 6;
+/// acceleration_at's quartic: qdd at theta = k / 4, k = 0..4 (a quintic through six nodes, one
+/// more evaluation per step, gives the same errors on the bundled scenes).
+constexpr int kAccelerationNodes = 5;
+/// acceleration_at's bound of its error estimate, in units of rel_tol max(1, |qdd|_inf): below
+/// the error of an evaluation at the dense output's state (its state error is ~rel_tol, times the
+/// gains). The estimate is the quartic's highest term at theta, |c_4 prod_k (theta - k / 4)| (its
+/// difference to the cubic through four of the nodes); it exceeds the bound where a step holds a
+/// kink of qdd's slope (long-beam LF at 6.32 s: 1 rel_tol; measured in docs/PERFORMANCE.md,
+/// "The 100 Hz samples"), and those samples evaluate the generator.
+constexpr double kInterpolationTolerance = 0.25;
+
+/// d/dtheta at theta = 0 and 1 of the Lagrange basis on the fractions k / 5 (k = 0..5).
+std::array<std::array<double, kExtensionNodes>, 2> extension_end_slopes() {
+  std::array<std::array<double, kExtensionNodes>, 2> slopes{};
+  std::array<double, kExtensionNodes> node;
+  for (int k = 0; k < kExtensionNodes; ++k) node[k] = k / double(kExtensionNodes - 1);
+  for (int e = 0; e < 2; ++e) {
+    const double theta = e;
+    for (int j = 0; j < kExtensionNodes; ++j) {
+      double denominator = 1.0, sum = 0.0;
+      for (int k = 0; k < kExtensionNodes; ++k)
+        if (k != j) denominator *= node[j] - node[k];
+      for (int m = 0; m < kExtensionNodes; ++m) {  // d/dtheta prod_{k != j} (theta - node k)
+        if (m == j) continue;
+        double product = 1.0;
+        for (int k = 0; k < kExtensionNodes; ++k)
+          if (k != j && k != m) product *= theta - node[k];
+        sum += product;
+      }
+      slopes[e][j] = sum / denominator;
+    }
+  }
+  return slopes;
+}
+
+/// The monomial coefficients c (qdd(theta) = sum_j c_j theta^j) from the values at k / 4: the
+/// inverse of the nodes' Vandermonde matrix (5 x 5, condition ~2e3).
+Eigen::Matrix<double, kAccelerationNodes, kAccelerationNodes> acceleration_coefficients() {
+  Eigen::Matrix<double, kAccelerationNodes, kAccelerationNodes> V;
+  for (int k = 0; k < kAccelerationNodes; ++k)
+    for (int j = 0; j < kAccelerationNodes; ++j) V(k, j) = std::pow(k / double(kAccelerationNodes - 1), j);
+  return V.inverse();
+}
 
 /// The first-order system x = (q, qd), dx/dt = (qd, g(t, q, qd)) for Boost.Odeint.
 struct System {
@@ -53,12 +104,50 @@ struct Integrator::Impl {
   State x, dxdt, x_new, dxdt_new;
   double t = 0.0, dt = 0.0;
   HermiteEnd begin, end;
+  /// acceleration_at's quartic of the step [poly_t0, poly_t1]: row i holds coordinate i's
+  /// monomial coefficients in theta.
+  Eigen::Matrix<double, Eigen::Dynamic, kAccelerationNodes> poly;
+  double poly_t0 = NAN, poly_t1 = NAN;
+  State x_node;
+  Eigen::VectorXd q_node, qd_node, qdd_node;
 
   Impl(int n, Acceleration a, const IntegratorSettings& s, long* counter)
       : settings(s), system{n, std::move(a), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), counter},
         dense(odeint::make_dense_output(s.abs_tol, s.rel_tol, s.max_step, odeint::runge_kutta_dopri5<State>())),
         controlled(odeint::make_controlled(s.abs_tol, s.rel_tol, s.max_step, odeint::runge_kutta_fehlberg78<State>())),
-        x(2 * n), dxdt(2 * n), x_new(2 * n), dxdt_new(2 * n) {}
+        x(2 * n), dxdt(2 * n), x_new(2 * n), dxdt_new(2 * n), poly(n, kAccelerationNodes), x_node(2 * n),
+        q_node(n), qd_node(n), qdd_node(n) {}
+
+  /// Fits the quartic of the step [t0, t0 + h]: the ends' qdd from the continuous extension's
+  /// slopes, the interior nodes' from `evaluate`.
+  void fit_acceleration(double t0, double h, const Acceleration& evaluate) {
+    static const auto end_slopes = extension_end_slopes();
+    static const auto coefficients = acceleration_coefficients();
+    const int m = n();
+    Eigen::Matrix<double, Eigen::Dynamic, kAccelerationNodes> values(m, kAccelerationNodes);
+    values.col(0).setZero();
+    values.col(kAccelerationNodes - 1).setZero();
+    for (int k = 0; k < kExtensionNodes; ++k) {
+      dense.calc_state(t0 + h * (k / double(kExtensionNodes - 1)), x_node);
+      for (int i = 0; i < m; ++i) {
+        values(i, 0) += end_slopes[0][k] * x_node[m + i];
+        values(i, kAccelerationNodes - 1) += end_slopes[1][k] * x_node[m + i];
+      }
+    }
+    values.col(0) /= h;
+    values.col(kAccelerationNodes - 1) /= h;
+    for (int k = 1; k + 1 < kAccelerationNodes; ++k) {
+      const double tk = t0 + h * (k / double(kAccelerationNodes - 1));
+      dense.calc_state(tk, x_node);
+      for (int i = 0; i < m; ++i) {
+        q_node[i] = x_node[i];
+        qd_node[i] = x_node[m + i];
+      }
+      evaluate(tk, q_node, qd_node, qdd_node);
+      values.col(k) = qdd_node;
+    }
+    poly.noalias() = values * coefficients.transpose();
+  }
 
   int n() const { return system.n; }
 
@@ -160,6 +249,38 @@ void Integrator::state_at(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd) con
     q[i] = x[i];
     qd[i] = x[n + i];
   }
+}
+
+double Integrator::step_end() const {
+  const Impl& impl = *impl_;
+  return impl.settings.scheme == IntegratorMethod::kFehlberg78 ? impl.t : impl.dense.current_time();
+}
+
+bool Integrator::acceleration_at(double t, Eigen::VectorXd& qdd, const Acceleration& evaluate) {
+  Impl& impl = *impl_;
+  if (impl.settings.scheme != IntegratorMethod::kDormandPrince54) return false;
+  const double t0 = impl.dense.previous_time(), t1 = impl.dense.current_time(), h = t1 - t0;
+  if (!(h > 0.0)) return false;  // no step yet
+  if (impl.poly_t0 != t0 || impl.poly_t1 != t1) {
+    impl.poly_t0 = impl.poly_t1 = NAN;  // stays unfitted if `evaluate` throws
+    impl.fit_acceleration(t0, h, evaluate);
+    impl.poly_t0 = t0;
+    impl.poly_t1 = t1;
+  }
+  const double theta = (t - t0) / h;
+  double node_product = 1.0;  // prod_k (theta - k / 4): the quartic's node polynomial
+  for (int k = 0; k < kAccelerationNodes; ++k) node_product *= theta - k / double(kAccelerationNodes - 1);
+  qdd.resize(impl.n());
+  double estimate = 0.0, scale = 1.0;
+  for (int i = 0; i < impl.n(); ++i) {
+    double v = impl.poly(i, kAccelerationNodes - 1);
+    for (int j = kAccelerationNodes - 2; j >= 0; --j) v = v * theta + impl.poly(i, j);
+    qdd[i] = v;
+    estimate = std::max(estimate, std::abs(impl.poly(i, kAccelerationNodes - 1) * node_product));
+    scale = std::max(scale, std::abs(v));
+  }
+  if (!(estimate <= kInterpolationTolerance * impl.settings.rel_tol * scale)) return false;
+  return true;
 }
 
 }  // namespace tandem::planning

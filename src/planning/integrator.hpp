@@ -34,6 +34,16 @@ class Integrator {
   std::pair<double, double> step();
   /// State at t inside the last step (dense output).
   void state_at(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd) const;
+  /// qdd at t inside the last step, interpolated from exact values: the quartic through qdd at the
+  /// step's ends (the right-hand sides the step evaluated there, k1 and k7) and at its interior
+  /// nodes t0 + h k / 4 (k = 1..3), which `evaluate` gives at the dense output's states there,
+  /// called once per step on its first use. False (the caller then evaluates the right-hand side
+  /// itself) where the interpolant's error estimate exceeds its bound (integrator.cpp,
+  /// kInterpolationTolerance), for Fehlberg 7(8) and before the first step. The derivative of the
+  /// dense output itself is ~50x less accurate (docs/PERFORMANCE.md, "The 100 Hz samples").
+  bool acceleration_at(double t, Eigen::VectorXd& qdd, const Acceleration& evaluate);
+  /// The end of the last accepted step (the initial time before the first).
+  double step_end() const;
   long rhs_evaluations() const { return rhs_evaluations_; }
 
  private:

@@ -98,6 +98,12 @@ struct Run {
   double arrival_s;  // the stop criterion counts from here (the reference's arrival)
   Eigen::VectorXd q, qd;
   planning::TermHistory history;  // the generator's term sizes over the last second of samples
+  /// Samples may interpolate qdd (Dormand-Prince 5(4), no collision penalty).
+  bool interpolate_samples;
+  Eigen::VectorXd qdd_sample;
+  double recorded_step_end = 0.0;  // the last step end whose diagnostics the metrics hold
+  double samples_end = 0.0;        // the current sample_step's last instant
+  planning::Integrator::Acceleration evaluate_node;
 
   Run(const SceneModel& s, const PlanOptions& o, gen::Generator& g)
       : scene(s), options(o), generator(g),
@@ -106,10 +112,24 @@ struct Run {
                      g.acceleration(t, q, qd, qdd);
                    },
                    integrator_settings(s.generator)),
-        dt_sample(1.0 / s.output.rate_hz), arrival_s(o.reference ? o.reference->arrival_time_s() : 0.0) {}
+        dt_sample(1.0 / s.output.rate_hz), arrival_s(o.reference ? o.reference->arrival_time_s() : 0.0),
+        interpolate_samples(s.generator.integrator == IntegratorMethod::kDormandPrince54 &&
+                            !(o.world && s.collision.enabled)),
+        evaluate_node([this](double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds, Eigen::VectorXd& qdd) {
+          evaluate_interior_node(t, qs, qds, qdd);
+        }) {}
 
-  void sample(double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds) {
+  /// One output sample; qdd and the generator's diagnostics from an evaluation of the generator
+  /// at the sample, or, with `interpolated`, qdd from the integrator's quartic through exact
+  /// values (`Integrator::acceleration_at`, docs/design.md, "Output samples").
+  void sample(double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds, bool interpolated = false) {
     if (options.screen) return;
+    if (interpolated && integrator.acceleration_at(t, qdd_sample, evaluate_node)) {
+      TrajectorySample s = planning::make_sample(scene, t, qs, qds, qdd_sample);
+      planning::accumulate_sample_metrics(scene, s, result.metrics);
+      if (options.sample_output) result.samples.push_back(std::move(s));
+      return;
+    }
     gen::GeneratorDiagnostics diag;
     TrajectorySample s = planning::make_sample(scene, generator, t, qs, qds, diag);
     history.record(planning::term_sizes(t, generator.blocks(), diag));
@@ -117,13 +137,45 @@ struct Run {
     if (options.sample_output) result.samples.push_back(std::move(s));
   }
 
-  /// Samples the fixed-rate instants in (t0, t1].
+  /// The generator at an interior node of the interpolated qdd: a state of the motion (the dense
+  /// output), so its diagnostics count as a sample's, where it lies before the samples' end.
+  void evaluate_interior_node(double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds, Eigen::VectorXd& qdd) {
+    gen::GeneratorDiagnostics diag;
+    generator.acceleration(t, qs, qds, qdd, &diag);
+    if (t > samples_end + 1e-12) return;
+    history.record(planning::term_sizes(t, generator.blocks(), diag));
+    planning::accumulate_diagnostics(diag, result.metrics);
+  }
+
+  /// Samples the fixed-rate instants in (t0, t1]. Without collision penalties, a step with more
+  /// samples than the quartic's interior nodes interpolates their qdd (three generator evaluations
+  /// instead of one per sample), and the generator's diagnostics at the step's end, which the
+  /// integrator evaluated (its last right-hand side; read from the blocks), count as a sample's.
+  /// With the penalties on every sample evaluates the generator: the closest pair, which route
+  /// decisions read (`min_distance_m`), is reported only through an evaluation's diagnostics.
   void sample_step(double t1) {
     if (options.screen) return;
+    samples_end = t1;
+    const double step_end = integrator.step_end();
+    const bool end_counts = interpolate_samples && step_end > recorded_step_end && step_end <= t1 + 1e-12;
+    gen::GeneratorDiagnostics end_diag;
+    planning::TermSizes end_sizes;
+    if (end_counts) {
+      end_diag = planning::penalty_free_diagnostics(generator.blocks());
+      end_sizes = planning::term_sizes(step_end, generator.blocks(), end_diag);
+      recorded_step_end = step_end;
+    }
+    int count = 0;
+    for (double s = next_sample; s <= t1 + 1e-12; s = dt_sample * std::round(s / dt_sample + 1.0)) ++count;
+    const bool interpolated = interpolate_samples && count > planning::kInterpolationEvaluations;
     while (next_sample <= t1 + 1e-12) {
       integrator.state_at(next_sample, q, qd);
-      sample(next_sample, q, qd);
+      sample(next_sample, q, qd, interpolated);
       next_sample = dt_sample * std::round(next_sample / dt_sample + 1.0);
+    }
+    if (end_counts) {
+      history.record(end_sizes);
+      planning::accumulate_diagnostics(end_diag, result.metrics);
     }
   }
 

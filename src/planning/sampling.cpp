@@ -2,10 +2,27 @@
 
 #include <cmath>
 
+#include "generator/block.hpp"
 #include "generator/index_terms.hpp"
 #include "kinematics/planar_kinematics.hpp"
 
 namespace tandem::planning {
+namespace {
+
+/// Fills the sample's torques, manipulability and object pose from its t, q, qd and qdd.
+void complete_sample(const SceneModel& scene, TrajectorySample& s) {
+  const Eigen::VectorXd& q = s.q;
+  s.u = dyn::reduced_torques(scene, q, s.qd, s.qdd);
+  s.w.resize(scene.robot_count());
+  for (int i = 0; i < scene.robot_count(); ++i)
+    s.w[i] = gen::single_manipulability(scene.robots[i], q.data() + scene.coordinate_offset(i),
+                                        scene.generator.manipulability);
+  s.w_total = gen::cooperative_manipulability(scene, q);
+  s.object_pose = kin::object_pose(scene.robots[0], q.data());
+}
+
+}  // namespace
+
 TrajectorySample make_sample(const SceneModel& scene, gen::Generator& generator, double t, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& qd, gen::GeneratorDiagnostics& diag) {
   TrajectorySample s;
@@ -13,18 +30,38 @@ TrajectorySample make_sample(const SceneModel& scene, gen::Generator& generator,
   s.q = q;
   s.qd = qd;
   generator.acceleration(t, q, qd, s.qdd, &diag);
-  s.u = dyn::reduced_torques(scene, q, qd, s.qdd);
-  s.w.resize(scene.robot_count());
-  for (int i = 0; i < scene.robot_count(); ++i)
-    s.w[i] = gen::single_manipulability(scene.robots[i], q.data() + scene.coordinate_offset(i),
-                                        scene.generator.manipulability);
-  s.w_total = gen::cooperative_manipulability(scene, q);
-  s.object_pose = kin::object_pose(scene.robots[0], q.data());
+  complete_sample(scene, s);
+  return s;
+}
+
+TrajectorySample make_sample(const SceneModel& scene, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                             const Eigen::VectorXd& qdd) {
+  TrajectorySample s;
+  s.t = t;
+  s.q = q;
+  s.qd = qd;
+  s.qdd = qdd;
+  complete_sample(scene, s);
   return s;
 }
 
 void accumulate_metrics(const SceneModel& scene, const TrajectorySample& s, const gen::GeneratorDiagnostics& diag,
                         PlanMetrics& m) {
+  accumulate_sample_metrics(scene, s, m);
+  accumulate_diagnostics(diag, m);
+}
+
+gen::GeneratorDiagnostics penalty_free_diagnostics(std::span<const gen::GeneratorBlock> blocks) {
+  gen::GeneratorDiagnostics d;
+  for (const gen::GeneratorBlock& b : blocks) {
+    d.condition_E = std::max(d.condition_E, b.condition_E());
+    d.condition_JR = std::max(d.condition_JR, b.condition_JR());
+    d.floor_lift = std::max(d.floor_lift, b.floor_lift());
+  }
+  return d;
+}
+
+void accumulate_sample_metrics(const SceneModel& scene, const TrajectorySample& s, PlanMetrics& m) {
   const int R = scene.robot_count();
   if (m.max_abs_torque.empty()) {
     for (const auto& r : scene.robots) {
@@ -63,6 +100,9 @@ void accumulate_metrics(const SceneModel& scene, const TrajectorySample& s, cons
       m.joint_limit_use_max = std::max(m.joint_limit_use_max, use);
     }
   }
+}
+
+void accumulate_diagnostics(const gen::GeneratorDiagnostics& diag, PlanMetrics& m) {
   m.cond_E_max = std::max(m.cond_E_max, diag.condition_E);
   m.cond_JR_max = std::max(m.cond_JR_max, diag.condition_JR);
   m.hessian_floor_lift_max = std::max(m.hessian_floor_lift_max, diag.floor_lift);

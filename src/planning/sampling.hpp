@@ -7,13 +7,33 @@
 
 namespace tandem::planning {
 
+/// The generator evaluations of a step whose samples interpolate qdd (Integrator::acceleration_at:
+/// the quartic's interior nodes); a step with at most as many samples evaluates at each.
+constexpr int kInterpolationEvaluations = 3;
+
 /// Evaluates the generator, the dynamics and the manipulability at one state.
 TrajectorySample make_sample(const SceneModel& scene, gen::Generator& generator, double t, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& qd, gen::GeneratorDiagnostics& diag);
 
-/// Adds one sample's measures to `metrics` (maxima over samples).
+/// The same with qdd given (the integrator's dense output): the torques, the manipulability and
+/// the object pose, without a generator evaluation.
+TrajectorySample make_sample(const SceneModel& scene, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                             const Eigen::VectorXd& qdd);
+
+/// Adds one sample's measures to `metrics` (maxima over samples): those of the state and the
+/// torques, and those of the generator's evaluation (`accumulate_diagnostics`).
 void accumulate_metrics(const SceneModel& scene, const TrajectorySample& s, const gen::GeneratorDiagnostics& diag,
                         PlanMetrics& metrics);
+
+/// The state's and the torques' measures only (the samples whose qdd is the dense output's).
+void accumulate_sample_metrics(const SceneModel& scene, const TrajectorySample& s, PlanMetrics& metrics);
+
+/// The generator evaluation's measures: conditioning, the Hessian floor's lift, the closest pair.
+void accumulate_diagnostics(const gen::GeneratorDiagnostics& diag, PlanMetrics& metrics);
+
+/// The diagnostics of the blocks' last evaluation when the collision penalty is off (no pairs):
+/// those `Generator::acceleration` reports, read without evaluating again.
+gen::GeneratorDiagnostics penalty_free_diagnostics(std::span<const gen::GeneratorBlock> blocks);
 
 /// The stop criterion of eq. (78).
 bool stop_criterion_met(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
