@@ -1,5 +1,7 @@
 #include "dynamics/robot_dynamics.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "autodiff/taylor2.hpp"
@@ -69,32 +71,49 @@ void robot_dynamics_fixed(const RobotModel& robot, const ObjectModel& object, do
   add_friction(robot, qdot, out.F);
 }
 
-template <int N>
-void generalized_force_fixed(const RobotModel& robot, const ObjectModel& object, double object_share, const double* q,
-                             const double* qdot, const double* qdd, double* force) {
-  using T = ad::Taylor2<N>;
-  const int n = robot.coordinate_count();
-  std::array<T, N> x;
-  for (int j = 0; j < n; ++j) x[j] = T::variable(q[j], qdot[j], j);
-  Eigen::Map<Eigen::VectorXd> y(force, n);
-  y.setZero();
-  // m J^T (J qdd + Jdot qd): the point's acceleration, no n x n product.
-  const auto point = [&](double m, const kin::Point2<T>& p) {
-    double ax = 2.0 * p.x.s2, ay = 2.0 * p.y.s2;
-    for (int j = 0; j < n; ++j) {
-      ax += p.x.e[j] * qdd[j];
-      ay += p.y.e[j] * qdd[j];
+/// The generalised force of the bodies on one rigid body of the chain: a point p of it whose
+/// velocity Jacobian has the columns x, y (translation), theta (rotation about the platform
+/// origin P) and the joints up to `last_joint` (rotation about joint k's axis o_k); the wheels
+/// do not move it. Its acceleration is J qdd + b, with b = -sum_s omega_s^2 d_s over the chain's
+/// segments d_s from P to p (P to o_0 on the platform, o_k to o_{k+1} on link k, the last to p)
+/// turning at the segments' rates omega_s (planar rigid bodies: no Coriolis term besides these).
+struct ChainForce {
+  const double* qdd;
+  double* y;
+  kin::Point2<double> P;
+  std::array<kin::Point2<double>, kin::kMaxJoints> o;  // joint axes
+  std::array<double, kin::kMaxJoints + 1> omega;        // omega[0] platform, omega[k + 1] link k
+  std::array<double, kin::kMaxJoints + 1> alpha;        // the same with qdd: the headings' accelerations
+
+  static double perp_dot(double vx, double vy, double ax, double ay) { return -vy * ax + vx * ay; }
+
+  /// m J^T (J qdd + b) for the point p of the body that ends after `joints` joints (0: platform).
+  void point(double m, const kin::Point2<double>& p, int joints) const {
+    // J qdd + b, accumulated along the chain from P.
+    double ax = qdd[kin::kX], ay = qdd[kin::kY];
+    kin::Point2<double> from = P;
+    for (int s = 0; s <= joints; ++s) {
+      const kin::Point2<double>& to = s < joints ? o[s] : p;
+      const double dx = to.x - from.x, dy = to.y - from.y;
+      // d_s turns at omega_s (rate) and alpha_s (the qdd part): alpha perp(d) - omega^2 d, summed
+      // over the segments from P up to p.
+      ax += -alpha[s] * dy - omega[s] * omega[s] * dx;
+      ay += alpha[s] * dx - omega[s] * omega[s] * dy;
+      from = to;
     }
-    for (int j = 0; j < n; ++j) y[j] += m * (p.x.e[j] * ax + p.y.e[j] * ay);
-  };
-  const auto rotor = [&](double inertia, const T& heading) {
-    double a = 0.0;
-    for (int j = 0; j < n; ++j) a += heading.e[j] * qdd[j];
-    for (int j = 0; j < n; ++j) y[j] += inertia * heading.e[j] * a;
-  };
-  for_each_body(robot, object, object_share, x.data(), point, rotor);
-  add_friction(robot, qdot, y);
-}
+    y[kin::kX] += m * ax;
+    y[kin::kY] += m * ay;
+    y[kin::kTheta] += m * perp_dot(p.x - P.x, p.y - P.y, ax, ay);
+    for (int k = 0; k < joints; ++k) y[kin::kFirstJoint + k] += m * perp_dot(p.x - o[k].x, p.y - o[k].y, ax, ay);
+  }
+
+  /// I j^T (j qdd) for the heading of the body that ends after `joints` joints.
+  void rotor(double inertia, int joints) const {
+    const double a = inertia * alpha[joints];
+    y[kin::kTheta] += a;
+    for (int k = 0; k < joints; ++k) y[kin::kFirstJoint + k] += a;
+  }
+};
 
 }  // namespace
 
@@ -106,9 +125,36 @@ void robot_dynamics(const RobotModel& robot, const ObjectModel& object, double o
 
 void generalized_force(const RobotModel& robot, const ObjectModel& object, double object_share, const double* q,
                        const double* qdot, const double* qdd, double* force) {
-  if (robot.coordinate_count() <= 8)
-    return generalized_force_fixed<8>(robot, object, object_share, q, qdot, qdd, force);
-  generalized_force_fixed<kin::kMaxCoordinates>(robot, object, object_share, q, qdot, qdd, force);
+  // for_each_body's bodies in double: the Jacobians' columns and the velocity-product terms of a
+  // planar chain in closed form (docs/design.md, "Output samples"), no Taylor chain.
+  const int n = robot.coordinate_count(), K = robot.joint_count();
+  const kin::ChainFrames<double> f = kin::chain_frames(robot, q);
+  ChainForce c{qdd, force, f.platform.origin, {}, {}, {}};
+  std::fill(force, force + n, 0.0);
+  c.omega[0] = qdot[kin::kTheta];
+  c.alpha[0] = qdd[kin::kTheta];
+  for (int k = 0; k < K; ++k) {
+    c.o[k] = f.link[k].origin;
+    c.omega[k + 1] = c.omega[k] + qdot[kin::kFirstJoint + k];
+    c.alpha[k + 1] = c.alpha[k] + qdd[kin::kFirstJoint + k];
+  }
+  const PlatformModel& p = robot.platform;
+  c.point(p.mass_kg, f.platform.transform(p.com_x_m, 0.0), 0);
+  c.rotor(p.inertia_zz_kgm2 + 2.0 * p.wheel_yaw_inertia_kgm2, 0);
+  c.point(p.wheel_mass_kg, f.platform.transform(0.0, -p.half_axle_m), 0);
+  c.point(p.wheel_mass_kg, f.platform.transform(0.0, p.half_axle_m), 0);
+  force[kin::kPhi1] += p.wheel_spin_inertia_kgm2 * qdd[kin::kPhi1];
+  force[kin::kPhi2] += p.wheel_spin_inertia_kgm2 * qdd[kin::kPhi2];
+  for (int k = 0; k < K; ++k) {
+    const LinkModel& link = robot.arm.links[k];
+    c.point(link.mass_kg, f.link[k].transform(link.com_m, 0.0), k + 1);
+    c.rotor(link.inertia_zz_kgm2, k + 1);
+  }
+  if (object_share > 0.0) {
+    c.point(object_share * object.mass_kg, f.object.origin, K);
+    c.rotor(object_share * object.inertia_zz_kgm2, K);
+  }
+  add_friction(robot, qdot, force);
 }
 
 Eigen::MatrixXd actuation_matrix(const RobotModel& robot) {

@@ -38,7 +38,8 @@ constexpr int kAccelerationNodes = 5;
 /// the error of an evaluation at the dense output's state (its state error is ~rel_tol, times the
 /// gains). The estimate is the quartic's highest term at theta, |c_4 prod_k (theta - k / 4)| (its
 /// difference to the cubic through four of the nodes); it exceeds the bound where a step holds a
-/// kink of qdd's slope (long-beam LF at 6.32 s: 1 rel_tol; measured in docs/PERFORMANCE.md,
+/// kink of qdd's slope (long-beam LF near 6.32 s, where the interpolant without it is 20x less
+/// accurate than an evaluation; docs/PERFORMANCE.md,
 /// "The 100 Hz samples"), and those samples evaluate the generator.
 constexpr double kInterpolationTolerance = 0.25;
 

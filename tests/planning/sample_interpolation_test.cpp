@@ -1,0 +1,151 @@
+// The 100 Hz samples' interpolated qdd (Integrator::acceleration_at, docs/design.md, "Output
+// samples"): exact on accelerations of degree 3, refused by its error estimate where a quartic
+// term is large, close to the right-hand side on an oscillator, and, in paper case 1, close to the
+// generator evaluated at each sample's own state, with the generator's diagnostics still reported.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "generator/generator.hpp"
+#include "planning/integrator.hpp"
+#include <tandem/io/scene.hpp>
+#include <tandem/planning/plan.hpp>
+
+namespace tandem {
+namespace {
+
+planning::IntegratorSettings dopri5(double rel_tol, double max_step) {
+  planning::IntegratorSettings s;
+  s.rel_tol = rel_tol;
+  s.abs_tol = 1e-2 * rel_tol;
+  s.max_step = max_step;
+  return s;
+}
+
+/// qdd = a(t), a polynomial in t with coefficients c (the state does not enter).
+struct TimePolynomial {
+  std::vector<double> c;
+  double operator()(double t) const {
+    double v = 0.0;
+    for (auto it = c.rbegin(); it != c.rend(); ++it) v = v * t + *it;
+    return v;
+  }
+};
+
+/// Steps a 1-coordinate system qdd = a(t) to t_end and reads acceleration_at at ten points of
+/// every step; returns the largest error where it answered and counts the answers and refusals.
+double interpolation_error(const TimePolynomial& a, double rel_tol, double max_step, int& answered, int& refused) {
+  const auto rhs = [&](double t, const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::VectorXd& qdd) {
+    qdd = Eigen::VectorXd::Constant(1, a(t));
+  };
+  planning::Integrator integrator(1, rhs, dopri5(rel_tol, max_step));
+  integrator.initialize(0.0, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1));
+  Eigen::VectorXd qdd;
+  EXPECT_FALSE(integrator.acceleration_at(0.0, qdd, rhs)) << "no step yet";
+  double worst = 0.0;
+  answered = refused = 0;
+  for (double t1 = 0.0; t1 < 2.0;) {
+    const auto [t0, t_end] = integrator.step();
+    t1 = t_end;
+    EXPECT_DOUBLE_EQ(integrator.step_end(), t_end);
+    for (int i = 1; i <= 10; ++i) {
+      const double t = t0 + (t1 - t0) * i / 10.0;
+      if (!integrator.acceleration_at(t, qdd, rhs)) {
+        ++refused;
+        continue;
+      }
+      ++answered;
+      worst = std::max(worst, std::abs(qdd[0] - a(t)));
+    }
+  }
+  return worst;
+}
+
+TEST(SampleInterpolation, ReproducesACubicAcceleration) {
+  // The quartic through exact values reproduces any cubic to rounding; its estimate (the quartic's
+  // own highest term) is then rounding too, so every point is answered. Bound: rounding of values
+  // of size ~10 through the 5 x 5 Vandermonde inverse (condition ~2e3): 1e-11.
+  int answered = 0, refused = 0;
+  const double worst = interpolation_error({{1.0, -2.0, 3.0, -1.5}}, 1e-8, 0.2, answered, refused);
+  EXPECT_LT(worst, 1e-11);
+  EXPECT_EQ(refused, 0);
+  EXPECT_GT(answered, 0);
+}
+
+TEST(SampleInterpolation, RefusesWhereTheQuarticTermIsLarge) {
+  // a(t) = t^4 + t^5: in steps of up to 0.2 s the interpolant's quartic term, ~h^4 a^(4) / 4! times
+  // the node product (~1e-2), is ~1e-4 against the bound 0.25 rel_tol max(1, |a|) = 2.5e-9: refused.
+  // With the bound at rel_tol 1e-2 (2.5e-3) the same steps are answered, within the estimate.
+  int answered = 0, refused = 0;
+  interpolation_error({{0.0, 0.0, 0.0, 0.0, 1.0, 1.0}}, 1e-8, 0.2, answered, refused);
+  EXPECT_GT(refused, 0);
+  const double loose = interpolation_error({{0.0, 0.0, 0.0, 0.0, 1.0, 1.0}}, 1e-2, 0.2, answered, refused);
+  EXPECT_GT(answered, 0);
+  EXPECT_LT(loose, 2.5e-3 * 32.0);  // |a| <= 2^4 + 2^5 on [0, 2]
+}
+
+TEST(SampleInterpolation, FollowsAnOscillatorsAcceleration) {
+  // q'' = -omega^2 q, q(0) = 1: qdd = -omega^2 cos(omega t). Where it answers, the interpolant is
+  // within its bound (0.25 rel_tol omega^2 = 1e-8) plus the state's own global error times omega^2
+  // (the evaluations inside are at the dense output's states: ~1e-7 over 2 s at rel_tol 1e-8, the
+  // bound of BothSchemesFollowAnOscillatorInsideTheirSteps): 1e-6.
+  const double omega = 2.0;
+  const auto rhs = [&](double, const Eigen::VectorXd& q, const Eigen::VectorXd&, Eigen::VectorXd& qdd) {
+    qdd = -omega * omega * q;
+  };
+  planning::Integrator integrator(1, rhs, dopri5(1e-8, 0.1));
+  integrator.initialize(0.0, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1));
+  double worst = 0.0;
+  int answered = 0;
+  Eigen::VectorXd qdd;
+  for (double t1 = 0.0; t1 < 2.0;) {
+    const auto [t0, t_end] = integrator.step();
+    t1 = t_end;
+    for (int i = 1; i < 10; ++i) {
+      const double t = t0 + (t1 - t0) * i / 10.0;
+      if (!integrator.acceleration_at(t, qdd, rhs)) continue;
+      ++answered;
+      worst = std::max(worst, std::abs(qdd[0] + omega * omega * std::cos(omega * t)));
+    }
+  }
+  EXPECT_GT(answered, 0);
+  EXPECT_LT(worst, 1e-6);
+}
+
+class InterpolatedCase1 : public ::testing::TestWithParam<Method> {};
+
+TEST_P(InterpolatedCase1, SamplesMatchTheGeneratorAtTheirStates) {
+  SceneModel scene = load_scene(std::string(TANDEM_SOURCE_DIR) + "/scenes/paper-case1.yaml");
+  scene.generator.method = GetParam();
+  const PlanResult r = plan(scene);
+  ASSERT_TRUE(r.converged) << r.message;
+  auto generator = gen::make_generator(scene, nullptr);
+  double worst = 0.0, cond_E = 0.0, cond_JR = 0.0;
+  Eigen::VectorXd qdd;
+  for (const TrajectorySample& s : r.samples) {
+    gen::GeneratorDiagnostics diag;
+    generator->acceleration(s.t, s.q, s.qd, qdd, &diag);
+    worst = std::max(worst, (qdd - s.qdd).cwiseAbs().maxCoeff());
+    cond_E = std::max(cond_E, diag.condition_E);
+    cond_JR = std::max(cond_JR, diag.condition_JR);
+  }
+  // The interpolant against an evaluation at the same state: measured 8.1e-10 (LF) and 6.2e-10
+  // (C), below the evaluations' own error against a tight run (2.7e-7 and 2.3e-7,
+  // docs/PERFORMANCE.md, "The 100 Hz samples"); the bound is 10x the measured.
+  EXPECT_LT(worst, 1e-8);
+  // The diagnostics are maxima over the step ends and the evaluations inside the steps (at most
+  // h / 4 <= 0.05 s apart) instead of over the samples; 1e-4 relative bounds the maximum of a
+  // smooth function missed on such a grid near its peak (measured: cond E 3.5e-8 LF, 3.5e-7 C; cond
+  // JR equal).
+  EXPECT_NEAR(r.metrics.cond_E_max, cond_E, 1e-4 * cond_E);
+  EXPECT_NEAR(r.metrics.cond_JR_max, cond_JR, 1e-4 * cond_JR);
+  std::printf("%s: qdd within %.2g of the generator; cond E %+.2g, cond JR %+.2g relative to the samples' maxima\n",
+              method_name(GetParam()), worst, r.metrics.cond_E_max / cond_E - 1.0, r.metrics.cond_JR_max / cond_JR - 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothMethods, InterpolatedCase1,
+                         ::testing::Values(Method::kLeaderFollower, Method::kCentralized));
+
+}  // namespace
+}  // namespace tandem
