@@ -33,7 +33,7 @@ constexpr double kRetriedStepShrink = 0.25;
 constexpr int kExtensionNodes = 6;
 /// acceleration_at's quartic: qdd at theta = k / 4, k = 0..4 (a quintic through six nodes, one
 /// more evaluation per step, gives the same errors on the bundled scenes).
-constexpr int kAccelerationNodes = 5;
+constexpr int kAccelerationNodes = Integrator::kInteriorEvaluations + 2;
 /// acceleration_at's bound of its error estimate, in units of rel_tol max(1, |qdd|_inf): below
 /// the error of an evaluation at the dense output's state (its state error is ~rel_tol, times the
 /// gains). The estimate is the quartic's highest term at theta, |c_4 prod_k (theta - k / 4)| (its

@@ -42,6 +42,8 @@ class Integrator {
   /// kInterpolationTolerance), for Fehlberg 7(8) and before the first step. The derivative of the
   /// dense output itself is ~50x less accurate (docs/PERFORMANCE.md, "The 100 Hz samples").
   bool acceleration_at(double t, Eigen::VectorXd& qdd, const Acceleration& evaluate);
+  /// The evaluations acceleration_at asks of `evaluate` per step.
+  static constexpr int kInteriorEvaluations = 3;
   /// The end of the last accepted step (the initial time before the first).
   double step_end() const;
   long rhs_evaluations() const { return rhs_evaluations_; }

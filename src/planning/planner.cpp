@@ -167,7 +167,7 @@ struct Run {
     }
     int count = 0;
     for (double s = next_sample; s <= t1 + 1e-12; s = dt_sample * std::round(s / dt_sample + 1.0)) ++count;
-    const bool interpolated = interpolate_samples && count > planning::kInterpolationEvaluations;
+    const bool interpolated = interpolate_samples && count > planning::Integrator::kInteriorEvaluations;
     while (next_sample <= t1 + 1e-12) {
       integrator.state_at(next_sample, q, qd);
       sample(next_sample, q, qd, interpolated);

@@ -7,10 +7,6 @@
 
 namespace tandem::planning {
 
-/// The generator evaluations of a step whose samples interpolate qdd (Integrator::acceleration_at:
-/// the quartic's interior nodes); a step with at most as many samples evaluates at each.
-constexpr int kInterpolationEvaluations = 3;
-
 /// Evaluates the generator, the dynamics and the manipulability at one state.
 TrajectorySample make_sample(const SceneModel& scene, gen::Generator& generator, double t, const Eigen::VectorXd& q,
                              const Eigen::VectorXd& qd, gen::GeneratorDiagnostics& diag);
