@@ -118,6 +118,10 @@ void bspline_weights(double t, double w[4], double dw[4]) {
 }
 
 constexpr double kHalfDiagonal = 0.8660254037844386;  // sqrt(3) / 2
+
+// DistanceField::axis_slope_bound(): 1 plus two float roundings of E (each at most 2^-24 of the
+// clamp, max_m) per cell of difference, doubled for margin.
+double slope_bound(double max_m, double res) { return 1.0 + 4.0 * std::ldexp(max_m, -24) / res; }
 constexpr double kCoveredCells = 5.5;  // see DistanceField(): the clamp lies this far above covered
 
 }  // namespace
@@ -151,6 +155,7 @@ DistanceField::DistanceField(const std::vector<OccupiedShape>& shapes_F,
   // within 2 sqrt(3) res of p, so below E(p) + 3.47 res < the clamp: the spline saw no clamped node.
   covered_ = options.max_distance_m;
   max_m_ = covered_ + kCoveredCells * res_;
+  slope_ = slope_bound(max_m_, res_);
   const FieldGrid grid = field_grid(shapes_F, options);
   origin_ = grid.origin;
   const Eigen::Array3d count = grid.count;
@@ -395,6 +400,7 @@ std::shared_ptr<const DistanceField> DistanceField::load(const std::string& file
   f->res_ = h.res;
   f->max_m_ = h.max_m;
   f->covered_ = h.covered;
+  f->slope_ = slope_bound(h.max_m, h.res);
   f->origin_ = Eigen::Vector3d(h.origin[0], h.origin[1], h.origin[2]);
   f->n_ = Eigen::Vector3i(h.n[0], h.n[1], h.n[2]);
   f->e_.resize(h.values);

@@ -104,6 +104,11 @@ class DistanceField {
   /// f and grad f at p_F; false when p_F is so far from every shape that the grid does not
   /// reach it (then the distance is at least covered_m()).
   bool evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const;
+  /// Whether evaluate() answers at p_F (the box of the grid where the spline's support lies).
+  bool answers(const Eigen::Vector3d& p_F) const {
+    const Eigen::Array3d f = ((p_F - origin_).array() / res_).floor();
+    return (f >= 1.0).all() && (f + 2.0 < n_.array().cast<double>()).all();
+  }
   /// A cheap lower bound of f(p_F) from the nearest node (+inf outside the grid).
   double lower_bound(const Eigen::Vector3d& p_F) const;
   /// A tighter lower bound from the nearest node at the same cost, E(node) - sqrt(res^2 +
@@ -111,6 +116,12 @@ class DistanceField {
   /// distance field"); like it, it falls by at most |p' - p| from p to p', so a ball of radius r
   /// about p is bounded by it minus r.
   double tight_lower_bound(const Eigen::Vector3d& p_F) const;
+  /// A bound of |df / dx_i| along every axis where evaluate() answers (a box of the grid), so
+  /// f(p') >= f(p) - axis_slope_bound() |p' - p|_1 for p, p' both answered: the derivative of the
+  /// cubic B-spline along an axis is the quadratic B-spline (weights >= 0, sum 1) of E's
+  /// differences between neighbouring nodes along it, each at most one cell (E is 1-Lipschitz),
+  /// plus the float storage of E (half an ulp of max_distance + the clamp's cells per node).
+  double axis_slope_bound() const { return slope_; }
   /// E at node (i, j, k), m (tests).
   double node_distance(int i, int j, int k) const { return e_[index(i, j, k)]; }
 
@@ -134,6 +145,7 @@ class DistanceField {
   double res_ = 0.0;
   double max_m_ = 0.0;
   double covered_ = 0.0;
+  double slope_ = 1.0;  ///< axis_slope_bound()
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  ///< node (0, 0, 0)
   Eigen::Vector3i n_ = Eigen::Vector3i::Zero();
   std::vector<float> e_;

@@ -125,6 +125,15 @@ struct PairState {
   bool cover_pair = false;
   geometry_detail::CoverPairWorkspace cover_workspace;
   VoxelQueryCache cache;
+  // Field pairs' temporal coherence, per sphere of the moving body's cover: a point p_F where f
+  // was answered and a lower bound of f there (f itself, or the tight bound). f falls by at most
+  // axis_slope_bound() |p' - p_F|_1 from there, which bounds the sphere at its next centre p'
+  // before the field is read (docs/design.md, "A soft minimum over the cover spheres").
+  struct SphereMemo {
+    Eigen::Vector3d p_F = Eigen::Vector3d::Zero();
+    double bound = -std::numeric_limits<double>::infinity();  // -inf: none yet
+  };
+  std::vector<SphereMemo> field_memo;
   // Temporal coherence for FCL pairs: the last witness points, fixed in the geometry frames.
   // At new poses their distance bounds the true distance from above and seeds FCL tighter.
   bool has_witness = false;
@@ -158,7 +167,7 @@ class FclWorld final : public CollisionWorld {
   std::optional<Witness> map_query(const Body& a, const Body& map, double seed, VoxelQueryCache* cache) const;
   void prepare_field_pair(const SceneModel& scene, PairState& pair);
   bool obstacle_fields_fit(const SceneModel& scene);
-  std::optional<PairDistance> field_distance(const PairState& pair, double seed, DistanceResult& result) const;
+  std::optional<PairDistance> field_distance(PairState& pair, double seed, DistanceResult& result) const;
   std::optional<PairDistance> moving_pair_distance(PairState& pair, double seed, DistanceResult& result);
 
   std::vector<std::pair<BodyId, BodyId>> pairs_;
@@ -568,9 +577,10 @@ void FclWorld::prepare_field_pair(const SceneModel& scene, PairState& pair) {
       for (int k = cluster.begin; k < cluster.end; ++k)
         moving.sphere_reach[k] = (moving.spheres[k].c_G - cluster.centre_G).norm() + moving.spheres[k].radius;
   }
+  pair.field_memo.assign(moving.spheres.size(), PairState::SphereMemo{});
 }
 
-std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, double seed, DistanceResult& result) const {
+std::optional<PairDistance> FclWorld::field_distance(PairState& pair, double seed, DistanceResult& result) const {
   const Body& moving = bodies_[pair.moving];
   const Body& fixed = bodies_[pair.fixed];
   const DistanceField& field = *fixed.field;
@@ -588,6 +598,7 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
     ++result.culled_pairs;
     return std::nullopt;
   }
+  const double slope = field.axis_slope_bound();
   double best = reach;
   const CoverSphere* nearest = nullptr;
   Eigen::Vector3d c_F = Eigen::Vector3d::Zero();
@@ -618,13 +629,22 @@ std::optional<PairDistance> FclWorld::field_distance(const PairState& pair, doub
     const Eigen::Vector3d p_F = X_FG * sphere.c_G;
     // (A sphere bounded beyond the window is neither the nearest nor a term: any true bound
     // gives the same answer, bit for bit; the clusters above keep lower_bound, their order's key.)
-    if (field.tight_lower_bound(p_F) - sphere.radius >= best + window) continue;
+    // First the bound carried from the sphere's last centre (no field read), then the tight one.
+    PairState::SphereMemo& memo = pair.field_memo[s_index];
+    if (memo.bound - slope * (p_F - memo.p_F).lpNorm<1>() - sphere.radius >= best + window) continue;
+    const double tight = field.tight_lower_bound(p_F);
+    if (tight - sphere.radius >= best + window) {
+      if (field.answers(p_F)) memo = {p_F, tight};
+      continue;
+    }
     if (!(seed + sphere.radius < field.covered_m()))  // (the message is built only when it is thrown)
       throw Error("collision.field_max_distance_m: the distance field resolves " + std::to_string(field.covered_m()) +
                   " m, but the activation distance " + std::to_string(seed) + " m plus a sphere radius of " +
                   std::to_string(sphere.radius) + " m needs more: raise it");
     geometry_detail::FieldSample s;
-    if (!field.evaluate(p_F, s) || s.distance >= field.covered_m()) continue;
+    if (!field.evaluate(p_F, s)) continue;
+    memo = {p_F, s.distance};
+    if (s.distance >= field.covered_m()) continue;
     const double d = s.distance - sphere.radius;
     if (window > 0.0 && d < best + window) field_candidates_.push_back({&sphere, p_F, s, d});
     if (d < best) {

@@ -275,6 +275,45 @@ TEST(DistanceField, TightLowerBoundBoundsTheFieldAndBallsAboutAPoint) {
   EXPECT_GT(gain / checked, 0.2 * o.resolution_m);
 }
 
+// DistanceField::axis_slope_bound(), which the field pairs' temporal coherence relies on:
+// f(q) >= f(p) - slope |q - p|_1 for seeded points p, q up to 6 cm apart about the PMB2 hull's
+// field at 2 cm, and every component of grad f within the slope. Tolerance 1e-12 m: the spline's
+// double sums (the bound itself carries the float storage of E). The bound must be nearly reached
+// somewhere (a component above 0.9), or it would be a needless slack.
+TEST(DistanceField, AxisSlopeBoundsTheFieldAlongEveryAxis) {
+  GeometrySpec spec = mesh("meshes/pmb2/base_collision.stl");
+  const auto g = geometry_detail::make_body_geometry(spec, "pmb2");
+  DistanceFieldOptions o;
+  o.resolution_m = 0.02;
+  o.max_distance_m = 0.5;
+  const DistanceField field(triangle_shapes(*g.mesh), o);
+  const double slope = field.axis_slope_bound();
+  EXPECT_GT(slope, 1.0);
+  EXPECT_LT(slope, 1.0 + 1e-4);
+  const MeshBounds b = mesh_bounds(*g.mesh);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> ux(b.min_G.x() - 0.3, b.max_G.x() + 0.3), uy(b.min_G.y() - 0.3, b.max_G.y() + 0.3),
+      uz(b.min_G.z() - 0.3, b.max_G.z() + 0.3), offset(-0.06, 0.06);
+  int checked = 0;
+  double steepest = 0.0;
+  while (checked < 3000) {
+    const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+    const Eigen::Vector3d q = p + Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
+    FieldSample sp, sq;
+    if (!field.evaluate(p, sp) || !field.evaluate(q, sq)) continue;
+    ASSERT_TRUE(field.answers(p));
+    EXPECT_GE(sq.distance, sp.distance - slope * (q - p).lpNorm<1>() - 1e-12) << "at " << p.transpose() << " and " << q.transpose();
+    EXPECT_LE(sp.gradient.cwiseAbs().maxCoeff(), slope + 1e-12) << "at " << p.transpose();
+    steepest = std::max(steepest, sp.gradient.cwiseAbs().maxCoeff());
+    ++checked;
+  }
+  EXPECT_GT(steepest, 0.9);
+  FieldSample outside;
+  const Eigen::Vector3d far_away(100.0, 100.0, 100.0);
+  EXPECT_FALSE(field.answers(far_away));
+  EXPECT_FALSE(field.evaluate(far_away, outside));
+}
+
 // The field cache: a second build of the same shapes and options is read back, node for node
 // equal (exact: the same floats), and answers every query as the built one; other options are
 // another key; a truncated or foreign file is built again; `off` writes nothing.
@@ -676,6 +715,69 @@ namespace {
 // + 1e-9), and D changes by at most that per step afterwards. The hull's soft minimum here spans
 // 34 to 63 spheres at the entry: a pair reported once its nearest sphere entered (the code before
 // this test) entered at D 7 to 18 mm below the seed, and failed the first check in every trial.
+// The field pairs' temporal coherence (each cover sphere bounded from its last centre before
+// the field is read) changes no answer: one world queried along seeded random walks of a PMB2
+// hull and a capsule beside a meshed post (steps of 0.1-20 mm, now and then a jump of up to
+// 0.4 m or a pose far away), against a new world at every pose, which has no past. Every
+// reported number must be equal bit for bit: a sphere the bound skips is neither the nearest
+// nor a term of the soft minimum. Also the culled pairs and the field queries' count.
+TEST(FieldWorld, CoherentSphereBoundsKeepEveryAnswerBitForBit) {
+  SceneModel scene = two_platforms(mesh("meshes/pmb2/base_collision.stl"), capsule(0.03, 0.44));
+  scene.obstacles.push_back(post_obstacle(0.0, 0.3));
+  const std::vector<std::pair<BodyId, BodyId>> pairs = {{platform(0), obstacle_body(0)}, {obstacle_body(0), platform(1)}};
+  FclWorldOptions options;
+  options.static_distance = FclWorldOptions::StaticDistance::kObstacleField;
+  options.cover_softness = 0.1;
+  auto walker = make_fcl_world(scene, pairs, options);
+  std::mt19937 rng(47);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), chance(0.0, 1.0);
+  DistanceRequest request;
+  request.activation_distance_m = 0.54;
+  DistanceResult rw, rf;
+  Eigen::Isometry3d X0 = random_pose(rng, Eigen::Vector3d(0.0, 0.3, 0.3), 0.3);
+  Eigen::Isometry3d X1 = random_pose(rng, Eigen::Vector3d(0.0, 0.3, 0.5), 0.3);
+  const Eigen::Isometry3d far_away = Eigen::Translation3d(20.0, 20.0, 20.0) * Eigen::Isometry3d::Identity();
+  int reported = 0, terms = 0;
+  for (int step = 0; step < 150; ++step) {
+    const double r = chance(rng);
+    if (r < 0.05) {
+      X0 = random_pose(rng, Eigen::Vector3d(0.0, 0.3, 0.3), 0.4);
+    } else {
+      const double size = r < 0.5 ? 1e-4 : r < 0.9 ? 2e-3 : 2e-2;
+      X0.translation() += size * Eigen::Vector3d(unit(rng), unit(rng), 0.2 * unit(rng));
+      X0.linear() = Eigen::AngleAxisd(10.0 * size * unit(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() * X0.linear();
+    }
+    X1.translation() += 2e-3 * Eigen::Vector3d(unit(rng), unit(rng), 0.0);
+    const Eigen::Isometry3d Y1 = chance(rng) < 0.05 ? far_away : X1;
+    walker->distances(two_poses(X0, Y1), request, rw);
+    make_fcl_world(scene, pairs, options)->distances(two_poses(X0, Y1), request, rf);
+    ASSERT_EQ(rw.pairs.size(), rf.pairs.size()) << "step " << step;
+    ASSERT_EQ(rw.terms.size(), rf.terms.size()) << "step " << step;
+    EXPECT_EQ(rw.culled_pairs, rf.culled_pairs);
+    EXPECT_EQ(rw.narrow_phase_queries, rf.narrow_phase_queries);
+    for (std::size_t k = 0; k < rw.pairs.size(); ++k) {
+      const PairDistance &w = rw.pairs[k], &f = rf.pairs[k];
+      EXPECT_EQ(w.distance_m, f.distance_m) << "step " << step;
+      EXPECT_EQ(w.p_WA, f.p_WA);
+      EXPECT_EQ(w.p_WB, f.p_WB);
+      EXPECT_EQ(w.nhat_AB_W, f.nhat_AB_W);
+      EXPECT_EQ(w.term_count, f.term_count);
+      EXPECT_EQ(w.soft_min_temperature_m, f.soft_min_temperature_m);
+    }
+    for (std::size_t k = 0; k < rw.terms.size(); ++k) {
+      EXPECT_EQ(rw.terms[k].distance_m, rf.terms[k].distance_m) << "step " << step;
+      EXPECT_EQ(rw.terms[k].p_WA, rf.terms[k].p_WA);
+      EXPECT_EQ(rw.terms[k].p_WB, rf.terms[k].p_WB);
+      EXPECT_EQ(rw.terms[k].nhat_AB_W, rf.terms[k].nhat_AB_W);
+    }
+    reported += static_cast<int>(rw.pairs.size());
+    terms += static_cast<int>(rw.terms.size());
+  }
+  std::printf("coherent field pairs: %d pairs reported, %d terms\n", reported, terms);
+  EXPECT_GE(reported, 100);  // the walk stays mostly in the band: the comparison has content
+  EXPECT_GE(terms, 2 * reported);
+}
+
 TEST(FieldWorld, SoftMinimumPairsEnterTheBandContinuously) {
   SceneModel scene = two_platforms(mesh("meshes/pmb2/base_collision.stl"), capsule(0.03, 0.44));
   scene.obstacles.push_back(post_obstacle(0.0, 0.3));
