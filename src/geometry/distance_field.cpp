@@ -9,6 +9,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -245,31 +249,51 @@ bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const
   bspline_weights(t.x(), wx, dx);
   bspline_weights(t.y(), wy, dy);
   bspline_weights(t.z(), wz, dz);
-  // The same sums as the scalar tensor product (value, then the gradient's three components),
-  // in the same order, two lanes at a time: lane 0 carries the value's sum, lane 1 a derivative's.
-  // (Element-wise IEEE operations: the results are those of the scalar loops, bit for bit.)
+  // The tensor product summed over y, then x, then z last: the z rows are contiguous, so each
+  // row is two pairs of floats (one conversion each), and two lanes carry z = (0, 1) and (2, 3)
+  // through the sums. T, U: a plane's rows with wy and dy; V, X, Y: the planes with wx on T, dx
+  // on T and wx on U; then value = wz . V, gz = dz . V, gx = wz . X, gy = wz . Y. (The same
+  // function as the scalar sums over z first, in another order: they differ by rounding, 1e-16
+  // relative.)
   using V2 = double __attribute__((vector_size(16)));
-  const V2 wdz[4] = {{wz[0], dz[0]}, {wz[1], dz[1]}, {wz[2], dz[2]}, {wz[3], dz[3]}};
+  using F2 = float __attribute__((vector_size(8)));
+  const auto load2 = [](const float* p) {  // two floats as two doubles (exact)
+#if defined(__SSE2__)
+    return V2(_mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)))));
+#else
+    F2 f;
+    std::memcpy(&f, p, sizeof f);
+    return __builtin_convertvector(f, V2);
+#endif
+  };
   const std::size_t stride_y = static_cast<std::size_t>(n_.z());
   const std::size_t stride_x = static_cast<std::size_t>(n_.y()) * stride_y;
   const float* base = &e_[index(i0.x() - 1, i0.y() - 1, i0.z() - 1)];
-  V2 value_gx = {0.0, 0.0}, gy_gz = {0.0, 0.0};
+  V2 v01 = {0.0, 0.0}, v23 = {0.0, 0.0}, x01 = {0.0, 0.0}, x23 = {0.0, 0.0}, y01 = {0.0, 0.0}, y23 = {0.0, 0.0};
   for (int a = 0; a < 4; ++a) {
-    V2 v_gz = {0.0, 0.0};  // (v_a, gz_a)
-    double gy_a = 0.0;
+    V2 t01 = {0.0, 0.0}, t23 = {0.0, 0.0}, u01 = {0.0, 0.0}, u23 = {0.0, 0.0};
     const float* plane = base + a * stride_x;
     for (int b = 0; b < 4; ++b) {
       const float* row = plane + b * stride_y;
-      const double r0 = row[0], r1 = row[1], r2 = row[2], r3 = row[3];
-      // (s, sz): the row's z sums with the weights and with their derivatives.
-      const V2 s = wdz[0] * V2{r0, r0} + wdz[1] * V2{r1, r1} + wdz[2] * V2{r2, r2} + wdz[3] * V2{r3, r3};
-      v_gz += V2{wy[b], wy[b]} * s;
-      gy_a += dy[b] * s[0];
+      const V2 r01 = load2(row), r23 = load2(row + 2);
+      const V2 wb = {wy[b], wy[b]}, db = {dy[b], dy[b]};
+      t01 += wb * r01;
+      t23 += wb * r23;
+      u01 += db * r01;
+      u23 += db * r23;
     }
-    value_gx += V2{wx[a], dx[a]} * V2{v_gz[0], v_gz[0]};
-    gy_gz += V2{wx[a], wx[a]} * V2{gy_a, v_gz[1]};
+    const V2 wa = {wx[a], wx[a]}, da = {dx[a], dx[a]};
+    v01 += wa * t01;
+    v23 += wa * t23;
+    x01 += da * t01;
+    x23 += da * t23;
+    y01 += wa * u01;
+    y23 += wa * u23;
   }
-  const double value = value_gx[0], gx = value_gx[1], gy = gy_gz[0], gz = gy_gz[1];
+  const V2 wz01 = {wz[0], wz[1]}, wz23 = {wz[2], wz[3]}, dz01 = {dz[0], dz[1]}, dz23 = {dz[2], dz[3]};
+  const V2 value_v = wz01 * v01 + wz23 * v23, gz_v = dz01 * v01 + dz23 * v23;
+  const V2 gx_v = wz01 * x01 + wz23 * x23, gy_v = wz01 * y01 + wz23 * y23;
+  const double value = value_v[0] + value_v[1], gx = gx_v[0] + gx_v[1], gy = gy_v[0] + gy_v[1], gz = gz_v[0] + gz_v[1];
   out.distance = value - kHalfDiagonal * res_;
   out.gradient = Eigen::Vector3d(gx, gy, gz) / res_;
   return true;
