@@ -81,7 +81,7 @@ collision:
   delta_m: 0.04                               # the margin the penalties keep (they are soft: checked in clearance.json)
   epsilon_m: 0.08                             # narrow band: the 14 settings tried with rho_c 2-20, epsilon 0.05-0.12 converge (docs/scenes.md);
   rho_c: 5                                    # wider bands or stronger penalties jerk the follower's platform (wheel torque peaks 20-5000 N m)
-  penalty: cubic
+  penalty: cubic-c3
 
 task:
   start: [0, 0, 0]

@@ -84,7 +84,7 @@ collision:
   delta_m: 0.04                               # the margin the penalties keep (they are soft: checked in clearance.json)
   epsilon_m: 0.2                              # the activation band and the weight of geb079-corridor.yaml, unchanged
   rho_c: 5
-  penalty: cubic
+  penalty: cubic-c3
   fade_in_s: 2                                # the penalties enter over the first 2 s: a start within the band is not kicked (docs/design.md)
 
 task:

@@ -92,7 +92,7 @@ collision:
   delta_m: 0.03
   epsilon_m: 0.05
   rho_c: 5
-  penalty: cubic
+  penalty: cubic-c3
 
 task:
   start: [14.5, -0.4, 0]

@@ -78,7 +78,7 @@ collision:
   delta_m: 0.03
   epsilon_m: 0.15
   rho_c: 5
-  penalty: cubic
+  penalty: cubic-c3
 
 task:
   start: [-3.5, 0.75, pi]

@@ -86,7 +86,7 @@ collision:
   epsilon_m: 0.2                              # narrow band: the side walls and a low box near the end wall stay outside it;
                                               # epsilon 0.25 diverges and 0.5 ends in contact (0.3 converges; docs/scenes.md)
   rho_c: 5                                    # 3 and 8 converge too (clearance 0.123 / 0.148 m)
-  penalty: cubic
+  penalty: cubic-c3
 
 task:
   start: [15.0, 0.72, pi]

@@ -76,7 +76,7 @@ collision:
   delta_m: 0.04                               # the margin the penalties keep (they are soft: checked in clearance.json)
   epsilon_m: 0.5                              # wide activation band, weak C2 penalty: rho_c 60 (quadratic) or 40 (cubic) at epsilon 0.3 diverge (docs/design.md)
   rho_c: 20
-  penalty: cubic
+  penalty: cubic-c3
 
 task:
   start: [1.15, 0.5, pi/2]

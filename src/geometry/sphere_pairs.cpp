@@ -95,13 +95,18 @@ std::optional<CoverWitness> cover_distance(const RoundCover& a, const Eigen::Iso
       const bool b_point = eb.a_G == eb.b_G;
       const Eigen::Vector3d b0 = X_AB * eb.a_G;
       const Eigen::Vector3d b1 = b_point ? b0 : Eigen::Vector3d(X_AB * eb.b_G);
-      // The element of B against A's cluster sphere first.
+      // The element of B against A's cluster sphere first (a segment through its point nearest
+      // the sphere's centre: every element of the cluster is farther by at most its radius).
+      const Eigen::Vector3d axis = b1 - b0;
+      const double axis2 = b_point ? 0.0 : axis.squaredNorm();
       if (b_point && (b0 - ca.centre_G).norm() - ca.radius - eb.radius >= best) continue;
+      if (!b_point) {
+        const Eigen::Vector3d nearest = b0 + std::clamp((ca.centre_G - b0).dot(axis) / axis2, 0.0, 1.0) * axis;
+        if ((nearest - ca.centre_G).norm() - ca.radius - eb.radius >= best) continue;
+      }
       if (!a.exact) {
         // A's elements are cover spheres (points): the cases of closest_core_points for a point,
         // written out with B's segment direction and length taken once (the same operations).
-        const Eigen::Vector3d axis = b1 - b0;
-        const double axis2 = b_point ? 0.0 : axis.squaredNorm();
         for (int m = ca.begin; m < ca.end; ++m) {
           const RoundElement& ea = a.elements[m];
           const double reach = best + ea.radius + eb.radius;
