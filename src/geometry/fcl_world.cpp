@@ -128,7 +128,7 @@ struct PairState {
   // Field pairs' temporal coherence, per sphere of the moving body's cover: a point p_F where f
   // was answered and a lower bound of f there (f itself, or the tight bound). f falls by at most
   // axis_slope_bound() |p' - p_F|_1 from there, which bounds the sphere at its next centre p'
-  // before the field is read (docs/design.md, "A soft minimum over the cover spheres").
+  // before the field is read (docs/PERFORMANCE.md, "The bundled meshed scenes, fifth round").
   struct SphereMemo {
     Eigen::Vector3d p_F = Eigen::Vector3d::Zero();
     double bound = -std::numeric_limits<double>::infinity();  // -inf: none yet
