@@ -88,7 +88,9 @@ task:
     mode: auto
     # When the generator cannot track the free route, Reeds-Shepp routes too (the object moves
     # along its axis, turning radius 2 m, then 1 m and 1.5 m): docs/design.md "Routes along the object's axis".
-    planner: {reeds_shepp: retry, turning_radius_m: 2.0, retry_radii_m: [1.0, 1.5]}
+    # Attempts after the first are screened at rel_tol 1e-5 (docs/robustness.md, "Cheaper route
+    # attempts": the same screen outcome as at 1e-6 in all 353 screens of 23 slow tasks).
+    planner: {reeds_shepp: retry, turning_radius_m: 2.0, retry_radii_m: [1.0, 1.5], screen_rel_tol: 1e-5}
     footprint: {platform_slack_m: 0.06, arm_slack_m: 0.02}
 
 generator:

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "route/route_parts.hpp"
 #include <tandem/core/error.hpp>
 
 namespace tandem {
@@ -55,7 +56,8 @@ std::array<double, 6> rates(const std::array<Eigen::Vector3d, 3>& d) {
 }
 
 /// The shortest T for which `law` keeps the limits at `samples` samples, and the peaks with it.
-double duration_for(const RouteCurve& curve, const TimeLaw& law, const ReferenceLimits& lim, int samples,
+template <class Curve>
+double duration_for(const Curve& curve, const TimeLaw& law, const ReferenceLimits& lim, int samples,
                     std::array<double, 6>& peaks_at_1) {
   peaks_at_1.fill(0.0);
   for (int k = 0; k <= samples; ++k) {
@@ -89,6 +91,64 @@ RouteCurve::RouteCurve(std::vector<Eigen::Vector3d> control_points) : control_po
   spline_ = spline;
 }
 
+std::array<Eigen::Vector3d, RouteCurve::kDegree + 1> RouteCurve::all_derivatives(double u) const {
+  const auto d = spline_->spline.derivatives<kDegree>(std::clamp(u, 0.0, 1.0));
+  std::array<Eigen::Vector3d, kDegree + 1> out;
+  for (int k = 0; k <= kDegree; ++k) out[k] = d.col(k).matrix();
+  return out;
+}
+
+std::vector<double> RouteCurve::span_knots() const {
+  const auto& knots = spline_->spline.knots();
+  std::vector<double> out;
+  for (Eigen::Index i = kDegree; i < knots.size() - kDegree; ++i) out.push_back(knots[i]);
+  return out;
+}
+
+namespace route_detail {
+
+SpanPolynomials::SpanPolynomials(const RouteCurve& curve) : knots_(curve.span_knots()) {
+  spans_ = static_cast<int>(knots_.size()) - 1;
+  uniform_ = spans_ > 0;
+  for (int i = 0; i <= spans_ && uniform_; ++i)
+    uniform_ = std::fabs(knots_[i] - static_cast<double>(i) / spans_) < 1e-15;
+  coefficients_.reserve(spans_);
+  for (int i = 0; i < spans_; ++i) {
+    const auto d = curve.all_derivatives(knots_[i]);
+    std::array<Eigen::Vector3d, 6> a;
+    double factorial = 1.0;
+    for (int k = 0; k <= RouteCurve::kDegree; ++k) {
+      if (k > 0) factorial *= k;
+      a[k] = d[k] / factorial;
+    }
+    coefficients_.push_back(a);
+  }
+}
+
+std::array<Eigen::Vector3d, 4> SpanPolynomials::derivatives(double u) const {
+  u = std::clamp(u, 0.0, 1.0);
+  int i = 0;
+  if (uniform_) {
+    i = std::min(static_cast<int>(u * spans_), spans_ - 1);
+    // u * spans_ may round across a knot: the span whose knots hold u.
+    if (i > 0 && u < knots_[i]) --i;
+    else if (i + 1 < spans_ && u >= knots_[i + 1]) ++i;
+  } else {
+    i = static_cast<int>(std::upper_bound(knots_.begin(), knots_.end(), u) - knots_.begin()) - 1;
+    i = std::clamp(i, 0, spans_ - 1);
+  }
+  const std::array<Eigen::Vector3d, 6>& a = coefficients_[i];
+  const double h = u - knots_[i];
+  // c = sum a_k h^k and its derivatives, by Horner.
+  const Eigen::Vector3d c0 = ((((a[5] * h + a[4]) * h + a[3]) * h + a[2]) * h + a[1]) * h + a[0];
+  const Eigen::Vector3d c1 = (((5.0 * a[5] * h + 4.0 * a[4]) * h + 3.0 * a[3]) * h + 2.0 * a[2]) * h + a[1];
+  const Eigen::Vector3d c2 = ((20.0 * a[5] * h + 12.0 * a[4]) * h + 6.0 * a[3]) * h + 2.0 * a[2];
+  const Eigen::Vector3d c3 = (60.0 * a[5] * h + 24.0 * a[4]) * h + 6.0 * a[3];
+  return {c0, c1, c2, c3};
+}
+
+}  // namespace route_detail
+
 std::array<Eigen::Vector3d, 4> RouteCurve::derivatives(double u) const {
   const auto d = spline_->spline.derivatives<3>(std::clamp(u, 0.0, 1.0));
   return {d.col(0).matrix(), d.col(1).matrix(), d.col(2).matrix(), d.col(3).matrix()};
@@ -99,10 +159,21 @@ RouteReference::RouteReference(RouteCurve curve, const ReferenceLimits& limits) 
                    limits.angular_acceleration_radps2, limits.angular_jerk_radps3})
     throw_unless(l > 0.0 && std::isfinite(l), "route reference: expected positive limits, got " + std::to_string(l));
   const int n = static_cast<int>(curve_.control_points().size());
-  // The share is chosen on a coarse sampling, the duration set on a fine one.
+  // The share is chosen on a coarse sampling, the duration set on a fine one. The coarse
+  // sampling evaluates the curve as polynomials per span (a few times faster than Eigen's de
+  // Boor evaluation, equal to ~1e-13); the shares whose durations come within
+  // kShareTieRelative of the least are sampled again on Eigen's curve, which decides among
+  // them as before: the share chosen is the one Eigen's curve alone gives.
+  constexpr int kShares = 10;
+  constexpr double kShareTieRelative = 1e-6;
   std::array<double, 6> peaks{};
+  const route_detail::SpanPolynomials fast(curve_);
+  std::array<double, kShares> coarse{};
+  for (int k = 1; k <= kShares; ++k) coarse[k - 1] = duration_for(fast, TimeLaw{0.05 * k}, limits, 1000 + 20 * n, peaks);
+  const double least = *std::min_element(coarse.begin(), coarse.end());
   double best = std::numeric_limits<double>::infinity();
-  for (int k = 1; k <= 10; ++k) {
+  for (int k = 1; k <= kShares; ++k) {
+    if (!(coarse[k - 1] <= least * (1.0 + kShareTieRelative)) && std::isfinite(least)) continue;
     const TimeLaw law{0.05 * k};
     const double T = duration_for(curve_, law, limits, 1000 + 20 * n, peaks);
     if (T < best) {

@@ -3,6 +3,7 @@
 // smoothing of the polyline into a curve (smoothing.cpp).
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,23 @@
 #include <tandem/route/reference.hpp>
 
 namespace tandem::route_detail {
+
+/// A route curve as its quintic polynomial on each knot span (Taylor coefficients at the span's
+/// start, from Eigen's derivatives there): c(u) and its first three derivatives by Horner's rule,
+/// equal to RouteCurve::derivatives to rounding (tests/route/reference_test.cpp), for the many
+/// evaluations of the reference's timing.
+class SpanPolynomials {
+ public:
+  explicit SpanPolynomials(const RouteCurve& curve);
+  /// As RouteCurve::derivatives(u).
+  std::array<Eigen::Vector3d, 4> derivatives(double u) const;
+
+ private:
+  std::vector<double> knots_;
+  std::vector<std::array<Eigen::Vector3d, 6>> coefficients_;  // per span: a_k = c^(k)(u_i) / k!
+  int spans_ = 0;
+  bool uniform_ = false;  // knots i / spans_: the span found without a search
+};
 
 /// The footprint field with the clearance a state must keep, counting the states it checks.
 struct StateChecker {

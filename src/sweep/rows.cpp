@@ -31,7 +31,7 @@ std::vector<std::string> cells(const SweepRow& r) {
           flag(r.limits_satisfied), std::to_string(r.clearance_violations), field(r.closest_pair),
           number(r.closest_time_s), number(r.cond_E_max), number(r.closed_chain_residual_max_m), number(r.lambda_L),
           std::to_string(r.steps), std::to_string(r.rhs_evaluations), std::to_string(r.seed),
-          std::to_string(r.attempts), field(r.message)};
+          std::to_string(r.attempts), number(r.cpu_time_s), field(r.message)};
 }
 
 using Json = nlohmann::ordered_json;  // summary.json keeps the order written here
@@ -48,7 +48,7 @@ Json spread(const std::vector<double>& values) {
 /// Counts, success rate and spreads of a group of rows.
 Json group(const std::vector<const SweepRow*>& rows) {
   std::map<std::string, long> status, exit_codes;
-  std::vector<double> times, timed, compute;
+  std::vector<double> times, timed, compute, cpu;
   long ok = 0, clear = 0, violated = 0;
   for (const SweepRow* r : rows) {
     ++status[r->status];
@@ -60,6 +60,7 @@ Json group(const std::vector<const SweepRow*>& rows) {
     }
     if (r->clearance_ok) ++(*r->clearance_ok ? clear : violated);
     if (std::isfinite(r->compute_time_s)) compute.push_back(r->compute_time_s);
+    if (std::isfinite(r->cpu_time_s)) cpu.push_back(r->cpu_time_s);
   }
   const long unchecked = static_cast<long>(rows.size()) - clear - violated;
   return {{"runs", rows.size()},
@@ -70,7 +71,8 @@ Json group(const std::vector<const SweepRow*>& rows) {
           {"clearance", {{"ok", clear}, {"violated", violated}, {"unchecked", unchecked}}},
           {"final_time_s", spread(times)},
           {"timed_final_time_s", spread(timed)},
-          {"compute_time_s", spread(compute)}};
+          {"compute_time_s", spread(compute)},
+          {"cpu_time_s", spread(cpu)}};
 }
 
 }  // namespace
@@ -81,7 +83,7 @@ std::vector<std::string> row_columns() {
           "clearance_ok", "timing", "start_x", "start_y",
           "start_phi", "converged", "limits_satisfied", "clearance_violations", "closest_pair", "closest_time_s",
           "cond_E_max", "closed_chain_residual_max_m", "lambda_L", "steps", "rhs_evaluations", "seed",
-          "attempts", "message"};
+          "attempts", "cpu_time_s", "message"};
 }
 
 std::string sweep_csv(const std::vector<SweepRow>& rows) {

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <utility>
 
@@ -15,6 +16,13 @@
 
 namespace tandem::sweep {
 namespace {
+
+/// CPU time of the calling thread (s).
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 /// The row's measures from a plan (the numbers summary.json and clearance.json hold).
 void fill_row(const SceneModel& scene, const CheckedPlan& plan, SweepRow& row) {
@@ -104,7 +112,9 @@ TaskOutcome run_task(const SceneModel& scene, const SweepTask& task) {
     options.clearance_limits.deadline =
         started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                       std::chrono::duration<double>(out.scene->generator.wall_time_limit_s));
+    const double cpu0 = thread_cpu_s();
     out.plan = plan_checked(*out.scene, options);
+    row.cpu_time_s = thread_cpu_s() - cpu0;
     fill_row(*out.scene, *out.plan, row);
   } catch (const Error& e) {
     row.status = "invalid_input";

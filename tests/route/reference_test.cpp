@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
+#include "route/route_parts.hpp"
+
 #include <tandem/core/error.hpp>
 #include <tandem/route/reference.hpp>
 
@@ -142,4 +146,40 @@ TEST(RouteCurve, CollinearControlPointsGiveTheLine) {
 }
 
 }  // namespace
+}  // namespace tandem
+
+namespace tandem {
+
+// The reference's timing samples the curve as polynomials per span (route_detail::SpanPolynomials):
+// equal to Eigen's de Boor evaluation at 3000 points (every knot, both ends, seeded random u) of
+// seeded random curves of 6 to 80 control points. Both are exact in exact arithmetic; the
+// difference is rounding (~1e-14 of each derivative's size, as the Taylor coefficients come from
+// Eigen's derivatives and Horner's rule in h <= one span), so 1e-10 of the size cannot hide a
+// wrong span, coefficient or factorial (those are O(1) of the size).
+TEST(SpanPolynomials, EqualEigensDerivatives) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> step(-0.5, 0.5);
+  for (int n : {6, 7, 12, 33, 80}) {
+    std::vector<Eigen::Vector3d> points = {Eigen::Vector3d::Zero()};
+    for (int i = 1; i < n; ++i) points.push_back(points.back() + Eigen::Vector3d(0.3 + step(rng), step(rng), step(rng)));
+    const RouteCurve curve(points);
+    const route_detail::SpanPolynomials fast(curve);
+    std::vector<double> us = curve.span_knots();
+    ASSERT_EQ(us.size(), static_cast<size_t>(n - RouteCurve::kDegree + 1));
+    std::uniform_real_distribution<double> any(0.0, 1.0);
+    while (us.size() < 3000) us.push_back(any(rng));
+    std::array<double, 4> size{};
+    for (double u : us) {
+      const auto d = curve.derivatives(u);
+      for (int k = 0; k < 4; ++k) size[k] = std::max(size[k], d[k].norm());
+    }
+    for (double u : us) {
+      const auto exact = curve.derivatives(u);
+      const auto poly = fast.derivatives(u);
+      for (int k = 0; k < 4; ++k)
+        ASSERT_LE((poly[k] - exact[k]).norm(), 1e-10 * size[k]) << "n " << n << ", u " << u << ", derivative " << k;
+    }
+  }
+}
+
 }  // namespace tandem

@@ -149,15 +149,22 @@ TEST(SweepCli, TheSameRowsWhateverJobsIs) {
     EXPECT_EQ(ra[i]["task"], std::to_string(i / 2));
     EXPECT_EQ(ra[i]["method"], i % 2 ? "centralized" : "leader-follower");
     EXPECT_FALSE(ra[i]["compute_time_s"].empty());
-    ra[i].erase("compute_time_s");  // wall clock: the one column that varies
-    rb[i].erase("compute_time_s");
+    EXPECT_GT(std::stod(ra[i]["cpu_time_s"]), 0.0);
+    for (auto* row : {&ra[i], &rb[i]}) {  // wall clock and CPU time: the columns that vary
+      row->erase("compute_time_s");
+      row->erase("cpu_time_s");
+    }
     EXPECT_EQ(ra[i], rb[i]) << "row " << i;
   }
   nlohmann::json sa = read_json(one / "summary.json"), sb = read_json(three / "summary.json");
   for (auto* s : {&sa, &sb}) {
     (*s)["all"].erase("compute_time_s");
+    (*s)["all"].erase("cpu_time_s");
     for (const char* by : {"methods", "timings"})
-      for (auto& [name, g] : (*s)[by].items()) g.erase("compute_time_s");
+      for (auto& [name, g] : (*s)[by].items()) {
+        g.erase("compute_time_s");
+        g.erase("cpu_time_s");
+      }
   }
   EXPECT_EQ(sa, sb);
   EXPECT_EQ(sa["all"]["runs"], 4);
@@ -290,8 +297,10 @@ TEST(SweepCli, DrawOnlyWritesTheTasksThatASweepPlans) {
     auto one = read_rows(out / "sweep.csv");
     ASSERT_EQ(one.size(), 1u);
     auto whole = rows[i];
-    one[0].erase("compute_time_s");
-    whole.erase("compute_time_s");
+    for (auto* row : {&one[0], &whole}) {
+      row->erase("compute_time_s");
+      row->erase("cpu_time_s");
+    }
     EXPECT_EQ(one[0], whole) << "unit " << i;
     EXPECT_EQ(read_json(out / "summary.json")["options"]["units"], 1);
   }

@@ -384,6 +384,8 @@ TEST(Rows, CsvQuotesAndKeepsNumbersExact) {
   EXPECT_NE(csv.find("2,centralized,0.1,-0.3333333333333333,3.141592653589793,singular,1,12.345678901234567,,"),
             std::string::npos) << csv;
   EXPECT_NE(csv.find("\"singular EE (cond 1e+13), near \"\"t\"\" = 4 s\"\n"), std::string::npos) << csv;
+  // The thread's CPU time beside the wall clock, before the message (empty: not planned).
+  EXPECT_NE(header.find(",attempts,cpu_time_s,message"), std::string::npos) << header;
   // After the columns issue 10 asks for: the re-timed T (issue 13), the clearance verdict, the timing.
   EXPECT_NE(header.find(",joint_limit_use_max,timed_final_time_s,clearance_ok,timing,"), std::string::npos) << header;
   r.timing = "optimal";

@@ -26,6 +26,11 @@ class RouteCurve {
   /// c(u) and its first three derivatives in u (u clamped to [0, 1]).
   std::array<Eigen::Vector3d, 4> derivatives(double u) const;
   Eigen::Vector3d point(double u) const { return derivatives(u)[0]; }
+  /// c(u) and its derivatives in u up to the fifth (the degree), u clamped to [0, 1]; on a knot,
+  /// those of the span that starts there.
+  std::array<Eigen::Vector3d, kDegree + 1> all_derivatives(double u) const;
+  /// The knots that bound the curve's polynomial spans, 0 = u_0 < u_1 < ... < u_m = 1.
+  std::vector<double> span_knots() const;
   const std::vector<Eigen::Vector3d>& control_points() const { return control_points_; }
 
  private:

@@ -76,6 +76,9 @@ struct SweepRow {
   /// timing or when the stage was not applied (the generator did not converge).
   double timed_final_time_s = NAN;
   double compute_time_s = NAN;          ///< wall clock of the plan (the one column that varies)
+  /// CPU time of the task's thread over the plan and its exact clearance report (varies too;
+  /// unlike compute_time_s, it does not count time the thread waited for a core).
+  double cpu_time_s = NAN;
   long steps = 0;
   long rhs_evaluations = 0;
   double lambda_L = NAN;
