@@ -75,7 +75,7 @@ struct SweepRow {
   /// T after the timing stage (`timing: optimal`, summary.json's final_time_s); NaN with paper
   /// timing or when the stage was not applied (the generator did not converge).
   double timed_final_time_s = NAN;
-  double compute_time_s = NAN;          ///< wall clock of the plan (the one column that varies)
+  double compute_time_s = NAN;          ///< wall clock of the plan (varies between runs)
   /// CPU time of the task's thread over the plan and its exact clearance report (varies too;
   /// unlike compute_time_s, it does not count time the thread waited for a core).
   double cpu_time_s = NAN;
@@ -132,7 +132,7 @@ double percentile(std::vector<double> values, double p);
 /// summary.json of a sweep: `options` (echoed as given), and for all rows, per method and per
 /// timing: runs, counts per status and per exit code, success rate (exit code 0), clearance
 /// counts (ok, violated, unchecked), and percentiles (p5, p50, p95, max) of final_time_s and
-/// timed_final_time_s over the successful runs and of compute_time_s over all runs that
+/// timed_final_time_s over the successful runs and of compute_time_s and cpu_time_s over all runs that
 /// planned.
 std::string sweep_summary_json(const std::vector<SweepRow>& rows, const std::string& options_json);
 
