@@ -256,11 +256,11 @@ bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const
   // function as the scalar sums over z first, in another order: they differ by rounding, 1e-16
   // relative.)
   using V2 = double __attribute__((vector_size(16)));
-  using F2 = float __attribute__((vector_size(8)));
   const auto load2 = [](const float* p) {  // two floats as two doubles (exact)
 #if defined(__SSE2__)
     return V2(_mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)))));
 #else
+    using F2 = float __attribute__((vector_size(8)));
     F2 f;
     std::memcpy(&f, p, sizeof f);
     return __builtin_convertvector(f, V2);
