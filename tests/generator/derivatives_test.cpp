@@ -59,6 +59,15 @@ State random_state_unchecked(const RobotModel& robot, std::mt19937& rng) {
   return s;
 }
 
+/// The two robots' random states (random_state, robot 0 drawn first) stacked into one q and qd.
+State random_pair_state(const SceneModel& scene, std::mt19937& rng) {
+  const State a = random_state(scene.robots[0], rng), b = random_state(scene.robots[1], rng);
+  State s{Eigen::VectorXd(a.q.size() + b.q.size()), Eigen::VectorXd(a.qd.size() + b.qd.size())};
+  s.q << a.q, b.q;
+  s.qd << a.qd, b.qd;
+  return s;
+}
+
 gen::IndexJet single_index(const SceneModel& scene, int robot, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   gen::IndexJet jet;
   jet.reset(static_cast<int>(q.size()));
@@ -151,10 +160,7 @@ TEST(Derivatives, CooperativeIndexGradientHessianThird) {
     scene.generator.manipulability = measure;
     std::mt19937 rng(11);
     for (int trial = 0; trial < 3; ++trial) {
-      const State a = random_state(scene.robots[0], rng), b = random_state(scene.robots[1], rng);
-      Eigen::VectorXd q(16), qd(16);
-      q << a.q, b.q;
-      qd << a.qd, b.qd;
+      const auto [q, qd] = random_pair_state(scene, rng);
       check_index_jet([&](const Eigen::VectorXd& x, const Eigen::VectorXd& xd) { return cooperative_index(scene, x, xd); },
                       q, qd);
     }
@@ -171,10 +177,7 @@ TEST(Derivatives, CooperativePairIsTheGeneralSum) {
     scene.generator.manipulability = measure;
     std::mt19937 rng(13);
     for (int trial = 0; trial < 10; ++trial) {
-      const State a = random_state(scene.robots[0], rng), b = random_state(scene.robots[1], rng);
-      Eigen::VectorXd q(16), qd(16);
-      q << a.q, b.q;
-      qd << a.qd, b.qd;
+      const auto [q, qd] = random_pair_state(scene, rng);
       gen::IndexJet jet;
       jet.reset(16);
       gen::add_cooperative_manipulability(scene, {0, 8}, q, qd, jet);

@@ -62,6 +62,33 @@ std::vector<OccupiedShape> triangle_shapes(const TriangleMesh& mesh) {
   return shapes;
 }
 
+/// A mesh file's geometry, its field at 2 cm covering 0.5 m (as the bound tests below query it) and
+/// its bounding box.
+struct MeshField {
+  geometry_detail::BodyGeometry geometry;
+  DistanceField field;
+  MeshBounds bounds;
+};
+
+MeshField mesh_field_2cm(const char* file) {
+  GeometrySpec spec = mesh(file);
+  auto g = geometry_detail::make_body_geometry(spec, file);
+  DistanceFieldOptions o;
+  o.resolution_m = 0.02;
+  o.max_distance_m = 0.5;
+  DistanceField field(triangle_shapes(*g.mesh), o);
+  const MeshBounds b = mesh_bounds(*g.mesh);
+  return {std::move(g), std::move(field), b};
+}
+
+/// A seeded point in the box `b` grown by 0.3 m on every side (x, y, z drawn in that order).
+Eigen::Vector3d point_about(const MeshBounds& b, std::mt19937& rng) {
+  std::uniform_real_distribution<double> ux(b.min_G.x() - 0.3, b.max_G.x() + 0.3), uy(b.min_G.y() - 0.3, b.max_G.y() + 0.3),
+      uz(b.min_G.z() - 0.3, b.max_G.z() + 0.3);
+  const double x = ux(rng), y = uy(rng);
+  return {x, y, uz(rng)};
+}
+
 // Exact FCL distance from a point (a sphere of 1 um, its radius added back) to `geometry` at X_WG.
 double fcl_point_distance(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& X_WG,
                           const Eigen::Vector3d& p_W) {
@@ -208,20 +235,14 @@ TEST(DistanceField, NeverAboveExactFclByMoreThanOneCellNearGeb079Voxels) {
 
 TEST(DistanceField, NeverAboveExactFclByMoreThanOneCellNearMeshes) {
   for (const char* file : {"meshes/pmb2/base_collision.stl", "meshes/objects/2x4x48.dae"}) {
-    GeometrySpec spec = mesh(file);
-    const auto g = geometry_detail::make_body_geometry(spec, file);
-    DistanceFieldOptions o;
-    o.resolution_m = 0.02;
-    o.max_distance_m = 0.5;
-    const DistanceField field(triangle_shapes(*g.mesh), o);
-    const MeshBounds b = mesh_bounds(*g.mesh);
+    const MeshField m = mesh_field_2cm(file);
+    const auto& g = m.geometry;
+    const DistanceField& field = m.field;
     std::mt19937 rng(5);
-    std::uniform_real_distribution<double> ux(b.min_G.x() - 0.3, b.max_G.x() + 0.3), uy(b.min_G.y() - 0.3, b.max_G.y() + 0.3),
-        uz(b.min_G.z() - 0.3, b.max_G.z() + 0.3);
     int checked = 0;
     double worst_over = -1.0, worst_under = -1.0;
     while (checked < 200) {
-      const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+      const Eigen::Vector3d p = point_about(m.bounds, rng);
       const double exact = fcl_point_distance(*g.fcl_geometry, Eigen::Isometry3d::Identity(), p);
       if (exact <= 0.0 || exact > 0.4) continue;
       FieldSample s;
@@ -245,20 +266,14 @@ TEST(DistanceField, NeverAboveExactFclByMoreThanOneCellNearMeshes) {
 // covers the float storage of E (the same for lower_bound). It must also be tighter somewhere
 // (the point of it): by more than 0.2 cells on average (measured 0.36).
 TEST(DistanceField, TightLowerBoundBoundsTheFieldAndBallsAboutAPoint) {
-  GeometrySpec spec = mesh("meshes/pmb2/base_collision.stl");
-  const auto g = geometry_detail::make_body_geometry(spec, "pmb2");
-  DistanceFieldOptions o;
-  o.resolution_m = 0.02;
-  o.max_distance_m = 0.5;
-  const DistanceField field(triangle_shapes(*g.mesh), o);
-  const MeshBounds b = mesh_bounds(*g.mesh);
+  const MeshField m = mesh_field_2cm("meshes/pmb2/base_collision.stl");
+  const DistanceField& field = m.field;
   std::mt19937 rng(17);
-  std::uniform_real_distribution<double> ux(b.min_G.x() - 0.3, b.max_G.x() + 0.3), uy(b.min_G.y() - 0.3, b.max_G.y() + 0.3),
-      uz(b.min_G.z() - 0.3, b.max_G.z() + 0.3), offset(-0.035, 0.035);
+  std::uniform_real_distribution<double> offset(-0.035, 0.035);
   int checked = 0;
   double gain = 0.0;
   while (checked < 2000) {
-    const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+    const Eigen::Vector3d p = point_about(m.bounds, rng);
     FieldSample s;
     if (!field.evaluate(p, s) || s.distance >= field.covered_m()) continue;
     const double tight = field.tight_lower_bound(p), loose = field.lower_bound(p);
@@ -271,8 +286,8 @@ TEST(DistanceField, TightLowerBoundBoundsTheFieldAndBallsAboutAPoint) {
     gain += tight - loose;
     ++checked;
   }
-  std::printf("tight_lower_bound: %.3f cells above lower_bound on average\n", gain / checked / o.resolution_m);
-  EXPECT_GT(gain / checked, 0.2 * o.resolution_m);
+  std::printf("tight_lower_bound: %.3f cells above lower_bound on average\n", gain / checked / field.resolution_m());
+  EXPECT_GT(gain / checked, 0.2 * field.resolution_m());
 }
 
 // DistanceField::axis_slope_bound(), which the field pairs' temporal coherence relies on:
@@ -281,23 +296,17 @@ TEST(DistanceField, TightLowerBoundBoundsTheFieldAndBallsAboutAPoint) {
 // double sums (the bound itself carries the float storage of E). The bound must be nearly reached
 // somewhere (a component above 0.9), or it would be a needless slack.
 TEST(DistanceField, AxisSlopeBoundsTheFieldAlongEveryAxis) {
-  GeometrySpec spec = mesh("meshes/pmb2/base_collision.stl");
-  const auto g = geometry_detail::make_body_geometry(spec, "pmb2");
-  DistanceFieldOptions o;
-  o.resolution_m = 0.02;
-  o.max_distance_m = 0.5;
-  const DistanceField field(triangle_shapes(*g.mesh), o);
+  const MeshField m = mesh_field_2cm("meshes/pmb2/base_collision.stl");
+  const DistanceField& field = m.field;
   const double slope = field.axis_slope_bound();
   EXPECT_GT(slope, 1.0);
   EXPECT_LT(slope, 1.0 + 1e-4);
-  const MeshBounds b = mesh_bounds(*g.mesh);
   std::mt19937 rng(23);
-  std::uniform_real_distribution<double> ux(b.min_G.x() - 0.3, b.max_G.x() + 0.3), uy(b.min_G.y() - 0.3, b.max_G.y() + 0.3),
-      uz(b.min_G.z() - 0.3, b.max_G.z() + 0.3), offset(-0.06, 0.06);
+  std::uniform_real_distribution<double> offset(-0.06, 0.06);
   int checked = 0;
   double steepest = 0.0;
   while (checked < 3000) {
-    const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+    const Eigen::Vector3d p = point_about(m.bounds, rng);
     const Eigen::Vector3d q = p + Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
     FieldSample sp, sq;
     if (!field.evaluate(p, sp) || !field.evaluate(q, sq)) continue;
