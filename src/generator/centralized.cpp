@@ -34,6 +34,8 @@ class Centralized final : public Generator {
     if (diag) *diag = block_diagnostics(blocks(), penalty_);
   }
 
+  GeneratorDiagnostics last_diagnostics() const override { return block_diagnostics(blocks(), penalty_); }
+
   void linear_form(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& Acal,
                    Eigen::VectorXd& b) override {
     evaluate(t, q, qd);

@@ -41,6 +41,9 @@ class Generator {
   virtual Eigen::VectorXd scaled_gains() const = 0;
   /// The blocks, as left by the last evaluation (their error measures, conditioning, ...).
   virtual std::span<const GeneratorBlock> blocks() const = 0;
+  /// The diagnostics `acceleration` would have filled at its last evaluation: the blocks'
+  /// conditioning and the collision pairs the penalty reported there.
+  virtual GeneratorDiagnostics last_diagnostics() const = 0;
 
  protected:
   int n_ = 0;

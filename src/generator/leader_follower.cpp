@@ -40,6 +40,8 @@ class LeaderFollower final : public Generator {
     if (diag) *diag = block_diagnostics(blocks_, penalty_);
   }
 
+  GeneratorDiagnostics last_diagnostics() const override { return block_diagnostics(blocks_, penalty_); }
+
   void linear_form(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& Acal,
                    Eigen::VectorXd& b_out) override {
     if (penalty_.enabled()) penalty_.update(q);

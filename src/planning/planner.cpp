@@ -98,7 +98,7 @@ struct Run {
   double arrival_s;  // the stop criterion counts from here (the reference's arrival)
   Eigen::VectorXd q, qd;
   planning::TermHistory history;  // the generator's term sizes over the last second of samples
-  /// Samples may interpolate qdd (Dormand-Prince 5(4), no collision penalty).
+  /// Samples may interpolate qdd (Dormand-Prince 5(4)).
   bool interpolate_samples;
   Eigen::VectorXd qdd_sample;
   double recorded_step_end = 0.0;  // the last step end whose diagnostics the metrics hold
@@ -113,8 +113,7 @@ struct Run {
                    },
                    integrator_settings(s.generator)),
         dt_sample(1.0 / s.output.rate_hz), arrival_s(o.reference ? o.reference->arrival_time_s() : 0.0),
-        interpolate_samples(s.generator.integrator == IntegratorMethod::kDormandPrince54 &&
-                            !(o.world && s.collision.enabled)),
+        interpolate_samples(s.generator.integrator == IntegratorMethod::kDormandPrince54),
         evaluate_node([this](double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds, Eigen::VectorXd& qdd) {
           evaluate_interior_node(t, qs, qds, qdd);
         }) {}
@@ -147,12 +146,12 @@ struct Run {
     planning::accumulate_diagnostics(diag, result.metrics);
   }
 
-  /// Samples the fixed-rate instants in (t0, t1]. Without collision penalties, a step with more
-  /// samples than the quartic's interior nodes interpolates their qdd (three generator evaluations
-  /// instead of one per sample), and the generator's diagnostics at the step's end, which the
-  /// integrator evaluated (its last right-hand side; read from the blocks), count as a sample's.
-  /// With the penalties on every sample evaluates the generator: the closest pair, which route
-  /// decisions read (`min_distance_m`), is reported only through an evaluation's diagnostics.
+  /// Samples the fixed-rate instants in (t0, t1]. A step with more samples than the quartic's
+  /// interior nodes interpolates their qdd (three generator evaluations instead of one per
+  /// sample), and the generator's diagnostics at the step's end, which the integrator evaluated
+  /// (its last right-hand side: the blocks and the collision pairs as it left them), count as a
+  /// sample's. So the closest pair (`min_distance_m`, which route decisions read) is taken over
+  /// the step ends, the interior nodes and the samples that evaluate the generator.
   void sample_step(double t1) {
     if (options.screen) return;
     samples_end = t1;
@@ -161,7 +160,7 @@ struct Run {
     gen::GeneratorDiagnostics end_diag;
     planning::TermSizes end_sizes;
     if (end_counts) {
-      end_diag = planning::penalty_free_diagnostics(generator.blocks());
+      end_diag = generator.last_diagnostics();
       end_sizes = planning::term_sizes(step_end, generator.blocks(), end_diag);
       recorded_step_end = step_end;
     }

@@ -51,16 +51,6 @@ void accumulate_metrics(const SceneModel& scene, const TrajectorySample& s, cons
   accumulate_diagnostics(diag, m);
 }
 
-gen::GeneratorDiagnostics penalty_free_diagnostics(std::span<const gen::GeneratorBlock> blocks) {
-  gen::GeneratorDiagnostics d;
-  for (const gen::GeneratorBlock& b : blocks) {
-    d.condition_E = std::max(d.condition_E, b.condition_E());
-    d.condition_JR = std::max(d.condition_JR, b.condition_JR());
-    d.floor_lift = std::max(d.floor_lift, b.floor_lift());
-  }
-  return d;
-}
-
 void accumulate_sample_metrics(const SceneModel& scene, const TrajectorySample& s, PlanMetrics& m) {
   const int R = scene.robot_count();
   if (m.max_abs_torque.empty()) {

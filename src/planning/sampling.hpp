@@ -27,10 +27,6 @@ void accumulate_sample_metrics(const SceneModel& scene, const TrajectorySample& 
 /// The generator evaluation's measures: conditioning, the Hessian floor's lift, the closest pair.
 void accumulate_diagnostics(const gen::GeneratorDiagnostics& diag, PlanMetrics& metrics);
 
-/// The diagnostics of the blocks' last evaluation when the collision penalty is off (no pairs):
-/// those `Generator::acceleration` reports, read without evaluating again.
-gen::GeneratorDiagnostics penalty_free_diagnostics(std::span<const gen::GeneratorBlock> blocks);
-
 /// The stop criterion of eq. (78).
 bool stop_criterion_met(const SceneModel& scene, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
 

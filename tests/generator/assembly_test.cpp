@@ -182,8 +182,18 @@ TEST_P(Assembly, AccelerationSatisfiesEveryRowAndBiasesMatchSecondDifferences) {
   for (int i = 0; i < q.size(); ++i) qd[i] = noise(rng);
   const double t = 2.0, h = 1e-4;
   Eigen::VectorXd qdd;
-  g->acceleration(t, q, qd, qdd);
+  gen::GeneratorDiagnostics diag;
+  g->acceleration(t, q, qd, qdd, &diag);
   if (c.sphere_world) ASSERT_EQ(world.checked_pairs().size(), 2u);
+  // last_diagnostics reads what the evaluation filled, without evaluating again (the 100 Hz
+  // samples take the step ends' diagnostics so, closest pair included): equal, not close.
+  const gen::GeneratorDiagnostics last = g->last_diagnostics();
+  EXPECT_EQ(last.condition_E, diag.condition_E);
+  EXPECT_EQ(last.condition_JR, diag.condition_JR);
+  EXPECT_EQ(last.floor_lift, diag.floor_lift);
+  EXPECT_EQ(last.collision_pairs_active, diag.collision_pairs_active);
+  EXPECT_EQ(last.min_distance_m, diag.min_distance_m);
+  EXPECT_EQ(diag.collision_pairs_active, c.sphere_world ? 2 : 0);
   std::vector<gen::ErrorMeasure> e;
   std::vector<gen::Gains> gains;
   std::vector<int> offset, size;
