@@ -410,15 +410,25 @@ std::vector<Eigen::Vector3d> unwrapped(const og::PathGeometric& path, const Eige
   return poses;
 }
 
-/// One OMPL Reeds-Shepp space per thread and radius (tests and reeds_shepp_distance).
-ob::ReedsSheppStateSpace& cached_space(double rho_m) {
-  thread_local double cached_rho = -1.0;
-  thread_local std::shared_ptr<ob::ReedsSheppStateSpace> space;
-  if (cached_rho != rho_m) {
-    space = std::make_shared<ob::ReedsSheppStateSpace>(rho_m);
-    cached_rho = rho_m;
+/// One OMPL Reeds-Shepp space per thread and radius, with three states of it for
+/// reeds_shepp_poses: building a state space is most of the cost of a short motion's poses
+/// (measured on the geb079 route sweep's Reeds-Shepp searches).
+struct CachedSpace {
+  double rho_m = -1.0;
+  std::shared_ptr<ob::ReedsSheppStateSpace> space;
+  std::unique_ptr<ob::ScopedState<ob::SE2StateSpace>> from, to, at;
+};
+
+CachedSpace& cached_space(double rho_m) {
+  thread_local CachedSpace cache;
+  if (cache.rho_m != rho_m) {
+    cache.space = std::make_shared<ob::ReedsSheppStateSpace>(rho_m);
+    cache.from = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
+    cache.to = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
+    cache.at = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
+    cache.rho_m = rho_m;
   }
-  return *space;
+  return cache;
 }
 
 }  // namespace
@@ -428,7 +438,7 @@ double reeds_shepp_lower_bound(const Eigen::Vector3d& a, const Eigen::Vector3d& 
 }
 
 double reeds_shepp_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m) {
-  ob::ReedsSheppStateSpace& space = cached_space(rho_m);
+  ob::ReedsSheppStateSpace& space = *cached_space(rho_m).space;
   ob::State *from = space.allocState(), *to = space.allocState();
   set_pose(from, a);
   set_pose(to, b);
@@ -450,21 +460,7 @@ size_t reeds_shepp_nearest(const std::vector<Eigen::Vector3d>& poses, const Eige
 
 std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m,
                                                double spacing_m) {
-  // One OMPL space (and its states) per thread and radius: building a state space is most of the
-  // cost of a short motion's poses (measured on the geb079 route sweep's Reeds-Shepp searches).
-  struct Cached {
-    double rho_m = -1.0;
-    std::shared_ptr<ob::ReedsSheppStateSpace> space;
-    std::unique_ptr<ob::ScopedState<ob::SE2StateSpace>> from, to, at;
-  };
-  thread_local Cached cache;
-  if (cache.rho_m != rho_m) {
-    cache.space = std::make_shared<ob::ReedsSheppStateSpace>(rho_m);
-    cache.from = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
-    cache.to = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
-    cache.at = std::make_unique<ob::ScopedState<ob::SE2StateSpace>>(cache.space);
-    cache.rho_m = rho_m;
-  }
+  CachedSpace& cache = cached_space(rho_m);
   ob::ReedsSheppStateSpace* space = cache.space.get();
   ob::ScopedState<ob::SE2StateSpace>&from = *cache.from, &to = *cache.to, &at = *cache.at;
   set_pose(from.get(), a);
