@@ -11,7 +11,9 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <span>
 
 #include "generator/index_jet.hpp"
@@ -34,12 +36,42 @@ struct ChainLinearForm {
   }
 };
 
+/// The block coordinates that a pair's jet can touch, ascending: of each side with a form (its
+/// robot's coordinates from `offsets[side]` in the block; < 0: none), x, y and the variables of
+/// its first `headings[side]` headings (theta, q_1 .. q_{headings - 1}). Every other entry of the
+/// jet (value aside) is zero, so the penalties compose over these rows and columns only.
+struct ActiveColumns {
+  int count = 0;
+  std::array<int, 2 * (kin::kMaxJoints + 3)> index{};
+  ActiveColumns() = default;
+  ActiveColumns(const std::array<int, 2>& offsets, const std::array<int, 2>& headings) {
+    static_assert(kMaxBlockCoordinates <= 64, "one bit per block coordinate");
+    std::uint64_t mask = 0;
+    for (int side = 0; side < 2; ++side) {
+      const int o = offsets[side];
+      if (o < 0) continue;
+      mask |= std::uint64_t{1} << (o + kin::kX) | std::uint64_t{1} << (o + kin::kY);
+      for (int m = 0; m < headings[side]; ++m)
+        mask |= std::uint64_t{1} << (o + (m == 0 ? kin::kTheta : kin::kFirstJoint + m - 1));
+    }
+    for (; mask != 0; mask &= mask - 1) index[count++] = std::countr_zero(mask);
+  }
+};
+
+/// cos and sin of a grasp's turn phi_grasp (chain_linear_form of the object), once per robot.
+struct GraspTurn {
+  double c = 1.0, s = 0.0;
+  GraspTurn() = default;
+  explicit GraspTurn(double phi_rad) : c(std::cos(phi_rad)), s(std::sin(phi_rad)) {}
+};
+
 /// The form of nhat . p_W(q) for the point p_B (in the frame of `body`, a platform, link or the
 /// object of `robot`): the chain's origin, base offset and link lengths, then p_B turned with
 /// its frame. (n_x, n_y): the horizontal part of the pair's normal, signed for the side (heights
 /// do not move).
+/// `grasp`: GraspTurn(robot.grasp.phi_rad), when the caller keeps it.
 inline ChainLinearForm chain_linear_form(const RobotModel& robot, const BodyId& body, const Eigen::Vector3d& p_B,
-                                         double n_x, double n_y) {
+                                         double n_x, double n_y, const GraspTurn& grasp) {
   ChainLinearForm f;
   f.n_x = n_x;
   f.n_y = n_y;
@@ -56,9 +88,16 @@ inline ChainLinearForm chain_linear_form(const RobotModel& robot, const BodyId& 
     return f;
   }
   // The object frame: the grasp point in the gripper frame (heading phi_K), turned by phi_grasp.
-  const double c = std::cos(robot.grasp.phi_rad), s = std::sin(robot.grasp.phi_rad);
+  const double c = grasp.c, s = grasp.s;
   f.add_turned(frame, n_x, n_y, robot.grasp.x_m + c * p_B.x() - s * p_B.y(), robot.grasp.y_m + s * p_B.x() + c * p_B.y());
   return f;
+}
+
+/// The same, the grasp's turn computed here.
+inline ChainLinearForm chain_linear_form(const RobotModel& robot, const BodyId& body, const Eigen::Vector3d& p_B,
+                                         double n_x, double n_y) {
+  return chain_linear_form(robot, body, p_B, n_x, n_y,
+                           body.kind == BodyId::Kind::kObject ? GraspTurn(robot.grasp.phi_rad) : GraspTurn());
 }
 
 /// The cos, sin and rate of a chain's headings phi_0 .. phi_{M-1} at (q, qd) (a robot's coordinates).
@@ -131,7 +170,9 @@ struct SoftMinTerm {
 /// only grad d_i, Hess d_i qd and qd^T Hess d_i qd enter the mixing terms (suffix sums over the
 /// headings, no Hessian per term). ws.mixing: as soft_min_jet's. `given`: a side's chain headings
 /// at (q, qd), when the caller has them (at least the terms' headings), else computed here.
-inline void add_soft_min_chain_jet(std::span<const SoftMinTerm> terms, const std::array<int, 2>& offsets, double k,
+/// Returns the block coordinates the jet touches (every part of it, ws.mixing included, is zero
+/// elsewhere): the loops run over those only, with each entry's arithmetic unchanged.
+inline ActiveColumns add_soft_min_chain_jet(std::span<const SoftMinTerm> terms, const std::array<int, 2>& offsets, double k,
                                    const Eigen::VectorXd& q, const Eigen::VectorXd& qd, IndexJet& out,
                                    SoftMinWorkspace& ws, const std::array<const ChainHeadings*, 2>& given = {}) {
   const int n = static_cast<int>(qd.size()), T = static_cast<int>(terms.size());
@@ -144,6 +185,9 @@ inline void add_soft_min_chain_jet(std::span<const SoftMinTerm> terms, const std
     const int o = std::max(offsets[side], 0);
     return ChainHeadings(q.data() + o, qd.data() + o, offsets[side] >= 0 && !given[side] ? M[side] : 0);
   };
+  const ActiveColumns active(offsets, M);
+  const int m_active = active.count;
+  const int* S = active.index.data();
   const ChainHeadings h0 = headings_of(0), h1 = headings_of(1);
   const ChainHeadings* headings[2] = {given[0] ? given[0] : &h0, given[1] ? given[1] : &h1};
   // Per term: its value, gradient (column i of G) and Hess d_i qd (column i of U), qd^T Hess d_i qd.
@@ -205,23 +249,33 @@ inline void add_soft_min_chain_jet(std::span<const SoftMinTerm> terms, const std
     add_chain_form_jet(weighted, offsets[side], q.data() + offsets[side], *headings[side], out);
   }
   out.value = lowest - k * std::log(sum);
-  // The mixing terms (soft_min_jet's formulas with delta_i = g_i - g, s_i = delta_i . qd).
+  // The mixing terms (soft_min_jet's formulas with delta_i = g_i - g, s_i = delta_i . qd), over
+  // the active rows and columns (delta_i is zero elsewhere). The dot products stay Eigen's over
+  // all of the block: their rounding follows their length.
   const double g_qd = out.grad.dot(qd);
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBlockCoordinates, 1>;
-  Small delta(n);
+  std::array<double, 2 * (kin::kMaxJoints + 3)> delta;  // delta_i at the active coordinates
   double* Mx = ws.mixing.data();
+  const double* grad = out.grad.data();
+  double* third = out.third.data();
   for (int i = 0; i < T; ++i) {
     const double w = ws.weights[i], wk = w / k;
-    delta = ws.G.col(i) - out.grad;
+    const double* Gi = ws.G.col(i).data();
+    const double* Ui = ws.U.col(i).data();
+    for (int a = 0; a < m_active; ++a) delta[a] = Gi[S[a]] - grad[S[a]];
     const double s = ws.G.col(i).dot(qd) - g_qd;
-    for (int b = 0; b < n; ++b) {
+    for (int b = 0; b < m_active; ++b) {
       if (delta[b] == 0.0) continue;
       const double c = wk * delta[b];
-      for (int a = 0; a < n; ++a) Mx[a + b * n] -= c * delta[a];
+      double* column = Mx + S[b] * n;
+      for (int a = 0; a < m_active; ++a) column[S[a]] -= c * delta[a];
     }
-    out.third += (-2.0 * wk * s) * ws.U.col(i) + (wk * (s * s / k - ws.Q[i])) * delta;
+    const double c_u = -2.0 * wk * s, c_delta = wk * (s * s / k - ws.Q[i]);
+    for (int a = 0; a < m_active; ++a) third[S[a]] += c_u * Ui[S[a]] + c_delta * delta[a];
   }
-  out.hess += ws.mixing;
+  double* H = out.hess.data();
+  for (int b = 0; b < m_active; ++b)
+    for (int a = 0; a < m_active; ++a) H[S[a] + S[b] * n] += Mx[S[a] + S[b] * n];
+  return active;
 }
 
 }  // namespace tandem::gen

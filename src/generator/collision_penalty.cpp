@@ -12,10 +12,16 @@
 namespace tandem::gen {
 namespace {
 
+/// The pose turned by `heading` about the vertical, at (x, y, z): the same bits as
+/// Eigen::AngleAxisd(heading, UnitZ).toRotationMatrix() (whose formula leaves 0.0 + c on the
+/// diagonal and (1 - c) + c at (2, 2)), without its products with the axis' zeros.
 Eigen::Isometry3d planar_pose(double x, double y, double heading, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  X.translation() << x, y, z;
+  const double s = std::sin(heading), c = std::cos(heading);
+  Eigen::Isometry3d X;
+  X.matrix() << 0.0 + c, 0.0 - s, 0.0, x,  //
+      0.0 + s, 0.0 + c, 0.0, y,            //
+      0.0, 0.0, (1.0 - c) + c, z,          //
+      0.0, 0.0, 0.0, 1.0;
   return X;
 }
 
@@ -83,42 +89,62 @@ namespace {
 /// Adds kappa(d(q) - delta) to `out` from the jet of d (chain rule); under Gauss-Newton tracking
 /// the kappa' terms (kappa' grad d in the constraint curvature, kappa' Hess d) are marked untracked,
 /// except kappa' times `tracked_hess` (a soft minimum's mixing part: positive semi-definite then).
-void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const Eigen::VectorXd& qd, IndexJet& out,
-                          const Eigen::MatrixXd* tracked_hess = nullptr) {
+/// `active`: the coordinates where d's gradient, Hessian, third derivative (and the tracked part)
+/// can have entries; the others would add zeros (the pair's robots' wheel angles, the block's
+/// other robots). Entry by entry, the arithmetic is that of the dense expressions it replaced
+/// (out.hess.col(j) += k'' g_j g + k' H.col(j), out.third += (2 k'' g.qd) H qd as Eigen's
+/// matrix-vector kernel sums it: column by column from zero, then scaled), so the sums are
+/// bit for bit those of the dense code; the dot products g.qd and H.col(j).qd stay Eigen's.
+void add_composed_penalty(const CollisionSettings& c, const IndexJet& d, const ActiveColumns& active,
+                          const Eigen::VectorXd& qd, IndexJet& out, const Eigen::MatrixXd* tracked_hess = nullptr) {
   const PenaltyDerivatives k = penalty_derivatives(c, d.value);
   const double g_qd = d.grad.dot(qd);
+  const int n = static_cast<int>(qd.size()), m = active.count;
+  const int* S = active.index.data();
+  const double *g = d.grad.data(), *Hd = d.hess.data(), *t = d.third.data(), *v = qd.data();
   out.value += k.value;
-  out.grad += k.d1 * d.grad;
+  for (int a = 0; a < m; ++a) out.grad[S[a]] += k.d1 * g[S[a]];
   out.begin_penalty_curvature();
   // The floor's scale counts kappa'' up to the cubic's largest, 6 rho_c (docs/design.md, "The
   // reduced Hessian's floor"): a barrier's unbounded curvature near contact would lift Hr without
   // bound and stall the posture.
   const double floor_curvature = std::min(k.d2, kFloorCurvatureCap * c.rho_c);
-  // The columns where d's gradient, Hessian (or the tracked part) has an entry: the others add
-  // zeros (the pair's robots' wheel angles, the block's other robots).
-  const int n = static_cast<int>(qd.size());
-  std::array<int, kMaxBlockCoordinates> columns;
-  int count = 0;
-  for (int j = 0; j < n; ++j)
-    if (d.grad[j] != 0.0 || !(d.hess.col(j).array() == 0.0).all() ||
-        (tracked_hess && !(tracked_hess->col(j).array() == 0.0).all()))
-      columns[count++] = j;
+  double* H = out.hess.data();
+  double* P = out.hess_penalty_curvature.data();
   double qd_H_qd = 0.0;
-  for (int c_index = 0; c_index < count; ++c_index) {  // column by column: no temporaries
-    const int j = columns[c_index];
-    out.hess.col(j) += k.d2 * d.grad[j] * d.grad + k.d1 * d.hess.col(j);
-    out.hess_penalty_curvature.col(j) += floor_curvature * d.grad[j] * d.grad;
-    qd_H_qd += qd[j] * d.hess.col(j).dot(qd);
+  for (int b = 0; b < m; ++b) {  // column by column
+    const int j = S[b];
+    const double kg = k.d2 * g[j], fg = floor_curvature * g[j];
+    const double* Hj = Hd + j * n;
+    double *Oj = H + j * n, *Pj = P + j * n;
+    for (int a = 0; a < m; ++a) {
+      const int i = S[a];
+      Oj[i] += kg * g[i] + k.d1 * Hj[i];
+      Pj[i] += fg * g[i];
+    }
+    qd_H_qd += v[j] * d.hess.col(j).dot(qd);
   }
-  out.third += (k.d3 * g_qd * g_qd + k.d2 * qd_H_qd) * d.grad + k.d1 * d.third;
-  out.third.noalias() += (2.0 * k.d2 * g_qd) * d.hess * qd;
+  const double c_grad = k.d3 * g_qd * g_qd + k.d2 * qd_H_qd, alpha = 2.0 * k.d2 * g_qd;
+  double* third = out.third.data();
+  for (int a = 0; a < m; ++a) third[S[a]] += c_grad * g[S[a]] + k.d1 * t[S[a]];
+  for (int a = 0; a < m; ++a) {
+    const int i = S[a];
+    double Hqd = 0.0;
+    for (int b = 0; b < m; ++b) Hqd += Hd[i + S[b] * n] * v[S[b]];
+    third[i] += Hqd * alpha;
+  }
   if (c.tracking != CollisionSettings::Tracking::kGaussNewton) return;
   out.begin_untracked();
-  out.grad_untracked += k.d1 * d.grad;
-  for (int c_index = 0; c_index < count; ++c_index) {
-    const int j = columns[c_index];
-    out.hess_untracked.col(j) += k.d1 * d.hess.col(j);
-    if (tracked_hess) out.hess_untracked.col(j) -= k.d1 * tracked_hess->col(j);
+  for (int a = 0; a < m; ++a) out.grad_untracked[S[a]] += k.d1 * g[S[a]];
+  double* U = out.hess_untracked.data();
+  const double* T = tracked_hess ? tracked_hess->data() : nullptr;
+  for (int b = 0; b < m; ++b) {
+    const int j = S[b];
+    for (int a = 0; a < m; ++a) {
+      const int i = S[a];
+      U[i + j * n] += k.d1 * Hd[i + j * n];
+      if (T) U[i + j * n] -= k.d1 * T[i + j * n];
+    }
   }
 }
 
@@ -143,19 +169,31 @@ Eigen::Isometry3d pose_in_chain(const SceneModel& scene, int robot, const kin::C
 
 }  // namespace
 
-void compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot, BodyPoses& poses) {
+namespace {
+
+/// compute_body_poses, keeping the robots' chain frames in `frames` when given.
+void compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot, BodyPoses& poses,
+                        std::vector<kin::ChainFrames<double>>* frames) {
   const int robots = scene.robot_count();
   poses.X_WP.resize(robots);
   poses.X_WL.resize(robots);
+  if (frames) frames->resize(robots);
   for (int i = 0; i < robots; ++i) {
     const RobotModel& robot = scene.robots[i];
     const auto f = kin::chain_frames(robot, q_all.data() + scene.coordinate_offset(i));
+    if (frames) (*frames)[i] = f;
     poses.X_WP[i] = pose_in_chain(scene, i, f, {BodyId::Kind::kPlatform, i, -1});
     poses.X_WL[i].resize(robot.joint_count());
     for (int k = 0; k < robot.joint_count(); ++k)
       poses.X_WL[i][k] = pose_in_chain(scene, i, f, {BodyId::Kind::kLink, i, k});
     if (i == object_robot) poses.X_WO = pose_in_chain(scene, i, f, {BodyId::Kind::kObject, -1, -1});
   }
+}
+
+}  // namespace
+
+void compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot, BodyPoses& poses) {
+  compute_body_poses(scene, q_all, object_robot, poses, nullptr);
 }
 
 BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_all, int object_robot) {
@@ -165,12 +203,15 @@ BodyPoses compute_body_poses(const SceneModel& scene, const Eigen::VectorXd& q_a
 }
 
 CollisionPenalty::CollisionPenalty(const SceneModel& scene, CollisionWorld* world)
-    : scene_(scene), settings_(scene.collision), world_(world) {}
+    : scene_(scene), settings_(scene.collision), world_(world) {
+  for (const RobotModel& robot : scene.robots) grasp_turns_.emplace_back(robot.grasp.phi_rad);
+}
 
 void CollisionPenalty::update(const Eigen::VectorXd& q_all) {
   DistanceRequest request;
   request.activation_distance_m = settings_.delta_m + settings_.epsilon_m;
-  compute_body_poses(scene_, q_all, 0, poses_);
+  compute_body_poses(scene_, q_all, 0, poses_, &update_frames_);
+  update_q_ = q_all;
   world_->distances(poses_, request, result_);
   for (const auto& p : result_.pairs)
     if (!(p.distance_m > 0.0))
@@ -200,9 +241,17 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
   if (frames_.size() != layout.size()) frames_.resize(layout.size());
   // And the cos, sin and rates of their headings at (q_block, qd_block), shared by the pairs.
   if (headings_.size() != layout.size()) headings_.resize(layout.size());
+  if (inverse_poses_.size() != layout.size()) inverse_poses_.resize(layout.size());
+  // At update's configuration (as the generators call it), update's frames and poses: the same
+  // function of the same numbers.
+  const bool at_update = q_all.size() == update_q_.size() && update_frames_.size() == layout.size() &&
+                         std::equal(q_all.begin(), q_all.end(), update_q_.begin());
   for (std::size_t r = 0; r < layout.size(); ++r)
     if (layout[r] >= 0) {
-      frames_[r] = kin::chain_frames(scene_.robots[r], q_all.data() + scene_.coordinate_offset(static_cast<int>(r)));
+      if (at_update)
+        frames_[r] = update_frames_[r];
+      else
+        frames_[r] = kin::chain_frames(scene_.robots[r], q_all.data() + scene_.coordinate_offset(static_cast<int>(r)));
       headings_[r] = ChainHeadings(q_block.data() + layout[r], qd_block.data() + layout[r],
                                    scene_.robots[r].joint_count() + 1);
     }
@@ -221,13 +270,31 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
                                 const Eigen::Vector3d& point_W, const Eigen::Vector3d& n, double sign,
                                 ChainLinearForm& form) {
     if (robot < 0) return sign * n.dot(point_W);
-    form = chain_linear_form(scene_.robots[robot], body, X_BW * point_W, sign * n.x(), sign * n.y());
+    form = chain_linear_form(scene_.robots[robot], body, X_BW * point_W, sign * n.x(), sign * n.y(), grasp_turns_[robot]);
     return sign * n.z() * point_W.z();
   };
-  // X_BW of a body that the block's robot `robot` moves (as compute_body_poses places it).
+  // X_BW of a body that the block's robot `robot` moves (as compute_body_poses places it), once
+  // per body and evaluation (a body's pairs share it).
+  for (std::size_t r = 0; r < layout.size(); ++r) inverse_poses_[r].known = 0;
   const auto inverse_pose = [&](const BodyId& body, int robot) -> Eigen::Isometry3d {
-    return robot >= 0 ? pose_in_chain(scene_, robot, frames_[robot], body).inverse() : Eigen::Isometry3d::Identity();
+    if (robot < 0) return Eigen::Isometry3d::Identity();
+    const int slot = body.kind == BodyId::Kind::kPlatform ? 0
+                     : body.kind == BodyId::Kind::kLink  ? 1 + body.index
+                                                         : kin::kMaxJoints + 1;
+    InversePoses& cache = inverse_poses_[robot];
+    if (!(cache.known >> slot & 1u)) {
+      const Eigen::Isometry3d* X_WB = nullptr;  // update's pose of the body, at its configuration
+      if (at_update) {
+        if (body.kind == BodyId::Kind::kPlatform) X_WB = &poses_.X_WP[robot];
+        if (body.kind == BodyId::Kind::kLink) X_WB = &poses_.X_WL[robot][body.index];
+        if (body.kind == BodyId::Kind::kObject && robot == 0) X_WB = &poses_.X_WO;  // (update places it by robot 0)
+      }
+      cache.X_BW[slot] = X_WB ? X_WB->inverse() : pose_in_chain(scene_, robot, frames_[robot], body).inverse();
+      cache.known |= 1u << slot;
+    }
+    return cache.X_BW[slot];
   };
+  // Returns the block coordinates the pair's jet touches.
   const auto witness_jet = [&](const BodyId& a, const BodyId& b, const Eigen::Vector3d& p_WA,
                                const Eigen::Vector3d& p_WB, const Eigen::Vector3d& n, double round_a, double round_b,
                                double shift, IndexJet& d) {
@@ -235,12 +302,17 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
     d.value = -(round_a + round_b + shift);  // d - shift
     const BodyId bodies[2] = {a, b};
     const Eigen::Vector3d points_W[2] = {p_WA - round_a * n, p_WB + round_b * n};
+    std::array<int, 2> offsets{-1, -1}, headings{0, 0};
     for (int s = 0; s < 2; ++s) {
       const int r = mover(bodies[s]);
       ChainLinearForm form;
       d.value += witness_side(bodies[s], r, inverse_pose(bodies[s], r), points_W[s], n, s == 0 ? -1.0 : 1.0, form);
-      if (r >= 0) add_chain_form_jet(form, layout[r], q_block.data() + layout[r], headings_[r], d);
+      if (r < 0) continue;
+      add_chain_form_jet(form, layout[r], q_block.data() + layout[r], headings_[r], d);
+      offsets[s] = layout[r];
+      headings[s] = form.headings;
     }
+    return ActiveColumns(offsets, headings);
   };
   for (const PairDistance& pair : result_.pairs) {
     if (!own(pair.a) && !own(pair.b)) continue;
@@ -263,17 +335,18 @@ void CollisionPenalty::add_to_index(const BlockLayout& layout, int object_robot,
           term.constant += witness_side(bodies[side], robots[side], X_BW[side], points_W[side], n,
                                         side == 0 ? -1.0 : 1.0, term.forms[side]);
       }
-      add_soft_min_chain_jet(std::span<const SoftMinTerm>(soft_terms_.data(), pair.term_count), offsets,
-                             pair.soft_min_temperature_m, q_block, qd_block, psi, soft_min_,
-                             {robots[0] >= 0 ? &headings_[robots[0]] : nullptr,
-                              robots[1] >= 0 ? &headings_[robots[1]] : nullptr});
+      const ActiveColumns active =
+          add_soft_min_chain_jet(std::span<const SoftMinTerm>(soft_terms_.data(), pair.term_count), offsets,
+                                 pair.soft_min_temperature_m, q_block, qd_block, psi, soft_min_,
+                                 {robots[0] >= 0 ? &headings_[robots[0]] : nullptr,
+                                  robots[1] >= 0 ? &headings_[robots[1]] : nullptr});
       psi.value -= settings_.delta_m;  // psi = D - delta
-      add_composed_penalty(settings_, psi, qd_block, out, &soft_min_.mixing);
+      add_composed_penalty(settings_, psi, active, qd_block, out, &soft_min_.mixing);
       continue;
     }
-    witness_jet(pair.a, pair.b, pair.p_WA, pair.p_WB, pair.nhat_AB_W, pair.round_a_m, pair.round_b_m, settings_.delta_m,
-                psi);  // psi = d - delta
-    add_composed_penalty(settings_, psi, qd_block, out);
+    const ActiveColumns active = witness_jet(pair.a, pair.b, pair.p_WA, pair.p_WB, pair.nhat_AB_W, pair.round_a_m,
+                                             pair.round_b_m, settings_.delta_m, psi);  // psi = d - delta
+    add_composed_penalty(settings_, psi, active, qd_block, out);
   }
 }
 

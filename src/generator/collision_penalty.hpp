@@ -7,6 +7,8 @@
 // (surface curvature neglected); kappa(d(q)) by the chain rule on the jet of d.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
 #include <vector>
 
 #include "generator/index_terms.hpp"
@@ -66,6 +68,8 @@ class CollisionPenalty {
   CollisionWorld* world_;
   DistanceResult result_;
   BodyPoses poses_;  // update's, kept between evaluations
+  std::vector<kin::ChainFrames<double>> update_frames_;  // and its robots' chain frames
+  Eigen::VectorXd update_q_;                             // at this configuration
   // Workspace of add_to_index (one pair at a time), kept between evaluations.
   mutable IndexJet psi_;
   mutable std::vector<kin::ChainFrames<double>> frames_;  // the block's robots' chains (others unset)
@@ -74,6 +78,12 @@ class CollisionPenalty {
   mutable std::vector<int> block_coordinates_;  // 0 .. n - 1 of the block
   mutable std::vector<SoftMinTerm> soft_terms_;  // a soft-minimum pair's terms
   mutable SoftMinWorkspace soft_min_;    // and the soft minimum's scratch
+  struct InversePoses {  // X_BW of a robot's platform, links and the object, as computed
+    unsigned known = 0;  // bit slot: X_BW[slot] holds this evaluation's
+    std::array<Eigen::Isometry3d, kin::kMaxJoints + 2> X_BW;
+  };
+  mutable std::vector<InversePoses> inverse_poses_;  // per robot of the block
+  std::vector<GraspTurn> grasp_turns_;               // per robot
 };
 
 }  // namespace tandem::gen

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <random>
+
 #include "support/paper_system.hpp"
 #include "generator/collision_penalty.hpp"
 #include <tandem/collision/sphere_world.hpp>
@@ -593,6 +596,57 @@ TEST(CollisionPenalty, ClosedFormPairJetsMatchTheTruePenaltyAndFiniteDifferences
       EXPECT_TRUE(near(jet.third[k], third_fd[k], third_fd.cwiseAbs().maxCoeff())) << "block of " << n << ", third " << k;
     // Both robots' coordinates couple in the centralized block (the pairs between them).
     if (n == 16) EXPECT_GT(jet.hess.block(0, 8, 8, 8).cwiseAbs().maxCoeff(), 1e-3 * hess_scale);
+  }
+}
+
+}  // namespace
+}  // namespace tandem
+
+namespace tandem {
+namespace {
+
+// compute_body_poses writes each planar rotation directly (the penalties' jets and the world's
+// queries take these poses): the same bits as Eigen::AngleAxisd(heading, UnitZ).toRotationMatrix(),
+// which it replaced, over seeded headings of every magnitude (a pose that moved by one bit would
+// move the plans), and the pose's bottom row and the heights exact.
+TEST(CollisionPenalty, BodyPosesHaveTheBitsOfTheAngleAxisRotation) {
+  const SceneModel s = scene_with_pillar();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto bits_equal = [](const Eigen::Matrix4d& a, const Eigen::Matrix4d& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * 16) == 0;
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::VectorXd q(16);
+    q << s.robots[0].initial_q, s.robots[1].initial_q;
+    const double scale = trial % 4 == 0 ? 1e-9 : trial % 4 == 1 ? 1.0 : trial % 4 == 2 ? 4.0 : 1e3;
+    for (int i = 0; i < 16; ++i) q[i] += scale * u(rng);
+    if (trial == 0) q[kin::kTheta] = 0.0;
+    if (trial == 1) q[kin::kTheta] = -0.0;
+    const BodyPoses poses = gen::compute_body_poses(s, q, trial % 2);
+    for (int r = 0; r < 2; ++r) {
+      const auto f = kin::chain_frames(s.robots[r], q.data() + s.coordinate_offset(r));
+      const auto reference = [](double x, double y, double heading, double z) {
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+        X.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        X.translation() << x, y, z;
+        return X;
+      };
+      EXPECT_TRUE(bits_equal(poses.X_WP[r].matrix(),
+                             reference(f.platform.origin.x, f.platform.origin.y, f.platform.heading, 0.0).matrix()))
+          << "trial " << trial << " robot " << r;
+      for (int k = 0; k < s.robots[r].joint_count(); ++k)
+        EXPECT_TRUE(bits_equal(poses.X_WL[r][k].matrix(),
+                               reference(f.link[k].origin.x, f.link[k].origin.y, f.link[k].heading,
+                                         s.robots[r].arm.plane_height_m)
+                                   .matrix()))
+            << "trial " << trial << " robot " << r << " link " << k;
+      if (r == trial % 2)
+        EXPECT_TRUE(bits_equal(poses.X_WO.matrix(), reference(f.object.origin.x, f.object.origin.y, f.object.heading,
+                                                              s.object.plane_height_m)
+                                                        .matrix()))
+            << "trial " << trial;
+    }
   }
 }
 

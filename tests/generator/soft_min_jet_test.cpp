@@ -148,6 +148,37 @@ TEST(SoftMinJet, ClosedFormOfChainTermsMatchesTheGenericJet) {
         given_headings[side] = ChainHeadings(q.data() + offsets[side], qd.data() + offsets[side], 4);
         given[side] = &given_headings[side];
       }
+    // The active columns: of each side with a form, x, y and the variables of the headings its
+    // terms use; the jet and the mixing part are exactly zero in every other row and column (the
+    // penalties compose over the active ones only).
+    std::array<int, 2> used{0, 0};
+    for (const SoftMinTerm& t : terms)
+      for (int side = 0; side < 2; ++side) used[side] = std::max(used[side], t.forms[side].headings);
+    const ActiveColumns active = add_soft_min_chain_jet(terms, offsets, k, q, qd, closed, ws_closed);
+    std::vector<bool> is_active(kN, false);
+    for (int a = 0; a < active.count; ++a) {
+      if (a > 0) EXPECT_LT(active.index[a - 1], active.index[a]) << "trial " << trial;  // ascending
+      is_active[active.index[a]] = true;
+    }
+    int expected = 0;
+    for (int v = 0; v < kN; ++v) {
+      bool touched = false;
+      for (int side = 0; side < 2; ++side) {
+        const int o = offsets[side];
+        if (o < 0 || v < o || v >= o + 8) continue;
+        const int local = v - o;  // x, y, theta, two wheels, three joints
+        touched = touched || local <= 2 || (local >= 5 && local - 4 < used[side]);
+      }
+      expected += touched;
+      EXPECT_EQ(is_active[v], touched) << "trial " << trial << " coordinate " << v;
+      if (is_active[v]) continue;
+      EXPECT_EQ(closed.grad[v], 0.0) << "trial " << trial;
+      EXPECT_EQ(closed.third[v], 0.0) << "trial " << trial;
+      EXPECT_TRUE((closed.hess.row(v).array() == 0.0).all() && (closed.hess.col(v).array() == 0.0).all() &&
+                  (ws_closed.mixing.row(v).array() == 0.0).all() && (ws_closed.mixing.col(v).array() == 0.0).all())
+          << "trial " << trial << " coordinate " << v;
+    }
+    EXPECT_EQ(active.count, expected) << "trial " << trial;
     IndexJet kept;
     add_soft_min_chain_jet(terms, offsets, k, q, qd, kept, ws_kept, given);
     EXPECT_EQ(kept.value, closed.value) << "trial " << trial;
