@@ -107,6 +107,7 @@ struct Body {
   std::vector<geometry_detail::CoverCluster> clusters;
   std::vector<double> sphere_reach;  // per sphere: |c_G - its cluster's centre| + its radius
   Eigen::Vector3d cover_centre_G = Eigen::Vector3d::Zero();
+  Eigen::Vector3d cover_centre_W = Eigen::Vector3d::Zero();  // at the current pose (place)
   double cover_radius = 0.0;
   double cover_max_radius = 0.0;  // the largest sphere radius of the cover
   // MovingDistance::kSpheres / kRefined: the round cover of a moving body (geometry frame G).
@@ -244,6 +245,7 @@ int FclWorld::add_body(const SceneModel& scene, const BodyId& id) {
 
 void FclWorld::place(Body& body, const Eigen::Isometry3d& X_WB) {
   body.X_WG = X_WB * body.geometry.spec.X_BG;
+  body.cover_centre_W = body.X_WG * body.cover_centre_G;
   body.proxy_W = geometry_detail::transformed(body.geometry.proxy_G, body.X_WG);
   const SweptPrimitive& p = body.proxy_W;
   if (p.core == SweptPrimitive::Core::kBox) {
@@ -584,7 +586,6 @@ std::optional<PairDistance> FclWorld::field_distance(PairState& pair, double see
   const Body& moving = bodies_[pair.moving];
   const Body& fixed = bodies_[pair.fixed];
   const DistanceField& field = *fixed.field;
-  const Eigen::Isometry3d X_FG = fixed.X_FW * moving.X_WG;
   // The soft minimum's temperature and the window of terms it keeps (0: the minimum alone).
   const double temperature = options_.cover_softness * moving.cover_max_radius;
   const double window = FclWorldOptions::kSoftMinWindow * temperature;
@@ -594,10 +595,12 @@ std::optional<PairDistance> FclWorld::field_distance(PairState& pair, double see
   // are searched up to a window beyond the seed (k ln n < 12 k for fewer than e^12 terms), and
   // the pair is reported once D < seed (docs/design.md, "A soft minimum over the cover spheres").
   const double reach = seed + window;
-  if (field.tight_lower_bound(X_FG * moving.cover_centre_G) - moving.cover_radius >= reach) {
+  // (The cover's centre through W: the pose product X_FG is formed only for a pair not culled.)
+  if (field.tight_lower_bound(fixed.X_FW * moving.cover_centre_W) - moving.cover_radius >= reach) {
     ++result.culled_pairs;
     return std::nullopt;
   }
+  const Eigen::Isometry3d X_FG = fixed.X_FW * moving.X_WG;
   const double slope = field.axis_slope_bound();
   double best = reach;
   const CoverSphere* nearest = nullptr;

@@ -20,7 +20,18 @@ void cluster_elements(RoundCover& cover, double cell) {
       [](const RoundElement& e) { return std::array<Eigen::Vector3d, 2>{e.a_G, e.b_G}; },
       [](const RoundElement& e) { return e.radius; });
   for (CoverCluster& c : cover.clusters) c.radius *= 1.0 + 1e-12;
+  cover.element_reach.assign(cover.elements.size(), 0.0);
+  for (const CoverCluster& c : cover.clusters)
+    for (int k = c.begin; k < c.end; ++k) {
+      const RoundElement& e = cover.elements[k];
+      cover.element_reach[k] = std::max((e.a_G - c.centre_G).norm(), (e.b_G - c.centre_G).norm()) + e.radius;
+    }
 }
+
+// The margin by which cover_distance's element bound must clear the best distance before an
+// element is skipped: far above the rounding of the bound and of the element distance it
+// bounds (1e-15 m for scenes of metres), so a skipped element could not have been the answer.
+constexpr double kElementBoundMargin = 1e-9;
 
 // Closest points of two element cores (points or segments) and their squared distance.
 double closest_core_points(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, bool a_point,
@@ -99,15 +110,24 @@ std::optional<CoverWitness> cover_distance(const RoundCover& a, const Eigen::Iso
       // the sphere's centre: every element of the cluster is farther by at most its radius).
       const Eigen::Vector3d axis = b1 - b0;
       const double axis2 = b_point ? 0.0 : axis.squaredNorm();
-      if (b_point && (b0 - ca.centre_G).norm() - ca.radius - eb.radius >= best) continue;
-      if (!b_point) {
+      // centre_gap: the distance from A's cluster centre to B's element core.
+      double centre_gap;
+      if (b_point) {
+        centre_gap = (b0 - ca.centre_G).norm();
+      } else {
         const Eigen::Vector3d nearest = b0 + std::clamp((ca.centre_G - b0).dot(axis) / axis2, 0.0, 1.0) * axis;
-        if ((nearest - ca.centre_G).norm() - ca.radius - eb.radius >= best) continue;
+        centre_gap = (nearest - ca.centre_G).norm();
       }
+      if (centre_gap - ca.radius - eb.radius >= best) continue;
       if (!a.exact) {
         // A's elements are cover spheres (points): the cases of closest_core_points for a point,
         // written out with B's segment direction and length taken once (the same operations).
+        // An element is skipped first when the centre's gap minus its reach from the centre
+        // (a lower bound of its distance: the triangle inequality) clears best by the margin:
+        // it could not have come below best, so the answer is the same bit for bit.
+        const double skip_gap = centre_gap - eb.radius - kElementBoundMargin;
         for (int m = ca.begin; m < ca.end; ++m) {
+          if (skip_gap - a.element_reach[m] >= best) continue;
           const RoundElement& ea = a.elements[m];
           const double reach = best + ea.radius + eb.radius;
           if (reach <= 0.0) continue;  // cannot come below best (overlap already found)

@@ -35,6 +35,9 @@ struct RoundElement {
 struct RoundCover {
   std::vector<RoundElement> elements;   ///< sorted by cluster
   std::vector<CoverCluster> clusters;   ///< cluster_by_cell (geometry/sphere_set.hpp)
+  /// Per element: the farthest point of its core from its cluster's centre plus its radius (so
+  /// an element's distance to a core is at least the centre's distance minus this).
+  std::vector<double> element_reach;
   bool exact = false;                   ///< the elements are the geometry itself (sphere, capsule)
   double max_sphere_radius_m = 0.0;     ///< of the covering spheres (0 when exact)
   /// The bound by which the cover distance of this body may fall below the true one: 2 r.
