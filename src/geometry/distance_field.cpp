@@ -109,8 +109,24 @@ Eigen::AlignedBox3d shape_bounds(const OccupiedShape& s) {
 
 // Cubic B-spline weights of the four nodes about t in [0, 1) (nodes -1, 0, 1, 2) and their
 // derivatives with respect to t.
-void bspline_weights(double t, double w[4], double dw[4]) {
+[[gnu::always_inline]] inline void bspline_weights(double t, double w[4], double dw[4]) {
   const double s = 1.0 - t, t2 = t * t, t3 = t2 * t;
+  w[0] = s * s * s / 6.0;
+  w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
+  w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
+  w[3] = t3 / 6.0;
+  dw[0] = -0.5 * s * s;
+  dw[1] = 1.5 * t2 - 2.0 * t;
+  dw[2] = -1.5 * t2 + t + 0.5;
+  dw[3] = 0.5 * t2;
+}
+
+// bspline_weights of two parameters at once, one per lane of a pair of doubles: lane by lane
+// the same operations in the same order, so the same weights bit for bit (the target has no
+// fused multiply-add, so nothing is contracted in either).
+using Lanes2 = double __attribute__((vector_size(16)));
+[[gnu::always_inline]] inline void bspline_weights2(Lanes2 t, Lanes2 w[4], Lanes2 dw[4]) {
+  const Lanes2 s = 1.0 - t, t2 = t * t, t3 = t2 * t;
   w[0] = s * s * s / 6.0;
   w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
   w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
@@ -241,13 +257,21 @@ DistanceField::DistanceField(const std::vector<OccupiedShape>& shapes_F,
 
 bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const {
   const Eigen::Array3d u = (p_F - origin_).array() / res_;
-  const Eigen::Array3d f = u.floor();
-  if (!((f >= 1.0).all() && (f + 2.0 < n_.array().cast<double>()).all())) return false;
-  const Eigen::Vector3i i0 = f.cast<int>().matrix();
-  const Eigen::Array3d t = u - f;
+  // floor(u) >= 1 and floor(u) + 2 < n, i.e. u >= 1 and u < n - 2 (n - 2 is an integer); then
+  // floor(u) is the truncation (one conversion: the target has no SSE4.1 rounding, and Eigen's
+  // floor takes some 40 instructions), and t = u - floor(u) as before, bit for bit.
+  if (!((u >= 1.0).all() && (u < (n_.array() - 2).cast<double>()).all())) return false;
+  const Eigen::Vector3i i0 = u.cast<int>().matrix();
+  const Eigen::Array3d t = u - i0.array().cast<double>();
+  Lanes2 wxy[4], dxy[4];
+  bspline_weights2(Lanes2{t.x(), t.y()}, wxy, dxy);
   double wx[4], wy[4], wz[4], dx[4], dy[4], dz[4];
-  bspline_weights(t.x(), wx, dx);
-  bspline_weights(t.y(), wy, dy);
+  for (int a = 0; a < 4; ++a) {
+    wx[a] = wxy[a][0];
+    wy[a] = wxy[a][1];
+    dx[a] = dxy[a][0];
+    dy[a] = dxy[a][1];
+  }
   bspline_weights(t.z(), wz, dz);
   // The tensor product summed over y, then x, then z last: the z rows are contiguous, so each
   // row is two pairs of floats (one conversion each), and two lanes carry z = (0, 1) and (2, 3)
