@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <tuple>
 
 #include "geometry/sphere_set.hpp"
@@ -20,6 +21,15 @@ void cluster_elements(RoundCover& cover, double cell) {
       [](const RoundElement& e) { return std::array<Eigen::Vector3d, 2>{e.a_G, e.b_G}; },
       [](const RoundElement& e) { return e.radius; });
   for (CoverCluster& c : cover.clusters) c.radius *= 1.0 + 1e-12;
+  Eigen::AlignedBox3d box;
+  for (const CoverCluster& c : cover.clusters) box.extend(c.centre_G);
+  cover.centre_G = box.center();
+  for (const CoverCluster& c : cover.clusters)
+    cover.radius = std::max(cover.radius, (c.centre_G - cover.centre_G).norm() + c.radius);
+  cover.radius *= 1.0 + 1e-12;
+  for (const RoundElement& e : cover.elements)
+    cover.core_reach = std::max({cover.core_reach, (e.a_G - cover.centre_G).norm(), (e.b_G - cover.centre_G).norm()});
+  cover.core_reach *= 1.0 + 1e-12;
   cover.element_reach.assign(cover.elements.size(), 0.0);
   for (const CoverCluster& c : cover.clusters)
     for (int k = c.begin; k < c.end; ++k) {
@@ -77,17 +87,35 @@ RoundCover make_round_cover(const BodyGeometry& g, double cell_m) {
   return cover;
 }
 
-std::optional<CoverWitness> cover_distance(const RoundCover& a, const Eigen::Isometry3d& X_WA,
-                                           const RoundCover& b, const Eigen::Isometry3d& X_WB,
-                                           double seed_m, CoverPairWorkspace& ws) {
-  // Everything in A's frame.
-  const Eigen::Isometry3d X_AB = X_WA.inverse() * X_WB;
+namespace {
+
+// The search of cover_distance, everything in A's frame (X_AB). `lowest`: the smallest cluster
+// bound computed, a lower bound of every element distance when no cluster pair is a candidate.
+std::optional<CoverWitness> cover_search(const RoundCover& a, const Eigen::Isometry3d& X_WA, const RoundCover& b,
+                                         const Eigen::Isometry3d& X_AB, double seed_m, CoverPairWorkspace& ws,
+                                         double& lowest) {
+  lowest = std::numeric_limits<double>::infinity();
   ws.centres_WB.resize(b.clusters.size());
   for (std::size_t j = 0; j < b.clusters.size(); ++j) ws.centres_WB[j] = X_AB * b.clusters[j].centre_G;
+  // B's clusters against A's sphere first: a cluster bounded beyond the seed by the margin is
+  // beyond it against every cluster of A (the triangle inequality), so leaving it out leaves
+  // the candidates, and their order, as they were.
+  ws.columns.clear();
+  for (int j = 0; j < static_cast<int>(b.clusters.size()); ++j) {
+    if (a.clusters.size() > 1) {
+      const double column = (a.centre_G - ws.centres_WB[j]).norm() - a.radius - b.clusters[j].radius;
+      if (column - kElementBoundMargin >= seed_m) {
+        lowest = std::min(lowest, column);
+        continue;
+      }
+    }
+    ws.columns.push_back(j);
+  }
   ws.candidates.clear();
   for (int i = 0; i < static_cast<int>(a.clusters.size()); ++i)
-    for (int j = 0; j < static_cast<int>(b.clusters.size()); ++j) {
+    for (const int j : ws.columns) {
       const double bound = (a.clusters[i].centre_G - ws.centres_WB[j]).norm() - a.clusters[i].radius - b.clusters[j].radius;
+      lowest = std::min(lowest, bound);
       if (bound < seed_m) ws.candidates.push_back({bound, i, j});
     }
   if (ws.candidates.empty()) return std::nullopt;
@@ -172,6 +200,43 @@ std::optional<CoverWitness> cover_distance(const RoundCover& a, const Eigen::Iso
   out.radius_a = best_a->radius;
   out.radius_b = radius_b;
   return out;
+}
+
+// How far the cover searched beyond the seed when it found nothing below it, for the bound it
+// keeps (a pair just beyond the band is then skipped for the next few centimetres of motion).
+constexpr double kMemoReach = 0.1;
+
+}  // namespace
+
+std::optional<CoverWitness> cover_distance(const RoundCover& a, const Eigen::Isometry3d& X_WA,
+                                           const RoundCover& b, const Eigen::Isometry3d& X_WB,
+                                           double seed_m, CoverPairWorkspace& ws) {
+  // Everything in A's frame.
+  const Eigen::Isometry3d X_AB = X_WA.inverse() * X_WB;
+  // Temporal coherence: a lower bound of every element distance at an earlier X_AB0. From there
+  // B's core points (within core_reach of its centre C) moved in A's frame by at most
+  // |R - R0|_F core_reach + |X_AB C - X_AB0 C|, and element distances are 1-Lipschitz in them.
+  if (ws.memo_a == &a && ws.memo_b == &b && ws.memo_lower - kElementBoundMargin >= seed_m) {
+    const double moved = (X_AB.linear() - ws.memo_X_AB.linear()).norm() * b.core_reach +
+                         (X_AB * b.centre_G - ws.memo_X_AB * b.centre_G).norm();
+    if (ws.memo_lower - moved - kElementBoundMargin >= seed_m) return std::nullopt;
+  }
+  ws.memo_a = ws.memo_b = nullptr;
+  double lowest = 0.0;
+  std::optional<CoverWitness> found = cover_search(a, X_WA, b, X_AB, seed_m, ws, lowest);
+  if (found || !std::isfinite(seed_m)) return found;
+  // Nothing below the seed: keep a lower bound, the cluster bounds' when no cluster pair was a
+  // candidate, else the smallest element distance up to kMemoReach beyond the seed.
+  double lower = lowest;
+  if (!ws.candidates.empty()) {
+    const std::optional<CoverWitness> probe = cover_search(a, X_WA, b, X_AB, seed_m + kMemoReach, ws, lowest);
+    lower = probe ? probe->distance : seed_m + kMemoReach;
+  }
+  ws.memo_a = &a;
+  ws.memo_b = &b;
+  ws.memo_X_AB = X_AB;
+  ws.memo_lower = lower;
+  return std::nullopt;
 }
 
 }  // namespace tandem::geometry_detail

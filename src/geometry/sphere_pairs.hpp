@@ -38,6 +38,10 @@ struct RoundCover {
   /// Per element: the farthest point of its core from its cluster's centre plus its radius (so
   /// an element's distance to a core is at least the centre's distance minus this).
   std::vector<double> element_reach;
+  /// A sphere about all the clusters (a query culls the clusters of the other cover against it).
+  Eigen::Vector3d centre_G = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+  double core_reach = 0.0;  ///< the farthest point of an element core from centre_G
   bool exact = false;                   ///< the elements are the geometry itself (sphere, capsule)
   double max_sphere_radius_m = 0.0;     ///< of the covering spheres (0 when exact)
   /// The bound by which the cover distance of this body may fall below the true one: 2 r.
@@ -64,6 +68,13 @@ struct CoverPairWorkspace {
     int i, j;
   };
   std::vector<Candidate> candidates;
+  std::vector<int> columns;                 ///< B's clusters that A's sphere leaves in
+  /// Temporal coherence (cover_distance): for covers memo_a, memo_b at the relative pose
+  /// memo_X_AB, a lower bound of every element distance (null covers: none).
+  const RoundCover* memo_a = nullptr;
+  const RoundCover* memo_b = nullptr;
+  Eigen::Isometry3d memo_X_AB = Eigen::Isometry3d::Identity();
+  double memo_lower = 0.0;
   std::vector<Eigen::Vector3d> centres_WB;  ///< cluster centres of B in W
 };
 

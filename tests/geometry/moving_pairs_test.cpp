@@ -128,6 +128,54 @@ TEST(MovingCovers, SeedCullsWithoutChangingTheAnswer) {
   EXPECT_GT(answered, 5);
 }
 
+// cover_distance's culls (cluster pairs, an element of B against a cluster of A, and a sphere of
+// A by its reach from its cluster's centre) skip only elements that could not be the answer: the
+// distance is the smallest element distance of all pairs, computed with the same operations in
+// A's frame, bit for bit. Poses from overlapping to a few dm apart; a hull's spheres against a
+// capsule's segment and against the beam's spheres.
+TEST(MovingCovers, CullsKeepTheSmallestElementDistanceBitForBit) {
+  const BodyGeometry hull = geometry_detail::make_body_geometry(mesh("meshes/pmb2/base_collision.stl"), "hull");
+  const BodyGeometry link = geometry_detail::make_body_geometry(capsule(0.03, 0.44), "link");
+  const BodyGeometry beam = geometry_detail::make_body_geometry(beam_mesh(), "beam");
+  const RoundCover a = geometry_detail::make_round_cover(hull, 0.05);
+  ASSERT_FALSE(a.exact);
+  ASSERT_EQ(a.element_reach.size(), a.elements.size());
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> gap(0.0, 0.8);
+  CoverPairWorkspace ws;
+  for (const BodyGeometry* other : {&link, &beam}) {
+    const RoundCover b = geometry_detail::make_round_cover(*other, 0.05);
+    int apart = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+      const Eigen::Isometry3d X_WA = random_pose(rng, Eigen::Vector3d::Zero(), 0.0);
+      Eigen::Isometry3d X_WB = random_pose(rng, Eigen::Vector3d::Zero(), 0.0);
+      X_WB.translation() = gap(rng) * Eigen::Vector3d(random_rotation(rng).col(0));
+      const Eigen::Isometry3d X_AB = X_WA.inverse() * X_WB;
+      double smallest = std::numeric_limits<double>::infinity();
+      for (const geometry_detail::RoundElement& eb : b.elements) {
+        const bool b_point = eb.a_G == eb.b_G;
+        const Eigen::Vector3d b0 = X_AB * eb.a_G;
+        const Eigen::Vector3d b1 = b_point ? b0 : Eigen::Vector3d(X_AB * eb.b_G);
+        const Eigen::Vector3d axis = b1 - b0;
+        const double axis2 = b_point ? 0.0 : axis.squaredNorm();
+        for (const geometry_detail::RoundElement& ea : a.elements) {
+          const Eigen::Vector3d pb =
+              b_point ? b0 : Eigen::Vector3d(b0 + std::clamp((ea.a_G - b0).dot(axis) / axis2, 0.0, 1.0) * axis);
+          smallest = std::min(smallest, std::sqrt((pb - ea.a_G).squaredNorm()) - ea.radius - eb.radius);
+        }
+      }
+      for (double seed : {std::numeric_limits<double>::infinity(), 0.2}) {
+        const auto cover = geometry_detail::cover_distance(a, X_WA, b, X_WB, seed, ws);
+        ASSERT_EQ(cover.has_value(), smallest < seed) << "trial " << trial << ", seed " << seed;
+        if (!cover) continue;
+        EXPECT_EQ(cover->distance, std::max(smallest, 0.0)) << "trial " << trial << ", seed " << seed;
+        if (smallest > 0.0 && seed > 1.0) ++apart;
+      }
+    }
+    EXPECT_GT(apart, 20);  // most poses apart (the skips act there), some in overlap
+  }
+}
+
 // The world with MovingDistance::kSpheres against the exact world on two moving mesh platforms
 // (the PMB2 hull and the beam): never above, reported wherever the exact distance is inside the
 // activation distance, witnesses consistent; all_pairs requests stay exact; and the witness-point
