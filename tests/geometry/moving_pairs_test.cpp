@@ -176,6 +176,52 @@ TEST(MovingCovers, CullsKeepTheSmallestElementDistanceBitForBit) {
   }
 }
 
+// cover_distance's temporal coherence: one workspace carried along paths (small steps toward
+// and away from the hull, turning, and random jumps) answers as a new workspace at every pose,
+// bit for bit, witnesses included; the bound it keeps is used (a pose beyond the band leaves it
+// set). It fails if the bound is not carried by the motion (the approach then goes unanswered).
+TEST(MovingCovers, CoherentPairBoundKeepsEveryAnswerBitForBit) {
+  const BodyGeometry hull = geometry_detail::make_body_geometry(mesh("meshes/pmb2/base_collision.stl"), "hull");
+  const BodyGeometry beam = geometry_detail::make_body_geometry(beam_mesh(), "beam");
+  const BodyGeometry link = geometry_detail::make_body_geometry(capsule(0.03, 0.44), "link");
+  const RoundCover a = geometry_detail::make_round_cover(hull, 0.05);
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  constexpr double kSeed = 0.3;
+  for (const BodyGeometry* other : {&beam, &link}) {
+    const RoundCover b = geometry_detail::make_round_cover(*other, 0.05);
+    CoverPairWorkspace carried;
+    int answered = 0, kept = 0;
+    const Eigen::Isometry3d X_WA = random_pose(rng, Eigen::Vector3d::Zero(), 0.0);
+    Eigen::Isometry3d X_WB = random_pose(rng, Eigen::Vector3d(0.8, 0, 0), 0.0);
+    for (int step = 0; step < 600; ++step) {
+      if (step % 150 == 0) {
+        X_WB = random_pose(rng, Eigen::Vector3d(0.8, 0, 0), 0.2);  // a jump
+      } else {
+        // Toward A for 75 steps, then away, 6 mm a step, turning 0.005 rad about a random axis.
+        const Eigen::Vector3d toward = (X_WA.translation() - X_WB.translation()).normalized();
+        X_WB.translation() += (step % 150 < 75 ? 0.006 : -0.006) * toward;
+        const Eigen::Vector3d axis = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+        X_WB.linear() = Eigen::AngleAxisd(0.005, axis).toRotationMatrix() * X_WB.linear();
+      }
+      CoverPairWorkspace fresh;
+      const auto expected = geometry_detail::cover_distance(a, X_WA, b, X_WB, kSeed, fresh);
+      const auto got = geometry_detail::cover_distance(a, X_WA, b, X_WB, kSeed, carried);
+      ASSERT_EQ(got.has_value(), expected.has_value()) << "step " << step;
+      if (carried.memo_a) ++kept;
+      if (!got) continue;
+      ++answered;
+      EXPECT_EQ(got->distance, expected->distance) << "step " << step;
+      EXPECT_EQ(got->core_WA, expected->core_WA) << "step " << step;
+      EXPECT_EQ(got->core_WB, expected->core_WB) << "step " << step;
+      EXPECT_EQ(got->radius_a, expected->radius_a);
+      EXPECT_EQ(got->radius_b, expected->radius_b);
+    }
+    EXPECT_GT(answered, 50);
+    EXPECT_GT(kept, 50);
+  }
+}
+
 // The world with MovingDistance::kSpheres against the exact world on two moving mesh platforms
 // (the PMB2 hull and the beam): never above, reported wherever the exact distance is inside the
 // activation distance, witnesses consistent; all_pairs requests stay exact; and the witness-point
