@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <tuple>
@@ -84,6 +85,8 @@ RoundCover make_round_cover(const BodyGeometry& g, double cell_m) {
     }
   }
   cluster_elements(cover, 4.0 * cell_m);
+  static std::atomic<std::uint64_t> next_id{1};
+  cover.id = next_id.fetch_add(1, std::memory_order_relaxed);
   return cover;
 }
 
@@ -216,12 +219,13 @@ std::optional<CoverWitness> cover_distance(const RoundCover& a, const Eigen::Iso
   // Temporal coherence: a lower bound of every element distance at an earlier X_AB0. From there
   // B's core points (within core_reach of its centre C) moved in A's frame by at most
   // |R - R0|_F core_reach + |X_AB C - X_AB0 C|, and element distances are 1-Lipschitz in them.
-  if (ws.memo_a == &a && ws.memo_b == &b && ws.memo_lower - kElementBoundMargin >= seed_m) {
+  if (a.id != 0 && b.id != 0 && ws.memo_a == a.id && ws.memo_b == b.id &&
+      ws.memo_lower - kElementBoundMargin >= seed_m) {
     const double moved = (X_AB.linear() - ws.memo_X_AB.linear()).norm() * b.core_reach +
                          (X_AB * b.centre_G - ws.memo_X_AB * b.centre_G).norm();
     if (ws.memo_lower - moved - kElementBoundMargin >= seed_m) return std::nullopt;
   }
-  ws.memo_a = ws.memo_b = nullptr;
+  ws.memo_a = ws.memo_b = 0;
   double lowest = 0.0;
   std::optional<CoverWitness> found = cover_search(a, X_WA, b, X_AB, seed_m, ws, lowest);
   if (found || !std::isfinite(seed_m)) return found;
@@ -232,8 +236,8 @@ std::optional<CoverWitness> cover_distance(const RoundCover& a, const Eigen::Iso
     const std::optional<CoverWitness> probe = cover_search(a, X_WA, b, X_AB, seed_m + kMemoReach, ws, lowest);
     lower = probe ? probe->distance : seed_m + kMemoReach;
   }
-  ws.memo_a = &a;
-  ws.memo_b = &b;
+  ws.memo_a = a.id;
+  ws.memo_b = b.id;
   ws.memo_X_AB = X_AB;
   ws.memo_lower = lower;
   return std::nullopt;

@@ -17,6 +17,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct RoundCover {
   Eigen::Vector3d centre_G = Eigen::Vector3d::Zero();
   double radius = 0.0;
   double core_reach = 0.0;  ///< the farthest point of an element core from centre_G
+  /// Unique per make_round_cover call (copies share it: they are equal), 0 for a cover not made
+  /// by it; cover_distance's temporal coherence keys on it (an address could be reused).
+  std::uint64_t id = 0;
   bool exact = false;                   ///< the elements are the geometry itself (sphere, capsule)
   double max_sphere_radius_m = 0.0;     ///< of the covering spheres (0 when exact)
   /// The bound by which the cover distance of this body may fall below the true one: 2 r.
@@ -69,10 +73,9 @@ struct CoverPairWorkspace {
   };
   std::vector<Candidate> candidates;
   std::vector<int> columns;                 ///< B's clusters that A's sphere leaves in
-  /// Temporal coherence (cover_distance): for covers memo_a, memo_b at the relative pose
-  /// memo_X_AB, a lower bound of every element distance (null covers: none).
-  const RoundCover* memo_a = nullptr;
-  const RoundCover* memo_b = nullptr;
+  /// Temporal coherence (cover_distance): for the covers of ids memo_a, memo_b at the relative
+  /// pose memo_X_AB, a lower bound of every element distance (ids 0: none).
+  std::uint64_t memo_a = 0, memo_b = 0;
   Eigen::Isometry3d memo_X_AB = Eigen::Isometry3d::Identity();
   double memo_lower = 0.0;
   std::vector<Eigen::Vector3d> centres_WB;  ///< cluster centres of B in W

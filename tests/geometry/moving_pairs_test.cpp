@@ -208,7 +208,7 @@ TEST(MovingCovers, CoherentPairBoundKeepsEveryAnswerBitForBit) {
       const auto expected = geometry_detail::cover_distance(a, X_WA, b, X_WB, kSeed, fresh);
       const auto got = geometry_detail::cover_distance(a, X_WA, b, X_WB, kSeed, carried);
       ASSERT_EQ(got.has_value(), expected.has_value()) << "step " << step;
-      if (carried.memo_a) ++kept;
+      if (carried.memo_a != 0) ++kept;
       if (!got) continue;
       ++answered;
       EXPECT_EQ(got->distance, expected->distance) << "step " << step;
