@@ -111,13 +111,47 @@ struct Integrator::Impl {
   double poly_t0 = NAN, poly_t1 = NAN;
   State x_node;
   Eigen::VectorXd q_node, qd_node, qdd_node;
+  /// acceleration_from_ends' step ends, oldest first (ends_count of them, at most kEndNodes), and
+  /// the Newton divided differences of the last step's interpolant: column j holds
+  /// qdd[e_5, ..., e_{5-j}] (e_5 the last step's end), fitted for the step ending at ends_fit_t.
+  std::array<double, Integrator::kEndNodes> end_t{};
+  Eigen::Matrix<double, Eigen::Dynamic, Integrator::kEndNodes> end_qdd, end_differences;
+  int ends_count = 0;
+  double ends_fit_t = NAN;
 
   Impl(int n, Acceleration a, const IntegratorSettings& s, long* counter)
       : settings(s), system{n, std::move(a), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), counter},
         dense(odeint::make_dense_output(s.abs_tol, s.rel_tol, s.max_step, odeint::runge_kutta_dopri5<State>())),
         controlled(odeint::make_controlled(s.abs_tol, s.rel_tol, s.max_step, odeint::runge_kutta_fehlberg78<State>())),
         x(2 * n), dxdt(2 * n), x_new(2 * n), dxdt_new(2 * n), poly(n, kAccelerationNodes), x_node(2 * n),
-        q_node(n), qd_node(n), qdd_node(n) {}
+        q_node(n), qd_node(n), qdd_node(n), end_qdd(n, Integrator::kEndNodes),
+        end_differences(n, Integrator::kEndNodes) {}
+
+  /// Keeps qdd at an accepted step's end (the step's last right-hand side, k7: odeint's
+  /// dopri5 evaluates it last, after the new state, and its error control calls nothing after).
+  void push_end(double time, const Eigen::VectorXd& qdd_end) {
+    if (ends_count == Integrator::kEndNodes) {
+      for (int k = 0; k + 1 < Integrator::kEndNodes; ++k) {
+        end_t[k] = end_t[k + 1];
+        end_qdd.col(k) = end_qdd.col(k + 1);
+      }
+      --ends_count;
+    }
+    end_t[ends_count] = time;
+    end_qdd.col(ends_count) = qdd_end;
+    ++ends_count;
+  }
+
+  /// The divided differences of the ends, newest first: column j is qdd[e_last, ..., e_{last-j}].
+  void fit_ends() {
+    constexpr int K = Integrator::kEndNodes;
+    for (int j = 0; j < K; ++j) end_differences.col(j) = end_qdd.col(K - 1 - j);
+    for (int order = 1; order < K; ++order)  // in place: column j (>= order) becomes order `order`
+      for (int j = K - 1; j >= order; --j)
+        end_differences.col(j) = (end_differences.col(j - 1) - end_differences.col(j)) /
+                                 (end_t[K - j + order - 1] - end_t[K - 1 - j]);
+    ends_fit_t = end_t[K - 1];
+  }
 
   /// Fits the quartic of the step [t0, t0 + h]: the ends' qdd from the continuous extension's
   /// slopes, the interior nodes' from `evaluate`.
@@ -162,7 +196,9 @@ struct Integrator::Impl {
   std::pair<double, double> step54() {
     for (;;) {
       try {
-        return dense.do_step(std::ref(system));
+        const auto span = dense.do_step(std::ref(system));
+        push_end(span.second, system.qdd);
+        return span;
       } catch (const PlanStop&) {
         // Restart from the last accepted state (the failed attempt left it as it was).
         const State accepted = dense.current_state();
@@ -216,6 +252,8 @@ void Integrator::initialize(double t0, const Eigen::VectorXd& q0, const Eigen::V
   }
   if (impl.settings.scheme == IntegratorMethod::kDormandPrince54) {
     impl.dense.initialize(impl.x, t0, impl.settings.initial_step);
+    impl.ends_count = 0;
+    impl.ends_fit_t = NAN;
     return;
   }
   impl.t = t0;
@@ -282,6 +320,29 @@ bool Integrator::acceleration_at(double t, Eigen::VectorXd& qdd, const Accelerat
   }
   if (!(estimate <= kInterpolationTolerance * impl.settings.rel_tol * scale)) return false;
   return true;
+}
+
+bool Integrator::acceleration_from_ends(double t, Eigen::VectorXd& qdd) {
+  Impl& impl = *impl_;
+  constexpr int K = kEndNodes;
+  if (impl.settings.scheme != IntegratorMethod::kDormandPrince54 || impl.ends_count < K) return false;
+  if (impl.ends_fit_t != impl.end_t[K - 1]) impl.fit_ends();
+  // Newton form on the newest five ends: p(t) = sum_j d_j prod_{i < j} (t - e_{last-i}); the
+  // estimate is the next term, d_5 prod_{i < 5} (t - e_{last-i}).
+  std::array<double, K> basis;
+  basis[0] = 1.0;
+  for (int j = 1; j < K; ++j) basis[j] = basis[j - 1] * (t - impl.end_t[K - j]);
+  const int n = impl.n();
+  qdd.resize(n);
+  double estimate = 0.0, scale = 1.0;
+  for (int i = 0; i < n; ++i) {
+    double v = 0.0;
+    for (int j = 0; j + 1 < K; ++j) v += impl.end_differences(i, j) * basis[j];
+    qdd[i] = v;
+    estimate = std::max(estimate, std::abs(impl.end_differences(i, K - 1) * basis[K - 1]));
+    scale = std::max(scale, std::abs(v));
+  }
+  return estimate <= kInterpolationTolerance * impl.settings.rel_tol * scale;
 }
 
 }  // namespace tandem::planning

@@ -42,6 +42,14 @@ class Integrator {
   /// kInterpolationTolerance), for Fehlberg 7(8) and before the first step. The derivative of the
   /// dense output itself is ~50x less accurate (docs/PERFORMANCE.md, "The 100 Hz samples").
   bool acceleration_at(double t, Eigen::VectorXd& qdd, const Acceleration& evaluate);
+  /// qdd at t inside the last step without an evaluation: the quartic through qdd at the last
+  /// kEndNodes - 1 step ends (the steps' last right-hand sides, k7, at the accepted states), the
+  /// last step's two included. False where its error estimate, the next Newton term (the fifth
+  /// divided difference over the last kEndNodes ends times the quartic's node polynomial at t),
+  /// exceeds acceleration_at's bound, for Fehlberg 7(8) and before kEndNodes - 1 steps.
+  bool acceleration_from_ends(double t, Eigen::VectorXd& qdd);
+  /// The step ends acceleration_from_ends keeps: the quartic's five and one more for its estimate.
+  static constexpr int kEndNodes = 6;
   /// The evaluations acceleration_at asks of `evaluate` per step.
   static constexpr int kInteriorEvaluations = 3;
   /// The end of the last accepted step (the initial time before the first).

@@ -100,6 +100,10 @@ struct Run {
   planning::TermHistory history;  // the generator's term sizes over the last second of samples
   /// Samples may interpolate qdd (Dormand-Prince 5(4)).
   bool interpolate_samples;
+  /// With the penalties on, samples first try the quartic through the last step ends (no
+  /// evaluation). Scenes without penalties keep the samples of docs/PERFORMANCE.md, "The 100 Hz
+  /// samples" (the paper scenes' trajectory.csv byte for byte).
+  bool interpolate_from_ends;
   Eigen::VectorXd qdd_sample;
   double recorded_step_end = 0.0;  // the last step end whose diagnostics the metrics hold
   double samples_end = 0.0;        // the current sample_step's last instant
@@ -114,16 +118,20 @@ struct Run {
                    integrator_settings(s.generator)),
         dt_sample(1.0 / s.output.rate_hz), arrival_s(o.reference ? o.reference->arrival_time_s() : 0.0),
         interpolate_samples(s.generator.integrator == IntegratorMethod::kDormandPrince54),
+        interpolate_from_ends(interpolate_samples && o.world != nullptr),
         evaluate_node([this](double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds, Eigen::VectorXd& qdd) {
           evaluate_interior_node(t, qs, qds, qdd);
         }) {}
 
   /// One output sample; qdd and the generator's diagnostics from an evaluation of the generator
   /// at the sample, or, with `interpolated`, qdd from the integrator's quartic through exact
-  /// values (`Integrator::acceleration_at`, docs/design.md, "Output samples").
-  void sample(double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds, bool interpolated = false) {
+  /// values (`Integrator::acceleration_at`, docs/design.md, "Output samples"); with `from_ends`,
+  /// first from the quartic through the last step ends (`Integrator::acceleration_from_ends`).
+  void sample(double t, const Eigen::VectorXd& qs, const Eigen::VectorXd& qds, bool interpolated = false,
+              bool from_ends = false) {
     if (options.screen) return;
-    if (interpolated && integrator.acceleration_at(t, qdd_sample, evaluate_node)) {
+    if ((from_ends && integrator.acceleration_from_ends(t, qdd_sample)) ||
+        (interpolated && integrator.acceleration_at(t, qdd_sample, evaluate_node))) {
       TrajectorySample s = planning::make_sample(scene, t, qs, qds, qdd_sample);
       planning::accumulate_sample_metrics(scene, s, result.metrics);
       if (options.sample_output) result.samples.push_back(std::move(s));
@@ -169,7 +177,7 @@ struct Run {
     const bool interpolated = interpolate_samples && count > planning::Integrator::kInteriorEvaluations;
     while (next_sample <= t1 + 1e-12) {
       integrator.state_at(next_sample, q, qd);
-      sample(next_sample, q, qd, interpolated);
+      sample(next_sample, q, qd, interpolated, interpolate_from_ends);
       next_sample = dt_sample * std::round(next_sample / dt_sample + 1.0);
     }
     if (end_counts) {
