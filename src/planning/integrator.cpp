@@ -14,7 +14,33 @@ namespace tandem::planning {
 
 namespace odeint = boost::numeric::odeint;
 using State = std::vector<double>;
-using Dense = odeint::dense_output_runge_kutta<odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>>>;
+/// odeint's step size control (default_step_adjuster), and, with `hold_after_rejection`, the rule
+/// of Hairer's DOPRI5 that odeint lacks: the step accepted right after a rejected one does not grow
+/// (odeint grows it by up to 5x when its error is below half the tolerance, and with the penalties
+/// on the next attempt is often rejected again; docs/PERFORMANCE.md, "Static meshes at 3x: the
+/// samples"). Every accepted step still meets the tolerance.
+class StepAdjuster : public odeint::default_step_adjuster<double, double> {
+ public:
+  using Base = odeint::default_step_adjuster<double, double>;
+  explicit StepAdjuster(double max_dt = 0.0, bool hold_after_rejection = false)
+      : Base(max_dt), hold_after_rejection_(hold_after_rejection) {}
+  double decrease_step(double dt, double error, int error_order) const {
+    rejected_ = true;
+    return Base::decrease_step(dt, error, error_order);
+  }
+  double increase_step(double dt, double error, int stepper_order) const {
+    const bool hold = hold_after_rejection_ && rejected_;
+    rejected_ = false;
+    return hold ? dt : Base::increase_step(dt, error, stepper_order);
+  }
+
+ private:
+  bool hold_after_rejection_;
+  mutable bool rejected_ = false;  // odeint calls the adjuster through const members
+};
+using ErrorChecker = odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
+using Controlled54 = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, ErrorChecker, StepAdjuster>;
+using Dense = odeint::dense_output_runge_kutta<Controlled54>;
 using Controlled78 = odeint::controlled_runge_kutta<odeint::runge_kutta_fehlberg78<State>>;
 
 /// Consecutive rejected steps after which a step gives up (odeint's own dense output: 500).
@@ -121,7 +147,7 @@ struct Integrator::Impl {
 
   Impl(int n, Acceleration a, const IntegratorSettings& s, long* counter)
       : settings(s), system{n, std::move(a), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), counter},
-        dense(odeint::make_dense_output(s.abs_tol, s.rel_tol, s.max_step, odeint::runge_kutta_dopri5<State>())),
+        dense(Controlled54(ErrorChecker(s.abs_tol, s.rel_tol), StepAdjuster(s.max_step, s.hold_after_rejection))),
         controlled(odeint::make_controlled(s.abs_tol, s.rel_tol, s.max_step, odeint::runge_kutta_fehlberg78<State>())),
         x(2 * n), dxdt(2 * n), x_new(2 * n), dxdt_new(2 * n), poly(n, kAccelerationNodes), x_node(2 * n),
         q_node(n), qd_node(n), qdd_node(n), end_qdd(n, Integrator::kEndNodes),
@@ -319,7 +345,21 @@ bool Integrator::acceleration_at(double t, Eigen::VectorXd& qdd, const Accelerat
     scale = std::max(scale, std::abs(v));
   }
   if (!(estimate <= kInterpolationTolerance * impl.settings.rel_tol * scale)) return false;
-  return true;
+  if (!impl.settings.check_with_previous_end || impl.ends_count < 3) return true;
+  // The next Newton term with the previous step's start e as a sixth node: the quartic p matches
+  // the step's five, so it is (qdd(e) - p(e)) prod_k (theta - k / 4) / prod_k (theta_e - k / 4).
+  const int last = impl.ends_count - 1;
+  if (impl.end_t[last] != t1 || impl.end_t[last - 1] != t0) return true;  // the ends are of other steps
+  const double theta_e = (impl.end_t[last - 2] - t0) / h;
+  double node_product_e = 1.0;
+  for (int k = 0; k < kAccelerationNodes; ++k) node_product_e *= theta_e - k / double(kAccelerationNodes - 1);
+  double estimate_e = 0.0;
+  for (int i = 0; i < impl.n(); ++i) {
+    double p = impl.poly(i, kAccelerationNodes - 1);
+    for (int j = kAccelerationNodes - 2; j >= 0; --j) p = p * theta_e + impl.poly(i, j);
+    estimate_e = std::max(estimate_e, std::abs((impl.end_qdd(i, last - 2) - p) * node_product / node_product_e));
+  }
+  return estimate_e <= kInterpolationTolerance * impl.settings.rel_tol * scale;
 }
 
 bool Integrator::acceleration_from_ends(double t, Eigen::VectorXd& qdd) {

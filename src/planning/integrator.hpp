@@ -20,6 +20,13 @@ struct IntegratorSettings {
   double abs_tol = 1e-10;
   double max_step = 0.05;
   double initial_step = 1e-4;
+  /// Dormand-Prince 5(4): the step accepted right after a rejection keeps its size (Hairer's
+  /// DOPRI5; odeint may grow it). On for the scenes with penalties (planner.cpp).
+  bool hold_after_rejection = false;
+  /// acceleration_at also refuses where the quartic's next Newton term with the previous step's
+  /// start as a sixth node exceeds its bound (a kink inside the step that the step's own nodes do
+  /// not show). On for the scenes with penalties (planner.cpp).
+  bool check_with_previous_end = false;
 };
 
 class Integrator {

@@ -62,9 +62,11 @@ void check_goal(const SceneModel& scene, CollisionWorld* world, const Eigen::Vec
   }
 }
 
-/// The integrator the scene asks for (initial step 1e-4 s).
-planning::IntegratorSettings integrator_settings(const GeneratorSettings& g) {
-  return {g.integrator, g.rel_tol, g.abs_tol, g.max_step_s, 1e-4};
+/// The integrator the scene asks for (initial step 1e-4 s); with the penalties on, a step after a
+/// rejection does not grow (`hold_after_rejection`) and the samples' quartic is checked against the
+/// previous step's start too (`check_with_previous_end`); the scenes without keep theirs bit for bit.
+planning::IntegratorSettings integrator_settings(const GeneratorSettings& g, bool penalties) {
+  return {g.integrator, g.rel_tol, g.abs_tol, g.max_step_s, 1e-4, penalties, penalties};
 }
 
 /// The status and message of an outcome raised inside the right-hand side.
@@ -115,7 +117,7 @@ struct Run {
                    [&g](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& qdd) {
                      g.acceleration(t, q, qd, qdd);
                    },
-                   integrator_settings(s.generator)),
+                   integrator_settings(s.generator, o.world != nullptr)),
         dt_sample(1.0 / s.output.rate_hz), arrival_s(o.reference ? o.reference->arrival_time_s() : 0.0),
         interpolate_samples(s.generator.integrator == IntegratorMethod::kDormandPrince54),
         interpolate_from_ends(interpolate_samples && o.world != nullptr),
