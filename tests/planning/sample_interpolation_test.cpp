@@ -1,7 +1,8 @@
-// The 100 Hz samples' interpolated qdd (Integrator::acceleration_at, docs/design.md, "Output
-// samples"): exact on accelerations of degree 3, refused by its error estimate where a quartic
-// term is large, close to the right-hand side on an oscillator, and, in paper case 1, close to the
-// generator evaluated at each sample's own state, with the generator's diagnostics still reported.
+// The 100 Hz samples' interpolated qdd (Integrator::acceleration_at and acceleration_from_ends,
+// docs/design.md, "Output samples"): exact on accelerations of degree 3 (4 from the step ends),
+// refused by their error estimates where the next term is large, close to the right-hand side on
+// an oscillator, and, in paper case 1 and the meshed penalty scenes, close to the generator
+// evaluated at each sample's own state, with the generator's diagnostics still reported.
 
 #include <gtest/gtest.h>
 
