@@ -236,11 +236,12 @@ TEST_P(InterpolatedPenaltyScene, SamplesMatchTheGeneratorAtTheirStates) {
   }
   // The estimates are bounded by 0.25 rel_tol max(1, |qdd|), but with the penalties on qdd has
   // kinks (a pair entering the band, a cover's closest sphere changing) that the node values do not
-  // show, and there a few samples are further off; relative errors measured (rel_tol 1e-6 in both
-  // scenes), the step ends' quartic first / the step's own quartic only (f356dc9): paper-meshes
-  // 1.1e-5 / 1.1e-5 LF, 1.2e-5 / 8.1e-6 C; static-meshes 3.9e-6 / 3.0e-6 LF, 7.0e-6 / 7.0e-6 C
-  // (docs/PERFORMANCE.md, "Static meshes at 3x: the samples"). The bound, 50 rel_tol, is 4x the
-  // largest; the median sample is within the estimates' bound.
+  // show, and there a few samples are further off; largest relative errors measured (rel_tol 1e-6
+  // in both scenes), this branch / f356dc9 (the step's own quartic only, odeint's steps):
+  // paper-meshes 3.8e-6 / 1.1e-5 LF, 7.8e-6 / 8.1e-6 C; static-meshes 2.1e-6 / 3.0e-6 LF,
+  // 1.2e-5 / 7.0e-6 C (without the check against the previous step's start, static-meshes LF gave
+  // 1.6e-4; docs/PERFORMANCE.md, "Static meshes at 3x: the samples"). The bound, 50 rel_tol, is 4x
+  // the largest; the median sample (measured 4e-9 to 5e-9) is within the estimates' bound.
   EXPECT_LT(worst_relative, 50.0 * scene.generator.rel_tol);
   std::sort(relative.begin(), relative.end());
   EXPECT_LT(relative[relative.size() / 2], 0.25 * scene.generator.rel_tol);
