@@ -14,7 +14,33 @@ namespace tandem::planning {
 
 namespace odeint = boost::numeric::odeint;
 using State = std::vector<double>;
-using Dense = odeint::dense_output_runge_kutta<odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>>>;
+/// odeint's step size control (default_step_adjuster), and, with `hold_after_rejection`, the rule
+/// of Hairer's DOPRI5 that odeint lacks: the step accepted right after a rejected one does not grow
+/// (odeint grows it by up to 5x when its error is below half the tolerance, and with the penalties
+/// on the next attempt is often rejected again; docs/PERFORMANCE.md, "Static meshes at 3x: the
+/// samples"). Every accepted step still meets the tolerance.
+class StepAdjuster : public odeint::default_step_adjuster<double, double> {
+ public:
+  using Base = odeint::default_step_adjuster<double, double>;
+  explicit StepAdjuster(double max_dt = 0.0, bool hold_after_rejection = false)
+      : Base(max_dt), hold_after_rejection_(hold_after_rejection) {}
+  double decrease_step(double dt, double error, int error_order) const {
+    rejected_ = true;
+    return Base::decrease_step(dt, error, error_order);
+  }
+  double increase_step(double dt, double error, int stepper_order) const {
+    const bool hold = hold_after_rejection_ && rejected_;
+    rejected_ = false;
+    return hold ? dt : Base::increase_step(dt, error, stepper_order);
+  }
+
+ private:
+  bool hold_after_rejection_;
+  mutable bool rejected_ = false;  // odeint calls the adjuster through const members
+};
+using ErrorChecker = odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
+using Controlled54 = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, ErrorChecker, StepAdjuster>;
+using Dense = odeint::dense_output_runge_kutta<Controlled54>;
 using Controlled78 = odeint::controlled_runge_kutta<odeint::runge_kutta_fehlberg78<State>>;
 
 /// Consecutive rejected steps after which a step gives up (odeint's own dense output: 500).
@@ -111,13 +137,47 @@ struct Integrator::Impl {
   double poly_t0 = NAN, poly_t1 = NAN;
   State x_node;
   Eigen::VectorXd q_node, qd_node, qdd_node;
+  /// acceleration_from_ends' step ends, oldest first (ends_count of them, at most kEndNodes), and
+  /// the Newton divided differences of the last step's interpolant: column j holds
+  /// qdd[e_5, ..., e_{5-j}] (e_5 the last step's end), fitted for the step ending at ends_fit_t.
+  std::array<double, Integrator::kEndNodes> end_t{};
+  Eigen::Matrix<double, Eigen::Dynamic, Integrator::kEndNodes> end_qdd, end_differences;
+  int ends_count = 0;
+  double ends_fit_t = NAN;
 
   Impl(int n, Acceleration a, const IntegratorSettings& s, long* counter)
       : settings(s), system{n, std::move(a), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), counter},
-        dense(odeint::make_dense_output(s.abs_tol, s.rel_tol, s.max_step, odeint::runge_kutta_dopri5<State>())),
+        dense(Controlled54(ErrorChecker(s.abs_tol, s.rel_tol), StepAdjuster(s.max_step, s.hold_after_rejection))),
         controlled(odeint::make_controlled(s.abs_tol, s.rel_tol, s.max_step, odeint::runge_kutta_fehlberg78<State>())),
         x(2 * n), dxdt(2 * n), x_new(2 * n), dxdt_new(2 * n), poly(n, kAccelerationNodes), x_node(2 * n),
-        q_node(n), qd_node(n), qdd_node(n) {}
+        q_node(n), qd_node(n), qdd_node(n), end_qdd(n, Integrator::kEndNodes),
+        end_differences(n, Integrator::kEndNodes) {}
+
+  /// Keeps qdd at an accepted step's end (the step's last right-hand side, k7: odeint's
+  /// dopri5 evaluates it last, after the new state, and its error control calls nothing after).
+  void push_end(double time, const Eigen::VectorXd& qdd_end) {
+    if (ends_count == Integrator::kEndNodes) {
+      for (int k = 0; k + 1 < Integrator::kEndNodes; ++k) {
+        end_t[k] = end_t[k + 1];
+        end_qdd.col(k) = end_qdd.col(k + 1);
+      }
+      --ends_count;
+    }
+    end_t[ends_count] = time;
+    end_qdd.col(ends_count) = qdd_end;
+    ++ends_count;
+  }
+
+  /// The divided differences of the ends, newest first: column j is qdd[e_last, ..., e_{last-j}].
+  void fit_ends() {
+    constexpr int K = Integrator::kEndNodes;
+    for (int j = 0; j < K; ++j) end_differences.col(j) = end_qdd.col(K - 1 - j);
+    for (int order = 1; order < K; ++order)  // in place: column j (>= order) becomes order `order`
+      for (int j = K - 1; j >= order; --j)
+        end_differences.col(j) = (end_differences.col(j - 1) - end_differences.col(j)) /
+                                 (end_t[K - j + order - 1] - end_t[K - 1 - j]);
+    ends_fit_t = end_t[K - 1];
+  }
 
   /// Fits the quartic of the step [t0, t0 + h]: the ends' qdd from the continuous extension's
   /// slopes, the interior nodes' from `evaluate`.
@@ -162,7 +222,9 @@ struct Integrator::Impl {
   std::pair<double, double> step54() {
     for (;;) {
       try {
-        return dense.do_step(std::ref(system));
+        const auto span = dense.do_step(std::ref(system));
+        push_end(span.second, system.qdd);
+        return span;
       } catch (const PlanStop&) {
         // Restart from the last accepted state (the failed attempt left it as it was).
         const State accepted = dense.current_state();
@@ -216,6 +278,8 @@ void Integrator::initialize(double t0, const Eigen::VectorXd& q0, const Eigen::V
   }
   if (impl.settings.scheme == IntegratorMethod::kDormandPrince54) {
     impl.dense.initialize(impl.x, t0, impl.settings.initial_step);
+    impl.ends_count = 0;
+    impl.ends_fit_t = NAN;
     return;
   }
   impl.t = t0;
@@ -281,7 +345,44 @@ bool Integrator::acceleration_at(double t, Eigen::VectorXd& qdd, const Accelerat
     scale = std::max(scale, std::abs(v));
   }
   if (!(estimate <= kInterpolationTolerance * impl.settings.rel_tol * scale)) return false;
-  return true;
+  if (!impl.settings.check_with_previous_end || impl.ends_count < 3) return true;
+  // The next Newton term with the previous step's start e as a sixth node: the quartic p matches
+  // the step's five, so it is (qdd(e) - p(e)) prod_k (theta - k / 4) / prod_k (theta_e - k / 4).
+  const int last = impl.ends_count - 1;
+  if (impl.end_t[last] != t1 || impl.end_t[last - 1] != t0) return true;  // the ends are of other steps
+  const double theta_e = (impl.end_t[last - 2] - t0) / h;
+  double node_product_e = 1.0;
+  for (int k = 0; k < kAccelerationNodes; ++k) node_product_e *= theta_e - k / double(kAccelerationNodes - 1);
+  double estimate_e = 0.0;
+  for (int i = 0; i < impl.n(); ++i) {
+    double p = impl.poly(i, kAccelerationNodes - 1);
+    for (int j = kAccelerationNodes - 2; j >= 0; --j) p = p * theta_e + impl.poly(i, j);
+    estimate_e = std::max(estimate_e, std::abs((impl.end_qdd(i, last - 2) - p) * node_product / node_product_e));
+  }
+  return estimate_e <= kInterpolationTolerance * impl.settings.rel_tol * scale;
+}
+
+bool Integrator::acceleration_from_ends(double t, Eigen::VectorXd& qdd) {
+  Impl& impl = *impl_;
+  constexpr int K = kEndNodes;
+  if (impl.settings.scheme != IntegratorMethod::kDormandPrince54 || impl.ends_count < K) return false;
+  if (impl.ends_fit_t != impl.end_t[K - 1]) impl.fit_ends();
+  // Newton form on the newest five ends: p(t) = sum_j d_j prod_{i < j} (t - e_{last-i}); the
+  // estimate is the next term, d_5 prod_{i < 5} (t - e_{last-i}).
+  std::array<double, K> basis;
+  basis[0] = 1.0;
+  for (int j = 1; j < K; ++j) basis[j] = basis[j - 1] * (t - impl.end_t[K - j]);
+  const int n = impl.n();
+  qdd.resize(n);
+  double estimate = 0.0, scale = 1.0;
+  for (int i = 0; i < n; ++i) {
+    double v = 0.0;
+    for (int j = 0; j + 1 < K; ++j) v += impl.end_differences(i, j) * basis[j];
+    qdd[i] = v;
+    estimate = std::max(estimate, std::abs(impl.end_differences(i, K - 1) * basis[K - 1]));
+    scale = std::max(scale, std::abs(v));
+  }
+  return estimate <= kInterpolationTolerance * impl.settings.rel_tol * scale;
 }
 
 }  // namespace tandem::planning
