@@ -193,7 +193,9 @@ SweptPrimitive transformed(const SweptPrimitive& s, const Eigen::Isometry3d& X_G
   SweptPrimitive out = s;
   out.p0_F = X_GF * s.p0_F;
   out.p1_F = X_GF * s.p1_F;
-  out.box.X_FB = X_GF * s.box.X_FB;
+  // The box pose is read for a box core only (a point or segment keeps s's, unread): the pose
+  // product is a third of a placement's instructions.
+  if (s.core == SweptPrimitive::Core::kBox) out.box.X_FB = X_GF * s.box.X_FB;
   return out;
 }
 

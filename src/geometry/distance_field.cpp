@@ -137,7 +137,7 @@ using Lanes2 = double __attribute__((vector_size(16)));
   dw[3] = 0.5 * t2;
 }
 
-constexpr double kHalfDiagonal = 0.8660254037844386;  // sqrt(3) / 2
+constexpr double kHalfDiagonal = kFieldHalfDiagonal;  // sqrt(3) / 2
 
 // DistanceField::axis_slope_bound(): 1 plus two float roundings of E (each at most 2^-24 of the
 // clamp, max_m) per cell of difference, doubled for margin.
@@ -321,29 +321,6 @@ bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const
   out.distance = value - kHalfDiagonal * res_;
   out.gradient = Eigen::Vector3d(gx, gy, gz) / res_;
   return true;
-}
-
-double DistanceField::lower_bound(const Eigen::Vector3d& p_F) const {
-  // The nearest node: floor(u + 1/2), by truncation once u + 1/2 >= 0 is checked (std::round is a
-  // libm call: 2.4% of a meshed plan's instructions).
-  const Eigen::Array3d u = (p_F - origin_).array() / res_ + 0.5;
-  if (!((u >= 0.0).all() && (u < n_.array().cast<double>()).all())) return covered_;
-  const Eigen::Vector3i i = u.cast<int>().matrix();
-  // E is 1-Lipschitz and f >= E - res - hd res (header): f(p) >= E(node) - |p - node| - (1 + hd) res.
-  return e_[index(i.x(), i.y(), i.z())] - (p_F - node_position(i.x(), i.y(), i.z())).norm() -
-         (1.0 + kHalfDiagonal) * res_;
-}
-
-double DistanceField::tight_lower_bound(const Eigen::Vector3d& p_F) const {
-  const Eigen::Array3d u = (p_F - origin_).array() / res_ + 0.5;
-  if (!((u >= 0.0).all() && (u < n_.array().cast<double>()).all())) return covered_;
-  const Eigen::Vector3i i = u.cast<int>().matrix();
-  // S(p) = sum w_j E(x_j) >= E(n) - sum w_j |x_j - n| (E is 1-Lipschitz), and by Jensen with the
-  // spline's weights (>= 0, sum 1, mean p, per-axis second moment res^2 / 3 about p)
-  // sum w_j |x_j - n| <= sqrt(sum w_j |x_j - n|^2) = sqrt(res^2 + |p - n|^2); f = S - hd res.
-  // From p to p' the root grows by at most |p' - p| (the triangle inequality on (res, p - n)).
-  const double spread = std::sqrt(res_ * res_ + (p_F - node_position(i.x(), i.y(), i.z())).squaredNorm());
-  return e_[index(i.x(), i.y(), i.z())] - spread - kHalfDiagonal * res_;
 }
 
 }  // namespace tandem::geometry_detail

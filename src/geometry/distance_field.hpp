@@ -22,6 +22,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -159,5 +160,32 @@ class DistanceField {
 /// is built, as without one). Files are `<key as 16 hex digits>.field`, in this machine's byte order.
 std::shared_ptr<const DistanceField> cached_distance_field(const std::vector<OccupiedShape>& shapes_F,
                                                            const DistanceFieldOptions& options);
+
+/// sqrt(3) / 2: a cell's half diagonal over its edge.
+inline constexpr double kFieldHalfDiagonal = 0.8660254037844386;
+
+// (Inline: read for every cover sphere of a field pair, several times a right-hand side.)
+inline double DistanceField::lower_bound(const Eigen::Vector3d& p_F) const {
+  // The nearest node: floor(u + 1/2), by truncation once u + 1/2 >= 0 is checked (std::round is a
+  // libm call: 2.4% of a meshed plan's instructions).
+  const Eigen::Array3d u = (p_F - origin_).array() / res_ + 0.5;
+  if (!((u >= 0.0).all() && (u < n_.array().cast<double>()).all())) return covered_;
+  const Eigen::Vector3i i = u.cast<int>().matrix();
+  // E is 1-Lipschitz and f >= E - res - hd res (header): f(p) >= E(node) - |p - node| - (1 + hd) res.
+  return e_[index(i.x(), i.y(), i.z())] - (p_F - node_position(i.x(), i.y(), i.z())).norm() -
+         (1.0 + kFieldHalfDiagonal) * res_;
+}
+
+inline double DistanceField::tight_lower_bound(const Eigen::Vector3d& p_F) const {
+  const Eigen::Array3d u = (p_F - origin_).array() / res_ + 0.5;
+  if (!((u >= 0.0).all() && (u < n_.array().cast<double>()).all())) return covered_;
+  const Eigen::Vector3i i = u.cast<int>().matrix();
+  // S(p) = sum w_j E(x_j) >= E(n) - sum w_j |x_j - n| (E is 1-Lipschitz), and by Jensen with the
+  // spline's weights (>= 0, sum 1, mean p, per-axis second moment res^2 / 3 about p)
+  // sum w_j |x_j - n| <= sqrt(sum w_j |x_j - n|^2) = sqrt(res^2 + |p - n|^2); f = S - hd res.
+  // From p to p' the root grows by at most |p' - p| (the triangle inequality on (res, p - n)).
+  const double spread = std::sqrt(res_ * res_ + (p_F - node_position(i.x(), i.y(), i.z())).squaredNorm());
+  return e_[index(i.x(), i.y(), i.z())] - spread - kFieldHalfDiagonal * res_;
+}
 
 }  // namespace tandem::geometry_detail

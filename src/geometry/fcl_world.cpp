@@ -695,26 +695,34 @@ std::optional<PairDistance> FclWorld::field_distance(PairState& pair, double see
     return std::nullopt;
   }
   ++result.narrow_phase_queries;
-  WitnessTerm w;
-  witness(*nearest, c_F, sample, best, w);
   PairDistance out;
   out.distance_m = std::max(soft, 0.0);
-  out.p_WA = w.p_WA;
-  out.p_WB = w.p_WB;
-  out.nhat_AB_W = out.distance_m > 0.0 ? w.nhat_AB_W : Eigen::Vector3d::Zero();
-  out.round_a_m = w.round_a_m;
-  out.round_b_m = w.round_b_m;
+  // The terms' witnesses are written in place; the nearest sphere is one of them (its candidate
+  // holds the same centre, sample and distance), so its witness is taken from there.
+  WitnessTerm w;
+  bool nearest_done = false;
   if (window > 0.0 && out.distance_m > 0.0) {
     out.first_term = static_cast<int>(result.terms.size());
     out.soft_min_temperature_m = temperature;
     for (const FieldCandidate& c : field_candidates_) {
       if (!(c.distance < best + window)) continue;
-      witness(*c.sphere, c.c_F, c.sample, c.distance, w);
-      if (!(w.distance_m > 0.0) || w.nhat_AB_W.isZero()) continue;  // (a sphere in contact stops the plan anyway)
-      result.terms.push_back(w);
+      WitnessTerm& term = result.terms.emplace_back();
+      witness(*c.sphere, c.c_F, c.sample, c.distance, term);
+      if (c.sphere == nearest) {
+        w = term;
+        nearest_done = true;
+      }
+      if (!(term.distance_m > 0.0) || term.nhat_AB_W.isZero())  // (a sphere in contact stops the plan anyway)
+        result.terms.pop_back();
     }
     out.term_count = static_cast<int>(result.terms.size()) - out.first_term;
   }
+  if (!nearest_done) witness(*nearest, c_F, sample, best, w);
+  out.p_WA = w.p_WA;
+  out.p_WB = w.p_WB;
+  out.nhat_AB_W = out.distance_m > 0.0 ? w.nhat_AB_W : Eigen::Vector3d::Zero();
+  out.round_a_m = w.round_a_m;
+  out.round_b_m = w.round_b_m;
   return out;
 }
 
