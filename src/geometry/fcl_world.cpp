@@ -56,6 +56,16 @@ std::string describe(const SceneModel& scene, const BodyId& b) {
   return "?";
 }
 
+/// X p: Eigen's own product (the homogeneous 4x4 matrix times (p, 1), the same operations bit
+/// for bit), but inlined: GCC leaves Eigen's out of line, a call per cover sphere of a field pair.
+[[gnu::always_inline]] inline Eigen::Vector3d apply_pose(const Eigen::Isometry3d& X, const Eigen::Vector3d& p) {
+  Eigen::Vector4d rhs;
+  rhs.head<3>() = p;
+  rhs[3] = 1.0;
+  const Eigen::Vector4d res(X.matrix() * rhs);
+  return res.head<3>();
+}
+
 /// The unit normal from A's witness point to B's, where the pair is apart and the points are
 /// (left zero otherwise: contact, or a lower bound without witnesses).
 void set_normal_from_witnesses(PairDistance& out) {
@@ -245,7 +255,7 @@ int FclWorld::add_body(const SceneModel& scene, const BodyId& id) {
 
 void FclWorld::place(Body& body, const Eigen::Isometry3d& X_WB) {
   body.X_WG = X_WB * body.geometry.spec.X_BG;
-  body.cover_centre_W = body.X_WG * body.cover_centre_G;
+  body.cover_centre_W = apply_pose(body.X_WG, body.cover_centre_G);
   body.proxy_W = geometry_detail::transformed(body.geometry.proxy_G, body.X_WG);
   const SweptPrimitive& p = body.proxy_W;
   if (p.core == SweptPrimitive::Core::kBox) {
@@ -596,7 +606,7 @@ std::optional<PairDistance> FclWorld::field_distance(PairState& pair, double see
   // the pair is reported once D < seed (docs/design.md, "A soft minimum over the cover spheres").
   const double reach = seed + window;
   // (The cover's centre through W: the pose product X_FG is formed only for a pair not culled.)
-  if (field.tight_lower_bound(fixed.X_FW * moving.cover_centre_W) - moving.cover_radius >= reach) {
+  if (field.tight_lower_bound(apply_pose(fixed.X_FW, moving.cover_centre_W)) - moving.cover_radius >= reach) {
     ++result.culled_pairs;
     return std::nullopt;
   }
@@ -615,7 +625,7 @@ std::optional<PairDistance> FclWorld::field_distance(PairState& pair, double see
     const geometry_detail::CoverCluster& cluster = moving.clusters[c];
     // f at the cluster's centre is bounded by the centre's bound; its spheres (at most
     // sphere_reach from the centre, radius included) by that bound minus their reach.
-    const double centre_bound = moving.clusters.size() > 1 ? field.lower_bound(X_FG * cluster.centre_G) : -1e300;
+    const double centre_bound = moving.clusters.size() > 1 ? field.lower_bound(apply_pose(X_FG, cluster.centre_G)) : -1e300;
     cluster_centre_bound_[c] = centre_bound;
     const double bound = moving.clusters.size() > 1 ? centre_bound - cluster.radius : -1e300;
     // best never exceeds reach, so the loop below never opens a cluster bounded beyond reach +
@@ -629,7 +639,7 @@ std::optional<PairDistance> FclWorld::field_distance(PairState& pair, double see
    for (int s_index = cluster.begin; s_index < cluster.end; ++s_index) {
     const CoverSphere& sphere = moving.spheres[s_index];
     if (cluster_centre_bound_[c] - moving.sphere_reach[s_index] >= best + window) continue;
-    const Eigen::Vector3d p_F = X_FG * sphere.c_G;
+    const Eigen::Vector3d p_F = apply_pose(X_FG, sphere.c_G);
     // (A sphere bounded beyond the window is neither the nearest nor a term: any true bound
     // gives the same answer, bit for bit; the clusters above keep lower_bound, their order's key.)
     // First the bound carried from the sphere's last centre (no field read), then the tight one.
@@ -662,7 +672,7 @@ std::optional<PairDistance> FclWorld::field_distance(PairState& pair, double see
   // distance along the normal (minus the normalised gradient, in W).
   const auto witness = [&](const CoverSphere& sphere, const Eigen::Vector3d& centre_F,
                            const geometry_detail::FieldSample& at, double distance, WitnessTerm& out) {
-    const Eigen::Vector3d c_W = fixed.X_WG * centre_F;
+    const Eigen::Vector3d c_W = apply_pose(fixed.X_WG, centre_F);
     const double g = at.gradient.norm();
     const Eigen::Vector3d n_W = g > 1e-12 ? Eigen::Vector3d(fixed.X_WG.linear() * (-at.gradient / g))
                                           : Eigen::Vector3d::Zero();
