@@ -49,6 +49,17 @@ double box_box_separation(const Obb& a, const Obb& b);
 /// moved onto the inflated surfaces). Contact (distance <= 0) gives distance 0.
 Witness swept_distance(const SweptPrimitive& a, const SweptPrimitive& b);
 
+/// X p: Eigen's own product (the homogeneous 4x4 matrix times (p, 1), the same operations bit
+/// for bit), but inlined: GCC leaves Eigen's out of line, a call per cover sphere of a field pair
+/// and per element of a cover pair.
+[[gnu::always_inline]] inline Eigen::Vector3d apply_pose(const Eigen::Isometry3d& X, const Eigen::Vector3d& p) {
+  Eigen::Vector4d rhs;
+  rhs.head<3>() = p;
+  rhs[3] = 1.0;
+  const Eigen::Vector4d res(X.matrix() * rhs);
+  return res.head<3>();
+}
+
 /// The same primitive expressed in another frame: returns it with X_GF applied.
 SweptPrimitive transformed(const SweptPrimitive& s, const Eigen::Isometry3d& X_GF);
 

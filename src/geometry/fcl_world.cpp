@@ -32,6 +32,7 @@ using geometry_detail::DistanceField;
 using geometry_detail::SweptPrimitive;
 using geometry_detail::VoxelMap;
 using geometry_detail::VoxelQueryCache;
+using geometry_detail::apply_pose;
 using geometry_detail::Witness;
 using geometry_detail::spec_of;
 
@@ -54,16 +55,6 @@ std::string describe(const SceneModel& scene, const BodyId& b) {
     case BodyId::Kind::kMap: return "map:" + obstacle();
   }
   return "?";
-}
-
-/// X p: Eigen's own product (the homogeneous 4x4 matrix times (p, 1), the same operations bit
-/// for bit), but inlined: GCC leaves Eigen's out of line, a call per cover sphere of a field pair.
-[[gnu::always_inline]] inline Eigen::Vector3d apply_pose(const Eigen::Isometry3d& X, const Eigen::Vector3d& p) {
-  Eigen::Vector4d rhs;
-  rhs.head<3>() = p;
-  rhs[3] = 1.0;
-  const Eigen::Vector4d res(X.matrix() * rhs);
-  return res.head<3>();
 }
 
 /// The unit normal from A's witness point to B's, where the pair is apart and the points are

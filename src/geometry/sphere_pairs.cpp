@@ -99,7 +99,7 @@ std::optional<CoverWitness> cover_search(const RoundCover& a, const Eigen::Isome
                                          double& lowest) {
   lowest = std::numeric_limits<double>::infinity();
   ws.centres_WB.resize(b.clusters.size());
-  for (std::size_t j = 0; j < b.clusters.size(); ++j) ws.centres_WB[j] = X_AB * b.clusters[j].centre_G;
+  for (std::size_t j = 0; j < b.clusters.size(); ++j) ws.centres_WB[j] = apply_pose(X_AB, b.clusters[j].centre_G);
   // B's clusters against A's sphere first: a cluster bounded beyond the seed by the margin is
   // beyond it against every cluster of A (the triangle inequality), so leaving it out leaves
   // the candidates, and their order, as they were.
@@ -135,8 +135,8 @@ std::optional<CoverWitness> cover_search(const RoundCover& a, const Eigen::Isome
     for (int k = cb.begin; k < cb.end; ++k) {
       const RoundElement& eb = b.elements[k];
       const bool b_point = eb.a_G == eb.b_G;
-      const Eigen::Vector3d b0 = X_AB * eb.a_G;
-      const Eigen::Vector3d b1 = b_point ? b0 : Eigen::Vector3d(X_AB * eb.b_G);
+      const Eigen::Vector3d b0 = apply_pose(X_AB, eb.a_G);
+      const Eigen::Vector3d b1 = b_point ? b0 : apply_pose(X_AB, eb.b_G);
       // The element of B against A's cluster sphere first (a segment through its point nearest
       // the sphere's centre: every element of the cluster is farther by at most its radius).
       const Eigen::Vector3d axis = b1 - b0;
