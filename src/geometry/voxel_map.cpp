@@ -243,14 +243,48 @@ std::optional<Witness> VoxelMap::nearest(const SweptPrimitive& proxy_M, double s
   return found;
 }
 
-void VoxelMap::search_cell(const Eigen::Vector3i& cell, const SweptPrimitive& proxy_M,
-                           const Eigen::AlignedBox3d& proxy_box, double& best,
-                           std::optional<Witness>& found) const {
+void VoxelMap::gather_cell(const Eigen::Vector3i& cell, const Eigen::AlignedBox3d& proxy_box, double best,
+                           long& visit, std::vector<RingCandidate>& ring) const {
   const auto it = cells_.find(cell_key(cell));
   if (it == cells_.end()) return;
-  for (int i : it->second)
-    if (box_gap_squared(proxy_box, voxels_.centres_M[i], 0.5 * voxels_.sizes_m[i]) < best * best)
-      try_cube_of(i, proxy_M, best, found);
+  for (int i : it->second) {
+    ++visit;
+    const double gap_squared = box_gap_squared(proxy_box, voxels_.centres_M[i], 0.5 * voxels_.sizes_m[i]);
+    if (gap_squared < best * best) ring.push_back({std::sqrt(gap_squared), visit, i});
+  }
+}
+
+void VoxelMap::search_ring(std::vector<RingCandidate>& ring, const SweptPrimitive& proxy_M,
+                           OrderedNearest& nearest) const {
+  if (ring.empty()) return;
+  const bool box_core = proxy_M.core == SweptPrimitive::Core::kBox;
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < ring.size(); ++k) {
+    RingCandidate& c = ring[k];
+    const Eigen::Vector3d& centre = voxels_.centres_M[c.voxel];
+    const double centre_distance = box_core ? point_box_distance(centre, proxy_M.box).distance
+                                            : segment_segment_distance(proxy_M.p0_F, proxy_M.p1_F, centre, centre).distance;
+    c.lower = std::max(c.lower, centre_distance - proxy_M.radius - std::sqrt(3.0) * 0.5 * voxels_.sizes_m[c.voxel]);
+    if (c.lower < ring[first].lower) first = k;
+  }
+  try_ordered(ring[first], proxy_M, nearest);
+  for (std::size_t k = 0; k < ring.size() && nearest.best > 0.0; ++k)
+    if (k != first && nearest.may_improve(ring[k].lower, ring[k].visit)) try_ordered(ring[k], proxy_M, nearest);
+}
+
+void VoxelMap::try_ordered(const RingCandidate& c, const SweptPrimitive& proxy_M, OrderedNearest& nearest) const {
+  SweptPrimitive cube;
+  cube.core = SweptPrimitive::Core::kBox;
+  cube.box.X_FB.translation() = voxels_.centres_M[c.voxel];
+  cube.box.half.setConstant(0.5 * voxels_.sizes_m[c.voxel]);
+  if (proxy_M.core == SweptPrimitive::Core::kBox && !nearest.may_improve(box_box_separation(proxy_M.box, cube.box), c.visit))
+    return;
+  const Witness w = swept_distance(proxy_M, cube);
+  if (w.distance < nearest.best || (w.distance == nearest.best && c.visit < nearest.best_visit)) {
+    nearest.best = w.distance;
+    nearest.best_visit = c.visit;
+    nearest.found = w;
+  }
 }
 
 void VoxelMap::try_cube_of(int i, const SweptPrimitive& proxy_M, double& best, std::optional<Witness>& found) const {
@@ -270,25 +304,28 @@ std::optional<Witness> VoxelMap::nearest_within(const SweptPrimitive& proxy_M, d
   const Eigen::AlignedBox3d proxy_box = bounds(proxy_M);
   const Eigen::Vector3i lo = (proxy_box.min().array() / cell_size_m_).floor().cast<int>();
   const Eigen::Vector3i hi = (proxy_box.max().array() / cell_size_m_).floor().cast<int>();
-  double best = radius_m;
-  std::optional<Witness> found;
+  OrderedNearest nearest{radius_m, -1, std::nullopt};
+  std::vector<RingCandidate> ring;
+  long visit = 0;
   // Ring k: the cells at Chebyshev index distance k from [lo, hi]. Every point of such a cell is
   // more than (k - 1) cells from the proxy's bounds, so the rings stop there once that reaches best.
-  for (int k = 0; best > 0.0 && (k == 0 || (k - 1) * cell_size_m_ < best); ++k) {
+  for (int k = 0; nearest.best > 0.0 && (k == 0 || (k - 1) * cell_size_m_ < nearest.best); ++k) {
     const Eigen::Vector3i a = lo.array() - k, b = hi.array() + k;
     const Eigen::Vector3i from = a.cwiseMax(first_cell_), to = b.cwiseMin(last_cell_);
     const auto in_map_z = [&](int z) { return z >= first_cell_.z() && z <= last_cell_.z(); };
+    ring.clear();
     for (int x = from.x(); x <= to.x(); ++x)
       for (int y = from.y(); y <= to.y(); ++y) {
         if (k == 0 || x == a.x() || x == b.x() || y == a.y() || y == b.y()) {
-          for (int z = from.z(); z <= to.z(); ++z) search_cell({x, y, z}, proxy_M, proxy_box, best, found);
+          for (int z = from.z(); z <= to.z(); ++z) gather_cell({x, y, z}, proxy_box, nearest.best, visit, ring);
           continue;
         }
-        if (in_map_z(a.z())) search_cell({x, y, a.z()}, proxy_M, proxy_box, best, found);
-        if (in_map_z(b.z())) search_cell({x, y, b.z()}, proxy_M, proxy_box, best, found);
+        if (in_map_z(a.z())) gather_cell({x, y, a.z()}, proxy_box, nearest.best, visit, ring);
+        if (in_map_z(b.z())) gather_cell({x, y, b.z()}, proxy_box, nearest.best, visit, ring);
       }
+    search_ring(ring, proxy_M, nearest);
   }
-  return found;
+  return nearest.found;
 }
 
 std::shared_ptr<const VoxelMap> load_voxel_map(const ObstacleSpec& map) {

@@ -52,9 +52,29 @@ class VoxelMap {
  private:
   void fill_candidates(const Eigen::AlignedBox3d& region_M, std::vector<int>& out) const;
   std::uint64_t cell_key(const Eigen::Vector3i& cell) const;
-  /// Lowers `best` (and sets `found`) with the cubes of bucket `cell` nearer to the proxy.
-  void search_cell(const Eigen::Vector3i& cell, const SweptPrimitive& proxy_M,
-                   const Eigen::AlignedBox3d& proxy_box, double& best, std::optional<Witness>& found) const;
+  /// A cube met in nearest_within's ring search: a lower bound of its distance and its place
+  /// in the order of the search's visits (the cells ring by ring, each cell's cubes in order).
+  struct RingCandidate {
+    double lower = 0.0;
+    long visit = 0;
+    int voxel = 0;
+  };
+  /// The nearest cube so far: the least distance, and of the cubes at that distance the one
+  /// visited first. So the answer does not depend on the order in which cubes are measured.
+  struct OrderedNearest {
+    double best;
+    long best_visit = -1;  ///< nothing ties the search radius
+    std::optional<Witness> found;
+    /// Whether a cube at `visit` whose distance is at least `lower` can still be the answer.
+    bool may_improve(double lower, long visit) const { return lower < best || (lower == best && visit < best_visit); }
+  };
+  /// Appends the cubes of bucket `cell` whose bounds' gap to the proxy's is below `best`
+  /// (numbering every cube of the cell in `visit`).
+  void gather_cell(const Eigen::Vector3i& cell, const Eigen::AlignedBox3d& proxy_box, double best, long& visit,
+                   std::vector<RingCandidate>& ring) const;
+  /// Measures the ring's cubes: the one of least lower bound first, so that the rest prune well.
+  void search_ring(std::vector<RingCandidate>& ring, const SweptPrimitive& proxy_M, OrderedNearest& nearest) const;
+  void try_ordered(const RingCandidate& c, const SweptPrimitive& proxy_M, OrderedNearest& nearest) const;
   /// Lowers `best` (and sets `found`) with cube `i` when it is nearer to the proxy than `best`.
   void try_cube_of(int i, const SweptPrimitive& proxy_M, double& best, std::optional<Witness>& found) const;
 
