@@ -164,7 +164,8 @@ class FclWorld final : public CollisionWorld {
   /// The map pair within `seed` of body A, witnesses in W. The convex proxy's query reuses the
   /// pair's voxel `cache` (temporal coherence), or without one searches ring by ring
   /// (VoxelMap::nearest_within: a one-off all-pairs query).
-  std::optional<Witness> map_query(const Body& a, const Body& map, double seed, VoxelQueryCache* cache) const;
+  std::optional<Witness> map_query(const Body& a, const Body& map, double seed, VoxelQueryCache* cache,
+                                   int* last_nearest = nullptr) const;
   void prepare_field_pair(const SceneModel& scene, PairState& pair);
   bool obstacle_fields_fit(const SceneModel& scene);
   std::optional<PairDistance> field_distance(PairState& pair, double seed, DistanceResult& result) const;
@@ -419,10 +420,12 @@ std::optional<Witness> FclWorld::map_pair(const Body& a, const Body& map, PairSt
   }
   ++result.narrow_phase_queries;
   if (options_.map_query == FclWorldOptions::MapQuery::kConvexProxy) {
-    if (std::optional<Witness> w = map_query(a, map, options_.all_pairs_map_seeds_m.back(), nullptr)) return w;
+    if (std::optional<Witness> w = map_query(a, map, options_.all_pairs_map_seeds_m.back(), nullptr,
+                                             &pair.cache.last_nearest))
+      return w;
   } else {
     for (double radius : options_.all_pairs_map_seeds_m)
-      if (std::optional<Witness> w = map_query(a, map, radius, nullptr)) return w;
+      if (std::optional<Witness> w = map_query(a, map, radius, nullptr, &pair.cache.last_nearest)) return w;
   }
   // Nothing within the largest radius: report that radius as a lower bound, without a normal.
   const Eigen::Vector3d p = a.X_WG.translation();
@@ -430,14 +433,14 @@ std::optional<Witness> FclWorld::map_pair(const Body& a, const Body& map, PairSt
 }
 
 std::optional<Witness> FclWorld::map_query(const Body& a, const Body& map, double seed,
-                                           VoxelQueryCache* cache) const {
+                                           VoxelQueryCache* cache, int* last_nearest) const {
   if (options_.map_query == FclWorldOptions::MapQuery::kExactOctree) {
     return geometry_detail::fcl_distance(*a.geometry.fcl_geometry, a.X_WG, *map.map->fcl_octree(),
                                          map.X_WG, seed, false);
   }
   const Eigen::Isometry3d X_MW = map.X_WG.inverse();
   const SweptPrimitive proxy_M = geometry_detail::transformed(a.proxy_W, X_MW);
-  std::optional<Witness> w = cache ? map.map->nearest(proxy_M, seed, *cache) : map.map->nearest_within(proxy_M, seed);
+  std::optional<Witness> w = cache ? map.map->nearest(proxy_M, seed, *cache) : map.map->nearest_within(proxy_M, seed, last_nearest);
   if (w) {
     w->p_FA = map.X_WG * w->p_FA;
     w->p_FB = map.X_WG * w->p_FB;

@@ -250,7 +250,7 @@ void VoxelMap::gather_cell(const Eigen::Vector3i& cell, const Eigen::AlignedBox3
   for (int i : it->second) {
     ++visit;
     const double gap_squared = box_gap_squared(proxy_box, voxels_.centres_M[i], 0.5 * voxels_.sizes_m[i]);
-    if (gap_squared < best * best) ring.push_back({std::sqrt(gap_squared), visit, i});
+    if (gap_squared <= best * best) ring.push_back({std::sqrt(gap_squared), visit, i});
   }
 }
 
@@ -259,17 +259,18 @@ void VoxelMap::search_ring(std::vector<RingCandidate>& ring, const SweptPrimitiv
   if (ring.empty()) return;
   const bool box_core = proxy_M.core == SweptPrimitive::Core::kBox;
   std::size_t first = 0;
-  for (std::size_t k = 0; k < ring.size(); ++k) {
+  for (std::size_t k = 1; k < ring.size(); ++k)
+    if (ring[k].lower < ring[first].lower) first = k;
+  if (nearest.may_improve(ring[first].lower, ring[first].visit)) try_ordered(ring[first], proxy_M, nearest);
+  for (std::size_t k = 0; k < ring.size(); ++k) {  // (at best 0 too: the first-visited contact)
     RingCandidate& c = ring[k];
+    if (k == first || !nearest.may_improve(c.lower, c.visit)) continue;
     const Eigen::Vector3d& centre = voxels_.centres_M[c.voxel];
     const double centre_distance = box_core ? point_box_distance(centre, proxy_M.box).distance
                                             : segment_segment_distance(proxy_M.p0_F, proxy_M.p1_F, centre, centre).distance;
     c.lower = std::max(c.lower, centre_distance - proxy_M.radius - std::sqrt(3.0) * 0.5 * voxels_.sizes_m[c.voxel]);
-    if (c.lower < ring[first].lower) first = k;
+    if (nearest.may_improve(c.lower, c.visit)) try_ordered(c, proxy_M, nearest);
   }
-  try_ordered(ring[first], proxy_M, nearest);
-  for (std::size_t k = 0; k < ring.size() && nearest.best > 0.0; ++k)
-    if (k != first && nearest.may_improve(ring[k].lower, ring[k].visit)) try_ordered(ring[k], proxy_M, nearest);
 }
 
 void VoxelMap::try_ordered(const RingCandidate& c, const SweptPrimitive& proxy_M, OrderedNearest& nearest) const {
@@ -283,6 +284,7 @@ void VoxelMap::try_ordered(const RingCandidate& c, const SweptPrimitive& proxy_M
   if (w.distance < nearest.best || (w.distance == nearest.best && c.visit < nearest.best_visit)) {
     nearest.best = w.distance;
     nearest.best_visit = c.visit;
+    nearest.best_voxel = c.voxel;
     nearest.found = w;
   }
 }
@@ -300,16 +302,24 @@ void VoxelMap::try_cube_of(int i, const SweptPrimitive& proxy_M, double& best, s
   }
 }
 
-std::optional<Witness> VoxelMap::nearest_within(const SweptPrimitive& proxy_M, double radius_m) const {
+std::optional<Witness> VoxelMap::nearest_within(const SweptPrimitive& proxy_M, double radius_m,
+                                                int* last_nearest) const {
   const Eigen::AlignedBox3d proxy_box = bounds(proxy_M);
   const Eigen::Vector3i lo = (proxy_box.min().array() / cell_size_m_).floor().cast<int>();
   const Eigen::Vector3i hi = (proxy_box.max().array() / cell_size_m_).floor().cast<int>();
-  OrderedNearest nearest{radius_m, -1, std::nullopt};
+  OrderedNearest nearest{radius_m, -1, std::nullopt, -1};
+  // The hint is measured as if visited last: the search meets it again in its place and keeps
+  // the first-visited cube of the least distance, as without the hint.
+  constexpr long kUnvisited = std::numeric_limits<long>::max();
+  if (last_nearest && *last_nearest >= 0 && *last_nearest < static_cast<int>(voxels_.centres_M.size()))
+    try_ordered({0.0, kUnvisited, *last_nearest}, proxy_M, nearest);
   std::vector<RingCandidate> ring;
   long visit = 0;
   // Ring k: the cells at Chebyshev index distance k from [lo, hi]. Every point of such a cell is
   // more than (k - 1) cells from the proxy's bounds, so the rings stop there once that reaches best.
-  for (int k = 0; nearest.best > 0.0 && (k == 0 || (k - 1) * cell_size_m_ < nearest.best); ++k) {
+  // A contact (best 0) ends the search once a visited cube gave it: the hint's must be met again.
+  for (int k = 0; (nearest.best > 0.0 || nearest.best_visit == kUnvisited) && (k == 0 || (k - 1) * cell_size_m_ < nearest.best);
+       ++k) {
     const Eigen::Vector3i a = lo.array() - k, b = hi.array() + k;
     const Eigen::Vector3i from = a.cwiseMax(first_cell_), to = b.cwiseMin(last_cell_);
     const auto in_map_z = [&](int z) { return z >= first_cell_.z() && z <= last_cell_.z(); };
@@ -325,6 +335,7 @@ std::optional<Witness> VoxelMap::nearest_within(const SweptPrimitive& proxy_M, d
       }
     search_ring(ring, proxy_M, nearest);
   }
+  if (last_nearest) *last_nearest = nearest.best_voxel;
   return nearest.found;
 }
 

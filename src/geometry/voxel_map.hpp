@@ -26,6 +26,7 @@ struct VoxelQueryCache {
   std::vector<int> candidates;   ///< indices of the voxels whose cube meets region_M
   std::vector<double> lower_bounds;  ///< scratch: per candidate, a lower bound of its distance
   long refills = 0;
+  int last_nearest = -1;  ///< nearest_within's last answer (a voxel index), measured first next time
 };
 
 class VoxelMap {
@@ -47,7 +48,11 @@ class VoxelMap {
   /// all-pairs search): the bucket cells are visited ring by ring outward from the proxy's
   /// bounds and the search stops once the next ring cannot hold a cube nearer than the best,
   /// so a far pair costs its shell of cells, not every voxel within radius_m.
-  std::optional<Witness> nearest_within(const SweptPrimitive& proxy_M, double radius_m) const;
+  /// `last_nearest` (optional, a voxel index or -1): a cube measured first, so that the search
+  /// starts from a tight bound (the previous answer of a pair that moved little); it is set to
+  /// this answer's cube. The answer does not depend on it.
+  std::optional<Witness> nearest_within(const SweptPrimitive& proxy_M, double radius_m,
+                                        int* last_nearest = nullptr) const;
 
  private:
   void fill_candidates(const Eigen::AlignedBox3d& region_M, std::vector<int>& out) const;
@@ -65,6 +70,7 @@ class VoxelMap {
     double best;
     long best_visit = -1;  ///< nothing ties the search radius
     std::optional<Witness> found;
+    int best_voxel = -1;
     /// Whether a cube at `visit` whose distance is at least `lower` can still be the answer.
     bool may_improve(double lower, long visit) const { return lower < best || (lower == best && visit < best_visit); }
   };
@@ -72,7 +78,8 @@ class VoxelMap {
   /// (numbering every cube of the cell in `visit`).
   void gather_cell(const Eigen::Vector3i& cell, const Eigen::AlignedBox3d& proxy_box, double best, long& visit,
                    std::vector<RingCandidate>& ring) const;
-  /// Measures the ring's cubes: the one of least lower bound first, so that the rest prune well.
+  /// Measures the ring's cubes: the one of least gap first, so that the rest prune well, then
+  /// the others unless a bound (the gap, then the distance from the cube's centre) rules them out.
   void search_ring(std::vector<RingCandidate>& ring, const SweptPrimitive& proxy_M, OrderedNearest& nearest) const;
   void try_ordered(const RingCandidate& c, const SweptPrimitive& proxy_M, OrderedNearest& nearest) const;
   /// Lowers `best` (and sets `found`) with cube `i` when it is nearer to the proxy than `best`.

@@ -241,6 +241,8 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
   std::vector<double> last_distance(pair_count, 0.0);
   size_t next_anchor = 0;  // index into anchors of the first anchor >= k
   std::vector<double> bound(pair_count);
+  // An upper bound of each pair's distance at k (infinite at the anchors, which measure all).
+  std::vector<double> below_bound(pair_count, std::numeric_limits<double>::infinity());
   for (size_t k = 0; k < samples.size(); ++k) {
     if (stopped()) break;
     const TrajectorySample& s = samples[k];
@@ -249,19 +251,30 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
     if (next_anchor < anchors.size() && anchors[next_anchor] == k) {
       for (size_t i = 0; i < pair_count; ++i) exact[i] = at_anchor[next_anchor][i];
     } else {
-      // A lower bound of every pair's distance at k, and the pairs that must be measured: those
-      // that may count (activation, violation), may be the pair's minimum, or may be its
-      // class's minimum at this sample (after the first ones are known).
+      // Bounds of every pair's distance at k, and the pairs that must be measured: those whose
+      // bounds leave open whether they count (activation, violation), those that may be the
+      // pair's minimum, and those that may be their class's minimum at this sample (after the
+      // first ones are known).
       std::fill(mask.begin(), mask.end(), 0);
       bool any = false;
       for (size_t i = 0; i < pair_count; ++i) {
         double b = -std::numeric_limits<double>::infinity();
-        if (last_sample[i] >= 0) b = last_distance[i] - cull.move_bound(i, static_cast<size_t>(last_sample[i]), k);
-        if (next_anchor < anchors.size())
-          b = std::max(b, at_anchor[next_anchor][i].distance_m - cull.move_bound(i, anchors[next_anchor], k));
+        double u = std::numeric_limits<double>::infinity();
+        if (last_sample[i] >= 0) {
+          const double move = cull.move_bound(i, static_cast<size_t>(last_sample[i]), k);
+          b = last_distance[i] - move;
+          u = last_distance[i] + move;
+        }
+        if (next_anchor < anchors.size()) {
+          const double move = cull.move_bound(i, anchors[next_anchor], k);
+          b = std::max(b, at_anchor[next_anchor][i].distance_m - move);
+          u = std::min(u, at_anchor[next_anchor][i].distance_m + move);
+        }
         bound[i] = b;
+        below_bound[i] = u;
         const double least = std::min(upper[i], report.pairs[i].min_distance_m);
-        if (b < activation || b <= least) {
+        const auto decided = [&](double threshold) { return b >= threshold || u < threshold; };
+        if (!decided(activation) || !decided(report.delta_m) || b <= least) {
           mask[i] = 1;
           any = true;
         }
@@ -313,7 +326,11 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
     std::array<double, 5> class_min;
     class_min.fill(std::numeric_limits<double>::infinity());
     for (size_t i = 0; i < pair_count; ++i) {
-      if (!exact[i]) continue;
+      if (!exact[i]) {  // not measured: its bounds decided whether it counts
+        if (below_bound[i] < activation) report.pairs[i].time_below_activation_s += sample_interval(samples, k);
+        if (below_bound[i] < report.delta_m) ++report.pairs[i].violations;
+        continue;
+      }
       const PairDistance& d = *exact[i];
       last_sample[i] = static_cast<long>(k);
       last_distance[i] = d.distance_m;

@@ -13,6 +13,7 @@
 #include <ostream>
 #include <limits>
 #include <memory>
+#include <random>
 #include <tuple>
 
 #include <tandem/core/error.hpp>
@@ -340,6 +341,50 @@ TEST(MapPairs, AllPairsRingSearchMatchesBruteForce) {
       EXPECT_GE(far, 2) << "the draws should include pairs beyond the first rings";
     }
   }
+}
+
+// all_pairs map queries start from the pair's last nearest voxel (VoxelMap::nearest_within's
+// hint, which a clearance report's consecutive samples make tight). Along seeded slow paths near
+// both maps (1 cm and 0.02 rad a step, as 100 Hz samples of a plan) and for a sphere, a capsule
+// and a box (the box core's own culls), every answer of the world that keeps its hints equals,
+// bit for bit, the answer of a fresh world at that pose: distance and witness points. A wrong
+// hint rule (the hint kept without the search meeting it again in its place, or ties broken by
+// measuring order) changes witnesses where a flat wall makes equal distances.
+TEST(MapPairs, AllPairsHintKeepsEveryAnswerBitForBit) {
+  ObstacleSpec geb = octomap("meshes/maps/geb079.bt");
+  ObstacleSpec freiburg = octomap("meshes/maps/freiburg1_360.bt");
+  freiburg.X_WM = Eigen::Translation3d(1.0, -2.0, 0.3) * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ());
+  std::mt19937 rng(11);
+  std::normal_distribution<double> step(0.0, 1.0);
+  DistanceRequest all;
+  all.all_pairs = true;
+  int answers = 0, close = 0;
+  for (const ObstacleSpec& map : {geb, freiburg}) {
+    const OccupiedVoxels v = load_occupied_voxels(map);
+    for (const GeometrySpec& spec : {sphere(0.12), capsule(0.06, 0.3), box(0.4, 0.3, 0.2)}) {
+      auto kept = make_fcl_world(scene_with_map(spec, map), kBothOrders, {MapQuery::kConvexProxy});
+      for (int path = 0; path < 3; ++path) {
+        Eigen::Isometry3d X_WG = pose_near_map(rng, v);
+        for (int k = 0; k < 40; ++k) {
+          X_WG.translation() += 0.01 * Eigen::Vector3d(step(rng), step(rng), 0.3 * step(rng));
+          X_WG.linear() = X_WG.linear() * Eigen::AngleAxisd(0.02 * step(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          auto fresh = make_fcl_world(scene_with_map(spec, map), kBothOrders, {MapQuery::kConvexProxy});
+          DistanceResult a, b;
+          kept->distances(two_poses(X_WG, X_WG), all, a);
+          fresh->distances(two_poses(X_WG, X_WG), all, b);
+          ASSERT_EQ(a.pairs.size(), b.pairs.size());
+          for (size_t i = 0; i < a.pairs.size(); ++i) {
+            EXPECT_EQ(a.pairs[i].distance_m, b.pairs[i].distance_m) << map.octomap_file << " path " << path << " step " << k;
+            EXPECT_EQ(a.pairs[i].p_WA, b.pairs[i].p_WA) << map.octomap_file << " path " << path << " step " << k;
+            EXPECT_EQ(a.pairs[i].p_WB, b.pairs[i].p_WB) << map.octomap_file << " path " << path << " step " << k;
+            ++answers;
+            close += a.pairs[i].distance_m < 0.3;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(close, answers / 4) << "the paths should stay near the maps";
 }
 
 // The height band (ObstacleSpec::occupancy_{min,max}_z_m, scene key octomap.z_range_m) keeps
