@@ -108,25 +108,13 @@ Eigen::AlignedBox3d shape_bounds(const OccupiedShape& s) {
 }
 
 // Cubic B-spline weights of the four nodes about t in [0, 1) (nodes -1, 0, 1, 2) and their
-// derivatives with respect to t.
-[[gnu::always_inline]] inline void bspline_weights(double t, double w[4], double dw[4]) {
-  const double s = 1.0 - t, t2 = t * t, t3 = t2 * t;
-  w[0] = s * s * s / 6.0;
-  w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
-  w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
-  w[3] = t3 / 6.0;
-  dw[0] = -0.5 * s * s;
-  dw[1] = 1.5 * t2 - 2.0 * t;
-  dw[2] = -1.5 * t2 + t + 0.5;
-  dw[3] = 0.5 * t2;
-}
-
-// bspline_weights of two parameters at once, one per lane of a pair of doubles: lane by lane
-// the same operations in the same order, so the same weights bit for bit (the target has no
-// fused multiply-add, so nothing is contracted in either).
+// derivatives with respect to t. T is double, or Lanes2: two parameters at once, one per lane of
+// a pair of doubles, lane by lane the same operations in the same order, so the same weights bit
+// for bit (the target has no fused multiply-add, so nothing is contracted in either).
 using Lanes2 = double __attribute__((vector_size(16)));
-[[gnu::always_inline]] inline void bspline_weights2(Lanes2 t, Lanes2 w[4], Lanes2 dw[4]) {
-  const Lanes2 s = 1.0 - t, t2 = t * t, t3 = t2 * t;
+template <class T>
+[[gnu::always_inline]] inline void bspline_weights(T t, T w[4], T dw[4]) {
+  const T s = 1.0 - t, t2 = t * t, t3 = t2 * t;
   w[0] = s * s * s / 6.0;
   w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
   w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
@@ -264,7 +252,7 @@ bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const
   const Eigen::Vector3i i0 = u.cast<int>().matrix();
   const Eigen::Array3d t = u - i0.array().cast<double>();
   Lanes2 wxy[4], dxy[4];
-  bspline_weights2(Lanes2{t.x(), t.y()}, wxy, dxy);
+  bspline_weights<Lanes2>(Lanes2{t.x(), t.y()}, wxy, dxy);
   double wx[4], wy[4], wz[4], dx[4], dy[4], dz[4];
   for (int a = 0; a < 4; ++a) {
     wx[a] = wxy[a][0];
@@ -272,7 +260,7 @@ bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const
     dx[a] = dxy[a][0];
     dy[a] = dxy[a][1];
   }
-  bspline_weights(t.z(), wz, dz);
+  bspline_weights<double>(t.z(), wz, dz);
   // The tensor product summed over y, then x, then z last: the z rows are contiguous, so each
   // row is two pairs of floats (one conversion each), and two lanes carry z = (0, 1) and (2, 3)
   // through the sums. T, U: a plane's rows with wy and dy; V, X, Y: the planes with wx on T, dx

@@ -97,11 +97,11 @@ TEST(SampleInterpolation, RefusesWhereTheQuarticTermIsLarge) {
   EXPECT_LT(loose, 2.5e-3 * 32.0);  // |a| <= 2^4 + 2^5 on [0, 2]
 }
 
-TEST(SampleInterpolation, FollowsAnOscillatorsAcceleration) {
-  // q'' = -omega^2 q, q(0) = 1: qdd = -omega^2 cos(omega t). Where it answers, the interpolant is
-  // within its bound (0.25 rel_tol omega^2 = 1e-8) plus the state's own global error times omega^2
-  // (the evaluations inside are at the dense output's states: ~1e-7 over 2 s at rel_tol 1e-8, the
-  // bound of BothSchemesFollowAnOscillatorInsideTheirSteps): 1e-6.
+/// The largest error of the interpolated qdd of q'' = -omega^2 q, q(0) = 1, omega = 2 (so qdd =
+/// -omega^2 cos(omega t)) at nine points inside each step over 2 s at rel_tol 1e-8: from the step's
+/// own quartic (Integrator::acceleration_at), or from the step ends' (acceleration_from_ends).
+/// `answered` counts the points the interpolant answered.
+double oscillator_interpolation_error(bool from_ends, int& answered) {
   const double omega = 2.0;
   const auto rhs = [&](double, const Eigen::VectorXd& q, const Eigen::VectorXd&, Eigen::VectorXd& qdd) {
     qdd = -omega * omega * q;
@@ -109,18 +109,27 @@ TEST(SampleInterpolation, FollowsAnOscillatorsAcceleration) {
   planning::Integrator integrator(1, rhs, dopri5(1e-8, 0.1));
   integrator.initialize(0.0, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1));
   double worst = 0.0;
-  int answered = 0;
+  answered = 0;
   Eigen::VectorXd qdd;
   for (double t1 = 0.0; t1 < 2.0;) {
     const auto [t0, t_end] = integrator.step();
     t1 = t_end;
     for (int i = 1; i < 10; ++i) {
       const double t = t0 + (t1 - t0) * i / 10.0;
-      if (!integrator.acceleration_at(t, qdd, rhs)) continue;
+      if (!(from_ends ? integrator.acceleration_from_ends(t, qdd) : integrator.acceleration_at(t, qdd, rhs))) continue;
       ++answered;
       worst = std::max(worst, std::abs(qdd[0] + omega * omega * std::cos(omega * t)));
     }
   }
+  return worst;
+}
+
+TEST(SampleInterpolation, FollowsAnOscillatorsAcceleration) {
+  // Where it answers, the interpolant is within its bound (0.25 rel_tol omega^2 = 1e-8) plus the
+  // state's own global error times omega^2 (the evaluations inside are at the dense output's
+  // states: ~1e-7 over 2 s at rel_tol 1e-8, the bound of BothSchemesFollowAnOscillatorInsideTheirSteps): 1e-6.
+  int answered = 0;
+  const double worst = oscillator_interpolation_error(false, answered);
   EXPECT_GT(answered, 0);
   EXPECT_LT(worst, 1e-6);
 }
@@ -154,25 +163,8 @@ TEST(SampleInterpolation, TheEndsRefuseWhereTheQuinticTermIsLarge) {
 TEST(SampleInterpolation, TheEndsFollowAnOscillatorsAcceleration) {
   // As FollowsAnOscillatorsAcceleration, from the step ends: within the bound (1e-8) plus the state's
   // global error times omega^2 (the ends are the accepted states): 1e-6.
-  const double omega = 2.0;
-  const auto rhs = [&](double, const Eigen::VectorXd& q, const Eigen::VectorXd&, Eigen::VectorXd& qdd) {
-    qdd = -omega * omega * q;
-  };
-  planning::Integrator integrator(1, rhs, dopri5(1e-8, 0.1));
-  integrator.initialize(0.0, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1));
-  double worst = 0.0;
   int answered = 0;
-  Eigen::VectorXd qdd;
-  for (double t1 = 0.0; t1 < 2.0;) {
-    const auto [t0, t_end] = integrator.step();
-    t1 = t_end;
-    for (int i = 1; i < 10; ++i) {
-      const double t = t0 + (t1 - t0) * i / 10.0;
-      if (!integrator.acceleration_from_ends(t, qdd)) continue;
-      ++answered;
-      worst = std::max(worst, std::abs(qdd[0] + omega * omega * std::cos(omega * t)));
-    }
-  }
+  const double worst = oscillator_interpolation_error(true, answered);
   EXPECT_GT(answered, 0);
   EXPECT_LT(worst, 1e-6);
 }
