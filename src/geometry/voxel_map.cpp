@@ -211,7 +211,6 @@ std::optional<Witness> VoxelMap::nearest(const SweptPrimitive& proxy_M, double s
   // Pass 1: a cheap lower bound per cube, the larger of (distance from the cube centre to the
   // proxy core minus both radii) and (the gap between the proxy's and the cube's bounding boxes).
   const Eigen::AlignedBox3d proxy_box = bounds(proxy_M);
-  const bool box_core = proxy_M.core == SweptPrimitive::Core::kBox;
   const std::size_t n = cache.candidates.size();
   cache.lower_bounds.resize(n);
   std::size_t first = n;
@@ -225,22 +224,21 @@ std::optional<Witness> VoxelMap::nearest(const SweptPrimitive& proxy_M, double s
       bound = std::numeric_limits<double>::infinity();
       continue;
     }
-    const double centre_distance =
-        box_core ? point_box_distance(c, proxy_M.box).distance
-                 : segment_segment_distance(proxy_M.p0_F, proxy_M.p1_F, c, c).distance;
-    bound = std::max(centre_distance - proxy_M.radius - std::sqrt(3.0) * h, std::sqrt(gap_squared));
+    bound = std::max(centre_lower_bound(i, proxy_M), std::sqrt(gap_squared));
     if (first == n || cache.lower_bounds[k] < cache.lower_bounds[first]) first = k;
   }
-  // Pass 2: exact distances, the most promising cube first so that the rest prune well.
-  double best = seed_m;
-  std::optional<Witness> found;
+  // Pass 2: exact distances, the most promising cube first so that the rest prune well. Cubes
+  // are numbered in the order they are measured, so of equal distances the first measured stays.
+  OrderedNearest nearest{seed_m, -1, std::nullopt, -1};
+  long measured = 0;
   const auto try_cube = [&](std::size_t k) {
-    if (cache.lower_bounds[k] < best) try_cube_of(cache.candidates[k], proxy_M, best, found);
+    const RingCandidate c{cache.lower_bounds[k], measured++, cache.candidates[k]};
+    if (nearest.may_improve(c.lower, c.visit)) try_ordered(c, proxy_M, nearest);
   };
   if (first < n) try_cube(first);
-  for (std::size_t k = 0; k < n && best > 0.0; ++k)
+  for (std::size_t k = 0; k < n && nearest.best > 0.0; ++k)
     if (k != first) try_cube(k);
-  return found;
+  return nearest.found;
 }
 
 void VoxelMap::gather_cell(const Eigen::Vector3i& cell, const Eigen::AlignedBox3d& proxy_box, double best,
@@ -257,7 +255,6 @@ void VoxelMap::gather_cell(const Eigen::Vector3i& cell, const Eigen::AlignedBox3
 void VoxelMap::search_ring(std::vector<RingCandidate>& ring, const SweptPrimitive& proxy_M,
                            OrderedNearest& nearest) const {
   if (ring.empty()) return;
-  const bool box_core = proxy_M.core == SweptPrimitive::Core::kBox;
   std::size_t first = 0;
   for (std::size_t k = 1; k < ring.size(); ++k)
     if (ring[k].lower < ring[first].lower) first = k;
@@ -265,10 +262,7 @@ void VoxelMap::search_ring(std::vector<RingCandidate>& ring, const SweptPrimitiv
   for (std::size_t k = 0; k < ring.size(); ++k) {  // (at best 0 too: the first-visited contact)
     RingCandidate& c = ring[k];
     if (k == first || !nearest.may_improve(c.lower, c.visit)) continue;
-    const Eigen::Vector3d& centre = voxels_.centres_M[c.voxel];
-    const double centre_distance = box_core ? point_box_distance(centre, proxy_M.box).distance
-                                            : segment_segment_distance(proxy_M.p0_F, proxy_M.p1_F, centre, centre).distance;
-    c.lower = std::max(c.lower, centre_distance - proxy_M.radius - std::sqrt(3.0) * 0.5 * voxels_.sizes_m[c.voxel]);
+    c.lower = std::max(c.lower, centre_lower_bound(c.voxel, proxy_M));
     if (nearest.may_improve(c.lower, c.visit)) try_ordered(c, proxy_M, nearest);
   }
 }
@@ -289,17 +283,12 @@ void VoxelMap::try_ordered(const RingCandidate& c, const SweptPrimitive& proxy_M
   }
 }
 
-void VoxelMap::try_cube_of(int i, const SweptPrimitive& proxy_M, double& best, std::optional<Witness>& found) const {
-  SweptPrimitive cube;
-  cube.core = SweptPrimitive::Core::kBox;
-  cube.box.X_FB.translation() = voxels_.centres_M[i];
-  cube.box.half.setConstant(0.5 * voxels_.sizes_m[i]);
-  if (proxy_M.core == SweptPrimitive::Core::kBox && box_box_separation(proxy_M.box, cube.box) >= best) return;
-  const Witness w = swept_distance(proxy_M, cube);
-  if (w.distance < best) {
-    best = w.distance;
-    found = w;
-  }
+double VoxelMap::centre_lower_bound(int i, const SweptPrimitive& proxy_M) const {
+  const Eigen::Vector3d& c = voxels_.centres_M[i];
+  const double centre_distance = proxy_M.core == SweptPrimitive::Core::kBox
+                                     ? point_box_distance(c, proxy_M.box).distance
+                                     : segment_segment_distance(proxy_M.p0_F, proxy_M.p1_F, c, c).distance;
+  return centre_distance - proxy_M.radius - std::sqrt(3.0) * (0.5 * voxels_.sizes_m[i]);
 }
 
 std::optional<Witness> VoxelMap::nearest_within(const SweptPrimitive& proxy_M, double radius_m,

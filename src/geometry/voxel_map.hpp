@@ -81,9 +81,12 @@ class VoxelMap {
   /// Measures the ring's cubes: the one of least gap first, so that the rest prune well, then
   /// the others unless a bound (the gap, then the distance from the cube's centre) rules them out.
   void search_ring(std::vector<RingCandidate>& ring, const SweptPrimitive& proxy_M, OrderedNearest& nearest) const;
+  /// Measures cube c.voxel unless the boxes' separation rules it out, keeping it in `nearest`
+  /// when it is nearer (or as near and visited earlier).
   void try_ordered(const RingCandidate& c, const SweptPrimitive& proxy_M, OrderedNearest& nearest) const;
-  /// Lowers `best` (and sets `found`) with cube `i` when it is nearer to the proxy than `best`.
-  void try_cube_of(int i, const SweptPrimitive& proxy_M, double& best, std::optional<Witness>& found) const;
+  /// A lower bound of cube i's distance to the proxy: its centre's distance to the proxy's core
+  /// minus the proxy's radius and the cube's half diagonal.
+  double centre_lower_bound(int i, const SweptPrimitive& proxy_M) const;
 
   OccupiedVoxels voxels_;
   std::shared_ptr<fcl::OcTreed> fcl_octree_;

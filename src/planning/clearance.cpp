@@ -241,8 +241,9 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
   std::vector<double> last_distance(pair_count, 0.0);
   size_t next_anchor = 0;  // index into anchors of the first anchor >= k
   std::vector<double> bound(pair_count);
-  // An upper bound of each pair's distance at k (infinite at the anchors, which measure all).
-  std::vector<double> below_bound(pair_count, std::numeric_limits<double>::infinity());
+  // An upper bound of each pair's distance at k, as `bound` is a lower one (read for the pairs
+  // left unmeasured between anchors).
+  std::vector<double> bound_above(pair_count, std::numeric_limits<double>::infinity());
   for (size_t k = 0; k < samples.size(); ++k) {
     if (stopped()) break;
     const TrajectorySample& s = samples[k];
@@ -271,7 +272,7 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
           u = std::min(u, at_anchor[next_anchor][i].distance_m + move);
         }
         bound[i] = b;
-        below_bound[i] = u;
+        bound_above[i] = u;
         const double least = std::min(upper[i], report.pairs[i].min_distance_m);
         const auto decided = [&](double threshold) { return b >= threshold || u < threshold; };
         if (!decided(activation) || !decided(report.delta_m) || b <= least) {
@@ -327,8 +328,8 @@ ClearanceReport compute_clearance(const SceneModel& scene, CollisionWorld& world
     class_min.fill(std::numeric_limits<double>::infinity());
     for (size_t i = 0; i < pair_count; ++i) {
       if (!exact[i]) {  // not measured: its bounds decided whether it counts
-        if (below_bound[i] < activation) report.pairs[i].time_below_activation_s += sample_interval(samples, k);
-        if (below_bound[i] < report.delta_m) ++report.pairs[i].violations;
+        if (bound_above[i] < activation) report.pairs[i].time_below_activation_s += sample_interval(samples, k);
+        if (bound_above[i] < report.delta_m) ++report.pairs[i].violations;
         continue;
       }
       const PairDistance& d = *exact[i];

@@ -102,6 +102,13 @@ Eigen::Matrix<double, kAccelerationNodes, kAccelerationNodes> acceleration_coeff
   return V.inverse();
 }
 
+/// prod_k (theta - k / 4): the node polynomial of the quartic through the step's five nodes.
+double quartic_node_product(double theta) {
+  double product = 1.0;
+  for (int k = 0; k < kAccelerationNodes; ++k) product *= theta - k / double(kAccelerationNodes - 1);
+  return product;
+}
+
 /// The first-order system x = (q, qd), dx/dt = (qd, g(t, q, qd)) for Boost.Odeint.
 struct System {
   int n;
@@ -135,6 +142,12 @@ struct Integrator::Impl {
   /// monomial coefficients in theta.
   Eigen::Matrix<double, Eigen::Dynamic, kAccelerationNodes> poly;
   double poly_t0 = NAN, poly_t1 = NAN;
+  /// Coordinate i's quartic at theta (Horner).
+  double quartic(int i, double theta) const {
+    double v = poly(i, kAccelerationNodes - 1);
+    for (int j = kAccelerationNodes - 2; j >= 0; --j) v = v * theta + poly(i, j);
+    return v;
+  }
   State x_node;
   Eigen::VectorXd q_node, qd_node, qdd_node;
   /// acceleration_from_ends' step ends, oldest first (ends_count of them, at most kEndNodes), and
@@ -333,13 +346,11 @@ bool Integrator::acceleration_at(double t, Eigen::VectorXd& qdd, const Accelerat
     impl.poly_t1 = t1;
   }
   const double theta = (t - t0) / h;
-  double node_product = 1.0;  // prod_k (theta - k / 4): the quartic's node polynomial
-  for (int k = 0; k < kAccelerationNodes; ++k) node_product *= theta - k / double(kAccelerationNodes - 1);
+  const double node_product = quartic_node_product(theta);
   qdd.resize(impl.n());
   double estimate = 0.0, scale = 1.0;
   for (int i = 0; i < impl.n(); ++i) {
-    double v = impl.poly(i, kAccelerationNodes - 1);
-    for (int j = kAccelerationNodes - 2; j >= 0; --j) v = v * theta + impl.poly(i, j);
+    const double v = impl.quartic(i, theta);
     qdd[i] = v;
     estimate = std::max(estimate, std::abs(impl.poly(i, kAccelerationNodes - 1) * node_product));
     scale = std::max(scale, std::abs(v));
@@ -351,14 +362,11 @@ bool Integrator::acceleration_at(double t, Eigen::VectorXd& qdd, const Accelerat
   const int last = impl.ends_count - 1;
   if (impl.end_t[last] != t1 || impl.end_t[last - 1] != t0) return true;  // the ends are of other steps
   const double theta_e = (impl.end_t[last - 2] - t0) / h;
-  double node_product_e = 1.0;
-  for (int k = 0; k < kAccelerationNodes; ++k) node_product_e *= theta_e - k / double(kAccelerationNodes - 1);
+  const double node_product_e = quartic_node_product(theta_e);
   double estimate_e = 0.0;
-  for (int i = 0; i < impl.n(); ++i) {
-    double p = impl.poly(i, kAccelerationNodes - 1);
-    for (int j = kAccelerationNodes - 2; j >= 0; --j) p = p * theta_e + impl.poly(i, j);
-    estimate_e = std::max(estimate_e, std::abs((impl.end_qdd(i, last - 2) - p) * node_product / node_product_e));
-  }
+  for (int i = 0; i < impl.n(); ++i)
+    estimate_e = std::max(estimate_e,
+                          std::abs((impl.end_qdd(i, last - 2) - impl.quartic(i, theta_e)) * node_product / node_product_e));
   return estimate_e <= kInterpolationTolerance * impl.settings.rel_tol * scale;
 }
 
