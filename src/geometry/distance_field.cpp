@@ -253,21 +253,24 @@ bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const
   const Eigen::Array3d t = u - i0.array().cast<double>();
   Lanes2 wxy[4], dxy[4];
   bspline_weights<Lanes2>(Lanes2{t.x(), t.y()}, wxy, dxy);
-  double wx[4], wy[4], wz[4], dx[4], dy[4], dz[4];
-  for (int a = 0; a < 4; ++a) {
-    wx[a] = wxy[a][0];
-    wy[a] = wxy[a][1];
-    dx[a] = dxy[a][0];
-    dy[a] = dxy[a][1];
-  }
+  double wz[4], dz[4];
   bspline_weights<double>(t.z(), wz, dz);
   // The tensor product summed over y, then x, then z last: the z rows are contiguous, so each
   // row is two pairs of floats (one conversion each), and two lanes carry z = (0, 1) and (2, 3)
   // through the sums. T, U: a plane's rows with wy and dy; V, X, Y: the planes with wx on T, dx
   // on T and wx on U; then value = wz . V, gz = dz . V, gx = wz . X, gy = wz . Y. (The same
   // function as the scalar sums over z first, in another order: they differ by rounding, 1e-16
-  // relative.)
-  using V2 = double __attribute__((vector_size(16)));
+  // relative.) The x and y weights are broadcast to both lanes once, in memory, so that every
+  // product reads its weight from there (SSE2's two-operand products would otherwise copy a
+  // weight held in a register before each one); the operations and their order are unchanged.
+  using V2 = Lanes2;
+  alignas(16) V2 wx[4], wy[4], dx[4], dy[4];
+  for (int a = 0; a < 4; ++a) {
+    wx[a] = V2{wxy[a][0], wxy[a][0]};
+    wy[a] = V2{wxy[a][1], wxy[a][1]};
+    dx[a] = V2{dxy[a][0], dxy[a][0]};
+    dy[a] = V2{dxy[a][1], dxy[a][1]};
+  }
   const auto load2 = [](const float* p) {  // two floats as two doubles (exact)
 #if defined(__SSE2__)
     return V2(_mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)))));
@@ -281,26 +284,36 @@ bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const
   const std::size_t stride_y = static_cast<std::size_t>(n_.z());
   const std::size_t stride_x = static_cast<std::size_t>(n_.y()) * stride_y;
   const float* base = &e_[index(i0.x() - 1, i0.y() - 1, i0.z() - 1)];
+  // The sums with weights alone (T over y, V over x) start at their first product instead of
+  // 0 + it: E >= +0 (never -0) and the weights are >= +0, so every product is >= +0, and
+  // 0 + p = p for those. (The sums with a derivative weight keep their 0 +: a product -0 would
+  // turn +0 there.)
   V2 v01 = {0.0, 0.0}, v23 = {0.0, 0.0}, x01 = {0.0, 0.0}, x23 = {0.0, 0.0}, y01 = {0.0, 0.0}, y23 = {0.0, 0.0};
+#pragma GCC unroll 4
   for (int a = 0; a < 4; ++a) {
-    V2 t01 = {0.0, 0.0}, t23 = {0.0, 0.0}, u01 = {0.0, 0.0}, u23 = {0.0, 0.0};
     const float* plane = base + a * stride_x;
-    for (int b = 0; b < 4; ++b) {
+    const V2 s01 = load2(plane), s23 = load2(plane + 2);
+    V2 t01 = wy[0] * s01, t23 = wy[0] * s23, u01 = V2{0.0, 0.0} + dy[0] * s01, u23 = V2{0.0, 0.0} + dy[0] * s23;
+#pragma GCC unroll 3
+    for (int b = 1; b < 4; ++b) {
       const float* row = plane + b * stride_y;
       const V2 r01 = load2(row), r23 = load2(row + 2);
-      const V2 wb = {wy[b], wy[b]}, db = {dy[b], dy[b]};
-      t01 += wb * r01;
-      t23 += wb * r23;
-      u01 += db * r01;
-      u23 += db * r23;
+      t01 += wy[b] * r01;
+      t23 += wy[b] * r23;
+      u01 += dy[b] * r01;
+      u23 += dy[b] * r23;
     }
-    const V2 wa = {wx[a], wx[a]}, da = {dx[a], dx[a]};
-    v01 += wa * t01;
-    v23 += wa * t23;
-    x01 += da * t01;
-    x23 += da * t23;
-    y01 += wa * u01;
-    y23 += wa * u23;
+    if (a == 0) {
+      v01 = wx[0] * t01;
+      v23 = wx[0] * t23;
+    } else {
+      v01 += wx[a] * t01;
+      v23 += wx[a] * t23;
+    }
+    x01 += dx[a] * t01;
+    x23 += dx[a] * t23;
+    y01 += wx[a] * u01;
+    y23 += wx[a] * u23;
   }
   const V2 wz01 = {wz[0], wz[1]}, wz23 = {wz[2], wz[3]}, dz01 = {dz[0], dz[1]}, dz23 = {dz[2], dz[3]};
   const V2 value_v = wz01 * v01 + wz23 * v23, gz_v = dz01 * v01 + dz23 * v23;
