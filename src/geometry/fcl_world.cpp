@@ -636,18 +636,24 @@ std::optional<PairDistance> FclWorld::field_distance(PairState& pair, double see
     const Eigen::Vector3d p_F = apply_pose(X_FG, sphere.c_G);
     // (A sphere bounded beyond the window is neither the nearest nor a term: any true bound
     // gives the same answer, bit for bit; the clusters above keep lower_bound, their order's key.)
-    // First the bound carried from the sphere's last centre (no field read), then the tight one.
+    // First the bound carried from the sphere's last centre (no field read), then the field.
+    // (The tight bound at p_F culled 1.6% of the spheres that the carried bound leaves, at 45
+    // instructions each: reading those spheres costs less than bounding all of them. A sphere
+    // read beyond the window changes nothing: it is neither the nearest nor a term. Where the
+    // sphere would make the request an error, the tight bound still decides, as it did, whether
+    // that sphere is read and the error raised.)
     PairState::SphereMemo& memo = pair.field_memo[s_index];
     if (memo.bound - slope * (p_F - memo.p_F).lpNorm<1>() - sphere.radius >= best + window) continue;
-    const double tight = field.tight_lower_bound(p_F);
-    if (tight - sphere.radius >= best + window) {
-      if (field.answers(p_F)) memo = {p_F, tight};
-      continue;
-    }
-    if (!(seed + sphere.radius < field.covered_m()))  // (the message is built only when it is thrown)
+    if (!(seed + sphere.radius < field.covered_m())) {  // (the message is built only when it is thrown)
+      const double tight = field.tight_lower_bound(p_F);
+      if (tight - sphere.radius >= best + window) {
+        if (field.answers(p_F)) memo = {p_F, tight};
+        continue;
+      }
       throw Error("collision.field_max_distance_m: the distance field resolves " + std::to_string(field.covered_m()) +
                   " m, but the activation distance " + std::to_string(seed) + " m plus a sphere radius of " +
                   std::to_string(sphere.radius) + " m needs more: raise it");
+    }
     geometry_detail::FieldSample s;
     if (!field.evaluate(p_F, s)) continue;
     memo = {p_F, s.distance};
