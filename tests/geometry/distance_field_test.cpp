@@ -290,6 +290,66 @@ TEST(DistanceField, TightLowerBoundBoundsTheFieldAndBallsAboutAPoint) {
   EXPECT_GT(gain / checked, 0.2 * field.resolution_m());
 }
 
+// DistanceField::evaluate's sums in their documented order, written out in scalars: over y from
+// 0, then over x (the sums of weights alone from their first product, the same bits as from 0:
+// every product is >= +0), then z as (0 + 2) + (1 + 3). The plans' trajectories are pinned bit
+// for bit to these sums, so the comparison is exact (no tolerance): a reordering, a fused
+// multiply-add or a skipped 0 + in a sum that can hold -0 fails it. Seeded points about the PMB2
+// hull's field at 2 cm.
+TEST(DistanceField, EvaluateSumsInTheirDocumentedOrderBitForBit) {
+  const MeshField m = mesh_field_2cm("meshes/pmb2/base_collision.stl");
+  const DistanceField& field = m.field;
+  const auto weights = [](double t, double w[4], double dw[4]) {  // bspline_weights, scalar
+    const double s = 1.0 - t, t2 = t * t, t3 = t2 * t;
+    w[0] = s * s * s / 6.0;
+    w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
+    w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
+    w[3] = t3 / 6.0;
+    dw[0] = -0.5 * s * s;
+    dw[1] = 1.5 * t2 - 2.0 * t;
+    dw[2] = -1.5 * t2 + t + 0.5;
+    dw[3] = 0.5 * t2;
+  };
+  const double res = field.resolution_m();
+  const Eigen::Vector3d origin = field.node_position(0, 0, 0);
+  std::mt19937 rng(23);
+  int checked = 0;
+  while (checked < 2000) {
+    const Eigen::Vector3d p = point_about(m.bounds, rng);
+    FieldSample s;
+    if (!field.evaluate(p, s)) continue;
+    const Eigen::Array3d u = (p - origin).array() / res;
+    const Eigen::Vector3i i0 = u.cast<int>().matrix();
+    const Eigen::Array3d t = u - i0.array().cast<double>();
+    double wx[4], wy[4], wz[4], dx[4], dy[4], dz[4];
+    weights(t.x(), wx, dx);
+    weights(t.y(), wy, dy);
+    weights(t.z(), wz, dz);
+    double v[4], x[4], y[4];
+    for (int c = 0; c < 4; ++c) {
+      v[c] = 0.0, x[c] = 0.0, y[c] = 0.0;
+      for (int a = 0; a < 4; ++a) {
+        double ty = 0.0, uy = 0.0;
+        for (int b = 0; b < 4; ++b) {
+          const double e = field.node_distance(i0.x() - 1 + a, i0.y() - 1 + b, i0.z() - 1 + c);
+          ty += wy[b] * e;
+          uy += dy[b] * e;
+        }
+        v[c] += wx[a] * ty;
+        x[c] += dx[a] * ty;
+        y[c] += wx[a] * uy;
+      }
+    }
+    const auto z_sum = [](const double w[4], const double f[4]) { return (w[0] * f[0] + w[2] * f[2]) + (w[1] * f[1] + w[3] * f[3]); };
+    const double value = z_sum(wz, v);
+    EXPECT_EQ(s.distance, value - geometry_detail::kFieldHalfDiagonal * res) << "at " << p.transpose();
+    EXPECT_EQ(s.gradient.x(), z_sum(wz, x) / res) << "at " << p.transpose();
+    EXPECT_EQ(s.gradient.y(), z_sum(wz, y) / res) << "at " << p.transpose();
+    EXPECT_EQ(s.gradient.z(), z_sum(dz, v) / res) << "at " << p.transpose();
+    ++checked;
+  }
+}
+
 // DistanceField::axis_slope_bound(), which the field pairs' temporal coherence relies on:
 // f(q) >= f(p) - slope |q - p|_1 for seeded points p, q up to 6 cm apart about the PMB2 hull's
 // field at 2 cm, and every component of grad f within the slope. Tolerance 1e-12 m: the spline's
