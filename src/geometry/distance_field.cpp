@@ -260,9 +260,8 @@ bool DistanceField::evaluate(const Eigen::Vector3d& p_F, FieldSample& out) const
   // through the sums. T, U: a plane's rows with wy and dy; V, X, Y: the planes with wx on T, dx
   // on T and wx on U; then value = wz . V, gz = dz . V, gx = wz . X, gy = wz . Y. (The same
   // function as the scalar sums over z first, in another order: they differ by rounding, 1e-16
-  // relative.) The x and y weights are broadcast to both lanes once, in memory, so that every
-  // product reads its weight from there (SSE2's two-operand products would otherwise copy a
-  // weight held in a register before each one); the operations and their order are unchanged.
+  // relative.) The x and y weights are broadcast to both lanes once, before the sums; the
+  // operations and their order are unchanged.
   using V2 = Lanes2;
   alignas(16) V2 wx[4], wy[4], dx[4], dy[4];
   for (int a = 0; a < 4; ++a) {
