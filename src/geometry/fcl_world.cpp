@@ -637,8 +637,8 @@ std::optional<PairDistance> FclWorld::field_distance(PairState& pair, double see
     // (A sphere bounded beyond the window is neither the nearest nor a term: any true bound
     // gives the same answer, bit for bit; the clusters above keep lower_bound, their order's key.)
     // First the bound carried from the sphere's last centre (no field read), then the field.
-    // (The tight bound at p_F culled 1.6% of the spheres that the carried bound leaves, at 45
-    // instructions each: reading those spheres costs less than bounding all of them. A sphere
+    // (A tight bound at p_F culled 1.6% of the spheres that the carried bound leaves, and cost a
+    // static-meshes plan more instructions than reading those spheres, docs/PERFORMANCE.md. A sphere
     // read beyond the window changes nothing: it is neither the nearest nor a term. Where the
     // sphere would make the request an error, the tight bound still decides, as it did, whether
     // that sphere is read and the error raised.)
