@@ -89,14 +89,35 @@ std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const E
 /// OMPL's Reeds-Shepp distance from a to b (the shortest path's length, m; turning radius rho_m).
 double reeds_shepp_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m);
 
+/// OMPL's Reeds-Shepp interpolation from a to b at fraction t of the path (phi wrapped).
+Eigen::Vector3d reeds_shepp_interpolate(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double t, double rho_m);
+
+struct ReedsSheppStep {
+  double distance_m = 0.0;
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+};
+
+/// The distance from a to b and the pose at fraction t as the Reeds-Shepp searches' state space
+/// computes them (the paths from the thread's memo of recent ones, search.cpp): equal to
+/// reeds_shepp_distance and reeds_shepp_interpolate bit for bit.
+ReedsSheppStep search_space_step(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double t, double rho_m);
+
 /// A lower bound of reeds_shepp_distance: max(|d(x, y)|, rho_m |dphi|), dphi wrapped to
-/// [-pi, pi] (the path moves the origin by at most its length, turns by at most length / rho).
+/// [-pi, pi] (the path moves the origin by at most its length, turns by at most length / rho),
+/// and the length the path needs to turn onto the line from a to b and off it (search.cpp,
+/// turning_bound; d + rho (da - sin da) + rho (db - sin db) far from a, da and db the headings'
+/// angles off the line's axis).
 double reeds_shepp_lower_bound(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m);
 
 /// The index of the pose nearest to `query` under reeds_shepp_distance (poses not empty), found
 /// as the Reeds-Shepp searches find a tree's nearest state (search.cpp, BoundedNearest): the
 /// lower bound first, the exact distance only where the bound does not rule a pose out.
 size_t reeds_shepp_nearest(const std::vector<Eigen::Vector3d>& poses, const Eigen::Vector3d& query, double rho_m);
+
+/// As reeds_shepp_nearest for the trees poses[0..n) (n = 1 .. poses.size()), asked in turn of one
+/// tree growing by a pose at a time (the repeated query of RRT-Connect's extensions).
+std::vector<size_t> reeds_shepp_nearest_growing(const std::vector<Eigen::Vector3d>& poses, const Eigen::Vector3d& query,
+                                                double rho_m);
 
 /// Whether every straight piece between consecutive poses is clear (motion_clear); `clear_until`
 /// (optional) gets the index of the last pose known clear.

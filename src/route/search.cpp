@@ -24,6 +24,9 @@
 #include <ompl/util/Exception.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
 #include <chrono>
 #include <functional>
 #include <cmath>
@@ -115,6 +118,71 @@ class SeededSampler : public ob::StateSampler {
   Eigen::Vector4d bounds_;
   OriginTest origin_;
   long* samples_;
+};
+
+/// The last few Reeds-Shepp paths computed on this thread, by turning radius and end states.
+/// RRT-Connect computes the same path up to three times per extension (the distance to the
+/// nearest state, the interpolation towards the sample, the motion check of the same two states),
+/// each OMPL's 48 path words; a path depends only on the radius and the two states' numbers, so
+/// the one kept is the one OMPL would compute again, bit for bit.
+class PathMemo {
+ public:
+  using Path = ob::ReedsSheppStateSpace::ReedsSheppPath;
+  /// space.reedsShepp(from, to), from the memo when the same radius and states were asked recently.
+  const Path& path(const ob::ReedsSheppStateSpace& space, double rho_m, const ob::State* from, const ob::State* to) {
+    const Key key = key_of(rho_m, from, to);
+    for (const Entry& e : entries_)
+      if (e.filled && e.key == key) return e.path;
+    Entry& e = entries_[next_];
+    next_ = (next_ + 1) % entries_.size();
+    e = {true, key, space.reedsShepp(from, to)};
+    return e.path;
+  }
+  static PathMemo& of_thread() {
+    thread_local PathMemo memo;
+    return memo;
+  }
+
+ private:
+  // The numbers' bits: -0 and 0 are not the same input to OMPL's trigonometry.
+  using Key = std::array<std::uint64_t, 7>;
+  static Key key_of(double rho_m, const ob::State* from, const ob::State* to) {
+    const auto* a = from->as<ob::SE2StateSpace::StateType>();
+    const auto* b = to->as<ob::SE2StateSpace::StateType>();
+    const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+    return {bits(rho_m), bits(a->getX()), bits(a->getY()), bits(a->getYaw()),
+            bits(b->getX()), bits(b->getY()), bits(b->getYaw())};
+  }
+  struct Entry {
+    bool filled = false;
+    Key key{};
+    Path path;
+  };
+  std::array<Entry, 4> entries_{};
+  size_t next_ = 0;
+};
+
+/// OMPL's Reeds-Shepp space whose distance and interpolation take their paths from the thread's
+/// PathMemo: the same numbers as OMPL's own (tests/route/reeds_shepp_test.cpp).
+class MemoReedsSheppSpace : public ob::ReedsSheppStateSpace {
+ public:
+  explicit MemoReedsSheppSpace(double rho_m) : ob::ReedsSheppStateSpace(rho_m) {}
+  double distance(const ob::State* s1, const ob::State* s2) const override {
+    return rho_ * PathMemo::of_thread().path(*this, rho_, s1, s2).length();
+  }
+  void interpolate(const ob::State* from, const ob::State* to, double t, ob::State* state) const override {
+    // As OMPL's: the ends copied, else the path at t.
+    if (t >= 1.0) {
+      if (to != state) copyState(state, to);
+      return;
+    }
+    if (t <= 0.0) {
+      if (from != state) copyState(state, from);
+      return;
+    }
+    ob::ReedsSheppStateSpace::interpolate(from, PathMemo::of_thread().path(*this, rho_, from, to), t, state);
+  }
+  using ob::ReedsSheppStateSpace::interpolate;
 };
 
 class FootprintValidity : public ob::StateValidityChecker {
@@ -240,17 +308,68 @@ class SeededGNAT : public ompl::NearestNeighborsGNATNoThreadSafety<T> {
   SeededGNAT() { this->pivotSelector_ = SeededPivots<T>(); }
 };
 
-/// The exact nearest neighbour under the Reeds-Shepp metric, found with a cheap lower bound.
+/// A pose with the cosine and sine of its heading, for the Reeds-Shepp bounds.
+struct BoundPose {
+  Eigen::Vector3d p;
+  double c = 1.0, s = 0.0;
+  explicit BoundPose(const Eigen::Vector3d& pose) : p(pose), c(std::cos(pose.z())), s(std::sin(pose.z())) {}
+};
+
+/// max(|d(x, y)|, rho |dphi|), dphi wrapped to [-pi, pi].
+double simple_bound(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m) {
+  return std::max(std::hypot(b.x() - a.x(), b.y() - a.y()), rho_m * std::fabs(std::remainder(b.z() - a.z(), 2.0 * M_PI)));
+}
+
+/// The least length of a path of curvature at most 1 / rho_m, driven forward or backward, that
+/// moves the origin by d_m > 0 along a line while its heading starts off that line's axis by da
+/// and ends off it by db (both in [0, pi/2]; sa, sb their sines). The origin's progress along the
+/// line is the integral of cos(delta) over the path's length, delta the heading's angle off the
+/// axis, which changes by at most 1 / rho per metre: it is largest when delta falls from da to 0
+/// as fast as it can and rises to db only at the end. Far (d >= rho (sa + sb)) that gives
+/// L >= d + rho (da - sa) + rho (db - sb); nearer the two turns meet at an angle dm with
+/// rho (sa - sin dm) + rho (sb - sin dm) = d and L >= rho (da + db - 2 dm). 0 where it gives
+/// nothing beyond rho |da - db| (which rho |dphi| already bounds).
+double turning_bound(double d_m, double da, double sa, double db, double sb, double rho_m) {
+  if (d_m >= rho_m * (sa + sb)) return d_m + rho_m * ((da - sa) + (db - sb));
+  if (d_m <= rho_m * std::fabs(sa - sb)) return 0.0;
+  const double sm = std::clamp(0.5 * (sa + sb - d_m / rho_m), 0.0, 1.0);
+  // asin is ill-conditioned near 1 (a few ulps of sm move it by up to 3e-8): 1e-6 rho to spare.
+  return std::max(0.0, rho_m * (da + db - 2.0 * std::asin(sm)) - 1e-6 * rho_m);
+}
+
+/// reeds_shepp_lower_bound of two poses with their headings' cosines and sines.
+double refined_bound(const BoundPose& a, const BoundPose& b, double rho_m) {
+  const double simple = simple_bound(a.p, b.p, rho_m);
+  const double dx = b.p.x() - a.p.x(), dy = b.p.y() - a.p.y();
+  const double d = std::hypot(dx, dy);
+  if (!(d > 1e-9)) return simple;  // no line to follow
+  // The headings' angles off the line's axis (either way along it), from the cross and dot
+  // products with its direction (atan2: well conditioned at every angle).
+  const double ux = dx / d, uy = dy / d;
+  const double ca = std::fabs(ux * a.c + uy * a.s), sa = std::fabs(ux * a.s - uy * a.c);
+  const double cb = std::fabs(ux * b.c + uy * b.s), sb = std::fabs(ux * b.s - uy * b.c);
+  return std::max(simple, turning_bound(d, std::atan2(sa, ca), sa, std::atan2(sb, cb), sb, rho_m));
+}
+
+/// The exact nearest neighbour under the Reeds-Shepp metric, found with cheap lower bounds.
 /// A Reeds-Shepp path of length L (metres, unit speed) moves the object's origin by at most L and
-/// turns it by at most L / rho, so L >= max(|d(x, y)|, rho |dphi|) (dphi wrapped to [-pi, pi]).
-/// The bound of every tree state is taken (a few nanoseconds each), then the exact distance
-/// (OMPL's Reeds-Shepp path: 48 path words, a few microseconds) only of the states whose bound is
-/// below the best distance so far, in the order of their bounds. Exact for OMPL's distance (the bound
-/// holds for any path OMPL returns); GNAT's pruning assumes the triangle inequality, which OMPL's
-/// best-of-48-words distance need not keep, so GNAT's answer was not always this one (docs/design.md,
-/// "Bounded nearest neighbours in Reeds-Shepp searches"). And it is what the searches spend on:
-/// measured, GNAT's nearest() was 30% of a whole plan of the geb079 route sweep's task 60 (its
-/// trees of a few dozen states sit in GNAT's one leaf, which compares the query with every state).
+/// turns it by at most L / rho, so L >= max(|d(x, y)|, rho |dphi|) (dphi wrapped to [-pi, pi]);
+/// and it must turn onto and off the line between the origins (turning_bound). The first bound
+/// of every tree state is taken (a few nanoseconds each), the second only of the states the first
+/// does not rule out against the distance of the state with the least first bound, then the exact
+/// distance (OMPL's Reeds-Shepp path: 48 path words, a few microseconds) only of the states whose
+/// bound is below the best distance so far, in the order of their bounds. The answer is the state
+/// of least distance, the earliest added among equal ones, whatever the bounds (they only skip
+/// states that cannot be nearer): exact for OMPL's distance (the bounds hold for any path OMPL
+/// returns). GNAT's pruning assumes the triangle inequality, which OMPL's best-of-48-words
+/// distance need not keep, so GNAT's answer was not always this one (docs/design.md, "Bounded
+/// nearest neighbours in Reeds-Shepp searches"). And it is what the searches spend on: measured,
+/// GNAT's nearest() was 30% of a whole plan of the geb079 route sweep's task 60 (its trees of a
+/// few dozen states sit in GNAT's one leaf, which compares the query with every state).
+///
+/// RRT-Connect asks the same query again while it extends a tree towards it (each time after
+/// adding one state): the answer is then the last one or a state added since, and only those are
+/// compared.
 template <typename T>
 class BoundedNearest : public ompl::NearestNeighbors<T> {
  public:
@@ -260,37 +379,43 @@ class BoundedNearest : public ompl::NearestNeighbors<T> {
   void clear() override {
     data_.clear();
     poses_.clear();
+    last_.valid = false;
   }
   void add(const T& data) override {
     data_.push_back(data);
-    poses_.push_back(pose_of_(data));
+    poses_.emplace_back(pose_of_(data));
   }
   bool remove(const T& data) override {
     const auto it = std::find(data_.begin(), data_.end(), data);
     if (it == data_.end()) return false;
     poses_.erase(poses_.begin() + (it - data_.begin()));
     data_.erase(it);
+    last_.valid = false;
     return true;
   }
   T nearest(const T& data) const override {
     if (data_.empty()) throw ompl::Exception("BoundedNearest: no elements");
-    const Eigen::Vector3d q = pose_of_(data);
-    bounds_.resize(data_.size());
-    size_t first = 0;
-    for (size_t i = 0; i < data_.size(); ++i) {
-      bounds_[i] = lower_bound(q, poses_[i]);
-      if (bounds_[i] < bounds_[first]) first = i;
+    const BoundPose q(pose_of_(data));
+    const bool again = last_.valid && last_.query == q.p && last_.size <= data_.size();
+    const size_t from = again ? last_.size : 0;
+    size_t best = again ? last_.best : from;
+    double best_d = again ? last_.best_d : 0.0;
+    if (!again) {
+      for (size_t i = 0; i < data_.size(); ++i)
+        if (simple_bound(q.p, poses_[i].p, rho_m_) < simple_bound(q.p, poses_[best].p, rho_m_)) best = i;
+      best_d = this->distFun_(data, data_[best]);
     }
-    size_t best = first;
-    double best_d = this->distFun_(data, data_[first]);
-    // The candidates: the states whose bound is below that first distance, compared in the
-    // order of their bounds until a bound exceeds the best distance found. (The bound and the
-    // distance are both rounded: a state whose bound exceeds the best by rounding only is still
+    // The candidates: the states whose bounds are not above the best distance, compared in the
+    // order of their bounds until a bound exceeds the best distance found. (The bounds and the
+    // distance are all rounded: a state whose bound exceeds the best by rounding only is still
     // compared.)
     const auto above = [](double bound, double d) { return bound > d * (1.0 + 1e-12) + 1e-12; };
     candidates_.clear();
-    for (size_t i = 0; i < data_.size(); ++i)
-      if (i != first && !above(bounds_[i], best_d)) candidates_.emplace_back(bounds_[i], i);
+    for (size_t i = from; i < data_.size(); ++i) {
+      if (i == best || above(simple_bound(q.p, poses_[i].p, rho_m_), best_d)) continue;
+      const double bound = refined_bound(q, poses_[i], rho_m_);
+      if (!above(bound, best_d)) candidates_.emplace_back(bound, i);
+    }
     std::sort(candidates_.begin(), candidates_.end());
     for (const auto& [bound, i] : candidates_) {
       if (above(bound, best_d)) break;
@@ -300,6 +425,7 @@ class BoundedNearest : public ompl::NearestNeighbors<T> {
         best = i;
       }
     }
+    last_ = {true, q.p, data_.size(), best, best_d};
     return data_[best];
   }
   void nearestK(const T& data, std::size_t k, std::vector<T>& nbh) const override {
@@ -323,14 +449,18 @@ class BoundedNearest : public ompl::NearestNeighbors<T> {
   void list(std::vector<T>& data) const override { data = data_; }
 
  private:
-  double lower_bound(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-    return reeds_shepp_lower_bound(a, b, rho_m_);
-  }
+  /// The last query and its answer among the first `size` states.
+  struct LastQuery {
+    bool valid = false;
+    Eigen::Vector3d query = Eigen::Vector3d::Zero();
+    size_t size = 0, best = 0;
+    double best_d = 0.0;
+  };
   double rho_m_;
   PoseOf pose_of_;
   std::vector<T> data_;
-  std::vector<Eigen::Vector3d> poses_;
-  mutable std::vector<double> bounds_;
+  std::vector<BoundPose> poses_;
+  mutable LastQuery last_;
   mutable std::vector<std::pair<double, size_t>> candidates_;
 };
 
@@ -366,7 +496,7 @@ class SeededSimplifier : public og::PathSimplifier {
 };
 
 ob::SpaceInformationPtr space_information(const StateChecker& checker, const SearchRequest& q, long* samples) {
-  auto space = q.turning_radius_m > 0.0 ? std::make_shared<ob::ReedsSheppStateSpace>(q.turning_radius_m)
+  auto space = q.turning_radius_m > 0.0 ? std::make_shared<MemoReedsSheppSpace>(q.turning_radius_m)
                                         : std::make_shared<ob::SE2StateSpace>();
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, q.bounds_m[0]);
@@ -434,7 +564,7 @@ CachedSpace& cached_space(double rho_m) {
 }  // namespace
 
 double reeds_shepp_lower_bound(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m) {
-  return std::max(std::hypot(b.x() - a.x(), b.y() - a.y()), rho_m * std::fabs(std::remainder(b.z() - a.z(), 2.0 * M_PI)));
+  return refined_bound(BoundPose(a), BoundPose(b), rho_m);
 }
 
 double reeds_shepp_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m) {
@@ -448,6 +578,34 @@ double reeds_shepp_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, 
   return d;
 }
 
+Eigen::Vector3d reeds_shepp_interpolate(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double t, double rho_m) {
+  ob::ReedsSheppStateSpace& space = *cached_space(rho_m).space;
+  ob::State *from = space.allocState(), *to = space.allocState(), *at = space.allocState();
+  set_pose(from, a);
+  set_pose(to, b);
+  space.interpolate(from, to, t, at);
+  const Eigen::Vector3d p = pose_of(at);
+  space.freeState(from);
+  space.freeState(to);
+  space.freeState(at);
+  return p;
+}
+
+ReedsSheppStep search_space_step(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double t, double rho_m) {
+  const MemoReedsSheppSpace space(rho_m);
+  ob::State *from = space.allocState(), *to = space.allocState(), *at = space.allocState();
+  set_pose(from, a);
+  set_pose(to, b);
+  ReedsSheppStep step;
+  step.distance_m = space.distance(from, to);
+  space.interpolate(from, to, t, at);
+  step.at = pose_of(at);
+  space.freeState(from);
+  space.freeState(to);
+  space.freeState(at);
+  return step;
+}
+
 size_t reeds_shepp_nearest(const std::vector<Eigen::Vector3d>& poses, const Eigen::Vector3d& query, double rho_m) {
   // Indices into poses, the query as poses.size().
   BoundedNearest<size_t> nearest(rho_m, [&](const size_t& i) { return i < poses.size() ? poses[i] : query; });
@@ -458,6 +616,21 @@ size_t reeds_shepp_nearest(const std::vector<Eigen::Vector3d>& poses, const Eige
   return nearest.nearest(poses.size());
 }
 
+std::vector<size_t> reeds_shepp_nearest_growing(const std::vector<Eigen::Vector3d>& poses, const Eigen::Vector3d& query,
+                                                double rho_m) {
+  // Indices into poses, the query as poses.size().
+  BoundedNearest<size_t> nearest(rho_m, [&](const size_t& i) { return i < poses.size() ? poses[i] : query; });
+  nearest.setDistanceFunction([&](const size_t& i, const size_t& j) {
+    return reeds_shepp_distance(i < poses.size() ? poses[i] : query, j < poses.size() ? poses[j] : query, rho_m);
+  });
+  std::vector<size_t> found;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    nearest.add(i);
+    found.push_back(nearest.nearest(poses.size()));
+  }
+  return found;
+}
+
 std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m,
                                                double spacing_m) {
   CachedSpace& cache = cached_space(rho_m);
@@ -465,7 +638,7 @@ std::vector<Eigen::Vector3d> reeds_shepp_poses(const Eigen::Vector3d& a, const E
   ob::ScopedState<ob::SE2StateSpace>&from = *cache.from, &to = *cache.to, &at = *cache.at;
   set_pose(from.get(), a);
   set_pose(to.get(), b);
-  ob::ReedsSheppStateSpace::ReedsSheppPath path = space->reedsShepp(from.get(), to.get());
+  ob::ReedsSheppStateSpace::ReedsSheppPath path = PathMemo::of_thread().path(*space, rho_m, from.get(), to.get());
   const double total = path.length();  // in turning radii
   // Fractions of the path: each segment's ends (its cusps among them) and points between them.
   std::vector<double> fractions = {0.0};

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include <tandem/route/route.hpp>
 
@@ -133,6 +134,63 @@ TEST(ReedsSheppNearest, LowerBoundNeverExceedsTheDistance) {
   }
 }
 
+// The turning part of the bound (a path must turn onto the line between the origins and off it)
+// stays below OMPL's distance where it is tightest or least well conditioned: both headings
+// near the line's normal, short and long moves, headings along the line, the two regimes' seam
+// (d = rho (sin da + sin db)), and equal positions. 1e-9 m of slack: OMPL's length is rounded.
+TEST(ReedsSheppNearest, TurningBoundNeverExceedsTheDistance) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), sign(-1.0, 1.0);
+  int tighter = 0, pairs = 0;
+  for (double rho : {0.7, 1.0, 2.0}) {
+    for (int k = 0; k < 4000; ++k) {
+      const double psi = M_PI * sign(rng);
+      const double da = k % 4 == 0 ? M_PI_2 - 1e-6 * unit(rng) : M_PI_2 * unit(rng);
+      const double db = k % 3 == 0 ? M_PI_2 - 1e-6 * unit(rng) : M_PI_2 * unit(rng);
+      const double seam = rho * (std::sin(da) + std::sin(db));
+      const double d = k % 5 == 0 ? seam * (1.0 + 1e-9 * sign(rng)) : (k % 2 ? 3.0 * rho * unit(rng) : 12.0 * unit(rng));
+      // Headings off the line by da and db, either way along it and to either side.
+      const double ha = psi + (sign(rng) < 0 ? M_PI : 0.0) + (sign(rng) < 0 ? -da : da);
+      const double hb = psi + (sign(rng) < 0 ? M_PI : 0.0) + (sign(rng) < 0 ? -db : db);
+      const Eigen::Vector3d a(5.0 * sign(rng), 5.0 * sign(rng), std::remainder(ha, 2.0 * M_PI));
+      const Eigen::Vector3d b(a.x() + d * std::cos(psi), a.y() + d * std::sin(psi), std::remainder(hb, 2.0 * M_PI));
+      const double bound = route_detail::reeds_shepp_lower_bound(a, b, rho);
+      const double simple = std::max((b - a).head<2>().norm(), rho * std::fabs(std::remainder(b.z() - a.z(), 2.0 * M_PI)));
+      EXPECT_LE(bound, route_detail::reeds_shepp_distance(a, b, rho) + 1e-9) << "rho " << rho << " pair " << k;
+      EXPECT_GE(bound, simple);
+      tighter += bound > simple + 1e-6;
+      ++pairs;
+    }
+  }
+  // It is what prunes: far from a, a heading across the line costs rho (pi/2 - 1) (a quarter turn
+  // instead of rho of straight), here on most pairs.
+  EXPECT_GT(tighter, pairs / 2);
+  const Eigen::Vector3d a(0.0, 0.0, 0.0), b(6.0, 0.0, M_PI_2);
+  EXPECT_NEAR(route_detail::reeds_shepp_lower_bound(a, b, 1.0), 6.0 + (M_PI_2 - 1.0), 1e-12);
+  EXPECT_LE(route_detail::reeds_shepp_lower_bound(a, b, 1.0), route_detail::reeds_shepp_distance(a, b, 1.0));  // 6.643
+}
+
+// The searches' state space takes its paths from a memo of recent ones: its distances and
+// interpolations equal OMPL's own bit for bit, asked once, twice in a row, and in turn with others.
+TEST(ReedsSheppNearest, MemoisedPathsAreOmplsOwn) {
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> xy(-4.0, 4.0), phi(-M_PI, M_PI), unit(0.0, 1.0);
+  std::vector<Eigen::Vector3d> poses;
+  for (int i = 0; i < 12; ++i) poses.emplace_back(xy(rng), xy(rng), phi(rng));
+  for (int k = 0; k < 3000; ++k) {
+    const Eigen::Vector3d& a = poses[rng() % poses.size()];
+    const Eigen::Vector3d& b = poses[rng() % poses.size()];
+    const double rho = k % 2 ? 1.0 : 1.5;
+    const double t = k % 7 == 0 ? 1.0 : (k % 11 == 0 ? 0.0 : unit(rng));
+    const route_detail::ReedsSheppStep step = route_detail::search_space_step(a, b, t, rho);
+    EXPECT_EQ(step.distance_m, route_detail::reeds_shepp_distance(a, b, rho)) << "pair " << k;
+    const Eigen::Vector3d at = route_detail::reeds_shepp_interpolate(a, b, t, rho);
+    EXPECT_EQ(step.at.x(), at.x()) << "pair " << k;
+    EXPECT_EQ(step.at.y(), at.y()) << "pair " << k;
+    EXPECT_EQ(step.at.z(), at.z()) << "pair " << k;
+  }
+}
+
 // The pruned nearest-neighbour query finds a pose at the least distance of all (brute force over
 // OMPL's distance), for seeded random trees of 1 to 300 poses in a corridor-sized box and
 // random queries. Compared by distance, not index: two poses at equal distance are equally right.
@@ -150,6 +208,30 @@ TEST(ReedsSheppNearest, FindsTheNearestPose) {
       const size_t found = route_detail::reeds_shepp_nearest(tree, q, rho);
       ASSERT_LT(found, tree.size());
       EXPECT_EQ(route_detail::reeds_shepp_distance(q, tree[found], rho), least) << "tree of " << size << ", query " << k;
+    }
+  }
+}
+
+// RRT-Connect asks one query again after adding states (BoundedNearest then compares only the
+// states added since): the answer is still the first pose of least distance (brute force over
+// OMPL's distance), for a query asked after every addition to a growing tree, equal distances
+// included (poses added twice).
+TEST(ReedsSheppNearest, RepeatedQueryOnAGrowingTree) {
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> x(0.0, 10.0), y(-1.2, 1.2), phi(-M_PI, M_PI);
+  const double rho = 1.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector3d q(x(rng), y(rng), phi(rng));
+    std::vector<Eigen::Vector3d> all;
+    for (int i = 0; i < 40; ++i) all.emplace_back(x(rng), y(rng), phi(rng));
+    all.push_back(all[3]);  // a tie: the earlier one is the answer
+    const std::vector<size_t> found = route_detail::reeds_shepp_nearest_growing(all, q, rho);
+    ASSERT_EQ(found.size(), all.size());
+    for (size_t n = 1; n <= all.size(); ++n) {
+      size_t best = 0;
+      for (size_t i = 1; i < n; ++i)
+        if (route_detail::reeds_shepp_distance(q, all[i], rho) < route_detail::reeds_shepp_distance(q, all[best], rho)) best = i;
+      EXPECT_EQ(found[n - 1], best) << "trial " << trial << ", tree of " << n;
     }
   }
 }
