@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "route/route_parts.hpp"
 #include <tandem/core/error.hpp>
@@ -66,6 +67,52 @@ double duration_for(const Curve& curve, const TimeLaw& law, const ReferenceLimit
     for (int i = 0; i < 6; ++i) peaks_at_1[i] = std::max(peaks_at_1[i], r[i]);
   }
   // Rates scale with 1/T, 1/T^2, 1/T^3.
+  return std::max({peaks_at_1[0] / lim.speed_mps, std::sqrt(peaks_at_1[1] / lim.acceleration_mps2),
+                   std::cbrt(peaks_at_1[2] / lim.jerk_mps3), peaks_at_1[3] / lim.angular_speed_radps,
+                   std::sqrt(peaks_at_1[4] / lim.angular_acceleration_radps2),
+                   std::cbrt(peaks_at_1[5] / lim.angular_jerk_radps3)});
+}
+
+/// duration_for on Eigen's curve, the same peaks and duration bit for bit, with Eigen evaluated
+/// only where a peak can be: the samples are first taken on the span polynomials (equal to
+/// Eigen's derivatives to 1e-10 of each derivative's size, tests/route/reference_test.cpp; in
+/// practice ~1e-14), and a sample whose rates all fall short of their fast peaks by more than
+/// twice kPeakMargin of the rates' scale cannot hold one of Eigen's peaks.
+double exact_duration_for(const RouteCurve& curve, const route_detail::SpanPolynomials& fast, const TimeLaw& law,
+                          const ReferenceLimits& lim, int samples, std::array<double, 6>& peaks_at_1) {
+  constexpr double kPeakMargin = 1e-8;  // of the rates' scale: 100 times the tested agreement
+  std::vector<std::array<double, 6>> fast_rates(static_cast<size_t>(samples) + 1);
+  std::array<double, 6> fast_peaks{};
+  // The rates' scale: their chain-rule terms bounded by the largest |c^(k)| and |u^(k)| sampled.
+  std::array<double, 4> c_xy{}, c_z{}, u{};
+  for (int k = 0; k <= samples; ++k) {
+    const std::array<double, 4> uk = law.at(static_cast<double>(k) / samples);
+    const std::array<Eigen::Vector3d, 4> c = fast.derivatives(uk[0]);
+    fast_rates[k] = rates(chain_rule(c, uk));
+    for (int i = 0; i < 6; ++i) fast_peaks[i] = std::max(fast_peaks[i], fast_rates[k][i]);
+    for (int j = 1; j < 4; ++j) {
+      c_xy[j] = std::max(c_xy[j], c[j].head<2>().norm());
+      c_z[j] = std::max(c_z[j], std::fabs(c[j].z()));
+      u[j] = std::max(u[j], std::fabs(uk[j]));
+    }
+  }
+  std::array<double, 6> margin{};
+  for (int part = 0; part < 2; ++part) {
+    const std::array<double, 4>& cc = part == 0 ? c_xy : c_z;
+    margin[3 * part] = cc[1] * u[1];
+    margin[3 * part + 1] = cc[2] * u[1] * u[1] + cc[1] * u[2];
+    margin[3 * part + 2] = cc[3] * u[1] * u[1] * u[1] + 3.0 * cc[2] * u[1] * u[2] + cc[1] * u[3];
+  }
+  for (double& m : margin) m = 2.0 * kPeakMargin * m;
+  peaks_at_1.fill(0.0);
+  for (int k = 0; k <= samples; ++k) {
+    bool candidate = false;
+    for (int i = 0; i < 6 && !candidate; ++i) candidate = fast_rates[k][i] >= fast_peaks[i] - margin[i];
+    if (!candidate) continue;
+    const std::array<double, 4> uk = law.at(static_cast<double>(k) / samples);
+    const std::array<double, 6> r = rates(chain_rule(curve.derivatives(uk[0]), uk));
+    for (int i = 0; i < 6; ++i) peaks_at_1[i] = std::max(peaks_at_1[i], r[i]);
+  }
   return std::max({peaks_at_1[0] / lim.speed_mps, std::sqrt(peaks_at_1[1] / lim.acceleration_mps2),
                    std::cbrt(peaks_at_1[2] / lim.jerk_mps3), peaks_at_1[3] / lim.angular_speed_radps,
                    std::sqrt(peaks_at_1[4] / lim.angular_acceleration_radps2),
@@ -175,13 +222,13 @@ RouteReference::RouteReference(RouteCurve curve, const ReferenceLimits& limits) 
   for (int k = 1; k <= kShares; ++k) {
     if (!(coarse[k - 1] <= least * (1.0 + kShareTieRelative)) && std::isfinite(least)) continue;
     const TimeLaw law{0.05 * k};
-    const double T = duration_for(curve_, law, limits, 1000 + 20 * n, peaks);
+    const double T = exact_duration_for(curve_, fast, law, limits, 1000 + 20 * n, peaks);
     if (T < best) {
       best = T;
       ramp_share_ = law.rho;
     }
   }
-  duration_s_ = duration_for(curve_, TimeLaw{ramp_share_}, limits, 4000 + 60 * n, peaks);
+  duration_s_ = exact_duration_for(curve_, fast, TimeLaw{ramp_share_}, limits, 4000 + 60 * n, peaks);
   piece_duration_s_ = duration_s_;
   const double T = duration_s_;
   if (T > 0.0) peaks_ = {peaks[0] / T, peaks[1] / (T * T), peaks[2] / (T * T * T),
