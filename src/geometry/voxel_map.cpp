@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -76,7 +77,39 @@ std::shared_ptr<octomap::OcTree> cropped_to_height_band(const octomap::OcTree& t
   return kept;
 }
 
-std::shared_ptr<octomap::OcTree> read_thresholded(const ObstacleSpec& map) {
+/// The thresholded (and cropped) tree of a map as read from its file, read at most once per
+/// process while the file keeps its size and modification time: a plan reads the map when its
+/// scene is loaded and again for its collision world (measured on the geb079 route sweep: two
+/// reads per process, 1.4% of task 54's CPU time planned alone). The last few are kept.
+std::shared_ptr<const octomap::OcTree> read_thresholded_uncached(const ObstacleSpec& map);
+
+std::shared_ptr<const octomap::OcTree> read_thresholded(const ObstacleSpec& map) {
+  constexpr size_t kKeptMaps = 4;
+  using Key = std::tuple<std::string, std::uintmax_t, std::filesystem::file_time_type::rep, double, double, double>;
+  static std::mutex mutex;
+  static std::vector<std::pair<Key, std::shared_ptr<const octomap::OcTree>>> kept;  // the most recent last
+  std::error_code size_ec, time_ec;
+  const std::uintmax_t size = std::filesystem::file_size(map.octomap_file, size_ec);
+  const auto written = std::filesystem::last_write_time(map.octomap_file, time_ec);
+  if (size_ec || time_ec) return read_thresholded_uncached(map);  // its errors are the reader's
+  const Key key{std::filesystem::absolute(map.octomap_file).lexically_normal().string(), size,
+                written.time_since_epoch().count(), map.occupancy_threshold, map.occupancy_min_z_m, map.occupancy_max_z_m};
+  {
+    std::lock_guard lock(mutex);
+    for (auto it = kept.begin(); it != kept.end(); ++it) {
+      if (it->first != key) continue;
+      std::rotate(it, it + 1, kept.end());
+      return kept.back().second;
+    }
+  }
+  std::shared_ptr<const octomap::OcTree> tree = read_thresholded_uncached(map);
+  std::lock_guard lock(mutex);
+  kept.emplace_back(key, tree);
+  if (kept.size() > kKeptMaps) kept.erase(kept.begin());
+  return tree;
+}
+
+std::shared_ptr<const octomap::OcTree> read_thresholded_uncached(const ObstacleSpec& map) {
   throw_unless(map.occupancy_threshold > 0.0 && map.occupancy_threshold < 1.0,
                map.octomap_file + ": occupancy_threshold: expected a number in (0, 1), got " +
                    std::to_string(map.occupancy_threshold));
@@ -147,7 +180,7 @@ double box_gap_squared(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& c,
 }  // namespace
 
 VoxelMap::VoxelMap(const ObstacleSpec& map) {
-  const std::shared_ptr<octomap::OcTree> tree = read_thresholded(map);
+  const std::shared_ptr<const octomap::OcTree> tree = read_thresholded(map);
   voxels_ = occupied_leaves(*tree, map);
   // fcl::OcTree reads the occupancy threshold from the octomap tree when it is built.
   fcl_octree_ = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
