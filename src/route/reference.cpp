@@ -196,6 +196,13 @@ std::array<Eigen::Vector3d, 4> SpanPolynomials::derivatives(double u) const {
 
 }  // namespace route_detail
 
+Eigen::Vector3d RouteCurve::point(double u) const {
+  // Eigen's derivatives of order 0 only: the same basis recurrence and weighted sum as column 0
+  // of derivatives(u) (tests/route/reference_test.cpp checks the bits), without the derivatives'
+  // tables. (Eigen's spline(u) takes another recurrence and differs in the last bits.)
+  return spline_->spline.derivatives<0>(std::clamp(u, 0.0, 1.0)).col(0).matrix();
+}
+
 std::array<Eigen::Vector3d, 4> RouteCurve::derivatives(double u) const {
   const auto d = spline_->spline.derivatives<3>(std::clamp(u, 0.0, 1.0));
   return {d.col(0).matrix(), d.col(1).matrix(), d.col(2).matrix(), d.col(3).matrix()};

@@ -182,4 +182,26 @@ TEST(SpanPolynomials, EqualEigensDerivatives) {
   }
 }
 
+// RouteCurve::point evaluates Eigen's spline value alone; it must be derivatives(u)[0] bit for bit
+// (the route's clearance checks, statistics and smoothing decisions were taken on the latter):
+// seeded random curves of 6 to 80 control points at every knot, both ends, just outside them
+// (clamped) and 3000 seeded random u.
+TEST(RouteCurve, PointIsTheDerivativesValueBitForBit) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> step(-0.5, 0.5), any(0.0, 1.0);
+  for (int n : {6, 7, 12, 33, 80}) {
+    std::vector<Eigen::Vector3d> points = {Eigen::Vector3d(1.0, -2.0, 0.5)};
+    for (int i = 1; i < n; ++i) points.push_back(points.back() + Eigen::Vector3d(0.3 + step(rng), step(rng), step(rng)));
+    const RouteCurve curve(points);
+    std::vector<double> us = curve.span_knots();
+    us.push_back(-0.1);
+    us.push_back(1.1);
+    while (us.size() < 3000) us.push_back(any(rng));
+    for (double u : us) {
+      const Eigen::Vector3d value = curve.point(u), column = curve.derivatives(u)[0];
+      for (int i = 0; i < 3; ++i) ASSERT_EQ(value[i], column[i]) << "n " << n << ", u " << u;
+    }
+  }
+}
+
 }  // namespace tandem

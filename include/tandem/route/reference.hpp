@@ -25,7 +25,8 @@ class RouteCurve {
 
   /// c(u) and its first three derivatives in u (u clamped to [0, 1]).
   std::array<Eigen::Vector3d, 4> derivatives(double u) const;
-  Eigen::Vector3d point(double u) const { return derivatives(u)[0]; }
+  /// c(u) alone (u clamped to [0, 1]): derivatives(u)[0] bit for bit, without the derivatives.
+  Eigen::Vector3d point(double u) const;
   /// c(u) and its derivatives in u up to the fifth (the degree), u clamped to [0, 1]; on a knot,
   /// those of the span that starts there.
   std::array<Eigen::Vector3d, kDegree + 1> all_derivatives(double u) const;
