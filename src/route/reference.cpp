@@ -103,10 +103,14 @@ double exact_duration_for(const RouteCurve& curve, const route_detail::SpanPolyn
     margin[3 * part + 1] = cc[2] * u[1] * u[1] + cc[1] * u[2];
     margin[3 * part + 2] = cc[3] * u[1] * u[1] * u[1] + 3.0 * cc[2] * u[1] * u[2] + cc[1] * u[3];
   }
+  // A rate that is rounding noise (phi constant along the curve, or (x, y) while it turns on the
+  // spot: 1e-9 of the other part's scale or less) has no margin to trust: all its samples count.
+  bool every_sample = false;
+  for (int i = 0; i < 6; ++i) every_sample = every_sample || fast_peaks[i] <= 1e-9 * std::max(margin[i], margin[(i + 3) % 6]);
   for (double& m : margin) m = 2.0 * kPeakMargin * m;
   peaks_at_1.fill(0.0);
   for (int k = 0; k <= samples; ++k) {
-    bool candidate = false;
+    bool candidate = every_sample;
     for (int i = 0; i < 6 && !candidate; ++i) candidate = fast_rates[k][i] >= fast_peaks[i] - margin[i];
     if (!candidate) continue;
     const std::array<double, 4> uk = law.at(static_cast<double>(k) / samples);

@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include "route/route_parts.hpp"
 
@@ -201,6 +205,69 @@ TEST(RouteCurve, PointIsTheDerivativesValueBitForBit) {
       const Eigen::Vector3d value = curve.point(u), column = curve.derivatives(u)[0];
       for (int i = 0; i < 3; ++i) ASSERT_EQ(value[i], column[i]) << "n " << n << ", u " << u;
     }
+  }
+}
+
+// The reference's fine duration and peaks come from Eigen's curve at the samples where a peak can
+// be (the span polynomials choose them): they must equal Eigen's curve sampled at every one of
+// the 4000 + 60 n samples, bit for bit, at the share the reference chose. The time law and the
+// rates below are reference.cpp's, operation for operation. Seeded random curves of 6 to 80
+// control points, bent ones and a straight one (its phi rates all zero).
+TEST(RouteReference, DurationIsEigensAtEverySample) {
+  struct Law {
+    double rho;
+    std::array<double, 4> ramp(double x) const {
+      const double U = 1.0 / (1.0 - rho);
+      const double x2 = x * x, x3 = x2 * x;
+      const double H = x3 * x * (2.5 - 3.0 * x + x2);
+      const double h = x3 * (10.0 - 15.0 * x + 6.0 * x2);
+      const double dh = 30.0 * x2 * (1.0 - x) * (1.0 - x);
+      const double ddh = 60.0 * x * (1.0 - 3.0 * x + 2.0 * x2);
+      return {U * rho * H, U * h, U / rho * dh, U / (rho * rho) * ddh};
+    }
+    std::array<double, 4> at(double tau) const {
+      if (tau <= 0.0) return {0.0, 0.0, 0.0, 0.0};
+      if (tau >= 1.0) return {1.0, 0.0, 0.0, 0.0};
+      const double U = 1.0 / (1.0 - rho);
+      if (tau < rho) return ramp(tau / rho);
+      if (tau <= 1.0 - rho) return {U * (tau - 0.5 * rho), U, 0.0, 0.0};
+      const std::array<double, 4> r = ramp((1.0 - tau) / rho);
+      return {1.0 - r[0], r[1], -r[2], r[3]};
+    }
+  };
+  const ReferenceLimits lim;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> step(-0.5, 0.5);
+  std::vector<RouteCurve> curves = {bent_curve()};
+  for (int n : {6, 12, 33, 80}) {
+    std::vector<Eigen::Vector3d> points = {Eigen::Vector3d::Zero()};
+    for (int i = 1; i < n; ++i) points.push_back(points.back() + Eigen::Vector3d(0.3 + step(rng), step(rng), step(rng)));
+    curves.emplace_back(points);
+  }
+  std::vector<Eigen::Vector3d> line;
+  for (int i = 0; i < 20; ++i) line.emplace_back(0.25 * i, 0.0, 0.3);
+  curves.emplace_back(line);
+  for (const RouteCurve& curve : curves) {
+    const RouteReference ref(curve, lim);
+    const int samples = 4000 + 60 * static_cast<int>(curve.control_points().size());
+    const Law law{ref.ramp_share()};
+    std::array<double, 6> peaks{};
+    for (int k = 0; k <= samples; ++k) {
+      const std::array<double, 4> u = law.at(static_cast<double>(k) / samples);
+      const std::array<Eigen::Vector3d, 4> c = curve.derivatives(u[0]);
+      const std::array<Eigen::Vector3d, 3> d = {c[1] * u[1], c[2] * u[1] * u[1] + c[1] * u[2],
+                                                c[3] * u[1] * u[1] * u[1] + 3.0 * c[2] * u[1] * u[2] + c[1] * u[3]};
+      const std::array<double, 6> r = {d[0].head<2>().norm(), d[1].head<2>().norm(), d[2].head<2>().norm(),
+                                       std::fabs(d[0].z()), std::fabs(d[1].z()), std::fabs(d[2].z())};
+      for (int i = 0; i < 6; ++i) peaks[i] = std::max(peaks[i], r[i]);
+    }
+    const double T = std::max({peaks[0] / lim.speed_mps, std::sqrt(peaks[1] / lim.acceleration_mps2),
+                               std::cbrt(peaks[2] / lim.jerk_mps3), peaks[3] / lim.angular_speed_radps,
+                               std::sqrt(peaks[4] / lim.angular_acceleration_radps2),
+                               std::cbrt(peaks[5] / lim.angular_jerk_radps3)});
+    EXPECT_EQ(ref.duration_s(), T) << curve.control_points().size() << " control points";
+    EXPECT_EQ(ref.peaks()[0], peaks[0] / T);
+    EXPECT_EQ(ref.peaks()[3], peaks[3] / T);
   }
 }
 
