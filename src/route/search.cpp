@@ -337,9 +337,9 @@ double turning_bound(double d_m, double da, double sa, double db, double sb, dou
   return std::max(0.0, rho_m * (da + db - 2.0 * std::asin(sm)) - 1e-6 * rho_m);
 }
 
-/// reeds_shepp_lower_bound of two poses with their headings' cosines and sines.
-double refined_bound(const BoundPose& a, const BoundPose& b, double rho_m) {
-  const double simple = simple_bound(a.p, b.p, rho_m);
+/// reeds_shepp_lower_bound of two poses with their headings' cosines and sines, given their
+/// simple_bound.
+double refined_bound(const BoundPose& a, const BoundPose& b, double rho_m, double simple) {
   const double dx = b.p.x() - a.p.x(), dy = b.p.y() - a.p.y();
   const double d = std::hypot(dx, dy);
   if (!(d > 1e-9)) return simple;  // no line to follow
@@ -400,11 +400,12 @@ class BoundedNearest : public ompl::NearestNeighbors<T> {
     const size_t from = again ? last_.size : 0;
     size_t best = again ? last_.best : from;
     double best_d = again ? last_.best_d : 0.0;
-    if (!again) {
-      for (size_t i = 0; i < data_.size(); ++i)
-        if (simple_bound(q.p, poses_[i].p, rho_m_) < simple_bound(q.p, poses_[best].p, rho_m_)) best = i;
-      best_d = this->distFun_(data, data_[best]);
+    simple_.resize(data_.size());
+    for (size_t i = from; i < data_.size(); ++i) {
+      simple_[i] = simple_bound(q.p, poses_[i].p, rho_m_);
+      if (!again && simple_[i] < simple_[best]) best = i;
     }
+    if (!again) best_d = this->distFun_(data, data_[best]);
     // The candidates: the states whose bounds are not above the best distance, compared in the
     // order of their bounds until a bound exceeds the best distance found. (The bounds and the
     // distance are all rounded: a state whose bound exceeds the best by rounding only is still
@@ -412,8 +413,8 @@ class BoundedNearest : public ompl::NearestNeighbors<T> {
     const auto above = [](double bound, double d) { return bound > d * (1.0 + 1e-12) + 1e-12; };
     candidates_.clear();
     for (size_t i = from; i < data_.size(); ++i) {
-      if (i == best || above(simple_bound(q.p, poses_[i].p, rho_m_), best_d)) continue;
-      const double bound = refined_bound(q, poses_[i], rho_m_);
+      if (i == best || above(simple_[i], best_d)) continue;
+      const double bound = refined_bound(q, poses_[i], rho_m_, simple_[i]);
       if (!above(bound, best_d)) candidates_.emplace_back(bound, i);
     }
     std::sort(candidates_.begin(), candidates_.end());
@@ -461,6 +462,7 @@ class BoundedNearest : public ompl::NearestNeighbors<T> {
   std::vector<T> data_;
   std::vector<BoundPose> poses_;
   mutable LastQuery last_;
+  mutable std::vector<double> simple_;  // the query's cheap bounds
   mutable std::vector<std::pair<double, size_t>> candidates_;
 };
 
@@ -564,7 +566,7 @@ CachedSpace& cached_space(double rho_m) {
 }  // namespace
 
 double reeds_shepp_lower_bound(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m) {
-  return refined_bound(BoundPose(a), BoundPose(b), rho_m);
+  return refined_bound(BoundPose(a), BoundPose(b), rho_m, simple_bound(a, b, rho_m));
 }
 
 double reeds_shepp_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho_m) {
