@@ -74,8 +74,15 @@ struct Dual {
     const T i = inverse(a.v);
     return chain(a, i, -(i * i));
   }
-  friend Dual sin(const Dual& a) { return chain(a, sin(a.v), cos(a.v)); }
-  friend Dual cos(const Dual& a) { return chain(a, cos(a.v), -sin(a.v)); }
+  // (sin_cos of the value: the numbers of sin(a.v) and cos(a.v), with its sine and cosine taken once.)
+  friend Dual sin(const Dual& a) {
+    const SinCos<T> t = sin_cos(a.v);
+    return chain(a, t.sin, t.cos);
+  }
+  friend Dual cos(const Dual& a) {
+    const SinCos<T> t = sin_cos(a.v);
+    return chain(a, t.cos, -t.sin);
+  }
   /// sin(a) and cos(a) with the value's sine and cosine taken once (the same numbers as sin and cos).
   friend SinCos<Dual> sin_cos(const Dual& a) {
     const SinCos<T> t = sin_cos(a.v);

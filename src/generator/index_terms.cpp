@@ -4,6 +4,7 @@
 #include <cmath>
 #include <span>
 #include <sstream>
+#include <type_traits>
 
 #include "kinematics/planar_kinematics.hpp"
 #include <tandem/planning/plan_status.hpp>
@@ -293,37 +294,53 @@ void add_cooperative_pair(const SceneModel& scene, const BlockLayout& layout, st
 /// The arm base's position in the object frame and the platform's heading there, on any scalar type.
 template <class S>
 std::array<S, 3> base_in_object_frame(const kin::ChainFrames<S>& f, const S& theta) {
-  using std::cos;
-  using std::sin;
+  using ad::sin_cos;
   const S dx = f.link[0].origin.x - f.object.origin.x, dy = f.link[0].origin.y - f.object.origin.y;
-  const S c = cos(f.object.heading), s = sin(f.object.heading);
+  const auto t = sin_cos(f.object.heading);
+  const S &c = t.cos, &s = t.sin;
   return {c * dx + s * dy, -s * dx + c * dy, theta - f.object.heading};
 }
 
-/// D, y, s and the start-heading parts of add_steering on any scalar type (x: the robot's coordinates).
+/// The start posture's arm base in its object frame and its heading there (y's and h0's reference).
+std::array<double, 3> start_base_in_object_frame(const RobotModel& robot) {
+  const kin::ChainFrames<double> f0 = kin::chain_frames(robot, robot.initial_q.data());
+  return base_in_object_frame(f0, robot.initial_q[kin::kTheta]);
+}
+
+/// D, y, s and the start-heading parts of add_steering on any scalar type (x: the robot's coordinates;
+/// b0: start_base_in_object_frame). D (deviation) only when `with_deviation` (the reach-limited form
+/// does not read it).
 template <class S>
 SteeringTerms<S> steering_terms(const RobotModel& robot, const S* x, const SteeringSettings& steering,
-                                const Eigen::Vector3d& object_velocity) {
-  using std::cos;
-  using std::sin;
+                                const Eigen::Vector3d& object_velocity, const std::array<double, 3>& b0,
+                                bool with_deviation = true) {
   using std::sqrt;
-  const kin::ChainFrames<S> f = kin::chain_frames(robot, x);
+  using ad::sin_cos;
+  const auto h = sin_cos(x[kin::kTheta]);  // the heading h
+  const kin::ChainFrames<S> f = kin::chain_frames(robot, x, h);
   // The object-fixed point under the arm base moves at w = v + phi' k x (p_b - p_O).
   const S rx = f.link[0].origin.x - f.object.origin.x, ry = f.link[0].origin.y - f.object.origin.y;
   const S wx = object_velocity[0] - object_velocity[2] * ry, wy = object_velocity[1] + object_velocity[2] * rx;
   const S scale = sqrt(wx * wx + wy * wy + steering.speed_scale_m_s * steering.speed_scale_m_s);
-  const S across = cos(x[kin::kTheta]) * wy - sin(x[kin::kTheta]) * wx;  // h x w = |w| sin(angle of w - heading)
-  const S along = cos(x[kin::kTheta]) * wx + sin(x[kin::kTheta]) * wy;   // h . w
+  // a / scale is a * (1 / scale) on the jets: one inverse for the four quotients.
+  const S inverse_scale = 1.0 / scale;
+  S deviation(0.0);
+  if (with_deviation) deviation = (h.cos * wy - h.sin * wx) * inverse_scale;  // h x w = |w| sin(angle of w - heading)
+  const S along = h.cos * wx + h.sin * wy;                                     // h . w
   // y: the base's offset in the object frame from the start posture's, along the start heading's left normal.
-  const kin::ChainFrames<double> f0 = kin::chain_frames(robot, robot.initial_q.data());
-  const auto b0 = base_in_object_frame(f0, robot.initial_q[kin::kTheta]);
   const auto b = base_in_object_frame(f, x[kin::kTheta]);
   const S y = -std::sin(b0[2]) * (b[0] - b0[0]) + std::cos(b0[2]) * (b[1] - b0[1]);
   // h0: the start posture's heading on the object, carried with the object (its world angle phi + psi0).
-  const S start_heading = f.object.heading + b0[2];
-  const S start_along = (cos(start_heading) * wx + sin(start_heading) * wy) / scale;
-  const S start_across = (cos(start_heading) * wy - sin(start_heading) * wx) / scale;
-  return {across / scale, y, along / scale, start_along, start_across, b[2] - b0[2]};
+  const auto h0 = sin_cos(f.object.heading + b0[2]);
+  const S start_along = (h0.cos * wx + h0.sin * wy) * inverse_scale;
+  const S start_across = (h0.cos * wy - h0.sin * wx) * inverse_scale;
+  return {deviation, y, along * inverse_scale, start_along, start_across, b[2] - b0[2]};
+}
+
+/// Whether the reach-limited term's weight (c0^4, or with backing_only c0^4 for c0 < 0) is cut to 0 at c0.
+bool reach_limited_weight_vanishes(const SteeringSettings& steering, double c0) {
+  if (std::abs(c0) < kSteeringCrossingCosine) return true;
+  return steering.backing_only && c0 > 0.0;  // c0^4 for c0 < 0: C3 at 0
 }
 
 /// The steering term without its ramp in time (docs/design.md, "Steering the pushed platform").
@@ -335,16 +352,16 @@ SteeringTerms<S> steering_terms(const RobotModel& robot, const S* x, const Steer
 /// g changes sign through infinity) and keeps the term C2 across it.
 template <class S>
 S steering_index(const RobotModel& robot, const S* x, const SteeringSettings& steering,
-                 const Eigen::Vector3d& object_velocity, double K, double C) {
+                 const Eigen::Vector3d& object_velocity, const std::array<double, 3>& b0, double K, double C) {
   using std::sin;
   using std::sqrt;
-  const SteeringTerms<S> t = steering_terms(robot, x, steering, object_velocity);
-  if (!(steering.reach_rad > 0.0))
+  const bool reach_limited = steering.reach_rad > 0.0;
+  const SteeringTerms<S> t = steering_terms(robot, x, steering, object_velocity, b0, !reach_limited);
+  if (!reach_limited)
     return 0.5 * K * t.deviation * t.deviation - C * t.direction * t.direction * t.lateral * t.deviation;
   // Where the path runs across h0 the weight c0^4 and its first three derivatives vanish: the term is 0 there.
   using ad::value_of;
-  if (std::abs(value_of(t.start_along)) < kSteeringCrossingCosine) return S(0.0);
-  if (steering.backing_only && value_of(t.start_along) > 0.0) return S(0.0);  // c0^4 for c0 < 0: C3 at 0
+  if (reach_limited_weight_vanishes(steering, value_of(t.start_along))) return S(0.0);
   const double R = steering.reach_rad;
   const S g = t.start_across / t.start_along;
   const S tau = R * g / sqrt(R * R + g * g);
@@ -353,6 +370,21 @@ S steering_index(const RobotModel& robot, const S* x, const SteeringSettings& st
   const double y0 = steering.lateral_scale_m;
   const S y = y0 > 0.0 ? t.lateral / sqrt(1.0 + t.lateral * t.lateral / (y0 * y0)) : t.lateral;
   return c2 * c2 * (0.5 * K * sin_delta * sin_delta + C * t.direction * y * sin_delta);
+}
+
+/// Whether steering_index is 0 at the robot's coordinates q (reach-limited form, the weight c0^4 cut
+/// at the crossing or, backing only, c0 > 0), decided without its jets: on Taylor2<0> numbers, whose
+/// values come from the same operations as the jets' values (every jet operation computes its value
+/// from its operands' values alone), so c0 and the decision are the jets' bit for bit, at the cost of
+/// one evaluation in double. add_steering then skips the jets of a platform driven forward.
+bool steering_index_vanishes(const RobotModel& robot, const double* q, const SteeringSettings& steering,
+                             const Eigen::Vector3d& object_velocity, const std::array<double, 3>& b0) {
+  if (!(steering.reach_rad > 0.0)) return false;
+  using V = ad::Taylor2<0>;
+  std::array<V, kin::kMaxCoordinates> x;
+  for (int c = 0; c < robot.coordinate_count(); ++c) x[c] = V(q[c]);
+  const SteeringTerms<V> t = steering_terms(robot, x.data(), steering, object_velocity, b0, false);
+  return reach_limited_weight_vanishes(steering, t.start_along.v);
 }
 
 /// A zeroed IndexJet over n coordinates for the ramped steering term, one per thread.
@@ -450,7 +482,14 @@ void add_steering(const RobotModel& robot, int offset, const Eigen::VectorXd& q,
   const TimeRamp ramp = quintic_ramp(steering.fade_in_s, time_s);
   if (ramp.value == 0.0) return;
   const double K = steering.heading, C = steering_coupling(robot, steering);
-  auto term = [&](const auto* x) { return steering_index(robot, x + offset, steering, object_velocity, K, C); };
+  const std::array<double, 3> b0 = start_base_in_object_frame(robot);
+  // A vanishing term still goes through the jet's accumulation below (its zeros added as before).
+  const bool vanishes = steering_index_vanishes(robot, q.data() + offset, steering, object_velocity, b0);
+  auto term = [&](const auto* x) {
+    using S = std::remove_cvref_t<decltype(*x)>;
+    if (vanishes) return S(0.0);
+    return steering_index(robot, x + offset, steering, object_velocity, b0, K, C);
+  };
   if (ramp.value == 1.0) {  // no ramp, or past it: the term's jet as it is
     accumulate_jet(vars.span(), q, qdot, term, out);
     return;
@@ -490,7 +529,7 @@ void add_ramped_jet(const IndexJet& own, std::span<const int> vars, const TimeRa
 
 SteeringTerms<double> steering_terms_at(const RobotModel& robot, const double* q, const SteeringSettings& steering,
                                         const Eigen::Vector3d& object_velocity) {
-  return steering_terms(robot, q, steering, object_velocity);
+  return steering_terms(robot, q, steering, object_velocity, start_base_in_object_frame(robot));
 }
 
 double single_manipulability(const RobotModel& robot, const double* q, ManipulabilityMeasure measure) {

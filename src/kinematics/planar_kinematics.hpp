@@ -33,7 +33,11 @@ struct Frame2 {
   template <class P>
   Point2<S> transform(const P& px, const P& py) const {
     using ad::sin_cos;
-    const auto t = sin_cos(heading);
+    return transform(sin_cos(heading), px, py);
+  }
+  /// The same with the heading's sine and cosine given (`t` = sin_cos(heading)).
+  template <class P>
+  Point2<S> transform(const ad::SinCos<S>& t, const P& px, const P& py) const {
     const S &c = t.cos, &s = t.sin;
     return {origin.x + c * px - s * py, origin.y + s * px + c * py};
   }
@@ -54,27 +58,39 @@ struct ChainFrames {
   Frame2<S> object;
 };
 
+/// The chain at q, given the platform heading's sine and cosine (`platform` = sin_cos(q[kTheta]), for a
+/// caller that needs them too). Each frame's sine and cosine is taken once: the last link's also
+/// places the object.
 template <class S>
-ChainFrames<S> chain_frames(const RobotModel& robot, const S* q) {
+ChainFrames<S> chain_frames(const RobotModel& robot, const S* q, const ad::SinCos<S>& platform) {
   using ad::sin_cos;
   ChainFrames<S> f;
   f.joints = robot.joint_count();
   f.platform.origin = {q[kX], q[kY]};
   f.platform.heading = q[kTheta];
-  Point2<S> joint = f.platform.transform(robot.arm.base_offset_m, 0.0);
+  Point2<S> joint = f.platform.transform(platform, robot.arm.base_offset_m, 0.0);
   S heading = q[kTheta];
+  const ad::SinCos<S>* last = &platform;  // the sine and cosine of `heading`
+  ad::SinCos<S> t;
   for (int k = 0; k < f.joints; ++k) {
     heading = heading + q[kFirstJoint + k];
     f.link[k] = Frame2<S>{joint, heading};
     const double l = robot.arm.links[k].length_m;
-    const auto t = sin_cos(heading);
+    t = sin_cos(heading);
+    last = &t;
     joint = {joint.x + l * t.cos, joint.y + l * t.sin};
   }
   f.gripper.origin = joint;
   f.gripper.heading = heading;
-  f.object.origin = f.gripper.transform(robot.grasp.x_m, robot.grasp.y_m);
+  f.object.origin = f.gripper.transform(*last, robot.grasp.x_m, robot.grasp.y_m);
   f.object.heading = heading + robot.grasp.phi_rad;
   return f;
+}
+
+template <class S>
+ChainFrames<S> chain_frames(const RobotModel& robot, const S* q) {
+  using ad::sin_cos;
+  return chain_frames(robot, q, sin_cos(q[kTheta]));
 }
 
 /// f_i(q_i): pose (x, y, phi) of the virtual end-effector (eq. 3).
