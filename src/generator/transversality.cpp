@@ -1,9 +1,21 @@
 #include "generator/transversality.hpp"
 
+#include <cmath>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 namespace tandem::gen {
+
+double certain_positive_lower_bound_2x2(const Eigen::MatrixXd& M) {
+  const double a = M(0, 0), c = M(1, 1), b = 0.5 * (M(1, 0) + M(0, 1));
+  if (!(a > 0.0 && c > 0.0)) return 0.0;
+  const double det = a * c - b * b, size = a + c + 2.0 * std::abs(b);
+  if (!(det > 1e-9 * (a * c + b * b))) return 0.0;
+  const double bound = det / (a + c);  // det / lambda_max, lambda_max < a + c
+  return bound > 1e-9 * size ? bound : 0.0;
+}
+
 namespace {
 
 /// The index gradient g = I_q as a Taylor vector: g + s (H qdot + dg/dt) + s^2 D^3 I[qdot,qdot,.]/2 + eps H
@@ -30,7 +42,10 @@ double smallest_eigenvalue_of_symmetric(const Eigen::MatrixXd& symmetric) {
 /// The smallest eigenvalue of the symmetric part of the exact reduced Hessian (the one exact
 /// tracking would use), from the Gauss-Newton one in out.reduced and the untracked shares:
 /// T_q(exact) - T_q(Gauss-Newton) = H_u(F, :) - X^T H_u(R, :) - [X.e(j)^T g_u(R)]_j, the last
-/// term the one evaluate_transversality left out of T_q (out.untracked_curvature).
+/// term the one evaluate_transversality left out of T_q (out.untracked_curvature). Its caller
+/// reads only a negative one: for two free columns a certainly positive definite part returns a
+/// positive lower bound instead, without the eigenvalue solver (the floor's level and every number
+/// after it as with the solver's eigenvalue).
 double smallest_exact_reduced_eigenvalue(const ColumnSplit& split, const IndexJet& index, Transversality& out) {
   const int n = static_cast<int>(out.T_q.cols()), free = static_cast<int>(split.free.size());
   const int related = static_cast<int>(split.related.size());
@@ -42,6 +57,10 @@ double smallest_exact_reduced_eigenvalue(const ColumnSplit& split, const IndexJe
   out.omitted -= out.untracked_curvature;
   out.exact_reduced = out.reduced;
   out.exact_reduced.noalias() += out.omitted * out.Z;
+  if (free == 2) {
+    const double bound = certain_positive_lower_bound_2x2(out.exact_reduced);
+    if (bound > 0.0) return bound;
+  }
   return smallest_eigenvalue_of_symmetric(0.5 * (out.exact_reduced + out.exact_reduced.transpose()));
 }
 

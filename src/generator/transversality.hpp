@@ -47,6 +47,14 @@ struct Transversality {
   Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd::Identity(1, 1)};
 };
 
+/// A lower bound of the smallest eigenvalue of (M + M^T) / 2 for a 2 x 2 M whose symmetric part is
+/// certainly positive definite, else 0. With a, b, c its entries, the smallest eigenvalue is det /
+/// lambda_max > det / (a + c); the bound is returned when that is above 1e-9 of the matrix's size
+/// (a + c + 2|b|) and det above 1e-9 of a c + b^2 (det's own rounding is a few 1e-16 of that): far
+/// beyond the rounding of a backward-stable eigenvalue solver (a few 1e-16 of the size), so the
+/// solver's smallest eigenvalue is positive too. The floor reads only a negative one.
+double certain_positive_lower_bound_2x2(const Eigen::MatrixXd& M);
+
 /// `JJ` (r x n Taylor matrix over the n block coordinates), `index` the index derivatives over the
 /// same coordinates, `qdot` the block velocity. `floor` lifts T_q where the reduced Hessian
 /// folds (off by default: then T_q is the exact Jacobian, up to Gauss-Newton tracking).

@@ -504,6 +504,39 @@ TEST(Derivatives, TheReducedHessianFloorFollowsTheExactSaddle) {
   EXPECT_EQ(none.floor_lift, 0.0);  // nothing untracked: saddle_relative alone leaves T_q exact
 }
 
+// The floor skips the eigenvalue solver for the exact reduced Hessian where its symmetric part is
+// certainly positive definite (only a negative eigenvalue is read): the bound must then be below
+// Eigen's smallest eigenvalue (it is det / (a + c) < det / lambda_max; 1e-6 relative for rounding:
+// where the bound is given, det's relative rounding is below 2 eps (ac + b^2) / det < 4.4e-7, and
+// the solver's error, a few eps of the size, is below 1e-6 of a bound above 1e-9 of it), never given for an indefinite or semidefinite matrix, and given for
+// most well-conditioned positive definite ones (else the skip would never act). Seeded draws of
+// non-symmetric 2 x 2 matrices M = S + K (S symmetric with eigenvalues of both signs, near zero
+// and equal, K antisymmetric, which the symmetric part drops).
+TEST(Derivatives, TheFloorsPositiveBoundIsBelowTheSmallestEigenvalue) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> angle(0.0, M_PI), skew(-5.0, 5.0), exponent(-12.0, 3.0);
+  const std::array<double, 6> signs{1.0, 1.0, 1.0, -1.0, 0.0, 1e-14};  // second eigenvalue's sign or size
+  int positive_definite = 0, bounded = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const double l1 = std::pow(10.0, exponent(rng) * 0.2), l2 = signs[trial % 6] * std::pow(10.0, exponent(rng) * 0.2);
+    const double t = angle(rng), c = std::cos(t), s = std::sin(t), k = skew(rng);
+    Eigen::MatrixXd M(2, 2);
+    M << c * c * l1 + s * s * l2, c * s * (l1 - l2) + k, c * s * (l1 - l2) - k, s * s * l1 + c * c * l2;
+    const double smallest =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly).eigenvalues()[0];
+    const double bound = gen::certain_positive_lower_bound_2x2(M);
+    if (bound > 0.0) {
+      ++bounded;
+      EXPECT_GT(smallest, 0.0) << M;
+      EXPECT_LE(bound, smallest * (1.0 + 1e-6)) << M;
+    }
+    if (l2 > 1e-3 * l1 && l1 > 1e-3 * l2 && l2 > 0.0) ++positive_definite;
+    if (l2 <= 0.0) EXPECT_EQ(bound, 0.0) << M;
+  }
+  EXPECT_GT(positive_definite, 100);
+  EXPECT_GE(bounded, positive_definite);  // every well-conditioned one, and some others
+}
+
 TEST(Derivatives, TransversalityJacobianAndDirectionalTerm) {
   const SceneModel scene = test::paper_scene();
   std::mt19937 rng(5);
