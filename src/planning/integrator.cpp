@@ -2,6 +2,7 @@
 
 #include <boost/numeric/odeint.hpp>
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -18,15 +19,23 @@ using State = std::vector<double>;
 /// of Hairer's DOPRI5 that odeint lacks: the step accepted right after a rejected one does not grow
 /// (odeint grows it by up to 5x when its error is below half the tolerance, and with the penalties
 /// on the next attempt is often rejected again; docs/PERFORMANCE.md, "Static meshes at 3x: the
-/// samples"). Every accepted step still meets the tolerance.
+/// samples"). With `shrink_by_observed_order`, a second rejection from one start shrinks by the
+/// error's order seen over the two attempts (observed_order_step). Every accepted step still meets
+/// the tolerance.
 class StepAdjuster : public odeint::default_step_adjuster<double, double> {
  public:
   using Base = odeint::default_step_adjuster<double, double>;
-  explicit StepAdjuster(double max_dt = 0.0, bool hold_after_rejection = false)
-      : Base(max_dt), hold_after_rejection_(hold_after_rejection) {}
+  explicit StepAdjuster(double max_dt = 0.0, bool hold_after_rejection = false, bool shrink_by_observed_order = false)
+      : Base(max_dt), hold_after_rejection_(hold_after_rejection), shrink_by_observed_order_(shrink_by_observed_order) {}
   double decrease_step(double dt, double error, int error_order) const {
+    const bool again = rejected_;
+    const double previous_dt = rejected_dt_, previous_error = rejected_error_;
     rejected_ = true;
-    return Base::decrease_step(dt, error, error_order);
+    rejected_dt_ = dt;
+    rejected_error_ = error;
+    const double odeint_dt = Base::decrease_step(dt, error, error_order);
+    if (!shrink_by_observed_order_ || !again || !(dt < previous_dt)) return odeint_dt;
+    return std::min(odeint_dt, observed_order_step(dt, error, previous_dt, previous_error, error_order));
   }
   double increase_step(double dt, double error, int stepper_order) const {
     const bool hold = hold_after_rejection_ && rejected_;
@@ -35,8 +44,22 @@ class StepAdjuster : public odeint::default_step_adjuster<double, double> {
   }
 
  private:
+  /// The step after a second rejection from one start: the error's order in dt seen over the two
+  /// attempts, p = log(e1 / e2) / log(h1 / h2), clamped to [1, error_order - 1] (odeint assumes
+  /// error_order - 1 = 3), in odeint's own rule h2 max(0.9 e2^(-1/p), 0.2). Across a kink of the
+  /// right-hand side the error falls like h, not like h^3, and odeint's rule then takes several
+  /// more rejections to get there.
+  static double observed_order_step(double dt, double error, double previous_dt, double previous_error,
+                                    int error_order) {
+    const double order = std::log(previous_error / error) / std::log(previous_dt / dt);
+    const double p = std::clamp(std::isfinite(order) ? order : 1.0, 1.0, double(error_order - 1));
+    return dt * std::max(0.9 * std::pow(error, -1.0 / p), 0.2);
+  }
+
   bool hold_after_rejection_;
+  bool shrink_by_observed_order_;
   mutable bool rejected_ = false;  // odeint calls the adjuster through const members
+  mutable double rejected_dt_ = 0.0, rejected_error_ = 0.0;  // the last rejected attempt's size and error
 };
 using ErrorChecker = odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>;
 using Controlled54 = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, ErrorChecker, StepAdjuster>;
@@ -160,7 +183,8 @@ struct Integrator::Impl {
 
   Impl(int n, Acceleration a, const IntegratorSettings& s, long* counter)
       : settings(s), system{n, std::move(a), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), counter},
-        dense(Controlled54(ErrorChecker(s.abs_tol, s.rel_tol), StepAdjuster(s.max_step, s.hold_after_rejection))),
+        dense(Controlled54(ErrorChecker(s.abs_tol, s.rel_tol),
+                           StepAdjuster(s.max_step, s.hold_after_rejection, s.shrink_by_observed_order))),
         controlled(odeint::make_controlled(s.abs_tol, s.rel_tol, s.max_step, odeint::runge_kutta_fehlberg78<State>())),
         x(2 * n), dxdt(2 * n), x_new(2 * n), dxdt_new(2 * n), poly(n, kAccelerationNodes), x_node(2 * n),
         q_node(n), qd_node(n), qdd_node(n), end_qdd(n, Integrator::kEndNodes),

@@ -27,6 +27,11 @@ struct IntegratorSettings {
   /// start as a sixth node exceeds its bound (a kink inside the step that the step's own nodes do
   /// not show). On for the scenes with penalties (planner.cpp).
   bool check_with_previous_end = false;
+  /// Dormand-Prince 5(4): a second rejected attempt from the same start shrinks the step by the
+  /// error's order in the step size seen over the two attempts (at least 1, at most odeint's 3)
+  /// instead of odeint's fixed order, when that shrinks it more: the error across a kink falls like
+  /// the step. On for the scenes with penalties (planner.cpp).
+  bool shrink_by_observed_order = false;
 };
 
 class Integrator {

@@ -63,10 +63,11 @@ void check_goal(const SceneModel& scene, CollisionWorld* world, const Eigen::Vec
 }
 
 /// The integrator the scene asks for (initial step 1e-4 s); with the penalties on, a step after a
-/// rejection does not grow (`hold_after_rejection`) and the samples' quartic is checked against the
+/// rejection does not grow (`hold_after_rejection`), a second rejection shrinks by the error's
+/// observed order (`shrink_by_observed_order`) and the samples' quartic is checked against the
 /// previous step's start too (`check_with_previous_end`); the scenes without keep theirs bit for bit.
 planning::IntegratorSettings integrator_settings(const GeneratorSettings& g, bool penalties) {
-  return {g.integrator, g.rel_tol, g.abs_tol, g.max_step_s, 1e-4, penalties, penalties};
+  return {g.integrator, g.rel_tol, g.abs_tol, g.max_step_s, 1e-4, penalties, penalties, penalties};
 }
 
 /// The status and message of an outcome raised inside the right-hand side.

@@ -1,7 +1,7 @@
 // The Dormand-Prince step control (integrator.cpp, StepAdjuster): without hold_after_rejection the
 // steps are odeint's own (make_dense_output) bit for bit; with it, the step accepted right after
 // a rejected one does not grow, every step still meets the tolerance, and a right-hand side with
-// kinks takes fewer attempts.
+// kinks takes fewer attempts; with shrink_by_observed_order a jump takes fewer still.
 
 #include <gtest/gtest.h>
 
@@ -116,6 +116,67 @@ TEST(StepControl, TheHoldKeepsTheAccuracy) {
     EXPECT_LT(held, 1e4 * rel_tol) << "rel_tol " << rel_tol;  // the kinks cost up to ~5e3 rel_tol (without: 4.2e3)
     std::printf("kinked oscillator, rel_tol %g: error %.2g with the hold, %.2g without\n", rel_tol, held, free);
   }
+}
+
+/// qdd = -q - 50 sign(sin(5 t)): jumps of the forcing every pi / 5 s, where a step's error falls
+/// like its size (the case shrink_by_observed_order is for).
+void jumping_oscillator(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&, Eigen::VectorXd& qdd) {
+  qdd = -q - Eigen::VectorXd::Constant(1, std::sin(5.0 * t) >= 0.0 ? 50.0 : -50.0);
+}
+
+struct JumpingRun {
+  long rhs = 0;
+  double error = 0.0;  // the largest |q - q_ref|, |qd - qd_ref| at 15 instants
+};
+
+JumpingRun run_jumping(bool shrink, double rel_tol, const std::vector<Eigen::Vector2d>* reference) {
+  planning::IntegratorSettings s = kinked_settings(true);
+  s.rel_tol = rel_tol;
+  s.abs_tol = 1e-2 * rel_tol;
+  s.shrink_by_observed_order = shrink;
+  JumpingRun run;
+  for (int i = 0; i < 15; ++i) {
+    const double t = 0.5 + 0.37 * i;
+    planning::Integrator integrator(1, jumping_oscillator, s);
+    integrator.initialize(0.0, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1));
+    while (integrator.step_end() < t) integrator.step();
+    Eigen::VectorXd q, qd;
+    integrator.state_at(t, q, qd);
+    if (reference) run.error = std::max(run.error, (Eigen::Vector2d(q[0], qd[0]) - (*reference)[i]).cwiseAbs().maxCoeff());
+    run.rhs = std::max(run.rhs, integrator.rhs_evaluations());  // the longest run, to 5.68 s
+  }
+  return run;
+}
+
+TEST(StepControl, TheObservedOrderCrossesJumpsInFewerAttemptsAndKeepsTheAccuracy) {
+  // Reference: rel_tol 1e-13 with odeint's own shrinking. The accuracy rule is that of
+  // TheHoldKeepsTheAccuracy: not worse than 2x without it. Fewer right-hand sides over the four
+  // tolerances together, not at each: measured 1495 / 1903 at 1e-6, 2203 / 2095 at 1e-7 (more: the
+  // step sequence between the jumps differs), 2803 / 2917 at 1e-8, 3289 / 3307 at 1e-9; errors
+  // 0.0017 / 0.0024, 2.2e-4 / 3.0e-4, 5.0e-5 / 7.2e-5, 2.6e-6 / 3.5e-6.
+  std::vector<Eigen::Vector2d> reference;
+  for (int i = 0; i < 15; ++i) {
+    planning::IntegratorSettings s = kinked_settings(false);
+    s.rel_tol = 1e-13;
+    s.abs_tol = 1e-15;
+    planning::Integrator integrator(1, jumping_oscillator, s);
+    integrator.initialize(0.0, Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1));
+    const double t = 0.5 + 0.37 * i;
+    while (integrator.step_end() < t) integrator.step();
+    Eigen::VectorXd q, qd;
+    integrator.state_at(t, q, qd);
+    reference.emplace_back(q[0], qd[0]);
+  }
+  long shrunk_rhs = 0, odeint_rhs = 0;
+  for (const double rel_tol : {1e-6, 1e-7, 1e-8, 1e-9}) {
+    const JumpingRun shrunk = run_jumping(true, rel_tol, &reference), odeint = run_jumping(false, rel_tol, &reference);
+    shrunk_rhs += shrunk.rhs;
+    odeint_rhs += odeint.rhs;
+    EXPECT_LT(shrunk.error, 2.0 * odeint.error) << "rel_tol " << rel_tol;
+    std::printf("jumping oscillator, rel_tol %g: %ld / %ld right-hand sides, error %.2g / %.2g (observed order / odeint's)\n",
+                rel_tol, shrunk.rhs, odeint.rhs, shrunk.error, odeint.error);
+  }
+  EXPECT_LT(shrunk_rhs, odeint_rhs);  // measured 9790 against 10222
 }
 
 }  // namespace
