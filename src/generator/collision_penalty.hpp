@@ -27,11 +27,11 @@ struct PenaltyDerivatives {
 inline constexpr double kBarrierContinuation = 0.01;
 /// cubic-barrier: the cubic plus the barrier over the inner kBarrierTail of the band.
 inline constexpr double kBarrierTail = 0.25;
-/// cubic-c3: the outer fraction of the band over which the cubic's third derivative ramps in: the
-/// whole band (0.2 until 2026-12-24: the blend's fourth derivative then jumped at both of its ends,
-/// 5x more at eps, and the integrator rejected its steps there; docs/PERFORMANCE.md, "Static meshes
-/// at 3x: the kinks").
-inline constexpr double kC3Blend = 1.0;
+/// cubic-c3: the outer fraction of the band over which the cubic's third derivative ramps in (0.2
+/// until 2026-12-24: the blend's fourth derivative then jumped at both of its ends, 4x more at eps,
+/// and the integrator rejected its steps there; the whole band, 1, turned a route sweep's task
+/// from converged to diverged; docs/PERFORMANCE.md, "Static meshes at 3x: the kinks").
+inline constexpr double kC3Blend = 0.8;
 /// The reduced Hessian's floor scales with the pairs' kappa'' counted up to this many rho_c: the
 /// cubic's largest curvature (6 rho_c at contact), so the quadratic and the cubic are counted
 /// whole and a barrier's unbounded tail is not.

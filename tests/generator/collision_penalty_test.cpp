@@ -148,7 +148,7 @@ TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
   for (Shape shape : {Shape::kQuadratic, Shape::kCubic, Shape::kBarrier, Shape::kCubicBarrier, Shape::kCubicC3}) {
     const CollisionSettings c = penalty_settings(shape);
     // (cubic-barrier: 0.049 and 0.051 on either side of its tail's start at eps / 4; cubic-c3:
-    // every psi is inside its blend, which spans the band.)
+    // 0.04 to 0.199 inside its blend over the outer 0.16, the cubic itself below.)
     for (double psi : {0.001, 0.0015, 0.02, 0.049, 0.051, 0.1, 0.15, 0.165, 0.18, 0.195, 0.199}) {
       // Relative: the barrier's derivatives scale with powers of 1/psi. cubic-c3: 1e-6, as its blend's
       // derivatives scale with powers of 1/w (kappa^(5) up to ~1e7 here: truncation ~h^2 / 6 of it).
@@ -172,9 +172,9 @@ TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
     EXPECT_NEAR(on.d2, shape == Shape::kQuadratic ? 2.0 * c.rho_c : 0.0, 1e-6);
   }
   // cubic-c3: C3 at epsilon (the third derivative goes to 0 there, the cubic's is -6 rho / eps),
-  // the cubic itself below eps - w (w = kC3Blend eps = 0.2 here: at contact and below) and C3
-  // where the blend starts (2e-9 apart: each difference ~2e-9 times the next derivative, the
-  // fourth at most 16 * 6 rho / (eps w) = 1.2e4 here).
+  // the cubic itself below eps - w (w = kC3Blend eps = 0.16 here) and C3 where the blend starts
+  // (2e-9 apart: each difference ~2e-9 times the next derivative, the fourth at most
+  // 16 * 6 rho / (eps w) = 1.5e4 here).
   const CollisionSettings c3 = penalty_settings(Shape::kCubicC3), cubic3 = penalty_settings(Shape::kCubic);
   EXPECT_NEAR(gen::penalty_derivatives(c3, 0.2 - 1e-9).d3, 0.0, 1e-3);
   EXPECT_NEAR(gen::penalty_derivatives(cubic3, 0.2 - 1e-9).d3, -6.0 * c3.rho_c / 0.2, 1e-6);
@@ -185,7 +185,7 @@ TEST(CollisionPenalty, PenaltyShapesMatchTheirDerivatives) {
     EXPECT_EQ(a.d3, b.d3);
   }
   const gen::PenaltyDerivatives in = gen::penalty_derivatives(c3, start + 1e-9), out = gen::penalty_derivatives(c3, start - 1e-9);
-  EXPECT_NEAR(in.value, out.value, 1e-8);  // |kappa^(1)| 3, kappa^(2) 30, |kappa^(3)| 150 there
+  EXPECT_NEAR(in.value, out.value, 1e-8);  // |kappa^(1)| 1.9, kappa^(2) 24, |kappa^(3)| 150 there
   EXPECT_NEAR(in.d1, out.d1, 1e-7);
   EXPECT_NEAR(in.d2, out.d2, 1e-6);
   EXPECT_NEAR(in.d3, out.d3, 1e-3);

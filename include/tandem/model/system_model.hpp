@@ -105,7 +105,7 @@ struct CollisionSettings {
   /// paper's rho_c (psi-eps)^2 (C1), rho_c (eps-psi)^3/eps (C2, bounded slope), the C2 barrier
   /// rho_c (eps-psi)^3/psi (unbounded as psi -> 0), or the cubic plus the barrier of the band
   /// eps/4 (docs/design.md, "Why penalties folded the generator"), or the cubic made C3 at eps
-  /// (the cubic times 1 - (psi / eps)^4: its third derivative ramps in over the whole band).
+  /// (its third derivative ramps in over the outer kC3Blend = 0.8 of the band; the cubic itself below).
   enum class Shape { kQuadratic, kCubic, kBarrier, kCubicBarrier, kCubicC3 };
   Shape shape = Shape::kQuadratic;
   std::vector<BodyPairSpec> extra_pairs; ///< checked in addition to the defaults
