@@ -107,23 +107,10 @@ Eigen::AlignedBox3d shape_bounds(const OccupiedShape& s) {
   return b;
 }
 
-// Cubic B-spline weights of the four nodes about t in [0, 1) (nodes -1, 0, 1, 2) and their
-// derivatives with respect to t. T is double, or Lanes2: two parameters at once, one per lane of
-// a pair of doubles, lane by lane the same operations in the same order, so the same weights bit
-// for bit (the target has no fused multiply-add, so nothing is contracted in either).
+// bspline_weights (distance_field.hpp) for two parameters at once, one per lane of a pair of
+// doubles: lane by lane the same operations in the same order, so the same weights bit for bit
+// (the target has no fused multiply-add, so nothing is contracted in either).
 using Lanes2 = double __attribute__((vector_size(16)));
-template <class T>
-[[gnu::always_inline]] inline void bspline_weights(T t, T w[4], T dw[4]) {
-  const T s = 1.0 - t, t2 = t * t, t3 = t2 * t;
-  w[0] = s * s * s / 6.0;
-  w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
-  w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
-  w[3] = t3 / 6.0;
-  dw[0] = -0.5 * s * s;
-  dw[1] = 1.5 * t2 - 2.0 * t;
-  dw[2] = -1.5 * t2 + t + 0.5;
-  dw[3] = 0.5 * t2;
-}
 
 constexpr double kHalfDiagonal = kFieldHalfDiagonal;  // sqrt(3) / 2
 

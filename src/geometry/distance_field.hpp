@@ -35,6 +35,21 @@
 
 namespace tandem::geometry_detail {
 
+/// Cubic B-spline weights of the four nodes about t in [0, 1) (nodes -1, 0, 1, 2) and their
+/// derivatives with respect to t; T is double or a vector of doubles (lane by lane).
+template <class T>
+[[gnu::always_inline]] inline void bspline_weights(T t, T w[4], T dw[4]) {
+  const T s = 1.0 - t, t2 = t * t, t3 = t2 * t;
+  w[0] = s * s * s / 6.0;
+  w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
+  w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
+  w[3] = t3 / 6.0;
+  dw[0] = -0.5 * s * s;
+  dw[1] = 1.5 * t2 - 2.0 * t;
+  dw[2] = -1.5 * t2 + t + 0.5;
+  dw[3] = 0.5 * t2;
+}
+
 /// An occupied shape, in the field's frame F.
 struct OccupiedShape {
   enum class Kind { kBox, kTriangle, kSegment, kCylinder };

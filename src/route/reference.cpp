@@ -19,30 +19,7 @@ struct RouteCurve::Spline {
 
 namespace {
 
-/// The normalised time law u(tau), tau = t / T in [0, 1], with the ramp share rho: u and its
-/// first three derivatives in tau.
-struct TimeLaw {
-  double rho = 0.25;
-
-  std::array<double, 4> ramp(double x) const {  // speeding up, x = tau / rho in [0, 1]
-    const double U = 1.0 / (1.0 - rho);
-    const double x2 = x * x, x3 = x2 * x;
-    const double H = x3 * x * (2.5 - 3.0 * x + x2);          // integral of h, H(1) = 1/2
-    const double h = x3 * (10.0 - 15.0 * x + 6.0 * x2);      // quintic smoothstep
-    const double dh = 30.0 * x2 * (1.0 - x) * (1.0 - x);
-    const double ddh = 60.0 * x * (1.0 - 3.0 * x + 2.0 * x2);
-    return {U * rho * H, U * h, U / rho * dh, U / (rho * rho) * ddh};
-  }
-  std::array<double, 4> at(double tau) const {
-    if (tau <= 0.0) return {0.0, 0.0, 0.0, 0.0};
-    if (tau >= 1.0) return {1.0, 0.0, 0.0, 0.0};
-    const double U = 1.0 / (1.0 - rho);
-    if (tau < rho) return ramp(tau / rho);
-    if (tau <= 1.0 - rho) return {U * (tau - 0.5 * rho), U, 0.0, 0.0};
-    const std::array<double, 4> r = ramp((1.0 - tau) / rho);  // the mirror image
-    return {1.0 - r[0], r[1], -r[2], r[3]};
-  }
-};
+using route_detail::TimeLaw;
 
 /// d^k p / dtau^k, k = 1..3, of p = c(u(tau)).
 std::array<Eigen::Vector3d, 3> chain_rule(const std::array<Eigen::Vector3d, 4>& c, const std::array<double, 4>& u) {
@@ -56,6 +33,15 @@ std::array<double, 6> rates(const std::array<Eigen::Vector3d, 3>& d) {
           std::fabs(d[0].z()), std::fabs(d[1].z()), std::fabs(d[2].z())};
 }
 
+/// The shortest T for which rates with these peaks at T = 1 keep the limits (rates scale with 1/T,
+/// 1/T^2, 1/T^3).
+double duration_from_peaks(const std::array<double, 6>& peaks_at_1, const ReferenceLimits& lim) {
+  return std::max({peaks_at_1[0] / lim.speed_mps, std::sqrt(peaks_at_1[1] / lim.acceleration_mps2),
+                   std::cbrt(peaks_at_1[2] / lim.jerk_mps3), peaks_at_1[3] / lim.angular_speed_radps,
+                   std::sqrt(peaks_at_1[4] / lim.angular_acceleration_radps2),
+                   std::cbrt(peaks_at_1[5] / lim.angular_jerk_radps3)});
+}
+
 /// The shortest T for which `law` keeps the limits at `samples` samples, and the peaks with it.
 template <class Curve>
 double duration_for(const Curve& curve, const TimeLaw& law, const ReferenceLimits& lim, int samples,
@@ -66,11 +52,7 @@ double duration_for(const Curve& curve, const TimeLaw& law, const ReferenceLimit
     const std::array<double, 6> r = rates(chain_rule(curve.derivatives(u[0]), u));
     for (int i = 0; i < 6; ++i) peaks_at_1[i] = std::max(peaks_at_1[i], r[i]);
   }
-  // Rates scale with 1/T, 1/T^2, 1/T^3.
-  return std::max({peaks_at_1[0] / lim.speed_mps, std::sqrt(peaks_at_1[1] / lim.acceleration_mps2),
-                   std::cbrt(peaks_at_1[2] / lim.jerk_mps3), peaks_at_1[3] / lim.angular_speed_radps,
-                   std::sqrt(peaks_at_1[4] / lim.angular_acceleration_radps2),
-                   std::cbrt(peaks_at_1[5] / lim.angular_jerk_radps3)});
+  return duration_from_peaks(peaks_at_1, lim);
 }
 
 /// duration_for on Eigen's curve, the same peaks and duration bit for bit, with Eigen evaluated
@@ -117,10 +99,7 @@ double exact_duration_for(const RouteCurve& curve, const route_detail::SpanPolyn
     const std::array<double, 6> r = rates(chain_rule(curve.derivatives(uk[0]), uk));
     for (int i = 0; i < 6; ++i) peaks_at_1[i] = std::max(peaks_at_1[i], r[i]);
   }
-  return std::max({peaks_at_1[0] / lim.speed_mps, std::sqrt(peaks_at_1[1] / lim.acceleration_mps2),
-                   std::cbrt(peaks_at_1[2] / lim.jerk_mps3), peaks_at_1[3] / lim.angular_speed_radps,
-                   std::sqrt(peaks_at_1[4] / lim.angular_acceleration_radps2),
-                   std::cbrt(peaks_at_1[5] / lim.angular_jerk_radps3)});
+  return duration_from_peaks(peaks_at_1, lim);
 }
 
 }  // namespace

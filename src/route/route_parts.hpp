@@ -168,4 +168,29 @@ Eigen::Vector4d planner_bounds(const SceneModel& scene, const FootprintField& fi
 double curve_clearance(const StateChecker& checker, const RouteCurve& curve, Eigen::Vector3d& worst_pose,
                        double& worst_u);
 
+/// The normalised time law u(tau), tau = t / T in [0, 1], with the ramp share rho: u and its
+/// first three derivatives in tau.
+struct TimeLaw {
+  double rho = 0.25;
+
+  std::array<double, 4> ramp(double x) const {  // speeding up, x = tau / rho in [0, 1]
+    const double U = 1.0 / (1.0 - rho);
+    const double x2 = x * x, x3 = x2 * x;
+    const double H = x3 * x * (2.5 - 3.0 * x + x2);          // integral of h, H(1) = 1/2
+    const double h = x3 * (10.0 - 15.0 * x + 6.0 * x2);      // quintic smoothstep
+    const double dh = 30.0 * x2 * (1.0 - x) * (1.0 - x);
+    const double ddh = 60.0 * x * (1.0 - 3.0 * x + 2.0 * x2);
+    return {U * rho * H, U * h, U / rho * dh, U / (rho * rho) * ddh};
+  }
+  std::array<double, 4> at(double tau) const {
+    if (tau <= 0.0) return {0.0, 0.0, 0.0, 0.0};
+    if (tau >= 1.0) return {1.0, 0.0, 0.0, 0.0};
+    const double U = 1.0 / (1.0 - rho);
+    if (tau < rho) return ramp(tau / rho);
+    if (tau <= 1.0 - rho) return {U * (tau - 0.5 * rho), U, 0.0, 0.0};
+    const std::array<double, 4> r = ramp((1.0 - tau) / rho);  // the mirror image
+    return {1.0 - r[0], r[1], -r[2], r[3]};
+  }
+};
+
 }  // namespace tandem::route_detail

@@ -299,17 +299,6 @@ TEST(DistanceField, TightLowerBoundBoundsTheFieldAndBallsAboutAPoint) {
 TEST(DistanceField, EvaluateSumsInTheirDocumentedOrderBitForBit) {
   const MeshField m = mesh_field_2cm("meshes/pmb2/base_collision.stl");
   const DistanceField& field = m.field;
-  const auto weights = [](double t, double w[4], double dw[4]) {  // bspline_weights, scalar
-    const double s = 1.0 - t, t2 = t * t, t3 = t2 * t;
-    w[0] = s * s * s / 6.0;
-    w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
-    w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
-    w[3] = t3 / 6.0;
-    dw[0] = -0.5 * s * s;
-    dw[1] = 1.5 * t2 - 2.0 * t;
-    dw[2] = -1.5 * t2 + t + 0.5;
-    dw[3] = 0.5 * t2;
-  };
   const double res = field.resolution_m();
   const Eigen::Vector3d origin = field.node_position(0, 0, 0);
   std::mt19937 rng(23);
@@ -322,9 +311,9 @@ TEST(DistanceField, EvaluateSumsInTheirDocumentedOrderBitForBit) {
     const Eigen::Vector3i i0 = u.cast<int>().matrix();
     const Eigen::Array3d t = u - i0.array().cast<double>();
     double wx[4], wy[4], wz[4], dx[4], dy[4], dz[4];
-    weights(t.x(), wx, dx);
-    weights(t.y(), wy, dy);
-    weights(t.z(), wz, dz);
+    geometry_detail::bspline_weights(t.x(), wx, dx);
+    geometry_detail::bspline_weights(t.y(), wy, dy);
+    geometry_detail::bspline_weights(t.z(), wz, dz);
     double v[4], x[4], y[4];
     for (int c = 0; c < 4; ++c) {
       v[c] = 0.0, x[c] = 0.0, y[c] = 0.0;

@@ -210,31 +210,10 @@ TEST(RouteCurve, PointIsTheDerivativesValueBitForBit) {
 
 // The reference's fine duration and peaks come from Eigen's curve at the samples where a peak can
 // be (the span polynomials choose them): they must equal Eigen's curve sampled at every one of
-// the 4000 + 60 n samples, bit for bit, at the share the reference chose. The time law and the
-// rates below are reference.cpp's, operation for operation. Seeded random curves of 6 to 80
+// the 4000 + 60 n samples, bit for bit, at the share the reference chose. The time law is
+// reference.cpp's own (route_detail::TimeLaw), the rates below its operation for operation. Seeded random curves of 6 to 80
 // control points, bent ones and a straight one (its phi rates all zero).
 TEST(RouteReference, DurationIsEigensAtEverySample) {
-  struct Law {
-    double rho;
-    std::array<double, 4> ramp(double x) const {
-      const double U = 1.0 / (1.0 - rho);
-      const double x2 = x * x, x3 = x2 * x;
-      const double H = x3 * x * (2.5 - 3.0 * x + x2);
-      const double h = x3 * (10.0 - 15.0 * x + 6.0 * x2);
-      const double dh = 30.0 * x2 * (1.0 - x) * (1.0 - x);
-      const double ddh = 60.0 * x * (1.0 - 3.0 * x + 2.0 * x2);
-      return {U * rho * H, U * h, U / rho * dh, U / (rho * rho) * ddh};
-    }
-    std::array<double, 4> at(double tau) const {
-      if (tau <= 0.0) return {0.0, 0.0, 0.0, 0.0};
-      if (tau >= 1.0) return {1.0, 0.0, 0.0, 0.0};
-      const double U = 1.0 / (1.0 - rho);
-      if (tau < rho) return ramp(tau / rho);
-      if (tau <= 1.0 - rho) return {U * (tau - 0.5 * rho), U, 0.0, 0.0};
-      const std::array<double, 4> r = ramp((1.0 - tau) / rho);
-      return {1.0 - r[0], r[1], -r[2], r[3]};
-    }
-  };
   const ReferenceLimits lim;
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> step(-0.5, 0.5);
@@ -250,7 +229,7 @@ TEST(RouteReference, DurationIsEigensAtEverySample) {
   for (const RouteCurve& curve : curves) {
     const RouteReference ref(curve, lim);
     const int samples = 4000 + 60 * static_cast<int>(curve.control_points().size());
-    const Law law{ref.ramp_share()};
+    const route_detail::TimeLaw law{ref.ramp_share()};
     std::array<double, 6> peaks{};
     for (int k = 0; k <= samples; ++k) {
       const std::array<double, 4> u = law.at(static_cast<double>(k) / samples);
